@@ -1,0 +1,35 @@
+# The README's two commands: `make demo` and `make test`. Both bootstrap .venv first.
+PY := .venv/bin/python
+
+.PHONY: bootstrap demo test lint typecheck schema bench clean
+
+bootstrap:
+	@bash scripts/bootstrap.sh
+
+demo: bootstrap
+	$(PY) -m robobasis demo
+
+# mypy runs from .venv/: in the repository root it would resolve `robobasis` to the bare
+# robobasis/ folder instead of the strict editable install's link tree (README, Development).
+MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.toml
+
+test: bootstrap
+	$(PY) -m ruff check .
+	$(MYPY)
+	$(PY) -m pytest
+
+lint: bootstrap
+	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
+
+typecheck: bootstrap
+	$(MYPY)
+
+schema: bootstrap
+	$(PY) -m robobasis schema
+
+bench: bootstrap
+	$(PY) -m robobasis bench ik --json
+
+clean:
+	rm -rf .venv build *.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,1 @@
+"""robobasis.adapters: the built-in robot plugins."""

@@ -1,0 +1,164 @@
+"""Closed-form IK of the UR5 (after Hawkins 2013, "Analytic Inverse Kinematics for the
+Universal Robots UR-5/UR-10 Arms"), all eight branches at once in vectorised numpy.
+
+example-robot-data's `base_link` is the DH base turned by pi about z, and `tool0` is DH
+frame 6 exactly (checked by tests/test_ur5_adapter.py against Pinocchio). Position-only
+targets use the numeric solver.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.frames import FloatArray
+from robobasis.core.ik import (
+    REASON_CONVERGED,
+    REASON_UNREACHABLE,
+    IKOptions,
+    IKResult,
+    LevenbergMarquardtIK,
+)
+from robobasis.core.model import RobotModel
+
+TWO_PI = 2 * math.pi
+
+
+class URGeometry(NamedTuple):
+    """DH lengths of a UR arm (m); a2 and a3 are negative in UR's convention."""
+
+    d1: float
+    a2: float
+    a3: float
+    d4: float
+    d5: float
+    d6: float
+
+
+UR5_GEOMETRY = URGeometry(d1=0.089159, a2=-0.425, a3=-0.39225, d4=0.10915, d5=0.09465, d6=0.0823)
+# base_link = Rz(pi) * DH base
+_BASE_LINK_T_DH = pin.SE3(np.diag([-1.0, -1.0, 1.0]), np.zeros(3))
+
+
+def _branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[float, ...]]:
+    """Closed-form solutions of a DH-frame tool pose T (up to eight; angles unwrapped).
+
+    Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = T[:3, :3].tolist()
+    px, py, pz = T[:3, 3].tolist()
+    # Wrist centre (origin of DH frame 5) and the shoulder angle q1 (two branches).
+    wx, wy = px - g.d6 * r02, py - g.d6 * r12
+    r = math.hypot(wx, wy)
+    if r < abs(g.d4):
+        return []
+    psi, phi = math.atan2(wy, wx), math.acos(g.d4 / r)
+    solutions: list[tuple[float, ...]] = []
+    for q1 in (psi + phi + math.pi / 2, psi - phi + math.pi / 2):
+        s1, c1 = math.sin(q1), math.cos(q1)
+        c5 = (px * s1 - py * c1 - g.d4) / g.d6
+        if abs(c5) > 1.0 + 1e-12:
+            continue
+        q5a = math.acos(max(-1.0, min(1.0, c5)))
+        for q5 in (q5a, -q5a):
+            s5 = math.sin(q5)
+            if abs(s5) < 1e-10:
+                q6 = q6_hint
+            else:
+                q6 = math.atan2((-r01 * s1 + r11 * c1) / s5, (r00 * s1 - r10 * c1) / s5)
+            s6, c6 = math.sin(q6), math.cos(q6)
+            # T14 = T01^-1 T T56^-1 T45^-1, reduced to the planar 3R problem it poses:
+            # the position of frame 4 in frame 1 (x, y) and the angle q2 + q3 + q4.
+            ox, oy, oz = g.d5 * s6, g.d5 * c6, -g.d6
+            wx4 = r00 * ox + r01 * oy + r02 * oz + px
+            wy4 = r10 * ox + r11 * oy + r12 * oz + py
+            wz4 = r20 * ox + r21 * oy + r22 * oz + pz
+            x, y = c1 * wx4 + s1 * wy4, wz4 - g.d1
+            ax, ay, az = c6 * math.cos(q5), -s6 * math.cos(q5), -s5
+            vx = r00 * ax + r01 * ay + r02 * az
+            vy = r10 * ax + r11 * ay + r12 * az
+            vz = r20 * ax + r21 * ay + r22 * az
+            q234 = math.atan2(vz, c1 * vx + s1 * vy)
+            c3 = (x * x + y * y - g.a2**2 - g.a3**2) / (2 * g.a2 * g.a3)
+            if abs(c3) > 1.0 + 1e-12:
+                continue
+            q3a = math.acos(max(-1.0, min(1.0, c3)))
+            for q3 in (q3a, -q3a):
+                q2 = math.atan2(y, x) - math.atan2(g.a3 * math.sin(q3), g.a2 + g.a3 * math.cos(q3))
+                solutions.append((q1, q2, q3, q234 - q2 - q3, q5, q6))
+    return solutions
+
+
+def ur_ik_branches(T: FloatArray, g: URGeometry, q6_hint: float = 0.0) -> FloatArray:
+    """All closed-form solutions (rows, radians in [-pi, pi)) of a DH-frame tool pose T.
+
+    Branches that do not exist (target out of reach for them) are left out; at a wrist
+    singularity (sin q5 = 0) joint 6 takes q6_hint, the seed's value.
+    """
+    rows = _branches(T, g, q6_hint)
+    if not rows:
+        return np.zeros((0, 6))
+    return np.mod(np.array(rows) + math.pi, TWO_PI) - math.pi
+
+
+def nearest_within_limits(
+    branches: list[tuple[float, ...]] | FloatArray,
+    seed: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> FloatArray | None:
+    """The branch closest to the seed once each joint is shifted by the multiple of 2 pi
+    nearest the seed that keeps it inside its limits; None when no branch fits them."""
+    seed_l, lo_l, hi_l = seed.tolist(), lower.tolist(), upper.tolist()
+    rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
+    best: list[float] | None = None
+    best_d = math.inf
+    for row in rows:
+        shifted = []
+        d = 0.0
+        for q, s, lo, hi in zip(row, seed_l, lo_l, hi_l, strict=True):
+            v = s + (q - s + math.pi) % TWO_PI - math.pi
+            if v > hi:
+                v -= TWO_PI
+            elif v < lo:
+                v += TWO_PI
+            if not lo <= v <= hi:
+                break
+            shifted.append(v)
+            d += (v - s) * (v - s)
+        else:
+            if d < best_d:
+                best, best_d = shifted, d
+    return None if best is None else np.array(best)
+
+
+class URAnalyticIK(LevenbergMarquardtIK):
+    """Closed-form pose IK for a UR arm; the numeric solver handles what it cannot."""
+
+    def __init__(
+        self,
+        model: RobotModel,
+        options: IKOptions | None = None,
+        geometry: URGeometry = UR5_GEOMETRY,
+    ) -> None:
+        super().__init__(model, options)
+        self.geometry = geometry
+
+    def _solve_pose(
+        self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        # The template's guard measures the result by FK: that is the one accuracy check.
+        dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
+        lim = self.model.limits
+        branches = _branches(dh_target, self.geometry, float(seed[5]))
+        q = nearest_within_limits(branches, seed, lim.lower, lim.upper)
+        if q is not None:
+            return IKResult(True, q, 0.0, 0.0, 1, 0, REASON_CONVERGED)
+        reason = (
+            f"{REASON_UNREACHABLE}: all {len(branches)} solutions leave the joint limits"
+            if branches
+            else f"{REASON_UNREACHABLE}: out of reach"
+        )
+        return IKResult(False, seed, math.inf, math.inf, 1, 0, reason)

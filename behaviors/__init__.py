@@ -1,0 +1,1 @@
+"""robobasis.behaviors: robot-independent basis behaviors."""

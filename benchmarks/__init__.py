@@ -1,0 +1,1 @@
+"""robobasis.benchmarks: the performance benchmark behind `robobasis bench`."""

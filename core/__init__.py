@@ -1,0 +1,1 @@
+"""robobasis.core: frames, kinematics, IK, DH->URDF, executors, plugins."""

@@ -1,0 +1,50 @@
+"""Rigid transforms at the edges: 4x4 matrices, Pinocchio SE3 and position + xyzw quaternion.
+
+Quaternions are xyzw (the order pybullet, ROS and scipy use). Rotation errors are the angle
+of the relative rotation, in radians.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+def quaternion_xyzw_to_matrix(quaternion_xyzw: ArrayLike) -> FloatArray:
+    """Rotation matrix of a unit quaternion given as (x, y, z, w); normalises it first."""
+    x, y, z, w = np.asarray(quaternion_xyzw, dtype=float)
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if not math.isfinite(norm) or norm < 1e-12:
+        raise ValueError(f"quaternion {list(map(float, (x, y, z, w)))} has no direction")
+    return np.asarray(pin.Quaternion(w / norm, x / norm, y / norm, z / norm).matrix())
+
+
+def matrix_to_quaternion_xyzw(rotation: ArrayLike) -> FloatArray:
+    """Unit quaternion (x, y, z, w) of a rotation matrix, with w >= 0."""
+    q = pin.Quaternion(np.asarray(rotation, dtype=float))
+    xyzw = np.array([q.x, q.y, q.z, q.w])
+    return -xyzw if xyzw[3] < 0 else xyzw
+
+
+def se3(position: ArrayLike, quaternion_xyzw: ArrayLike | None = None) -> pin.SE3:
+    """SE3 from a position and an optional xyzw quaternion (identity rotation if omitted)."""
+    rotation = np.eye(3) if quaternion_xyzw is None else quaternion_xyzw_to_matrix(quaternion_xyzw)
+    return pin.SE3(rotation, np.asarray(position, dtype=float).reshape(3))
+
+
+def rotation_angle(r_a: ArrayLike, r_b: ArrayLike) -> float:
+    """Angle in radians of the rotation taking r_a to r_b (accurate near zero too)."""
+    relative = np.asarray(r_a, dtype=float).T @ np.asarray(r_b, dtype=float)
+    return float(np.linalg.norm(pin.log3(relative)))
+
+
+def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
+    """Position error (m) and rotation error (rad) of achieved against target."""
+    dp = achieved.translation - target.translation
+    dr = pin.log3(achieved.rotation.T @ target.rotation)
+    return math.sqrt(float(dp @ dp)), math.sqrt(float(dr @ dr))

@@ -1,0 +1,175 @@
+"""Configured robots: an adapter placed in the world, and the registry that builds them.
+
+A `Robot` is what behaviors receive: its model (with the configured tool frame), its IK
+solver, its base pose in the world and its home configuration, all checked when it is built.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from pydantic import ValidationError
+from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
+
+from ._validation import format_validation_error
+from .adapter import RobotAdapter
+from .errors import ConfigError, ModelError, PluginError, RobobasisError, UnknownNameError
+from .frames import FloatArray, se3
+from .ik import IKSolver
+from .model import RobotModel
+from .plugins import LoadedPlugins, PluginFailure, load_plugins
+
+EXECUTORS = ("kinematic",)
+"""Executor names a robot may be configured with."""
+
+DEFAULT_CONFIG_NAME = "plugins.toml"
+
+
+class Robot:
+    """One configured robot. Built by `RobotRegistry.robot`; immutable."""
+
+    def __init__(self, name: str, adapter: RobotAdapter, config: RobotConfig) -> None:
+        self.name = name
+        self.adapter = adapter
+        self.config = config
+        base_model = adapter.model()
+        self.model: RobotModel = (
+            base_model.with_tool_frame(config.tool_frame) if config.tool_frame else base_model
+        )
+        self.ik: IKSolver = adapter.make_ik_solver(self.model)
+        if config.executor not in EXECUTORS:
+            raise UnknownNameError("executor", config.executor, EXECUTORS)
+        self.world_T_base: pin.SE3 = se3(
+            config.base_pose.position, config.base_pose.quaternion_xyzw
+        )
+        home = adapter.home_configuration(self.model) if config.home is None else config.home
+        self.home: FloatArray = self.model.joint_vector(home)
+        if not self.model.within_limits(self.home):
+            raise ModelError(
+                f"robot '{name}': home configuration is outside the joint limits: "
+                + "; ".join(self.model.limit_violations(self.home))
+            )
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return self.model.dof
+
+    def fk_world(self, q: ArrayLike) -> pin.SE3:
+        """Tool pose in the world frame."""
+        return self.world_T_base * self.model.fk(q)
+
+    def to_base(self, world_pose: pin.SE3) -> pin.SE3:
+        """A world-frame pose expressed in this robot's base frame."""
+        return self.world_T_base.actInv(world_pose)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, adapter={self.adapter.name!r}, dof={self.dof})"
+
+
+def _parse_config(text: str, label: str) -> PluginsConfig:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{label}: not valid TOML: {exc}") from exc
+    try:
+        return PluginsConfig.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(format_validation_error(exc, label, PluginsConfig)) from exc
+
+
+def load_embedded_config() -> PluginsConfig:
+    """The defaults shipped in the package (robobasis/default_plugins.toml)."""
+    text = resources.files("robobasis").joinpath("default_plugins.toml").read_text()
+    return _parse_config(text, "embedded default plugins.toml")
+
+
+def load_config(path: Path | None) -> tuple[PluginsConfig, str, Path]:
+    """plugins.toml at path; None means ./plugins.toml if present, else the embedded defaults.
+
+    Returns the config, a label for messages, and the folder plugin files are relative to.
+    """
+    if path is None and Path(DEFAULT_CONFIG_NAME).is_file():
+        path = Path(DEFAULT_CONFIG_NAME)
+    if path is None:
+        return load_embedded_config(), "embedded default plugins.toml", Path.cwd()
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such file (pass an existing plugins.toml)")
+    return _parse_config(path.read_text(), str(path)), str(path), path.resolve().parent
+
+
+class RobotRegistry:
+    """The robots of one configuration, built on first use.
+
+    Failures of plugins (import, hook, validation) and of robots (model building) are
+    collected in `failures`; asking for a failed robot raises with its reason.
+    """
+
+    def __init__(
+        self, config: PluginsConfig, plugins: LoadedPlugins, label: str = "plugins.toml"
+    ) -> None:
+        self.config = config
+        self.plugins = plugins
+        self.label = label
+        self.failures: list[PluginFailure] = list(plugins.failures)
+        self._robots: dict[str, Robot] = {}
+        self._robot_configs: dict[str, RobotConfig] = dict(config.robots) or {
+            name: RobotConfig(adapter=name) for name in plugins.adapters
+        }
+        for name, cfg in self._robot_configs.items():
+            if cfg.adapter not in plugins.adapters:
+                self.failures.append(
+                    PluginFailure(
+                        name,
+                        f"{label} robots.{name}",
+                        str(UnknownNameError("adapter", cfg.adapter, plugins.adapters)),
+                    )
+                )
+
+    @classmethod
+    def load(cls, config_path: Path | None = None, *, entry_points: bool = True) -> RobotRegistry:
+        """Read the configuration and load the plugins it names."""
+        config, label, base_dir = load_config(config_path)
+        plugins = load_plugins(config.plugins, base_dir=base_dir, entry_points=entry_points)
+        return cls(config, plugins, label)
+
+    @property
+    def names(self) -> list[str]:
+        """Configured robot names, including those that failed to build."""
+        return sorted(self._robot_configs)
+
+    def robot(self, name: str) -> Robot:
+        """The robot called name; raises UnknownNameError or PluginError with the reason."""
+        if name in self._robots:
+            return self._robots[name]
+        cfg = self._robot_configs.get(name)
+        if cfg is None:
+            raise UnknownNameError("robot", name, self._robot_configs)
+        failed = [f for f in self.failures if f.name == name or f.name == cfg.adapter]
+        if failed:
+            raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
+        try:
+            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg)
+        except RobobasisError as exc:
+            self.failures.append(PluginFailure(name, f"{self.label} robots.{name}", str(exc)))
+            raise PluginError(f"robot '{name}' is not available: {exc}") from exc
+        except Exception as exc:  # an adapter's own bug while building its model
+            reason = f"{type(exc).__name__}: {exc}"
+            self.failures.append(PluginFailure(name, f"adapter {cfg.adapter}", reason))
+            raise PluginError(f"robot '{name}' is not available: {reason}") from exc
+        self._robots[name] = robot
+        return robot
+
+    def available(self) -> list[Robot]:
+        """Every robot that builds; the others are added to `failures`."""
+        out = []
+        for name in self.names:
+            try:
+                out.append(self.robot(name))
+            except PluginError:
+                continue
+        return out

@@ -1,0 +1,265 @@
+"""The `robobasis` command line.
+
+Every error is one line on stderr naming what was wrong and the valid choices, with a
+non-zero exit status: 2 for a bad command line, 1 for a failure while running.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from robobasis.core.errors import RobobasisError
+from robobasis.core.frames import matrix_to_quaternion_xyzw, se3
+from robobasis.core.robot import Robot, RobotRegistry
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (argparse prints the usage block as well)."""
+
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+class CommandError(RobobasisError):
+    """A command-line value that parsed but makes no sense (exit status 2)."""
+
+
+def _print_json(data: Any) -> None:
+    print(json.dumps(data, indent=2))
+
+
+def _registry(args: argparse.Namespace) -> RobotRegistry:
+    return RobotRegistry.load(args.plugins)
+
+
+def _robot(args: argparse.Namespace) -> Robot:
+    return _registry(args).robot(args.robot)
+
+
+# robots ---------------------------------------------------------------------------------------
+
+
+def _robot_summary(robot: Robot) -> dict[str, Any]:
+    lim = robot.model.limits
+    return {
+        "name": robot.name,
+        "adapter": robot.adapter.name,
+        "description": robot.adapter.description,
+        "dof": robot.dof,
+        "base_frame": robot.model.base_frame,
+        "tool_frame": robot.model.tool_frame,
+        "executor": robot.config.executor,
+        "ik_solver": type(robot.ik).__name__,
+        "joints": [
+            {
+                "name": name,
+                "lower": float(lim.lower[i]),
+                "upper": float(lim.upper[i]),
+                "velocity": float(lim.velocity[i]),
+                "effort": float(lim.effort[i]),
+            }
+            for i, name in enumerate(robot.model.joint_names)
+        ],
+    }
+
+
+def cmd_robots(args: argparse.Namespace) -> int:
+    registry = _registry(args)
+    robots = registry.available()
+    failures = [f._asdict() for f in registry.failures]
+    if args.json:
+        _print_json({"robots": [_robot_summary(r) for r in robots], "failed": failures})
+        return 0
+    for robot in robots:
+        lim = robot.model.limits
+        print(
+            f"{robot.name}: {robot.adapter.description} ({robot.dof} DoF, "
+            f"{robot.model.base_frame} -> {robot.model.tool_frame}, IK {type(robot.ik).__name__})"
+        )
+        for i, name in enumerate(robot.model.joint_names):
+            print(
+                f"  {name:<20} [{math.degrees(lim.lower[i]):8.1f}, "
+                f"{math.degrees(lim.upper[i]):7.1f}] deg"
+                f"  {math.degrees(lim.velocity[i]):6.1f} deg/s  {lim.effort[i]:6.1f} N m"
+            )
+    for failure in registry.failures:
+        print(f"FAILED {failure.name} ({failure.source}): {failure.reason}")
+    return 0
+
+
+# fk / ik --------------------------------------------------------------------------------------
+
+
+def _pose_json(pose: Any) -> dict[str, Any]:
+    return {
+        "position": [float(v) for v in pose.translation],
+        "quaternion_xyzw": [float(v) for v in matrix_to_quaternion_xyzw(pose.rotation)],
+        "rotation": [[float(v) for v in row] for row in pose.rotation],
+    }
+
+
+def cmd_fk(args: argparse.Namespace) -> int:
+    robot = _robot(args)
+    q = np.radians(args.joints) if args.deg else np.asarray(args.joints, dtype=float)
+    q = robot.model.joint_vector(q)
+    violations = robot.model.limit_violations(q)
+    pose = robot.model.fk(q)
+    out = _pose_json(pose)
+    if args.json:
+        _print_json({**out, "within_limits": not violations})
+        return 0
+    x, y, z = out["position"]
+    qx, qy, qz, qw = out["quaternion_xyzw"]
+    print(f"{robot.name} tool {robot.model.tool_frame} in {robot.model.base_frame}:")
+    print(f"  position        {x:+.6f} {y:+.6f} {z:+.6f} m")
+    print(f"  quaternion_xyzw {qx:+.6f} {qy:+.6f} {qz:+.6f} {qw:+.6f}")
+    if violations:
+        print(f"  note: outside the joint limits: {'; '.join(violations)}")
+    return 0
+
+
+def cmd_ik(args: argparse.Namespace) -> int:
+    robot = _robot(args)
+    seed = None if args.seed is None else robot.model.joint_vector(args.seed)
+    if args.quaternion_xyzw is None:
+        result = robot.ik.solve_position(args.position, seed)
+    else:
+        try:
+            target = se3(args.position, args.quaternion_xyzw)
+        except ValueError as exc:
+            raise CommandError(f"--quaternion-xyzw: {exc}") from exc
+        result = robot.ik.solve_pose(target, seed)
+    out = {
+        "success": result.success,
+        "joints": [float(v) for v in result.joints],
+        "position_error": float(result.position_error),
+        "rotation_error": float(result.rotation_error),
+        "iterations": result.iterations,
+        "restarts": result.restarts,
+        "reason": result.reason,
+    }
+    if args.json:
+        _print_json(out)
+    else:
+        status = "solved" if result.success else "FAILED"
+        print(f"{robot.name}: {status} ({result.reason})")
+        for name, value in zip(robot.model.joint_names, result.joints, strict=True):
+            print(f"  {name:<20} {value:+.6f} rad  {math.degrees(value):+9.3f} deg")
+        print(
+            f"  position error {result.position_error * 1e3:.6f} mm, "
+            f"rotation error {result.rotation_error:.3e} rad"
+        )
+    return 0 if result.success else 1
+
+
+# bench ----------------------------------------------------------------------------------------
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from robobasis.benchmarks import ik as ik_bench
+
+    registry = _registry(args)
+    names = args.robots or registry.names
+    report = ik_bench.run(registry, names, samples=args.samples, rounds=args.rounds, seed=args.seed)
+    if args.json:
+        _print_json(report)
+    else:
+        print(ik_bench.format_table(report))
+    return 0
+
+
+# demo -----------------------------------------------------------------------------------------
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Lists the robots and runs an FK and an IK example on each."""
+    registry = _registry(args)
+    print("robobasis demo: the robots, then FK and IK on each (base frame)\n")
+    cmd_robots(argparse.Namespace(plugins=args.plugins, json=False))
+    failed = False
+    for robot in registry.available():
+        q = robot.home + 0.2
+        q = np.minimum(np.maximum(q, robot.model.limits.lower), robot.model.limits.upper)
+        target = robot.model.fk(q)
+        result = robot.ik.solve_pose(target, robot.home)
+        p = target.translation
+        print(
+            f"\n{robot.name}: FK of home + 0.2 rad = ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m; "
+            f"IK from home: {result.reason}, position error {result.position_error * 1e3:.2e} mm, "
+            f"rotation error {result.rotation_error:.1e} rad"
+        )
+        failed |= not result.success
+    return 1 if failed else 0
+
+
+# parser ---------------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="robobasis", description=__doc__.splitlines()[0] if __doc__ else None)
+    parser.add_argument(
+        "--plugins",
+        type=Path,
+        default=None,
+        help="plugins.toml to use (default: ./plugins.toml, else embedded defaults)",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("robots", help="list the registered robots and the plugins that failed")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_robots)
+
+    p = sub.add_parser("fk", help="tool pose in the robot's base frame")
+    p.add_argument("robot")
+    p.add_argument("joints", nargs="+", type=float, metavar="Q")
+    p.add_argument("--deg", action="store_true", help="joint values in degrees")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_fk)
+
+    p = sub.add_parser("ik", help="joints that reach a pose (or a position) in the base frame")
+    p.add_argument("robot")
+    p.add_argument("--position", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"))
+    p.add_argument("--quaternion-xyzw", nargs=4, type=float, metavar=("X", "Y", "Z", "W"))
+    p.add_argument("--seed", nargs="+", type=float, metavar="Q")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_ik)
+
+    p = sub.add_parser("bench", help="performance benchmarks (JSON with --json)")
+    p.add_argument("suite", choices=["ik"])
+    p.add_argument("--robots", nargs="+", metavar="ROBOT")
+    p.add_argument("--samples", type=int, default=300)
+    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("demo", help="the main job: robots, FK and IK on each")
+    p.set_defaults(func=cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except CommandError as exc:
+        sys.stderr.write(f"robobasis {args.command}: error: {exc}\n")
+        return 2
+    except RobobasisError as exc:
+        message = " | ".join(str(exc).splitlines())
+        sys.stderr.write(f"robobasis {args.command}: error: {message}\n")
+        return 2 if isinstance(exc, KeyError | ValueError) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

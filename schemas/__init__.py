@@ -1,0 +1,1 @@
+"""robobasis.schemas: pydantic models of every input, outcome and file format."""

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Creates .venv and installs robobasis (strict editable mode) with its dev extras.
+# Re-installs only when pyproject.toml or the set of package modules changed: strict
+# editable installs are trees of file links, so a module added later is invisible
+# until the install is re-run (see README, "Development").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VENV=.venv
+PYTHON=${PYTHON:-python3}
+if [ ! -x "$VENV/bin/python" ]; then
+    "$PYTHON" -m venv "$VENV"
+    "$VENV/bin/python" -m pip install --quiet --upgrade pip
+fi
+fingerprint=$( { cat pyproject.toml; find robobasis core behaviors adapters schemas benchmarks \
+    -name '*.py' -o -name '*.toml' -o -name '*.json' -o -name 'py.typed' | LC_ALL=C sort; } | sha256sum | cut -c1-16)
+stamp="$VENV/.robobasis-install-$fingerprint"
+if [ ! -f "$stamp" ]; then
+    echo "bootstrap: installing robobasis into $VENV" >&2
+    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
+        -e ".[dev]" --config-settings editable_mode=strict 2>&1 | grep -v "^WARNING: Location" >&2 || true
+    "$VENV/bin/python" -c "import robobasis" 
+    rm -f "$VENV"/.robobasis-install-*
+    touch "$stamp"
+fi

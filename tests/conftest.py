@@ -1,0 +1,61 @@
+"""Shared fixtures: the built-in robots' real models, loaded once per test session."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from robobasis.adapters import baxter, hp3jc, ur5
+from robobasis.core.adapter import RobotAdapter
+from robobasis.core.model import RobotModel
+from robobasis.core.plugins import load_plugins
+from robobasis.core.robot import RobotRegistry, load_embedded_config
+
+BUILTIN = ("hp3jc", "ur5", "baxter")
+
+
+def _adapter(name: str) -> RobotAdapter:
+    return {"hp3jc": hp3jc.make_adapter, "ur5": ur5.UR5Adapter, "baxter": baxter.make_adapter}[
+        name
+    ]()
+
+
+@pytest.fixture(scope="session")
+def adapters() -> dict[str, RobotAdapter]:
+    return {name: _adapter(name) for name in BUILTIN}
+
+
+@pytest.fixture(scope="session", params=BUILTIN)
+def adapter(request: pytest.FixtureRequest, adapters: dict[str, RobotAdapter]) -> RobotAdapter:
+    return adapters[request.param]
+
+
+@pytest.fixture(scope="session")
+def model(adapter: RobotAdapter) -> RobotModel:
+    return adapter.model()
+
+
+@pytest.fixture(scope="session")
+def hp3jc_model(adapters: dict[str, RobotAdapter]) -> RobotModel:
+    return adapters["hp3jc"].model()
+
+
+@pytest.fixture(scope="session")
+def ur5_model(adapters: dict[str, RobotAdapter]) -> RobotModel:
+    return adapters["ur5"].model()
+
+
+@pytest.fixture(scope="session")
+def baxter_model(adapters: dict[str, RobotAdapter]) -> RobotModel:
+    return adapters["baxter"].model()
+
+
+@pytest.fixture(scope="session")
+def registry() -> RobotRegistry:
+    """The robots of the embedded default configuration."""
+    config = load_embedded_config()
+    return RobotRegistry(config, load_plugins(config.plugins), "embedded")
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(12345)

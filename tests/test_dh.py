@@ -1,0 +1,129 @@
+"""DH tables: the chain's transforms, and the URDF that Pinocchio and pybullet load."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet
+import pytest
+from pydantic import ValidationError
+from robobasis.core.adapter import DHAdapter
+from robobasis.core.dh import dh_forward_kinematics, dh_to_urdf
+from robobasis.core.model import RobotModel
+from robobasis.schemas.dh import DHJoint, DHTable
+
+
+def _table(convention: str) -> DHTable:
+    rows = [
+        (0.3, 0.4, 0.1, -1.2),
+        (-0.5, 0.0, 0.35, 0.0),
+        (0.2, 0.1, 0.05, 1.57),
+        (0.0, -0.3, 0.0, 0.7),
+    ]
+    return DHTable(
+        convention=convention,  # type: ignore[arg-type]
+        joints=[
+            DHJoint(
+                name=f"j{i}",
+                theta_offset=o,
+                d=d,
+                a=a,
+                alpha=al,
+                lower=-3,
+                upper=3,
+                velocity=1,
+                effort=5,
+            )
+            for i, (o, d, a, al) in enumerate(rows)
+        ],
+    )
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_urdf_model_matches_the_dh_product(convention: str, rng: np.random.Generator) -> None:
+    """FK of the generated URDF equals the product of the DH transforms (1e-12)."""
+    table = _table(convention)
+    model = RobotModel.from_urdf(dh_to_urdf(table, "arm"), table.base_frame, table.tool_frame)
+    for _ in range(50):
+        q = rng.uniform(-3, 3, 4)
+        assert np.allclose(model.fk(q).homogeneous, dh_forward_kinematics(table, q), atol=1e-12)
+
+
+def test_standard_convention_follows_the_thesis_equation_2_1() -> None:
+    """One standard row is Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), thesis Eq. 2.1."""
+    joint = DHJoint(
+        name="j", theta_offset=0.0, d=0.2, a=0.3, alpha=0.4, lower=-1, upper=1, velocity=1, effort=1
+    )
+    th, d, a, al = 0.5, 0.2, 0.3, 0.4
+    expected = np.array(
+        [
+            [
+                math.cos(th),
+                -math.sin(th) * math.cos(al),
+                math.sin(th) * math.sin(al),
+                a * math.cos(th),
+            ],
+            [
+                math.sin(th),
+                math.cos(th) * math.cos(al),
+                -math.cos(th) * math.sin(al),
+                a * math.sin(th),
+            ],
+            [0, math.sin(al), math.cos(al), d],
+            [0, 0, 0, 1],
+        ]
+    )
+    table = DHTable(joints=[joint])
+    assert np.allclose(dh_forward_kinematics(table, [th]), expected)
+
+
+def test_generated_urdf_loads_in_pybullet_with_the_same_joints(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """pybullet loads the generated URDF: same movable joints, limits, positive masses."""
+    table = _table("standard")
+    path = tmp_path / "arm.urdf"
+    path.write_text(dh_to_urdf(table, "arm"))
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        body = pybullet.loadURDF(str(path), useFixedBase=True, physicsClientId=client)
+        infos = [
+            pybullet.getJointInfo(body, i, physicsClientId=client)
+            for i in range(pybullet.getNumJoints(body, physicsClientId=client))
+        ]
+        movable = [info for info in infos if info[2] == pybullet.JOINT_REVOLUTE]
+        assert [info[1].decode() for info in movable] == ["j0", "j1", "j2", "j3"]
+        assert all(info[8] == -3 and info[9] == 3 for info in movable)
+        masses = [
+            pybullet.getDynamicsInfo(body, i, physicsClientId=client)[0] for i in range(len(infos))
+        ]
+        assert all(m > 0 for m in masses[: len(movable)])
+    finally:
+        pybullet.disconnect(client)
+
+
+def test_dh_adapter_builds_a_model() -> None:
+    """DHAdapter is the public way to define a robot from a DH table."""
+    adapter = DHAdapter("arm4", _table("modified"))
+    assert adapter.model().dof == 4
+    assert adapter.model() is adapter.model()
+
+
+def test_limits_must_be_ordered() -> None:
+    """A joint with lower >= upper is rejected, naming the joint."""
+    with pytest.raises(
+        ValidationError, match=r"joint 'j': lower limit 1\.0 must be below upper 0\.5"
+    ):
+        DHJoint(name="j", d=0, a=0, alpha=0, lower=1.0, upper=0.5, velocity=1, effort=1)
+
+
+def test_joint_names_must_be_unique() -> None:
+    """Repeated joint names are rejected, listing the repeats."""
+    j = DHJoint(name="j", d=0, a=0, alpha=0, lower=-1, upper=1, velocity=1, effort=1)
+    with pytest.raises(ValidationError, match="repeated: j"):
+        DHTable(joints=[j, j])
+
+
+def test_non_finite_values_are_rejected() -> None:
+    """NaN or infinite DH values are rejected at validation."""
+    with pytest.raises(ValidationError, match="finite"):
+        DHJoint(name="j", d=float("nan"), a=0, alpha=0, lower=-1, upper=1, velocity=1, effort=1)

@@ -1,0 +1,51 @@
+"""Frames: quaternion conversions and pose errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.core.frames import (
+    matrix_to_quaternion_xyzw,
+    pose_errors,
+    quaternion_xyzw_to_matrix,
+    rotation_angle,
+    se3,
+)
+
+
+def test_quaternion_round_trip(rng: np.random.Generator) -> None:
+    """matrix -> xyzw -> matrix is exact, and w >= 0."""
+    for _ in range(20):
+        R = pin.exp3(rng.normal(size=3))
+        q = matrix_to_quaternion_xyzw(R)
+        assert q[3] >= 0
+        assert np.allclose(quaternion_xyzw_to_matrix(q), R, atol=1e-12)
+
+
+def test_xyzw_order() -> None:
+    """(0, 0, 1, 0) is a half turn about z: the order is x, y, z, w."""
+    assert np.allclose(quaternion_xyzw_to_matrix([0, 0, 1, 0]), np.diag([-1, -1, 1]))
+
+
+def test_zero_quaternion_is_rejected() -> None:
+    """A quaternion with no direction raises ValueError."""
+    with pytest.raises(ValueError, match="no direction"):
+        se3([0, 0, 0], [0, 0, 0, 0])
+
+
+def test_rotation_angle_is_accurate_near_zero() -> None:
+    """Small angles keep their precision (no acos round-off at 1e-8 rad)."""
+    assert math.isclose(
+        rotation_angle(np.eye(3), pin.exp3(np.array([0, 0, 1e-8]))), 1e-8, rel_tol=1e-6
+    )
+
+
+def test_pose_errors() -> None:
+    """Position error in metres and rotation error in radians."""
+    a = se3([0, 0, 0])
+    b = pin.SE3(pin.exp3(np.array([0.3, 0, 0])), np.array([0.0, 0.4, 0.0]))
+    position_error, rotation_error = pose_errors(a, b)
+    assert math.isclose(position_error, 0.4) and math.isclose(rotation_error, 0.3)

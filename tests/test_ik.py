@@ -1,0 +1,140 @@
+"""IK: round trips, limits never violated, unreachable targets, redundancy along a path."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.core.adapter import RobotAdapter
+from robobasis.core.ik import IKOptions, LevenbergMarquardtIK
+from robobasis.core.model import RobotModel
+
+
+def test_pose_round_trip_on_random_reachable_poses(
+    adapter: RobotAdapter, rng: np.random.Generator
+) -> None:
+    """50 random poses (FK of random in-limit configurations), random seeds: all solved."""
+    model = adapter.model()
+    ik = adapter.make_ik_solver(model)
+    for _ in range(50):
+        target = model.fk(model.random_configuration(rng))
+        result = ik.solve_pose(target, model.random_configuration(rng))
+        assert result.success, result.reason
+        assert result.position_error < 1e-5 and result.rotation_error < 1e-5
+        assert model.within_limits(result.joints)
+        assert np.allclose(model.fk(result.joints).homogeneous, target.homogeneous, atol=1e-5)
+
+
+def test_position_round_trip(adapter: RobotAdapter, rng: np.random.Generator) -> None:
+    """Position-only IK reaches random reachable positions and reports rotation error 0."""
+    model = adapter.model()
+    ik = adapter.make_ik_solver(model)
+    for _ in range(30):
+        position = model.fk(model.random_configuration(rng)).translation
+        result = ik.solve_position(position, model.random_configuration(rng))
+        assert result.success, result.reason
+        assert result.position_error < 1e-5 and result.rotation_error == 0.0
+        assert model.within_limits(result.joints)
+
+
+def test_target_reachable_only_outside_the_limits_fails_inside_them(
+    hp3jc_model: RobotModel,
+) -> None:
+    """A pose that needs joint_l beyond its limit is a failure, never out-of-limit joints."""
+    # Joint limits narrower than the arm's reach: joint_l at 150 deg is outside [-110, 110].
+    q = np.radians([20.0, 150.0, -30.0, 10.0, 40.0, 0.0])
+    assert not hp3jc_model.within_limits(q)
+    target = hp3jc_model.fk(q)
+    ik = LevenbergMarquardtIK(hp3jc_model, IKOptions(time_budget=0.2))
+    result = ik.solve_pose(target, np.zeros(6))
+    assert hp3jc_model.within_limits(result.joints)
+    if result.success:  # another in-limit configuration reaching the same pose is fine
+        assert result.position_error < 1e-5
+    else:
+        assert result.reason.startswith("unreachable")
+
+
+def test_ik_never_returns_joints_outside_the_limits(
+    adapter: RobotAdapter, rng: np.random.Generator
+) -> None:
+    """Over reachable, unreachable and out-of-limit targets, every answer is inside the limits."""
+    model = adapter.model()
+    ik = adapter.make_ik_solver(model, IKOptions(time_budget=0.005))
+    lim = model.limits
+    for _ in range(30):
+        wide = rng.uniform(lim.lower - 1.0, lim.upper + 1.0)
+        target = model.fk(np.clip(wide, -2 * math.pi, 2 * math.pi))
+        target.translation = target.translation * rng.uniform(0.5, 1.5)
+        result = ik.solve_pose(target, rng.uniform(lim.lower, lim.upper))
+        assert model.within_limits(result.joints), model.limit_violations(result.joints)
+
+
+def test_unreachable_target_is_an_ordinary_failure(adapter: RobotAdapter) -> None:
+    """A target 5 m away fails with reason 'unreachable' and joints inside the limits."""
+    model = adapter.model()
+    ik = adapter.make_ik_solver(model, IKOptions(time_budget=0.01))
+    result = ik.solve_pose(pin.SE3(np.eye(3), np.array([5.0, 0.0, 0.0])))
+    assert not result.success
+    assert result.reason.startswith("unreachable")
+    assert result.position_error > 3.0
+    assert model.within_limits(result.joints)
+    assert not ik.solve_position([5.0, 0, 0]).success
+
+
+@pytest.mark.parametrize("position", [[np.nan, 0, 0], [np.inf, 0, 0], [0, 0]])
+def test_invalid_target_is_reported_not_raised(
+    ur5_model: RobotModel, position: list[float]
+) -> None:
+    """NaN, infinite or mis-shaped targets give a failed result naming the problem."""
+    ik = LevenbergMarquardtIK(ur5_model)
+    result = ik.solve_position(position)
+    assert not result.success and result.reason.startswith(
+        "invalid target: position must be 3 finite"
+    )
+    assert ur5_model.within_limits(result.joints)
+
+
+def test_non_rotation_orientation_is_invalid(ur5_model: RobotModel) -> None:
+    """A target whose rotation matrix is not orthonormal is an invalid target."""
+    bad = pin.SE3(np.eye(3) * 2.0, np.array([0.3, 0.1, 0.3]))
+    result = LevenbergMarquardtIK(ur5_model).solve_pose(bad)
+    assert result.reason.startswith("invalid target: orientation is not a rotation")
+
+
+def test_same_call_gives_the_same_answer(
+    baxter_model: RobotModel, rng: np.random.Generator
+) -> None:
+    """Restarts use a fixed seed: repeated calls return identical joints."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    target = baxter_model.fk(baxter_model.random_configuration(rng))
+    seed = baxter_model.random_configuration(rng)
+    first, second = ik.solve_pose(target, seed), ik.solve_pose(target, seed)
+    assert np.array_equal(first.joints, second.joints)
+
+
+def test_warm_started_path_is_continuous_on_seven_dof(baxter_model: RobotModel) -> None:
+    """Along a 30 cm line in 300 steps, warm-started solutions with the posture pull never
+    jump: the largest joint step stays below 0.02 rad (velocity-limit scale)."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    q = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
+    start = baxter_model.fk(q)
+    steps = []
+    for s in np.linspace(0, 1, 300):
+        target = pin.SE3(start.rotation, start.translation + s * np.array([0.0, 0.3, -0.1]))
+        result = ik.solve_pose(target, q, posture=q)
+        assert result.success, result.reason
+        steps.append(np.abs(result.joints - q).max())
+        q = result.joints
+    assert max(steps) < 0.02
+
+
+def test_seed_selects_the_nearby_solution(ur5_model: RobotModel, rng: np.random.Generator) -> None:
+    """Seeded next to a solution, IK returns that solution, not another branch."""
+    ik = LevenbergMarquardtIK(ur5_model)
+    for _ in range(10):
+        q = ur5_model.random_configuration(rng)
+        q = np.clip(q, ur5_model.limits.lower + 0.05, ur5_model.limits.upper - 0.05)
+        result = ik.solve_pose(ur5_model.fk(q), q + 0.02)
+        assert np.allclose(result.joints, q, atol=1e-5)

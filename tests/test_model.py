@@ -1,0 +1,124 @@
+"""RobotModel: FK, Jacobian, limits and the checks made when a model is built."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
+from robobasis.core.model import RobotModel
+from robobasis.core.robot_data import example_robot_urdf
+
+
+def test_jacobian_matches_finite_differences_of_fk(
+    model: RobotModel, rng: np.random.Generator
+) -> None:
+    """Each Jacobian column equals the FK derivative (linear and angular) within 1e-6."""
+    h = 1e-6
+    for _ in range(5):
+        q = model.random_configuration(rng)
+        J = model.jacobian(q)
+        base = model.fk(q)
+        for i in range(model.dof):
+            dq = np.zeros(model.dof)
+            dq[i] = h
+            plus, minus = model.fk(q + dq), model.fk(q - dq)
+            linear = (plus.translation - minus.translation) / (2 * h)
+            angular = pin.log3(plus.rotation @ minus.rotation.T) / (2 * h)
+            assert np.allclose(J[:3, i], linear, atol=1e-6), (model.name, i)
+            assert np.allclose(J[3:, i], angular, atol=1e-6), (model.name, i)
+        assert np.isclose(np.linalg.det(base.rotation), 1.0)
+
+
+def test_limits_are_finite_ordered_and_positive(model: RobotModel) -> None:
+    """Position limits are finite with lower < upper; velocity limits are > 0."""
+    lim = model.limits
+    assert np.all(np.isfinite(lim.lower)) and np.all(np.isfinite(lim.upper))
+    assert np.all(lim.lower < lim.upper)
+    assert np.all(lim.velocity > 0)
+    assert len(set(model.joint_names)) == model.dof
+
+
+def test_unknown_frame_lists_the_available_links(ur5_model: RobotModel) -> None:
+    """An unknown tool frame raises FrameNotFound naming the valid link names."""
+    with pytest.raises(FrameNotFound) as info:
+        ur5_model.with_tool_frame("tool")
+    message = str(info.value)
+    assert message.startswith("unknown frame 'tool'; available:")
+    assert "tool0" in message and "ee_link" in message
+
+
+def test_wrong_joint_count_names_the_joints(ur5_model: RobotModel) -> None:
+    """A joint vector of the wrong length names the robot's joints and the count given."""
+    with pytest.raises(
+        JointCountError, match=r"ur5 has 6 joints \(shoulder_pan_joint.*got 2 values"
+    ):
+        ur5_model.fk([0.0, 1.0])
+
+
+def test_non_finite_joints_are_rejected(ur5_model: RobotModel) -> None:
+    """NaN or infinite joint values raise instead of producing a NaN pose."""
+    with pytest.raises(ValueError, match="finite"):
+        ur5_model.fk([0, 0, np.nan, 0, 0, 0])
+
+
+def test_unknown_joint_to_keep_lists_the_joints() -> None:
+    """Keeping a joint that the URDF lacks raises with the URDF's joint names."""
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'right_s9'; available:.*right_s0"):
+        RobotModel.from_urdf(
+            example_robot_urdf("baxter_description/urdf/baxter.urdf"),
+            "base",
+            "right_gripper",
+            joints=["right_s9"],
+        )
+
+
+def test_joints_not_moving_the_tool_are_refused() -> None:
+    """Keeping a joint outside the base-to-tool chain is an error naming that joint."""
+    with pytest.raises(ModelError, match=r"\['left_s0'\] do not move tool frame 'right_gripper'"):
+        RobotModel.from_urdf(
+            example_robot_urdf("baxter_description/urdf/baxter.urdf"),
+            "base",
+            "right_gripper",
+            joints=["left_s0", "right_s0"],
+        )
+
+
+def test_moving_base_frame_is_refused() -> None:
+    """A base frame downstream of a kept joint is an error that says which joint moves it."""
+    with pytest.raises(
+        ModelError, match="base frame 'shoulder_link' moves with joint 'shoulder_pan_joint'"
+    ):
+        RobotModel.from_urdf(
+            example_robot_urdf("ur_description/urdf/ur5_robot.urdf"), "shoulder_link", "tool0"
+        )
+
+
+def test_missing_urdf_file_is_named(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A URDF path that does not exist raises ModelError naming it."""
+    with pytest.raises(ModelError, match="does not exist"):
+        RobotModel.from_urdf(tmp_path / "nope.urdf", "base", "tool")
+
+
+def test_continuous_joint_is_refused() -> None:
+    """A continuous joint (no limits) is refused with the fix."""
+    urdf = """<robot name="c"><link name="a"/><link name="b"/>
+      <joint name="spin" type="continuous"><parent link="a"/><child link="b"/>
+      <axis xyz="0 0 1"/></joint></robot>"""
+    with pytest.raises(ModelError, match=r"'spin'.*not a bounded 1-DoF joint"):
+        RobotModel.from_urdf(urdf, "a", "b")
+
+
+def test_tool_frame_override_keeps_the_chain(ur5_model: RobotModel) -> None:
+    """with_tool_frame gives the same joints and FK of the new frame."""
+    ee = ur5_model.with_tool_frame("ee_link")
+    q = np.array([0.1, -1.0, 1.2, -0.5, 0.3, 0.2])
+    assert ee.joint_names == ur5_model.joint_names
+    assert np.allclose(ee.fk(q).translation, ur5_model.frame_pose(q, "ee_link").translation)
+
+
+def test_limit_violations_name_joint_value_and_bound(hp3jc_model: RobotModel) -> None:
+    """limit_violations says which joint is out, its value and the bound it passes."""
+    q = np.zeros(6)
+    q[1] = 3.0
+    assert hp3jc_model.limit_violations(q) == ["joint_l = 3 > 1.91986"]

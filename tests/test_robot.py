@@ -1,0 +1,132 @@
+"""Configured robots and the registry: plugins.toml validation, world frames, failures."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from robobasis.core.errors import ConfigError, PluginError, UnknownNameError
+from robobasis.core.robot import RobotRegistry, load_config, load_embedded_config
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "plugins.toml"
+    path.write_text(text)
+    return path
+
+
+def test_default_configuration_has_the_three_thesis_robots(registry: RobotRegistry) -> None:
+    """The embedded defaults configure hp3jc, ur5 and baxter, and all of them build."""
+    assert registry.names == ["baxter", "hp3jc", "ur5"]
+    assert [r.dof for r in registry.available()] == [7, 6, 6]
+    assert registry.failures == []
+
+
+def test_repository_plugins_toml_matches_the_embedded_defaults() -> None:
+    """The top-level plugins.toml is valid and starts as the embedded defaults."""
+    config, _, _ = load_config(REPO / "plugins.toml")
+    assert config == load_embedded_config()
+
+
+def test_unknown_robot_lists_the_available_ones(registry: RobotRegistry) -> None:
+    """Asking for an unknown robot names the configured robots."""
+    with pytest.raises(
+        UnknownNameError, match="unknown robot 'ur10'; available: baxter, hp3jc, ur5"
+    ):
+        registry.robot("ur10")
+
+
+def test_world_pose_of_the_tool_uses_the_base_pose(registry: RobotRegistry) -> None:
+    """fk_world = base pose * fk; to_base inverts it."""
+    ur5 = registry.robot("ur5")
+    q = ur5.home
+    world = ur5.fk_world(q)
+    base = ur5.model.fk(q)
+    assert np.allclose(world.translation, ur5.world_T_base.act(base.translation))
+    assert np.allclose(ur5.to_base(world).homogeneous, base.homogeneous)
+    # ur5 is placed 0.9 m along x and turned by pi: its base x axis is the world's -x
+    assert np.allclose(ur5.world_T_base.rotation @ [1, 0, 0], [-1, 0, 0])
+
+
+def test_unknown_executor_lists_the_valid_ones(tmp_path: Path) -> None:
+    """A robot configured with an unknown executor is unavailable, with the choices."""
+    path = _write(tmp_path, '[robots.ur5]\nadapter = "ur5"\nexecutor = "pybulet"\n')
+    registry = RobotRegistry.load(path)
+    with pytest.raises(PluginError, match="unknown executor 'pybulet'; available: kinematic"):
+        registry.robot("ur5")
+
+
+def test_unknown_key_names_the_key_and_the_valid_keys(tmp_path: Path) -> None:
+    """A misspelt key is reported with its dotted path and the valid keys."""
+    path = _write(tmp_path, '[robots.ur5]\nadapter = "ur5"\nexecuter = "kinematic"\n')
+    with pytest.raises(ConfigError) as info:
+        load_config(path)
+    assert str(info.value) == (
+        f"{path}: robots.ur5.executer: unknown key; valid keys: adapter, base_pose, tool_frame, "
+        "executor, home"
+    )
+
+
+def test_bad_quaternion_names_the_key_and_value(tmp_path: Path) -> None:
+    """A non-unit quaternion names robots.NAME.base_pose.quaternion_xyzw and its norm."""
+    path = _write(
+        tmp_path, '[robots.ur5]\nadapter = "ur5"\nbase_pose = { quaternion_xyzw = [0, 0, 2, 0] }\n'
+    )
+    with pytest.raises(
+        ConfigError, match=r"robots\.ur5\.base_pose\.quaternion_xyzw: .*unit quaternion.*norm 2"
+    ):
+        load_config(path)
+
+
+def test_unknown_adapter_is_reported_with_the_available_adapters(tmp_path: Path) -> None:
+    """A robot naming an adapter no plugin provides is a failure listing the adapters."""
+    path = _write(tmp_path, '[robots.arm]\nadapter = "kr6"\n')
+    registry = RobotRegistry.load(path)
+    assert "unknown adapter 'kr6'; available: baxter, hp3jc, ur5" in registry.failures[0].reason
+    with pytest.raises(PluginError, match="robot 'arm' is not available: unknown adapter 'kr6'"):
+        registry.robot("arm")
+
+
+def test_home_outside_the_limits_is_refused(tmp_path: Path) -> None:
+    """A configured home outside the limits makes the robot unavailable, naming the joint."""
+    path = _write(tmp_path, '[robots.hp3jc]\nadapter = "hp3jc"\nhome = [0, 3, 0, 0, 0, 0]\n')
+    with pytest.raises(
+        PluginError, match="home configuration is outside the joint limits: joint_l = 3"
+    ):
+        RobotRegistry.load(path).robot("hp3jc")
+
+
+def test_invalid_toml_is_reported_with_the_file(tmp_path: Path) -> None:
+    """A TOML syntax error names the file."""
+    path = _write(tmp_path, "[robots.ur5\n")
+    with pytest.raises(ConfigError, match=r"plugins\.toml: not valid TOML"):
+        load_config(path)
+
+
+def test_no_robots_table_makes_every_adapter_a_robot(tmp_path: Path) -> None:
+    """Without [robots], each adapter is a robot of its own name at the world origin."""
+    registry = RobotRegistry.load(_write(tmp_path, "[plugins]\n"))
+    assert registry.names == ["baxter", "hp3jc", "ur5"]
+    assert np.allclose(registry.robot("ur5").world_T_base.homogeneous, np.eye(4))
+
+
+def test_tool_frame_override(tmp_path: Path) -> None:
+    """tool_frame in plugins.toml moves the tool frame (and the IK with it)."""
+    path = _write(tmp_path, '[robots.ur5]\nadapter = "ur5"\ntool_frame = "ee_link"\n')
+    robot = RobotRegistry.load(path).robot("ur5")
+    assert robot.model.tool_frame == "ee_link"
+    target = robot.model.fk(robot.home)
+    assert robot.ik.solve_pose(target, robot.home + 0.1).success
+
+
+def test_embedded_defaults_parse() -> None:
+    """The embedded default file is valid TOML with the three robots."""
+    config = load_embedded_config()
+    assert set(config.robots) == {"hp3jc", "ur5", "baxter"}
+    assert math.isclose(sum(c * c for c in config.robots["ur5"].base_pose.quaternion_xyzw), 1.0)
+    assert tomllib.loads((REPO / "robobasis" / "default_plugins.toml").read_text())

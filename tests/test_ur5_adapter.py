@@ -1,0 +1,106 @@
+"""The UR5 adapter: example-robot-data's URDF and its closed-form IK."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from robobasis.adapters.ur5 import UR5Adapter
+from robobasis.adapters.ur5.analytic_ik import (
+    _BASE_LINK_T_DH,
+    UR5_GEOMETRY,
+    URAnalyticIK,
+    nearest_within_limits,
+    ur_ik_branches,
+)
+from robobasis.core.dh import dh_forward_kinematics
+from robobasis.core.ik import LevenbergMarquardtIK
+from robobasis.core.model import RobotModel
+from robobasis.schemas.dh import DHJoint, DHTable
+
+
+def _ur5_dh() -> DHTable:
+    g = UR5_GEOMETRY
+    rows = [
+        (g.d1, 0, np.pi / 2),
+        (0, g.a2, 0),
+        (0, g.a3, 0),
+        (g.d4, 0, np.pi / 2),
+        (g.d5, 0, -np.pi / 2),
+        (g.d6, 0, 0),
+    ]
+    return DHTable(
+        joints=[
+            DHJoint(name=f"j{i}", d=d, a=a, alpha=al, lower=-7, upper=7, velocity=3, effort=10)
+            for i, (d, a, al) in enumerate(rows)
+        ]
+    )
+
+
+def test_urdf_is_the_dh_chain_turned_by_pi(ur5_model: RobotModel, rng: np.random.Generator) -> None:
+    """base_link -> tool0 equals Rz(pi) * (UR5 DH chain) for random configurations."""
+    table = _ur5_dh()
+    for _ in range(20):
+        q = ur5_model.random_configuration(rng)
+        expected = _BASE_LINK_T_DH.homogeneous @ dh_forward_kinematics(table, q)
+        assert np.allclose(ur5_model.fk(q).homogeneous, expected, atol=1e-9)
+
+
+def test_every_branch_reaches_the_pose(ur5_model: RobotModel, rng: np.random.Generator) -> None:
+    """Every closed-form branch (up to 8; fewer near the workspace edge) has FK equal to the
+    target, and the configuration the target came from is among them (mod 2 pi)."""
+    counts = []
+    for _ in range(50):
+        q = ur5_model.random_configuration(rng)
+        target = ur5_model.fk(q)
+        dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
+        branches = ur_ik_branches(dh_target, UR5_GEOMETRY)
+        counts.append(branches.shape[0])
+        for branch in branches:
+            assert np.allclose(ur5_model.fk(branch).homogeneous, target.homogeneous, atol=1e-9)
+        wrapped = np.mod(q + np.pi, 2 * np.pi) - np.pi
+        assert (
+            np.min(np.abs(np.mod(branches - wrapped + np.pi, 2 * np.pi) - np.pi).max(axis=1)) < 1e-7
+        )
+    assert max(counts) == 8
+
+
+def test_nearest_branch_respects_the_limits() -> None:
+    """Branches are shifted by 2 pi toward the seed, and one leaving a limit is skipped."""
+    branches = np.array([[3.0, 0, 0, 0, 0, 0], [0.5, 0, 0, 0, 0, 0]])
+    lower, upper = -np.ones(6) * 3.5, np.ones(6) * 3.5
+    seed = np.array([-3.2, 0, 0, 0, 0, 0])
+    # 3.0 - 2 pi = -3.28 is nearest the seed and inside [-3.5, 3.5]
+    assert np.isclose(nearest_within_limits(branches, seed, lower, upper)[0], 3.0 - 2 * np.pi)
+    upper[0] = 0.4
+    lower[0] = -0.4
+    assert nearest_within_limits(branches, seed, lower, upper) is None
+
+
+def test_closed_form_is_used_and_agrees_with_the_numeric_solver(rng: np.random.Generator) -> None:
+    """The adapter supplies URAnalyticIK; both solvers find the branch next to the seed
+    (branches lie >= 0.1 rad apart; near the stretched elbow the numeric solver meets the
+    1e-6 m tolerance up to ~1e-4 rad in joint space)."""
+    adapter = UR5Adapter()
+    model = adapter.model()
+    closed = adapter.make_ik_solver(model)
+    numeric = LevenbergMarquardtIK(model)
+    assert isinstance(closed, URAnalyticIK)
+    for _ in range(20):
+        q = model.random_configuration(rng)
+        target = model.fk(q)
+        a, b = closed.solve_pose(target, q + 0.01), numeric.solve_pose(target, q + 0.01)
+        assert a.success and b.success
+        assert np.allclose(a.joints, q, atol=1e-6) and np.allclose(b.joints, q, atol=1e-3)
+
+
+def test_other_tool_frame_falls_back_to_the_numeric_solver() -> None:
+    """With the tool frame moved to ee_link the closed form no longer applies."""
+    adapter = UR5Adapter()
+    solver = adapter.make_ik_solver(adapter.model().with_tool_frame("ee_link"))
+    assert type(solver) is LevenbergMarquardtIK
+
+
+def test_out_of_reach_names_the_reason(ur5_model: RobotModel) -> None:
+    """A pose 2 m away: the closed form says out of reach, and nothing moves out of limits."""
+    result = URAnalyticIK(ur5_model).solve_pose(pin.SE3(np.eye(3), np.array([2.0, 0, 0.3])))
+    assert not result.success and result.reason == "unreachable: out of reach"
