@@ -15,7 +15,7 @@ import yourdfpy
 from numpy.typing import ArrayLike
 from robobasis.schemas.dh import DHJoint, DHTable
 
-from .frames import FloatArray
+from .frames import FloatArray, se3
 
 
 def _rot_x(angle: float) -> FloatArray:
@@ -43,14 +43,20 @@ def dh_link_transform(joint: DHJoint, q: float, convention: str = "standard") ->
 
 
 def dh_forward_kinematics(table: DHTable, q: ArrayLike) -> FloatArray:
-    """4x4 pose of the tool frame in the base frame: the product of the rows' transforms."""
+    """4x4 pose of the tool frame in the base frame: the product of the rows' transforms,
+    then the table's tool offset."""
     values = np.asarray(q, dtype=float).reshape(-1)
     if values.shape[0] != len(table.joints):
         raise ValueError(f"DH table has {len(table.joints)} joints, got {values.shape[0]} values")
     out = np.eye(4)
     for joint, value in zip(table.joints, values, strict=True):
         out = out @ dh_link_transform(joint, float(value), table.convention)
-    return out
+    return out @ _tool_offset(table)
+
+
+def _tool_offset(table: DHTable) -> FloatArray:
+    offset = table.tool_offset
+    return np.asarray(se3(offset.position, offset.quaternion_xyzw).homogeneous)
 
 
 def _joint_origin(table: DHTable, i: int) -> FloatArray:
@@ -77,8 +83,8 @@ def _joint_origin(table: DHTable, i: int) -> FloatArray:
 def _tool_origin(table: DHTable) -> FloatArray:
     last = table.joints[-1]
     if table.convention == "standard":
-        return _trans(last.a, 0, last.d) @ _rot_x(last.alpha)
-    return np.eye(4)
+        return _trans(last.a, 0, last.d) @ _rot_x(last.alpha) @ _tool_offset(table)
+    return _tool_offset(table)
 
 
 def _link_path(table: DHTable, i: int) -> list[FloatArray]:

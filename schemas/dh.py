@@ -7,12 +7,13 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ._types import FiniteFloat, PositiveFloat
+from .pose import Pose
 
 
 class DHJoint(BaseModel):
     """One revolute joint and the link after it. SI units: metres, radians."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     name: str = Field(min_length=1)
     theta_offset: FiniteFloat = 0.0
@@ -46,7 +47,7 @@ class DHJoint(BaseModel):
 class DHTable(BaseModel):
     """A serial chain of revolute joints in standard (distal) or modified (Craig) DH."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     convention: Literal["standard", "modified"] = "standard"
     """standard: T_i = Rz(theta) Tz(d) Tx(a) Rx(alpha);
@@ -54,6 +55,9 @@ class DHTable(BaseModel):
     base_frame: str = "base_link"
     tool_frame: str = "tool0"
     joints: list[DHJoint] = Field(min_length=1)
+    tool_offset: Pose = Pose()
+    """Fixed pose of the tool frame in the last DH frame (e.g. to make the tool's z axis point
+    out of the flange when the table's last z axis points back into the arm)."""
     link_radius: PositiveFloat = 0.04
     """Radius of the cylinders drawn for each link (m), for display and collision."""
 

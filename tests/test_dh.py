@@ -127,3 +127,21 @@ def test_non_finite_values_are_rejected() -> None:
     """NaN or infinite DH values are rejected at validation."""
     with pytest.raises(ValidationError, match="finite"):
         DHJoint(name="j", d=float("nan"), a=0, alpha=0, lower=-1, upper=1, velocity=1, effort=1)
+
+
+def test_tool_offset_is_applied_after_the_last_frame(rng: np.random.Generator) -> None:
+    """tool_offset moves the tool frame in both the URDF and the DH product."""
+    from robobasis.schemas.pose import Pose
+
+    table = _table("standard").model_copy(
+        update={"tool_offset": Pose(position=(0.0, 0.0, 0.1), quaternion_xyzw=(1.0, 0.0, 0.0, 0.0))}
+    )
+    plain = _table("standard")
+    model = RobotModel.from_urdf(dh_to_urdf(table, "arm"), table.base_frame, table.tool_frame)
+    for _ in range(10):
+        q = rng.uniform(-3, 3, 4)
+        with_offset = dh_forward_kinematics(table, q)
+        assert np.allclose(model.fk(q).homogeneous, with_offset, atol=1e-12)
+        expected = dh_forward_kinematics(plain, q) @ np.diag([1.0, -1.0, -1.0, 1.0])
+        expected[:3, 3] = dh_forward_kinematics(plain, q)[:3, :3] @ [0, 0, 0.1] + expected[:3, 3]
+        assert np.allclose(with_offset, expected, atol=1e-12)

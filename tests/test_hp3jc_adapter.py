@@ -74,3 +74,9 @@ def test_limits_are_in_si_units(hp3jc_model: RobotModel) -> None:
         np.abs(lim.upper) < 2 * np.pi + 1e-9
     )
     assert np.all(lim.velocity > 0) and np.all(lim.velocity < 10)
+
+
+def test_tool_z_axis_points_out_of_the_flange(hp3jc_model: RobotModel) -> None:
+    """At zero the arm stretches along +x; tool0's z axis (approach) points along +x too."""
+    pose = hp3jc_model.fk(np.zeros(6))
+    assert np.allclose(pose.rotation[:, 2], [1.0, 0.0, 0.0], atol=1e-12)

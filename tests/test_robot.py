@@ -49,7 +49,7 @@ def test_world_pose_of_the_tool_uses_the_base_pose(registry: RobotRegistry) -> N
     base = ur5.model.fk(q)
     assert np.allclose(world.translation, ur5.world_T_base.act(base.translation))
     assert np.allclose(ur5.to_base(world).homogeneous, base.homogeneous)
-    # ur5 is placed 0.9 m along x and turned by pi: its base x axis is the world's -x
+    # ur5 is placed 0.8 m along x and turned by pi: its base x axis is the world's -x
     assert np.allclose(ur5.world_T_base.rotation @ [1, 0, 0], [-1, 0, 0])
 
 

@@ -2,20 +2,26 @@
 
 from __future__ import annotations
 
+import math
+
 from robobasis.core.adapter import DHAdapter, RobotAdapter
 from robobasis.core.hookspecs import hookimpl
 
 from .dh_table import hp3jc_dh_table
 
-__all__ = ["make_adapter", "robobasis_adapters"]
+__all__ = ["HP3JC_HOME", "make_adapter", "robobasis_adapters"]
+
+# Tool pointing down in front of the robot. Not all zeros: there joints 4 and 6 line up (a
+# wrist singularity) and no straight tool line can start.
+HP3JC_HOME = (0.0, 0.0, 0.0, 0.0, -math.pi / 2, 0.0)
 
 
 def make_adapter() -> DHAdapter:
-    """The HP3JC adapter: corrected Table 2.1, assumed limits, home at all zeros."""
+    """The HP3JC adapter: corrected Table 2.1, assumed limits, home with the tool down."""
     return DHAdapter(
         "hp3jc",
         hp3jc_dh_table(),
-        home=[0.0] * 6,
+        home=HP3JC_HOME,
         description="Yaskawa Motoman HP3JC (thesis Table 2.1, corrected; limits assumed)",
     )
 

@@ -42,6 +42,7 @@ from __future__ import annotations
 import math
 
 from robobasis.schemas.dh import DHJoint, DHTable
+from robobasis.schemas.pose import Pose
 
 # Table 2.1 as printed: (theta offset deg, d dm, a dm, alpha deg).
 TABLE_2_1_AS_PRINTED: tuple[tuple[float, float, float, float], ...] = (
@@ -97,4 +98,13 @@ def hp3jc_dh_table(
             rows, JOINT_LIMITS_ASSUMED, strict=True
         )
     ]
-    return DHTable(convention="standard", base_frame="base_link", tool_frame="tool0", joints=joints)
+    return DHTable(
+        convention="standard",
+        base_frame="base_link",
+        tool_frame="tool0",
+        joints=joints,
+        # d4 and d6 are negative: the last DH z axis points back into the arm. Turning the
+        # tool frame by pi about x makes tool0's z axis the approach direction out of the
+        # flange, as on the UR5 and Baxter; its origin (Table 3.3's point) is unchanged.
+        tool_offset=Pose(quaternion_xyzw=(1.0, 0.0, 0.0, 0.0)),
+    )
