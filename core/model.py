@@ -30,6 +30,13 @@ class JointLimits(NamedTuple):
     """Largest speed (rad/s or m/s), > 0."""
     effort: FloatArray
     """Largest torque or force (N m or N)."""
+    acceleration: FloatArray
+    """Largest acceleration (rad/s^2 or m/s^2), > 0. URDFs carry none: unless the adapter
+    gives them, they are assumed to be DEFAULT_ACCELERATION_PER_VELOCITY x velocity."""
+
+
+DEFAULT_ACCELERATION_PER_VELOCITY = 2.0
+"""Assumed acceleration limit per unit of velocity limit (full speed in 0.5 s)."""
 
 
 class RobotModel:
@@ -47,6 +54,7 @@ class RobotModel:
         tool_frame: str,
         urdf_xml: str,
         locked_joints: Mapping[str, float] | None = None,
+        acceleration: ArrayLike | None = None,
     ) -> None:
         self.name = name
         self.pin_model = model
@@ -70,6 +78,11 @@ class RobotModel:
             upper=np.array(model.upperPositionLimit, dtype=float),
             velocity=np.array(model.velocityLimit, dtype=float),
             effort=np.array(model.effortLimit, dtype=float),
+            acceleration=(
+                DEFAULT_ACCELERATION_PER_VELOCITY * np.array(model.velocityLimit, dtype=float)
+                if acceleration is None
+                else np.asarray(acceleration, dtype=float).reshape(-1)
+            ),
         )
         self._check_limits()
 
@@ -172,6 +185,13 @@ class RobotModel:
 
     def _check_limits(self) -> None:
         lim = self.limits
+        if lim.acceleration.shape != (self.dof,) or not np.all(
+            np.isfinite(lim.acceleration) & (lim.acceleration > 0)
+        ):
+            raise ModelError(
+                f"{self.name}: acceleration limits must be {self.dof} finite values > 0, got "
+                f"{lim.acceleration.tolist()}"
+            )
         for i, jname in enumerate(self.joint_names):
             lo, hi, vel = lim.lower[i], lim.upper[i], lim.velocity[i]
             if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
@@ -258,6 +278,7 @@ class RobotModel:
             tool_frame,
             self.urdf_xml,
             self.locked_joints,
+            self.limits.acceleration,
         )
 
     @property

@@ -1,0 +1,175 @@
+"""Executors: what runs a joint trajectory on a robot (ideal, simulated, or real).
+
+The lifecycle is enforced: nothing moves before `connect`, `stop` may be called any number of
+times, and `execute` refuses, before any motion, a trajectory that leaves the joint position
+or velocity limits or does not start where the robot is. Nothing is ever clipped into the
+limits. Subclasses implement `_run`; the checks live in the template methods here.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import ClassVar, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .errors import ExecutorError
+from .frames import FloatArray
+from .model import RobotModel
+from .trajectory import JointTrajectory
+
+VELOCITY_TOLERANCE = 1e-6
+"""Relative slack on velocity limits for rounding in the timing (1 ppm)."""
+START_TOLERANCE = 1e-6
+"""A trajectory must start within this distance (rad or m) of the current joints."""
+
+
+class TrajectoryRefused(ExecutorError):
+    """The executor refused a trajectory before any motion; the message says why."""
+
+
+class JointState(NamedTuple):
+    """What the executor reports of the robot."""
+
+    positions: FloatArray
+    """Joint positions (rad or m)."""
+    velocities: FloatArray
+    """Joint velocities (rad/s or m/s)."""
+    time: float
+    """Executor clock (s) since connect."""
+
+
+class ExecutionReport(NamedTuple):
+    """What happened when a trajectory ran."""
+
+    final_positions: FloatArray
+    """Joints at the end (rad)."""
+    duration: float
+    """Seconds the motion took on the executor's clock."""
+    max_tracking_error: float
+    """Largest joint deviation from the commanded trajectory (rad); 0 for an ideal executor."""
+
+
+class Executor(ABC):
+    """Runs joint trajectories for one robot model."""
+
+    name: ClassVar[str] = "executor"
+
+    def __init__(self, model: RobotModel) -> None:
+        self.model = model
+        self._connected = False
+        self._positions = np.zeros(model.dof)
+        self._time = 0.0
+
+    @property
+    def connected(self) -> bool:
+        """True between connect and disconnect."""
+        return self._connected
+
+    def connect(self, initial: ArrayLike) -> None:
+        """Start the executor with the robot at `initial` (inside the limits)."""
+        if self._connected:
+            raise ExecutorError(
+                f"the {self.name} executor of {self.model.name} is already connected; "
+                "disconnect it first"
+            )
+        q = self.model.joint_vector(initial)
+        violations = self.model.limit_violations(q)
+        if violations:
+            raise ExecutorError(
+                f"{self.name} executor of {self.model.name}: initial configuration outside the "
+                f"limits: {'; '.join(violations)}"
+            )
+        self._connect(q)
+        self._positions, self._time, self._connected = q.copy(), 0.0, True
+
+    def disconnect(self) -> None:
+        """Stop and release the executor; safe to call when not connected."""
+        if self._connected:
+            self.stop()
+            self._disconnect()
+        self._connected = False
+
+    def state(self) -> JointState:
+        """Current joints; raises ExecutorError before connect."""
+        self._require_connected("read the state")
+        return self._state()
+
+    def stop(self) -> None:
+        """Bring the robot to rest where it is. Idempotent; a no-op when not connected."""
+        if self._connected:
+            self._stop()
+
+    def execute(self, trajectory: JointTrajectory) -> ExecutionReport:
+        """Run a trajectory after checking it; TrajectoryRefused leaves the robot unmoved."""
+        self._require_connected("execute a trajectory")
+        self.check(trajectory)
+        return self._run(trajectory)
+
+    def check(self, trajectory: JointTrajectory) -> None:
+        """Raise TrajectoryRefused unless the trajectory is safe to start from here."""
+        m = self.model
+        if trajectory.dof != m.dof:
+            raise TrajectoryRefused(f"trajectory has {trajectory.dof} joints, {m.name} has {m.dof}")
+        start_gap = float(np.max(np.abs(trajectory.positions[0] - self._state().positions)))
+        if start_gap > START_TOLERANCE:
+            raise TrajectoryRefused(
+                f"trajectory starts {start_gap:.3g} rad away from the current joints; "
+                "plan it from the current state"
+            )
+        lim = m.limits
+        low = trajectory.positions < lim.lower
+        high = trajectory.positions > lim.upper
+        if low.any() or high.any():
+            k, j = np.argwhere(low | high)[0]
+            value = trajectory.positions[k, j]
+            bound = lim.lower[j] if low[k, j] else lim.upper[j]
+            raise TrajectoryRefused(
+                f"waypoint {k} (t = {trajectory.times[k]:.3f} s) puts {m.joint_names[j]} at "
+                f"{value:.6g}, outside its limit {bound:.6g}"
+            )
+        velocities = np.abs(trajectory.segment_velocities())
+        over = velocities > lim.velocity * (1 + VELOCITY_TOLERANCE)
+        if over.any():
+            k, j = np.argwhere(over)[0]
+            raise TrajectoryRefused(
+                f"segment {k} (t = {trajectory.times[k]:.3f} s) moves {m.joint_names[j]} at "
+                f"{velocities[k, j]:.6g} rad/s, above its limit {lim.velocity[j]:.6g}"
+            )
+
+    def _require_connected(self, action: str) -> None:
+        if not self._connected:
+            raise ExecutorError(
+                f"cannot {action}: the {self.name} executor of {self.model.name} is not "
+                "connected (call connect first)"
+            )
+
+    # what subclasses provide -------------------------------------------------------------
+
+    @abstractmethod
+    def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
+        """Move along a checked trajectory."""
+
+    def _connect(self, initial: FloatArray) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: set up (e.g. start a simulation) with the robot at initial."""
+
+    def _disconnect(self) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: release resources."""
+
+    def _stop(self) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: halt motion."""
+
+    def _state(self) -> JointState:
+        return JointState(self._positions.copy(), np.zeros(self.model.dof), self._time)
+
+
+class KinematicExecutor(Executor):
+    """Ideal executor: follows every checked trajectory exactly and instantly."""
+
+    name = "kinematic"
+
+    def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
+        self._positions = np.array(trajectory.positions[-1])
+        self._time += trajectory.duration
+        return ExecutionReport(self._positions.copy(), trajectory.duration, 0.0)

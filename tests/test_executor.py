@@ -1,0 +1,95 @@
+"""The executor lifecycle and its refusals: nothing moves before connect or out of limits."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from robobasis.core.errors import ExecutorError
+from robobasis.core.executor import KinematicExecutor, TrajectoryRefused
+from robobasis.core.model import RobotModel
+from robobasis.core.trajectory import JointTrajectory, time_parameterize
+
+
+def _move(model: RobotModel, start: np.ndarray, goal: np.ndarray) -> JointTrajectory:
+    return time_parameterize(np.linspace(start, goal, 50), model.limits)
+
+
+def test_no_motion_before_connect(ur5_model: RobotModel) -> None:
+    """execute and state raise before connect, naming the fix."""
+    executor = KinematicExecutor(ur5_model)
+    trajectory = _move(ur5_model, np.zeros(6), np.full(6, 0.1))
+    with pytest.raises(ExecutorError, match="not connected \\(call connect first\\)"):
+        executor.execute(trajectory)
+    with pytest.raises(ExecutorError, match="not connected"):
+        executor.state()
+
+
+def test_stop_is_idempotent(ur5_model: RobotModel) -> None:
+    """stop may be called before connect, twice, and after disconnect."""
+    executor = KinematicExecutor(ur5_model)
+    executor.stop()
+    executor.connect(np.zeros(6))
+    executor.stop()
+    executor.stop()
+    executor.disconnect()
+    executor.stop()
+    assert not executor.connected
+
+
+def test_connecting_twice_is_refused(ur5_model: RobotModel) -> None:
+    """A connected executor must be disconnected before it connects again."""
+    executor = KinematicExecutor(ur5_model)
+    executor.connect(np.zeros(6))
+    with pytest.raises(ExecutorError, match="already connected"):
+        executor.connect(np.zeros(6))
+
+
+def test_reaches_the_commanded_configuration(model: RobotModel) -> None:
+    """The kinematic executor ends exactly at the trajectory's last waypoint."""
+    executor = KinematicExecutor(model)
+    start = (model.limits.lower + model.limits.upper) / 2
+    goal = start + 0.3 * (model.limits.upper - start)
+    executor.connect(start)
+    report = executor.execute(_move(model, start, goal))
+    assert np.array_equal(executor.state().positions, goal)
+    assert report.duration > 0 and executor.state().time == report.duration
+
+
+def test_refuses_positions_outside_the_limits(hp3jc_model: RobotModel) -> None:
+    """A waypoint beyond a limit is refused before any motion, naming joint and bound."""
+    executor = KinematicExecutor(hp3jc_model)
+    executor.connect(np.zeros(6))
+    positions = np.linspace(np.zeros(6), np.array([0, 2.5, 0, 0, 0, 0]), 20)
+    trajectory = JointTrajectory(np.linspace(0, 10, 20), positions, np.zeros_like(positions))
+    with pytest.raises(TrajectoryRefused, match=r"puts joint_l at .* outside its limit 1\.91986"):
+        executor.execute(trajectory)
+    assert np.array_equal(executor.state().positions, np.zeros(6))
+
+
+def test_refuses_velocities_above_the_limits(ur5_model: RobotModel) -> None:
+    """A trajectory too fast for a joint is refused, not slowed or clipped."""
+    executor = KinematicExecutor(ur5_model)
+    executor.connect(np.zeros(6))
+    positions = np.array([np.zeros(6), np.array([1.0, 0, 0, 0, 0, 0])])
+    trajectory = JointTrajectory(np.array([0.0, 0.1]), positions, np.zeros((2, 6)))
+    with pytest.raises(
+        TrajectoryRefused, match=r"moves shoulder_pan_joint at 10 rad/s, above its limit 3\.15"
+    ):
+        executor.execute(trajectory)
+    assert np.array_equal(executor.state().positions, np.zeros(6))
+
+
+def test_refuses_a_trajectory_that_starts_elsewhere(ur5_model: RobotModel) -> None:
+    """A trajectory must start at the current joints."""
+    executor = KinematicExecutor(ur5_model)
+    executor.connect(np.zeros(6))
+    with pytest.raises(TrajectoryRefused, match=r"starts 0\.5 rad away"):
+        executor.execute(_move(ur5_model, np.full(6, 0.5), np.full(6, 0.6)))
+
+
+def test_connect_outside_the_limits_is_refused(hp3jc_model: RobotModel) -> None:
+    """The executor cannot start from an out-of-limit configuration."""
+    with pytest.raises(
+        ExecutorError, match="initial configuration outside the limits: joint_l = 3"
+    ):
+        KinematicExecutor(hp3jc_model).connect([0, 3, 0, 0, 0, 0])
