@@ -1,1 +1,26 @@
-"""robobasis.behaviors: robot-independent basis behaviors."""
+"""robobasis.behaviors: the built-in basis behaviors, robot-independent.
+
+They register through the `robobasis.behaviors` entry point group, the same way a user's
+own behavior would.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from robobasis.core.behavior import Behavior
+from robobasis.core.hookspecs import hookimpl
+
+from .align import Align
+from .calibrate import Calibrate
+from .find_colored_object import FindColoredObject
+from .home import Home
+from .reach import Reach
+
+__all__ = ["Align", "Calibrate", "FindColoredObject", "Home", "Reach", "robobasis_behaviors"]
+
+
+@hookimpl
+def robobasis_behaviors() -> list[Behavior[Any, Any]]:
+    """reach, align, home, calibrate, find_colored_object."""
+    return [Reach(), Align(), Home(), Calibrate(), FindColoredObject()]

@@ -60,6 +60,10 @@ class RobotAdapter(ABC):
         """
         return LevenbergMarquardtIK(model, options)
 
+    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
+        """Configurations besides home that `home` can go to by name (none by default)."""
+        return {}
+
     def home_configuration(self, model: RobotModel) -> FloatArray:
         """Default home: all zeros, or mid-range for a joint whose limits exclude zero."""
         lim = model.limits

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
+from robobasis.schemas.pose import Pose
 
 FloatArray = NDArray[np.float64]
 
@@ -48,3 +49,17 @@ def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
     dp = achieved.translation - target.translation
     dr = pin.log3(achieved.rotation.T @ target.rotation)
     return math.sqrt(float(dp @ dp)), math.sqrt(float(dr @ dr))
+
+
+def pose_model(pose: pin.SE3) -> Pose:
+    """A pinocchio SE3 as the schemas' Pose (position, xyzw quaternion)."""
+    q = matrix_to_quaternion_xyzw(pose.rotation)
+    return Pose(
+        position=tuple(float(v) for v in pose.translation),
+        quaternion_xyzw=tuple(float(v) for v in q),
+    )
+
+
+def se3_of(pose: Pose) -> pin.SE3:
+    """The schemas' Pose as a pinocchio SE3."""
+    return se3(pose.position, pose.quaternion_xyzw)

@@ -1,7 +1,8 @@
 """Plugin discovery and loading, each plugin on its own.
 
-Plugins come from the `robobasis.adapters` entry point group (the built-in robots register
-there too) and from the modules and files named in plugins.toml. pluggy's own
+Plugins come from the `robobasis.adapters` and `robobasis.behaviors` entry point groups
+(the built-in robots and behaviors register there too) and from the modules and files named
+in plugins.toml. pluggy's own
 `load_setuptools_entrypoints` stops at the first plugin that fails to import; here every
 plugin is imported, registered and asked for its adapters separately, and a failure is
 recorded by name with the reason while the others load.
@@ -14,17 +15,23 @@ import importlib.metadata
 import importlib.util
 import sys
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import pluggy
 from robobasis.schemas.plugins_config import PluginSources
 
-from . import hookspecs
+from . import _builtin_executors, hookspecs
 from .adapter import ADAPTER_API_VERSION, RobotAdapter
+from .behavior import Behavior
+from .executor import Executor
+from .model import RobotModel
 
 ENTRY_POINT_GROUP = "robobasis.adapters"
+BEHAVIOR_ENTRY_POINT_GROUP = "robobasis.behaviors"
+ENTRY_POINT_GROUPS = (ENTRY_POINT_GROUP, BEHAVIOR_ENTRY_POINT_GROUP)
 
 
 class PluginFailure(NamedTuple):
@@ -38,11 +45,16 @@ class PluginFailure(NamedTuple):
     """What went wrong, with the exception's type and message."""
 
 
+ExecutorFactory = Callable[[RobotModel], Executor]
+
+
 class LoadedPlugins(NamedTuple):
-    """The outcome of loading: a plugin manager, the adapters, and what failed."""
+    """The outcome of loading: a plugin manager, what the plugins provide, and what failed."""
 
     manager: pluggy.PluginManager
     adapters: dict[str, RobotAdapter]
+    behaviors: dict[str, Behavior[Any, Any]]
+    executors: dict[str, ExecutorFactory]
     failures: list[PluginFailure]
 
 
@@ -74,64 +86,97 @@ def new_plugin_manager() -> pluggy.PluginManager:
     return manager
 
 
-def _collect_adapters(
-    manager: pluggy.PluginManager, sources: dict[str, str], failures: list[PluginFailure]
-) -> dict[str, RobotAdapter]:
-    adapters: dict[str, RobotAdapter] = {}
+def _validated_adapters(provided: object) -> tuple[list[RobotAdapter], list[str]]:
+    if not isinstance(provided, list | tuple):
+        return [], [
+            "robobasis_adapters() must return a list of RobotAdapter, got "
+            f"{type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for adapter in provided:
+        if not isinstance(adapter, RobotAdapter):
+            problems.append(
+                f"robobasis_adapters() returned {type(adapter).__name__}, not a RobotAdapter"
+            )
+        elif adapter.api_version != ADAPTER_API_VERSION:
+            problems.append(
+                f"adapter '{adapter.name}' declares API version {adapter.api_version}; this "
+                f"robobasis supports {ADAPTER_API_VERSION}"
+            )
+        else:
+            good.append(adapter)
+    return good, problems
+
+
+def _validated_behaviors(
+    provided: object,
+) -> tuple[list[Behavior[Any, Any]], list[str]]:
+    if not isinstance(provided, list | tuple):
+        return [], [
+            f"robobasis_behaviors() must return a list of Behavior, got {type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for behavior in provided:
+        if isinstance(behavior, Behavior):
+            good.append(behavior)
+        else:
+            problems.append(
+                f"robobasis_behaviors() returned {type(behavior).__name__}, not a Behavior"
+            )
+    return good, problems
+
+
+def _validated_executors(
+    provided: object,
+) -> tuple[list[tuple[str, ExecutorFactory]], list[str]]:
+    if not isinstance(provided, dict):
+        return [], [
+            "robobasis_executors() must return a dict of name -> factory, got "
+            f"{type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for name, factory in provided.items():
+        if isinstance(name, str) and callable(factory):
+            good.append((name, factory))
+        else:
+            problems.append(f"robobasis_executors() entry {name!r} is not a name and a callable")
+    return good, problems
+
+
+def _collect(
+    hook: pluggy.HookCaller,
+    validate: Callable[[object], tuple[list[Any], list[str]]],
+    key: Callable[[Any], str],
+    kind: str,
+    sources: dict[str, str],
+    failures: list[PluginFailure],
+) -> dict[str, Any]:
+    """Call each implementation of a hook on its own; keep what validates, record the rest."""
+    found: dict[str, Any] = {}
     origin: dict[str, str] = {}
-    for impl in manager.hook.robobasis_adapters.get_hookimpls():  # in registration order
+    for impl in hook.get_hookimpls():  # in registration order
         plugin = impl.plugin_name
         source = sources.get(plugin, plugin)
         try:
             provided = impl.function()
         except Exception as exc:  # a plugin's bug must not take down the others
-            failures.append(
-                PluginFailure(plugin, source, f"robobasis_adapters() raised {_describe(exc)}")
-            )
+            failures.append(PluginFailure(plugin, source, f"{hook.name}() raised {_describe(exc)}"))
             continue
-        if not isinstance(provided, list | tuple):
-            failures.append(
-                PluginFailure(
-                    plugin,
-                    source,
-                    f"robobasis_adapters() must return a list of "
-                    f"RobotAdapter, got {type(provided).__name__}",
-                )
-            )
-            continue
-        for adapter in provided:
-            if not isinstance(adapter, RobotAdapter):
+        items, problems = validate(provided)
+        failures.extend(PluginFailure(plugin, source, p) for p in problems)
+        for item in items:
+            name = key(item)
+            if name in found:
                 failures.append(
                     PluginFailure(
-                        plugin,
+                        name,
                         source,
-                        f"robobasis_adapters() returned "
-                        f"{type(adapter).__name__}, not a RobotAdapter",
+                        f"{kind} name '{name}' is already provided by {origin[name]}; rename one",
                     )
                 )
-            elif adapter.api_version != ADAPTER_API_VERSION:
-                failures.append(
-                    PluginFailure(
-                        adapter.name,
-                        source,
-                        f"adapter API version "
-                        f"{adapter.api_version}; this robobasis supports "
-                        f"{ADAPTER_API_VERSION}",
-                    )
-                )
-            elif adapter.name in adapters:
-                failures.append(
-                    PluginFailure(
-                        adapter.name,
-                        source,
-                        f"adapter name '{adapter.name}' is "
-                        f"already provided by {origin[adapter.name]}; rename one",
-                    )
-                )
-            else:
-                adapters[adapter.name] = adapter
-                origin[adapter.name] = source
-    return adapters
+                continue
+            found[name], origin[name] = item, source
+    return found
 
 
 def load_plugins(
@@ -158,11 +203,13 @@ def load_plugins(
         except Exception as exc:
             failures.append(PluginFailure(name, source, f"registration failed: {_describe(exc)}"))
 
-    if entry_points:
-        for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+    register(_builtin_executors, "robobasis.core.executors", "robobasis (built in)")
+    groups = ENTRY_POINT_GROUPS if entry_points else ()
+    for group in groups:
+        for ep in importlib.metadata.entry_points(group=group):
             if ep.name in sources.disable or manager.has_plugin(ep.name):
                 continue
-            source = f"entry point {ENTRY_POINT_GROUP}:{ep.name} = {ep.value}"
+            source = f"entry point {group}:{ep.name} = {ep.value}"
             try:
                 plugin = ep.load()
             except Exception as exc:
@@ -191,5 +238,26 @@ def load_plugins(
         register(module, f"file:{path}", source)
     for i, plugin in enumerate(extra or []):
         register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
-    adapters = _collect_adapters(manager, where, failures)
-    return LoadedPlugins(manager, adapters, failures)
+    hook = manager.hook
+    adapters = _collect(
+        hook.robobasis_adapters, _validated_adapters, lambda a: a.name, "adapter", where, failures
+    )
+    behaviors = _collect(
+        hook.robobasis_behaviors,
+        _validated_behaviors,
+        lambda b: b.name,
+        "behavior",
+        where,
+        failures,
+    )
+    executors = dict(
+        _collect(
+            hook.robobasis_executors,
+            _validated_executors,
+            lambda e: e[0],
+            "executor",
+            where,
+            failures,
+        ).values()
+    )
+    return LoadedPlugins(manager, adapters, behaviors, executors, failures)

@@ -7,9 +7,11 @@ solver, its base pose in the world and its home configuration, all checked when 
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 from pydantic import ValidationError
@@ -17,14 +19,14 @@ from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
 
 from ._validation import format_validation_error
 from .adapter import RobotAdapter
+from .behavior import Behaviors
 from .errors import ConfigError, ModelError, PluginError, RobobasisError, UnknownNameError
+from .executor import Executor, KinematicExecutor
 from .frames import FloatArray, se3
 from .ik import IKSolver
 from .model import RobotModel
-from .plugins import LoadedPlugins, PluginFailure, load_plugins
-
-EXECUTORS = ("kinematic",)
-"""Executor names a robot may be configured with."""
+from .plugins import ExecutorFactory, LoadedPlugins, PluginFailure, load_plugins
+from .state import RobotState
 
 DEFAULT_CONFIG_NAME = "plugins.toml"
 
@@ -32,7 +34,13 @@ DEFAULT_CONFIG_NAME = "plugins.toml"
 class Robot:
     """One configured robot. Built by `RobotRegistry.robot`; immutable."""
 
-    def __init__(self, name: str, adapter: RobotAdapter, config: RobotConfig) -> None:
+    def __init__(
+        self,
+        name: str,
+        adapter: RobotAdapter,
+        config: RobotConfig,
+        executors: Mapping[str, ExecutorFactory] | None = None,
+    ) -> None:
         self.name = name
         self.adapter = adapter
         self.config = config
@@ -41,8 +49,11 @@ class Robot:
             base_model.with_tool_frame(config.tool_frame) if config.tool_frame else base_model
         )
         self.ik: IKSolver = adapter.make_ik_solver(self.model)
-        if config.executor not in EXECUTORS:
-            raise UnknownNameError("executor", config.executor, EXECUTORS)
+        factories = dict(executors) if executors is not None else {"kinematic": KinematicExecutor}
+        if config.executor not in factories:
+            raise UnknownNameError("executor", config.executor, factories)
+        self.executor: Executor = factories[config.executor](self.model)
+        """Runs this robot's trajectories; connect it with `connect`."""
         self.world_T_base: pin.SE3 = se3(
             config.base_pose.position, config.base_pose.quaternion_xyzw
         )
@@ -58,6 +69,22 @@ class Robot:
     def dof(self) -> int:
         """Number of joints."""
         return self.model.dof
+
+    def connect(self, joints: ArrayLike | None = None) -> RobotState:
+        """Connect the executor with the robot at `joints` (default: home)."""
+        self.executor.connect(self.home if joints is None else joints)
+        return self.state()
+
+    def state(self) -> RobotState:
+        """The executor's joints with their tool pose (ExecutorError before connect)."""
+        return RobotState(self.model, self.world_T_base, self.executor.state().positions)
+
+    def named_configuration(self, name: str) -> FloatArray:
+        """'home' or another configuration the adapter names."""
+        named = {"home": self.home, **self.adapter.named_configurations(self.model)}
+        if name not in named:
+            raise UnknownNameError("configuration", name, named)
+        return np.array(named[name])
 
     def fk_world(self, q: ArrayLike) -> pin.SE3:
         """Tool pose in the world frame."""
@@ -117,6 +144,8 @@ class RobotRegistry:
         self.label = label
         self.failures: list[PluginFailure] = list(plugins.failures)
         self._robots: dict[str, Robot] = {}
+        self.behaviors = Behaviors(plugins.behaviors, plugins.manager)
+        """The registered behaviors (built-in and from plugins)."""
         self._robot_configs: dict[str, RobotConfig] = dict(config.robots) or {
             name: RobotConfig(adapter=name) for name in plugins.adapters
         }
@@ -153,7 +182,7 @@ class RobotRegistry:
         if failed:
             raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
         try:
-            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg)
+            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg, self.plugins.executors)
         except RobobasisError as exc:
             self.failures.append(PluginFailure(name, f"{self.label} robots.{name}", str(exc)))
             raise PluginError(f"robot '{name}' is not available: {exc}") from exc

@@ -177,6 +177,30 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+# schema ---------------------------------------------------------------------------------------
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from robobasis.core import schema_export
+
+    registry = _registry(args)
+    behaviors = [registry.behaviors.get(name) for name in registry.behaviors.names]
+    docs = schema_export.documents(behaviors)
+    folder = args.out or schema_export.default_folder()
+    if args.check:
+        stale = schema_export.stale(folder, docs)
+        if stale:
+            raise RobobasisError(
+                f"JSON schemas in {folder} are out of date: {', '.join(stale)}; "
+                "run `robobasis schema`"
+            )
+        print(f"{len(docs)} JSON schemas in {folder} are current")
+        return 0
+    changed = schema_export.write(folder, docs)
+    print(f"wrote {len(docs)} JSON schemas to {folder} ({len(changed)} changed)")
+    return 0
+
+
 # demo -----------------------------------------------------------------------------------------
 
 
@@ -241,6 +265,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("schema", help="write the JSON Schema files (schemas/json/)")
+    p.add_argument("--out", type=Path, default=None, help="folder (default: schemas/json/)")
+    p.add_argument("--check", action="store_true", help="fail if the files are out of date")
+    p.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("demo", help="the main job: robots, FK and IK on each")
     p.set_defaults(func=cmd_demo)

@@ -31,3 +31,15 @@ def _unit_quaternion(value: tuple[float, float, float, float]) -> tuple[float, .
 UnitQuaternionXYZW = Annotated[
     tuple[FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat], AfterValidator(_unit_quaternion)
 ]
+
+
+def _unit_vector(value: tuple[float, float, float]) -> tuple[float, ...]:
+    norm = math.sqrt(sum(c * c for c in value))
+    if norm < 1e-9:
+        raise ValueError("must be a non-zero direction vector")
+    if abs(norm - 1.0) > 1e-6:
+        raise ValueError(f"must be a unit vector (norm 1 ± 1e-6), got norm {norm:.9g}")
+    return tuple(c / norm for c in value)
+
+
+UnitVector3 = Annotated[Vector3, AfterValidator(_unit_vector)]

@@ -15,7 +15,7 @@ RobotName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
 class PluginSources(BaseModel):
     """Where plugins come from besides the `robobasis.adapters` entry point group."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     modules: list[str] = []
     """Importable module names, e.g. "my_company.robots.kr6"."""
@@ -28,7 +28,7 @@ class PluginSources(BaseModel):
 class RobotConfig(BaseModel):
     """One robot in use: an adapter placed in the world."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     adapter: str = Field(min_length=1)
     """Name of the adapter (see `robobasis robots`)."""
@@ -45,7 +45,7 @@ class RobotConfig(BaseModel):
 class PluginsConfig(BaseModel):
     """The whole plugins.toml file."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     plugins: PluginSources = PluginSources()
     robots: dict[RobotName, RobotConfig] = {}

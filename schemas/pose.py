@@ -10,7 +10,7 @@ from ._types import UnitQuaternionXYZW, Vector3
 class Pose(BaseModel):
     """A pose in some frame named by the context (world, base, camera)."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     position: Vector3 = (0.0, 0.0, 0.0)
     """Metres."""

@@ -59,3 +59,16 @@ def registry() -> RobotRegistry:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def connected(registry: RobotRegistry):  # type: ignore[no-untyped-def]
+    """A factory: the named robot of the default configuration, reconnected at home (or q)."""
+
+    def make(name: str, joints=None):  # type: ignore[no-untyped-def]
+        robot = registry.robot(name)
+        robot.executor.disconnect()
+        robot.connect(joints)
+        return robot
+
+    return make

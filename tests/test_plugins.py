@@ -81,6 +81,8 @@ def test_broken_entry_point_does_not_stop_the_others(monkeypatch: pytest.MonkeyP
     real = importlib.metadata.entry_points
 
     def entry_points(group: str):  # type: ignore[no-untyped-def]
+        if group != "robobasis.adapters":
+            return real(group=group)
         broken = importlib.metadata.EntryPoint("aaa_broken", "no_such_robot_pkg.adapter", group)
         return [broken, *real(group=group)]
 

@@ -1,0 +1,73 @@
+"""align: tool at an object's grasp point with its approach axis along the object's (thesis
+section 5.1: object id, grasp point, 3-D position in the workspace, object pose)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.behavior import Behavior
+from robobasis.core.frames import FloatArray, se3_of
+from robobasis.core.robot import Robot
+from robobasis.schemas.align import AlignInput, AlignOutcome
+from robobasis.schemas.world import World
+
+from . import _motion
+
+
+def aligned_rotation(approach: FloatArray, current: FloatArray) -> FloatArray:
+    """Rotation whose z axis is `approach`, turned about it as little as possible from `current`."""
+    z = approach / np.linalg.norm(approach)
+    x = current[:, 0] - (current[:, 0] @ z) * z
+    if np.linalg.norm(x) < 1e-6:  # the current x axis is along the approach: use y instead
+        x = np.cross(current[:, 1], z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+class Align(Behavior[AlignInput, AlignOutcome]):
+    """Reach the grasp point (or a standoff before it) along a straight line, aligned."""
+
+    name = "align"
+    input_model = AlignInput
+    outcome_model = AlignOutcome
+
+    def _run(self, robot: Robot, world: World, inputs: AlignInput) -> AlignOutcome:
+        start = robot.state()
+        pose = inputs.object_pose
+        if pose is None:
+            if inputs.object_id not in world.objects:
+                known = ", ".join(sorted(world.objects)) or "(none)"
+                return self.outcome(
+                    robot,
+                    "refused",
+                    "unknown_object",
+                    f"object '{inputs.object_id}' has no object_pose and is not in the world; "
+                    f"known objects: {known}",
+                    object_id=inputs.object_id,
+                    **_motion.stayed(start),
+                )
+            pose = world.objects[inputs.object_id].pose
+        object_T = se3_of(pose)
+        approach = object_T.rotation @ np.asarray(inputs.approach_direction)
+        grasp = object_T.act(np.asarray(inputs.grasp_point, dtype=float))
+        target = pin.SE3(
+            aligned_rotation(approach, start.tool_in_world.rotation),
+            grasp - inputs.standoff * approach,
+        )
+        plan = _motion.plan_cartesian(robot, start, target, free_orientation=False)
+        if plan.path is None:
+            return self.outcome(
+                robot,
+                "failed",
+                plan.reason,
+                plan.message,
+                object_id=inputs.object_id,
+                **_motion.stayed(start),
+            )
+        state, duration, record = _motion.execute(robot, plan.path, inputs)
+        return self.outcome(
+            robot,
+            **_motion.measured(state, target, inputs, False),
+            object_id=inputs.object_id,
+            **_motion.moved(state, duration, record),
+        )

@@ -1,0 +1,71 @@
+"""calibrate: fit the camera-to-world transform from paired marker observations."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ._types import FiniteFloat, PositiveFloat, Vector3
+from .outcome import BehaviorOutcome
+from .pose import Pose
+
+
+class CalibrationObservation(BaseModel):
+    """One marker seen by the camera, with where the tool was (by joints or by position)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    camera_position: Vector3
+    """Marker position in the camera frame (m)."""
+    joints: list[FiniteFloat] | None = None
+    """Robot joints at that moment (rad); the tool position comes from FK."""
+    tool_position: Vector3 | None = None
+    """Or the tool (marker) position directly, in the robot's base frame (m)."""
+
+    @model_validator(mode="after")
+    def _one_source(self) -> CalibrationObservation:
+        if (self.joints is None) == (self.tool_position is None):
+            raise ValueError("give exactly one of joints or tool_position")
+        return self
+
+
+class CalibrateInput(BaseModel):
+    """Paired observations and the quality bar."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    observations: list[CalibrationObservation] = Field(min_length=3)
+    """At least three, not all on one line."""
+    marker_offset: Vector3 = (0.0, 0.0, 0.0)
+    """Marker position in the tool frame (m), added to FK for observations given by joints."""
+    good_rms: PositiveFloat = 0.002
+    """RMS residual (m) at or below which the calibration is 'good'."""
+    usable_rms: PositiveFloat = 0.01
+    """RMS residual (m) above which the calibration is 'poor' and not usable."""
+
+
+Quality = Literal["good", "marginal", "poor", "degenerate"]
+
+
+class CalibrateOutcome(BehaviorOutcome):
+    """The least-squares rigid transform and how well it explains the data."""
+
+    camera_pose: Pose | None = None
+    """Camera frame in the world frame."""
+    camera_in_base: Pose | None = None
+    """Camera frame in the robot's base frame (the thesis's R and d)."""
+    rotation: list[list[FiniteFloat]] | None = None
+    """R of base_p = R camera_p + d (3 x 3, rows)."""
+    translation: Vector3 | None = None
+    """d of base_p = R camera_p + d (m)."""
+    residuals: list[FiniteFloat] | None = None
+    """Per observation, distance between the mapped camera point and the tool point (m)."""
+    rms: FiniteFloat | None = None
+    """Root mean square of the residuals (m)."""
+    max_residual: FiniteFloat | None = None
+    quality: Quality | None = None
+    """good (rms <= good_rms), marginal, poor (rms > usable_rms) or degenerate (the points
+    do not span 3-D space well enough to fix a rotation)."""
+    usable: bool = False
+    """Whether the transform is fit for use (good or marginal)."""

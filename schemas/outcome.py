@@ -1,0 +1,57 @@
+"""What every behavior returns: a status with its reason, and for motions the result."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ._types import FiniteFloat
+from .pose import Pose
+
+Status = Literal["succeeded", "failed", "refused"]
+"""succeeded: done within tolerance. failed: could not be done (the robot is stopped).
+refused: not started, because the input or the motion it needs breaks a rule (nothing moved)."""
+
+
+class TrajectoryRecord(BaseModel):
+    """The executed joint trajectory, for reports."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    joint_names: list[str]
+    times: list[FiniteFloat]
+    """Seconds from the start of the motion."""
+    positions: list[list[FiniteFloat]]
+    """Joint positions (rad), one row per time."""
+
+
+class BehaviorOutcome(BaseModel):
+    """The part of an outcome every behavior shares."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    behavior: str
+    robot: str
+    status: Status
+    reason: str
+    """A short code: reached, unreachable, limits, invalid_input, not_connected, ..."""
+    message: str = ""
+    """What happened, for a person."""
+    duration: FiniteFloat = Field(0.0, ge=0)
+    """Seconds of motion on the executor's clock."""
+
+
+class MotionOutcome(BehaviorOutcome):
+    """Outcome of a behavior that moves the tool (reach, align, home)."""
+
+    final_pose: Pose | None = None
+    """Tool pose in the world frame after the motion (or where the robot stayed)."""
+    position_error: FiniteFloat | None = Field(None, ge=0)
+    """Distance from the final tool position to the target (m)."""
+    orientation_error: FiniteFloat | None = Field(None, ge=0)
+    """Angle from the final tool orientation to the target (rad); None when it was free."""
+    final_joints: list[FiniteFloat] | None = None
+    """Joints after the motion (rad)."""
+    trajectory: TrajectoryRecord | None = None
+    """The executed trajectory, when the input asked for it."""

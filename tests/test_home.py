@@ -1,0 +1,29 @@
+"""home: back to the home configuration (or a named one) from anywhere."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+from robobasis.behaviors.home import Home
+
+
+@pytest.mark.parametrize("name", ["hp3jc", "ur5", "baxter"])
+def test_home_returns_to_the_home_configuration(connected: Any, name: str) -> None:
+    """From a configuration away from home, home ends exactly at home."""
+    robot = connected(name)
+    robot.executor.disconnect()
+    lim = robot.model.limits
+    robot.connect(robot.home + 0.2 * (lim.upper - robot.home))
+    out = Home().run(robot, None, {})
+    assert out.status == "succeeded" and out.configuration == "home"
+    assert np.allclose(robot.state().joints, robot.home) and out.duration > 0
+
+
+def test_unknown_configuration_is_refused_with_the_choices(connected: Any) -> None:
+    """A configuration name the robot does not define is refused, listing the names."""
+    robot = connected("ur5")
+    out = Home().run(robot, None, {"configuration": "park"})
+    assert out.status == "refused" and out.reason == "unknown_configuration"
+    assert "unknown configuration 'park'; available: home" in out.message

@@ -1,0 +1,94 @@
+"""reach on every built-in robot: orientations, paths, refusals, no motion on failure."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+from robobasis.behaviors.reach import Reach
+from robobasis.core.frames import rotation_angle
+
+ROBOTS = ("hp3jc", "ur5", "baxter")
+DOWN = [1.0, 0.0, 0.0, 0.0]  # tool z axis along world -z
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_reach_with_a_given_orientation(connected: Any, name: str) -> None:
+    """A world-frame pose is reached within 0.1 mm and 1e-3 rad, inside the limits."""
+    robot = connected(name)
+    out = Reach().run(robot, None, {"target_position": [0.35, 0.05, 0.15], "orientation": DOWN})
+    assert out.status == "succeeded", out.message
+    assert out.position_error < 1e-4 and out.orientation_error < 1e-3
+    assert np.allclose(out.final_pose.position, [0.35, 0.05, 0.15], atol=1e-4)
+    assert robot.model.within_limits(robot.state().joints)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_reach_keeps_the_current_orientation(connected: Any, name: str) -> None:
+    """orientation: keep ends with the tool turned as it started."""
+    robot = connected(name)
+    Reach().run(robot, None, {"target_position": [0.3, 0.0, 0.2], "orientation": DOWN})
+    before = robot.state().tool_in_world.rotation
+    out = Reach().run(robot, None, {"target_position": [0.38, -0.08, 0.1]})
+    assert out.status == "succeeded", out.message
+    assert rotation_angle(before, robot.state().tool_in_world.rotation) < 1e-3
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_reach_with_free_orientation_and_a_joint_path(connected: Any, name: str) -> None:
+    """free orientation reaches the position; path joint moves in joint space."""
+    robot = connected(name)
+    out = Reach().run(
+        robot, None, {"target_position": [0.3, 0.1, 0.25], "orientation": "free", "path": "joint"}
+    )
+    assert out.status == "succeeded", out.message
+    assert out.position_error < 1e-4 and out.orientation_error is None
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_cartesian_path_is_straight_and_inside_the_limits(connected: Any, name: str) -> None:
+    """Every recorded waypoint lies on the segment (0.1 mm) and inside the joint limits."""
+    robot = connected(name)
+    Reach().run(robot, None, {"target_position": [0.25, -0.1, 0.25], "orientation": DOWN})
+    a = robot.state().tool_in_world.translation
+    b = np.array([0.42, 0.12, 0.08])
+    out = Reach().run(robot, None, {"target_position": b.tolist(), "record_trajectory": True})
+    assert out.status == "succeeded", out.message
+    positions = np.array(out.trajectory.positions)
+    assert all(robot.model.within_limits(q) for q in positions)
+    for q in positions:
+        p = robot.fk_world(q).translation
+        s = np.clip((p - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
+        assert np.linalg.norm(p - (a + s * (b - a))) < 1e-4
+    v = np.abs(np.diff(positions, axis=0) / np.diff(out.trajectory.times)[:, None])
+    assert np.all(v <= robot.model.limits.velocity * (1 + 1e-6))
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_unreachable_target_fails_and_nothing_moves(connected: Any, name: str) -> None:
+    """A target 3 m away: failed, reason unreachable, joints unchanged."""
+    robot = connected(name)
+    before = robot.state().joints.copy()
+    out = Reach().run(robot, None, {"target_position": [3.0, 0.0, 0.0]})
+    assert out.status == "failed" and out.reason == "unreachable"
+    assert np.array_equal(robot.state().joints, before) and out.duration == 0.0
+
+
+@pytest.mark.parametrize("bad", [[float("nan"), 0, 0], [float("inf"), 0, 0], [0.3, 0.0]])
+def test_non_finite_or_malformed_targets_are_refused(connected: Any, bad: list[float]) -> None:
+    """NaN, infinite or two-element targets are refused naming target_position."""
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    out = Reach().run(robot, None, {"target_position": bad})
+    assert out.status == "refused" and out.reason == "invalid_input"
+    assert "target_position" in out.message
+    assert np.array_equal(robot.state().joints, before)
+
+
+def test_non_unit_quaternion_is_refused(connected: Any) -> None:
+    """An orientation that is not a unit quaternion is refused with its norm."""
+    out = Reach().run(
+        connected("ur5"), None, {"target_position": [0.3, 0, 0.2], "orientation": [0, 0, 0, 2]}
+    )
+    assert out.status == "refused" and "unit quaternion" in out.message
