@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -57,6 +57,17 @@ class IKResult(NamedTuple):
     """Attempts after the seed's failed (mid-range first, then random configurations)."""
     reason: str
     """'converged', 'unreachable' (no solution within the budget), or 'invalid target: ...'."""
+
+
+class PathIKResult(NamedTuple):
+    """Outcome of IK along a path."""
+
+    success: bool
+    joints: FloatArray
+    """Solutions of the waypoints solved (all of them on success), K x dof."""
+    failed_index: int | None
+    """The first waypoint that could not be solved."""
+    reason: str
 
 
 class IKOptions(BaseModel):
@@ -132,6 +143,85 @@ class IKSolver(ABC):
         return self._guard(
             self._solve_position(target.translation, q0, preferred), target, position_only=True
         )
+
+    def solve_path(
+        self,
+        targets: Sequence[pin.SE3],
+        seed: ArrayLike,
+        *,
+        position_only: bool = False,
+        max_joint_step: float = 0.25,
+    ) -> PathIKResult:
+        """IK of each waypoint (base frame), warm-started from the previous solution.
+
+        Each step is the damped least-squares (minimum-norm) joint change from the previous
+        solution, which is what keeps a redundant arm's joint path continuous; a solver may
+        take a faster route for a waypoint next to the last (see `_path_step`).
+
+        A waypoint whose solution lies more than max_joint_step (rad) from the previous one
+        means the solver switched branch (a singularity or a limit on the way): the path
+        fails there. Every waypoint is verified by FK against the tolerances at the end.
+        """
+        q = self.model.joint_vector(seed)
+        lim = self.model.limits
+        q = np.minimum(np.maximum(q, lim.lower), lim.upper)
+        dof = self.model.dof
+        solved: list[FloatArray] = []
+        for k, target in enumerate(targets):
+            result = self._path_step(target, q, position_only)
+            if not result.success:
+                return PathIKResult(False, np.array(solved).reshape(-1, dof), k, result.reason)
+            jump = float(np.max(np.abs(result.joints - q)))
+            if k > 0 and jump > max_joint_step:
+                return PathIKResult(
+                    False,
+                    np.array(solved).reshape(-1, dof),
+                    k,
+                    f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
+                )
+            q = np.asarray(result.joints)
+            solved.append(q)
+        joints = np.array(solved).reshape(-1, dof)
+        bad = self._verify_path(targets, joints, position_only)
+        if bad is not None:
+            return PathIKResult(False, joints[:bad], bad, f"{REASON_UNREACHABLE}: verification")
+        return PathIKResult(True, joints, None, REASON_CONVERGED)
+
+    def _verify_path(
+        self, targets: Sequence[pin.SE3], joints: FloatArray, position_only: bool
+    ) -> int | None:
+        """Index of the first waypoint outside the limits or the tolerances, else None.
+
+        The bulk form of the guard: one vectorised limits check, and FK per waypoint.
+        """
+        lim = self.model.limits
+        outside = np.flatnonzero(((joints < lim.lower) | (joints > lim.upper)).any(axis=1))
+        first_bad = int(outside[0]) if outside.size else len(joints)
+        model, data, fid = (
+            self.model.pin_model,
+            self.model.pin_model.createData(),
+            self.model.tool_frame_id,
+        )
+        base_T_root = self.model.root_T_base.inverse()
+        ptol2, rtol2 = self.options.position_tolerance**2, self.options.rotation_tolerance**2
+        slack = 1.0 + 1e-9
+        for k in range(first_bad):
+            pin.forwardKinematics(model, data, joints[k])
+            reached = base_T_root * pin.updateFramePlacement(model, data, fid)
+            dp = reached.translation - targets[k].translation
+            if float(dp @ dp) > ptol2 * slack:
+                return k
+            if not position_only:
+                dr = pin.log3(reached.rotation.T @ targets[k].rotation)
+                if float(dr @ dr) > rtol2 * slack:
+                    return k
+        return None if first_bad == len(joints) else first_bad
+
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        """One waypoint of solve_path, from the previous waypoint's solution."""
+        if position_only:
+            return self._solve_position(np.asarray(target.translation), q, None)
+        return self._solve_pose(target, q, None)
 
     @abstractmethod
     def _solve_pose(
@@ -223,6 +313,18 @@ class LevenbergMarquardtIK(IKSolver):
         root_position = self.model.root_T_base.act(np.asarray(position, dtype=float))
         return self._restarts(lambda q0: self._attempt_position(root_position, q0, posture), seed)
 
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        # Next to the last solution one attempt nearly always converges in 1-2 iterations;
+        # restarts (and their bookkeeping) only when it does not.
+        if position_only:
+            position = self.model.root_T_base.act(np.asarray(target.translation))
+            qk, _, its, ok = self._attempt_position(position, q, None)
+        else:
+            qk, _, its, ok = self._attempt_pose(self.model.root_T_base * target, q, None)
+        if ok:
+            return IKResult(True, qk, 0.0, 0.0, its, 0, REASON_CONVERGED)
+        return super()._path_step(target, q, position_only)
+
     def _restarts(self, attempt: _Attempt, seed: FloatArray) -> IKResult:
         opts = self.options
         rng: np.random.Generator | None = None  # made on the first restart: it costs ~15 us
@@ -285,8 +387,7 @@ class LevenbergMarquardtIK(IKSolver):
     ) -> tuple[FloatArray, float, int, bool]:
         opts = self.options
         lo, hi = self.model.limits.lower, self.model.limits.upper
-        n = self.model.dof
-        eye = np.eye(n)
+        eye = self._eye
         pull = posture if redundant and opts.posture_gain > 0 else None
         q = q.copy()
         best, since = math.inf, 0
@@ -328,6 +429,14 @@ class LevenbergMarquardtIK(IKSolver):
                 dq *= opts.max_step / norm
             q = np.minimum(np.maximum(q + dq, lo), hi)
         return q, err2, opts.max_iterations, False
+
+    @property
+    def _eye(self) -> FloatArray:
+        eye = self.__dict__.get("_eye_matrix")
+        if eye is None:
+            eye = np.eye(self.model.dof)
+            self.__dict__["_eye_matrix"] = eye
+        return eye
 
     @property
     def _data(self) -> pin.Data:

@@ -1,0 +1,138 @@
+"""`robobasis bench dmp` and `robobasis bench transfer`.
+
+dmp: a 3-D, 1000-sample, 2 s demonstration, 50 kernels: fit + 1000-step rollout time,
+reproduction RMS, 27 new goals (3 x 3 x 3, +-20 % of the reach length) end errors and peak
+acceleration against the demonstration's, g == x0 in one dimension, tau = 2.
+transfer: a 1000-waypoint Cartesian path (a skill rollout) to baxter: IK time and limit
+violations.
+"""
+
+from __future__ import annotations
+
+import gc
+import itertools
+import time
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.dmp import DMPParameters, PositionDMP
+from robobasis.core.robot import RobotRegistry
+from robobasis.core.transfer import follow_path, retime
+
+from .ik import machine
+
+
+def demonstration() -> tuple[np.ndarray, np.ndarray]:
+    """Minimum-jerk reach of 0.3 m with a 10 cm bump across and a wave in z, 2 s, 1000 samples."""
+    t = np.linspace(0.0, 2.0, 1000)
+    s = t / 2.0
+    mj = 10 * s**3 - 15 * s**4 + 6 * s**5
+    x = np.column_stack(
+        [0.3 * mj, 0.1 * np.sin(np.pi * mj), 0.2 * mj + 0.05 * np.sin(2 * np.pi * mj)]
+    )
+    return t, x
+
+
+def _best_of(repeats: int, fn: Any) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
+    t, x = demonstration()
+    dt = float(t[1] - t[0])
+    params = DMPParameters(formulation=formulation)  # type: ignore[arg-type]
+    gc.disable()
+    try:
+        fit_s = _best_of(repeats, lambda: PositionDMP.fit(t, x, params))
+        dmp = PositionDMP.fit(t, x, params)
+        rollout_s = _best_of(repeats, lambda: dmp.rollout(dt=dt))
+    finally:
+        gc.enable()
+    reproduction = dmp.rollout(dt=dt)
+    n = len(t)
+    rms = float(np.sqrt(np.mean(np.sum((reproduction.positions[:n] - x) ** 2, axis=1))))
+    demo_acc = float(np.abs(np.gradient(np.gradient(x, t, axis=0), t, axis=0)).max())
+    reach = float(np.linalg.norm(x[-1] - x[0]))
+    errors, ratios = [], []
+    for offset in itertools.product((-0.2, 0.0, 0.2), repeat=3):
+        goal = x[-1] + np.array(offset) * reach
+        r = dmp.rollout(goal=goal, dt=dt)
+        errors.append(float(np.linalg.norm(r.positions[-1] - goal)))
+        ratios.append(float(np.abs(r.accelerations).max() / demo_acc))
+    flat = dmp.rollout(goal=np.array([x[-1, 0], x[0, 1], x[-1, 2]]), dt=dt)  # y: g == x0
+    stretched = dmp.rollout(tau=2.0, dt=dt)
+    m = 2 * n - 1
+    tt = np.arange(m) * dt
+    reference = np.column_stack([np.interp(tt / 2, t, x[:, k]) for k in range(3)])
+    return {
+        "formulation": formulation,
+        "fit_ms": fit_s * 1e3,
+        "rollout_1000_steps_ms": rollout_s * 1e3,
+        "fit_plus_rollout_ms": (fit_s + rollout_s) * 1e3,
+        "reproduction_rms_mm": rms * 1e3,
+        "new_goals": len(errors),
+        "new_goals_max_error_mm": max(errors) * 1e3,
+        "new_goals_peak_acceleration_ratio": max(ratios),
+        "flat_dimension_nan": bool(np.isnan(flat.positions).any()),
+        "flat_dimension_bump_mm": float(flat.positions[:, 1].max() * 1e3),
+        "tau2_rms_mm": float(
+            np.sqrt(np.mean(np.sum((stretched.positions[:m] - reference) ** 2, axis=1))) * 1e3
+        ),
+    }
+
+
+def run_transfer(
+    registry: RobotRegistry, robot_name: str = "baxter", repeats: int = 5
+) -> dict[str, Any]:
+    robot = registry.robot(robot_name)
+    robot.executor.disconnect()
+    state = robot.connect()
+    t, x = demonstration()
+    dmp = PositionDMP.fit(t, x)
+    start = state.tool_in_world
+    rollout = dmp.rollout(
+        start.translation, start.translation + np.array([0.05, 0.15, -0.1]), dt=float(t[1] - t[0])
+    )
+    positions = rollout.positions[1:1001]
+    turn = np.linspace(0.0, 0.5, len(positions))
+    rotations = np.array([start.rotation @ pin.exp3(np.array([0.0, 0.0, a])) for a in turn])
+    gc.disable()
+    try:
+        elapsed = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            result = follow_path(robot, positions, rotations, state.joints)
+            elapsed.append(time.perf_counter() - t0)
+    finally:
+        gc.enable()
+    joints = result.joints if result.joints is not None else np.zeros((0, robot.dof))
+    violations = sum(bool(robot.model.limit_violations(q)) for q in joints)
+    trajectory, factor = retime(rollout.times[: len(joints)], joints, robot.model.limits)
+    return {
+        "robot": robot_name,
+        "waypoints": len(positions),
+        "solved": len(joints),
+        "median_ms": float(np.median(elapsed) * 1e3),
+        "limit_violations": violations,
+        "max_joint_step_rad": float(np.abs(np.diff(joints, axis=0)).max())
+        if len(joints) > 1
+        else 0.0,
+        "slow_down_factor": factor,
+        "duration_s": trajectory.duration,
+    }
+
+
+def report(kind: str, registry: RobotRegistry) -> dict[str, Any]:
+    if kind == "dmp":
+        return {
+            "benchmark": "dmp",
+            "machine": machine(),
+            "results": [run_dmp("hoffmann"), run_dmp("ijspeert")],
+        }
+    return {"benchmark": "transfer", "machine": machine(), "results": [run_transfer(registry)]}

@@ -1,0 +1,118 @@
+"""DMP formulation properties (Hoffmann/Pastor default, Ijspeert option, SO(3) orientation)."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.benchmarks.dmp import demonstration
+from robobasis.core.dmp import DMPParameters, OrientationDMP, PositionDMP
+
+T, X = demonstration()
+DT = float(T[1] - T[0])
+
+
+@pytest.fixture(scope="module", params=["hoffmann", "ijspeert"])
+def dmp(request: pytest.FixtureRequest) -> PositionDMP:
+    return PositionDMP.fit(T, X, DMPParameters(formulation=request.param))
+
+
+def test_reproduces_the_demonstration(dmp: PositionDMP) -> None:
+    """Rolled out to the demonstration's own goal, RMS error <= 0.2 mm (one fit, all dims)."""
+    assert dmp.weights.shape == (50, 3)
+    r = dmp.rollout(dt=DT)
+    rms = np.sqrt(np.mean(np.sum((r.positions[: len(T)] - X) ** 2, axis=1)))
+    assert rms < 2e-4
+
+
+def test_new_goals_converge_with_bounded_acceleration() -> None:
+    """27 goals +-20 % of the reach length: <= 0.5 mm at convergence, peak acceleration
+    <= 2x the demonstration's (default formulation)."""
+    dmp = PositionDMP.fit(T, X)
+    demo_acc = np.abs(np.gradient(np.gradient(X, T, axis=0), T, axis=0)).max()
+    reach = np.linalg.norm(X[-1] - X[0])
+    for offset in itertools.product((-0.2, 0.0, 0.2), repeat=3):
+        goal = X[-1] + np.array(offset) * reach
+        r = dmp.rollout(goal=goal, dt=DT)
+        assert r.converged and np.linalg.norm(r.positions[-1] - goal) < 5e-4
+        assert np.abs(r.accelerations).max() <= 2 * demo_acc
+
+
+def test_runs_until_converged_not_just_the_duration() -> None:
+    """A rollout continues past the demonstration's duration until the goal threshold."""
+    dmp = PositionDMP.fit(T, X)
+    r = dmp.rollout(goal=X[-1] + 0.1, dt=DT, goal_threshold=1e-7)
+    assert r.converged and r.times[-1] > T[-1]
+    assert np.linalg.norm(r.positions[-1] - (X[-1] + 0.1)) < 1e-7
+
+
+def test_goal_equal_to_start_keeps_the_shape(dmp: PositionDMP) -> None:
+    """g == x0 in the bump dimension: no NaN, and the 10 cm bump stays 10 cm +- 2 mm."""
+    goal = np.array([X[-1, 0], X[0, 1], X[-1, 2]])
+    r = dmp.rollout(goal=goal, dt=DT)
+    assert not np.isnan(r.positions).any()
+    assert abs(r.positions[:, 1].max() - 0.1) < 2e-3
+
+
+def _bump_after_flip(formulation: str) -> float:
+    """The 5 cm bump reproduced when g - x0 is reversed: the difference between DMPs fitted
+    to the demonstration with and without the bump, rolled out to the mirrored goal."""
+    s = T / 2
+    mj = 10 * s**3 - 15 * s**4 + 6 * s**5
+    with_bump = np.column_stack([0.2 * mj + 0.05 * np.sin(np.pi * mj)])
+    without = np.column_stack([0.2 * mj])
+    params = DMPParameters(formulation=formulation)  # type: ignore[arg-type]
+    a = PositionDMP.fit(T, with_bump, params).rollout(goal=[-0.2], dt=DT)
+    b = PositionDMP.fit(T, without, params).rollout(goal=[-0.2], dt=DT)
+    n = min(len(a.times), len(b.times))
+    difference = a.positions[:n, 0] - b.positions[:n, 0]
+    return float(difference[np.argmax(np.abs(difference))])
+
+
+def test_sign_flip_does_not_mirror_the_shape() -> None:
+    """Reversing g - x0 keeps the demonstration's 5 cm bump pointing the same way (+-2 mm)."""
+    assert abs(_bump_after_flip("hoffmann") - 0.05) < 2e-3
+
+
+def test_ijspeert_form_mirrors_with_the_sign_flip() -> None:
+    """The thesis's (g - x0)-scaled form mirrors the bump: the reason it is not the default."""
+    assert abs(_bump_after_flip("ijspeert") + 0.05) < 2e-3
+
+
+def test_temporal_scaling(dmp: PositionDMP) -> None:
+    """tau = 2: RMS <= 0.5 mm against the demonstration stretched to twice its duration."""
+    r = dmp.rollout(tau=2.0, dt=DT)
+    n = 2 * len(T) - 1
+    t = np.arange(n) * DT
+    reference = np.column_stack([np.interp(t / 2, T, X[:, k]) for k in range(3)])
+    assert np.sqrt(np.mean(np.sum((r.positions[:n] - reference) ** 2, axis=1))) < 5e-4
+
+
+def test_invalid_parameters_are_rejected() -> None:
+    """Too few kernels, non-positive stiffness, unknown formulation: ValueError naming it."""
+    with pytest.raises(ValueError, match="n_kernels"):
+        DMPParameters(n_kernels=1)
+    with pytest.raises(ValueError, match="stiffness"):
+        DMPParameters(stiffness=-1.0)
+    with pytest.raises(ValueError, match="formulation"):
+        DMPParameters(formulation="mine")  # type: ignore[arg-type]
+
+
+def test_orientation_dmp_reproduces_and_generalises() -> None:
+    """On SO(3): the demonstration within 1e-3 rad, a new goal rotation within 1e-4 rad."""
+    s = T / 2
+    mj = 10 * s**3 - 15 * s**4 + 6 * s**5
+    R0 = pin.exp3(np.array([0.1, 0.2, 0.3]))
+    Rs = np.array(
+        [pin.exp3(np.array([0.6 * m, -0.4 * np.sin(np.pi * m), 0.3 * m])) @ R0 for m in mj]
+    )
+    dmp = OrientationDMP.fit(T, Rs)
+    r = dmp.rollout(dt=DT)
+    errors = [np.linalg.norm(pin.log3(r.rotations[k] @ Rs[k].T)) for k in range(len(T))]
+    assert max(errors) < 1e-3
+    goal = pin.exp3(np.array([0.0, 0.5, 0.0])) @ Rs[-1]
+    r = dmp.rollout(goal=goal, dt=DT)
+    assert r.converged and np.linalg.norm(pin.log3(r.rotations[-1] @ goal.T)) < 1e-4
+    assert all(abs(np.linalg.det(R) - 1) < 1e-9 for R in r.rotations[::50])
