@@ -1,10 +1,10 @@
 """Planning and executing tool motions: the part reach, align and home share.
 
-A Cartesian path is sampled every 5 mm and 0.02 rad along the straight line (orientation
-interpolated on SO(3)); each sample is solved by IK warm-started from the previous one, with
-the null space of a redundant arm pulled toward it, so that the joint path is continuous. A
-joint step larger than MAX_JOINT_STEP means the IK switched branch (the line crosses a
-singularity or a limit): the path is refused before anything moves.
+A Cartesian path is a straight line sampled every 5 mm and 0.02 rad (orientation interpolated
+on SO(3)), or a learned skill's rollout from the current pose to the target. Either is
+followed by IK warm-started from sample to sample (robobasis.core.transfer), so that the joint
+path is continuous; a joint step larger than MAX_JOINT_STEP means the IK switched branch (the
+path crosses a singularity or a limit) and the motion is refused before anything moves.
 """
 
 from __future__ import annotations
@@ -14,12 +14,16 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core.errors import ConfigError, UnknownNameError
 from robobasis.core.frames import FloatArray, pose_errors, pose_model
 from robobasis.core.robot import Robot
+from robobasis.core.skills import Skill, SkillLibrary
 from robobasis.core.state import RobotState
 from robobasis.core.trajectory import time_parameterize
+from robobasis.core.transfer import follow_path, retime
 from robobasis.schemas.motion import MotionInput
 from robobasis.schemas.outcome import TrajectoryRecord
+from robobasis.schemas.world import World
 
 CARTESIAN_STEP = 0.005
 """Distance between Cartesian path samples (m)."""
@@ -60,46 +64,70 @@ def plan_cartesian(
     """Straight tool line from the current pose to target_world, solved sample by sample."""
     goal = solve_target(robot, target_world, start.joints, free_orientation)
     if not goal.success:
-        return Plan(
-            None,
-            "unreachable",
-            f"{robot.name} cannot reach {_where(target_world.translation)} "
-            f"(world) within its joint limits: {goal.reason}",
-        )
+        return _unreachable(robot, target_world, goal.reason)
     p0, p1 = start.tool_in_world.translation, target_world.translation
     R0 = start.tool_in_world.rotation
-    R1 = R0 if free_orientation else target_world.rotation
-    w = pin.log3(R0.T @ R1)
+    w = np.zeros(3) if free_orientation else pin.log3(R0.T @ target_world.rotation)
     n = max(
         1,
         math.ceil(np.linalg.norm(p1 - p0) / CARTESIAN_STEP),
         math.ceil(np.linalg.norm(w) / ANGLE_STEP),
     )
-    q = start.joints
-    path = [q]
-    for k in range(1, n + 1):
-        s = k / n
-        sample = pin.SE3(R0 @ pin.exp3(s * w), p0 + s * (p1 - p0))
-        result = solve_target(robot, sample, q, free_orientation)
-        if not result.success:
-            return Plan(
-                None,
-                "path_unreachable",
-                f"waypoint {k}/{n} at {_where(sample.translation)} "
-                f"(world) of the straight path: {result.reason}; try path: joint",
-            )
-        jump = float(np.max(np.abs(result.joints - q)))
-        if jump > MAX_JOINT_STEP:
-            return Plan(
-                None,
-                "path_unreachable",
-                f"waypoint {k}/{n} at {_where(sample.translation)} "
-                f"(world) needs a joint jump of {jump:.3f} rad (the line crosses a singularity "
-                "or a joint limit); try path: joint",
-            )
-        q = result.joints
-        path.append(q)
-    return Plan(np.array(path), "", "")
+    s = np.linspace(0.0, 1.0, n + 1)[1:]
+    positions = p0 + s[:, None] * (p1 - p0)
+    rotations = None if free_orientation else np.array([R0 @ pin.exp3(si * w) for si in s])
+    return _follow(robot, start, positions, rotations, "straight path")
+
+
+def plan_skill(
+    robot: Robot,
+    start: RobotState,
+    target_world: pin.SE3,
+    free_orientation: bool,
+    skill: Skill,
+    tau: float,
+) -> tuple[Plan, FloatArray | None]:
+    """The skill rolled out from the current pose to the target, and the rollout's times."""
+    goal = solve_target(robot, target_world, start.joints, free_orientation)
+    if not goal.success:
+        return _unreachable(robot, target_world, goal.reason), None
+    rollout = skill.rollout(
+        start.tool_in_world,
+        target_world.translation,
+        None if free_orientation else target_world.rotation,
+        tau=tau,
+    )
+    positions, rotations = rollout.positions.copy(), rollout.rotations.copy()
+    # The rollout ends within its goal threshold (1e-5 m); its last point is the goal itself.
+    positions[-1] = target_world.translation
+    if not free_orientation:
+        rotations[-1] = target_world.rotation
+    plan = _follow(
+        robot,
+        start,
+        positions[1:],
+        None if free_orientation else rotations[1:],
+        f"skill {skill.name}",
+    )
+    return plan, rollout.times
+
+
+def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:
+    return Plan(
+        None,
+        "unreachable",
+        f"{robot.name} cannot reach {_where(target_world.translation)} "
+        f"(world) within its joint limits: {reason}",
+    )
+
+
+def _follow(
+    robot: Robot, start: RobotState, positions: FloatArray, rotations: FloatArray | None, what: str
+) -> Plan:
+    transfer = follow_path(robot, positions, rotations, start.joints, max_joint_step=MAX_JOINT_STEP)
+    if transfer.joints is None:
+        return Plan(None, "path_unreachable", f"{what}: {transfer.message}")
+    return Plan(np.vstack([start.joints, transfer.joints]), "", "")
 
 
 def plan_joint(robot: Robot, start: RobotState, goal: FloatArray) -> Plan:
@@ -110,10 +138,14 @@ def plan_joint(robot: Robot, start: RobotState, goal: FloatArray) -> Plan:
 
 
 def execute(
-    robot: Robot, path: FloatArray, inputs: MotionInput
+    robot: Robot, path: FloatArray, inputs: MotionInput, times: FloatArray | None = None
 ) -> tuple[RobotState, float, TrajectoryRecord | None]:
-    """Time the path, run it, and return the state reached, the duration and the record."""
-    trajectory = time_parameterize(path, robot.model.limits, speed_scale=inputs.speed_scale)
+    """Time the path (or keep its own times, slowed only where the limits need it), run it,
+    and return the state reached, the duration and the record."""
+    if times is None:
+        trajectory = time_parameterize(path, robot.model.limits, speed_scale=inputs.speed_scale)
+    else:
+        trajectory, _ = retime(times, path, robot.model.limits, speed_scale=inputs.speed_scale)
     report = robot.executor.execute(trajectory)
     record = None
     if inputs.record_trajectory:
@@ -146,6 +178,37 @@ def measured(
         "orientation_error": None if free_orientation else orientation_error,
     }
     return fields
+
+
+def plan_motion(
+    robot: Robot,
+    world: World,
+    start: RobotState,
+    target_world: pin.SE3,
+    free_orientation: bool,
+    inputs: MotionInput,
+    path: str = "cartesian",
+) -> tuple[Plan, FloatArray | None]:
+    """The joint path to the target: along the input's skill, in joint space, or straight;
+    with the path's own times for a skill."""
+    if inputs.skill is not None:
+        try:
+            skill = SkillLibrary(world.skill_library).load(inputs.skill)
+        except UnknownNameError as exc:
+            return Plan(None, "unknown_skill", str(exc)), None
+        except ConfigError as exc:
+            return Plan(None, "invalid_skill", str(exc)), None
+        return plan_skill(robot, start, target_world, free_orientation, skill, inputs.skill_tau)
+    if path == "joint":
+        goal = solve_target(robot, target_world, start.joints, free_orientation)
+        if not goal.success:
+            return _unreachable(robot, target_world, goal.reason), None
+        return plan_joint(robot, start, goal.joints), None
+    return plan_cartesian(robot, start, target_world, free_orientation), None
+
+
+REFUSALS = ("unknown_skill", "invalid_skill")
+"""Plan reasons that mean the input is at fault (refused) rather than the robot (failed)."""
 
 
 def stayed(state: RobotState) -> dict[str, Any]:

@@ -9,6 +9,7 @@ from robobasis.core.behavior import Behavior
 from robobasis.core.frames import FloatArray, se3_of
 from robobasis.core.robot import Robot
 from robobasis.schemas.align import AlignInput, AlignOutcome
+from robobasis.schemas.outcome import Status
 from robobasis.schemas.world import World
 
 from . import _motion
@@ -54,17 +55,18 @@ class Align(Behavior[AlignInput, AlignOutcome]):
             aligned_rotation(approach, start.tool_in_world.rotation),
             grasp - inputs.standoff * approach,
         )
-        plan = _motion.plan_cartesian(robot, start, target, free_orientation=False)
+        plan, times = _motion.plan_motion(robot, world, start, target, False, inputs)
         if plan.path is None:
+            status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"
             return self.outcome(
                 robot,
-                "failed",
+                status,
                 plan.reason,
                 plan.message,
                 object_id=inputs.object_id,
                 **_motion.stayed(start),
             )
-        state, duration, record = _motion.execute(robot, plan.path, inputs)
+        state, duration, record = _motion.execute(robot, plan.path, inputs, times)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, False),

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pinocchio as pin
 from robobasis.core.behavior import Behavior
 from robobasis.core.frames import quaternion_xyzw_to_matrix
 from robobasis.core.robot import Robot
+from robobasis.schemas.outcome import Status
 from robobasis.schemas.reach import ReachInput, ReachOutcome
 from robobasis.schemas.world import World
 
@@ -13,7 +15,8 @@ from . import _motion
 
 
 class Reach(Behavior[ReachInput, ReachOutcome]):
-    """Straight Cartesian line to the target by default; joint-space on request."""
+    """Straight Cartesian line to the target by default; joint space, or a learned skill,
+    on request."""
 
     name = "reach"
     input_model = ReachInput
@@ -26,23 +29,12 @@ class Reach(Behavior[ReachInput, ReachOutcome]):
             rotation = start.tool_in_world.rotation
         else:
             rotation = quaternion_xyzw_to_matrix(inputs.orientation)
-        target = pin.SE3(rotation, pin.utils.np.asarray(inputs.target_position, dtype=float))
-        if inputs.path == "joint":
-            goal = _motion.solve_target(robot, target, start.joints, free)
-            plan = (
-                _motion.plan_joint(robot, start, goal.joints)
-                if goal.success
-                else _motion.Plan(
-                    None,
-                    "unreachable",
-                    f"{robot.name} cannot reach the target within its joint limits: {goal.reason}",
-                )
-            )
-        else:
-            plan = _motion.plan_cartesian(robot, start, target, free)
+        target = pin.SE3(rotation, np.asarray(inputs.target_position, dtype=float))
+        plan, times = _motion.plan_motion(robot, world, start, target, free, inputs, inputs.path)
         if plan.path is None:
-            return self.outcome(robot, "failed", plan.reason, plan.message, **_motion.stayed(start))
-        state, duration, record = _motion.execute(robot, plan.path, inputs)
+            status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"
+            return self.outcome(robot, status, plan.reason, plan.message, **_motion.stayed(start))
+        state, duration, record = _motion.execute(robot, plan.path, inputs, times)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, free),

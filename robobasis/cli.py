@@ -165,15 +165,75 @@ def cmd_ik(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    from robobasis.benchmarks import dmp as dmp_bench
     from robobasis.benchmarks import ik as ik_bench
 
     registry = _registry(args)
+    if args.suite in ("dmp", "transfer"):
+        data = dmp_bench.report(args.suite, registry)
+        if args.json:
+            _print_json(data)
+        else:
+            for row in data["results"]:
+                print(
+                    ", ".join(
+                        f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                        for k, v in row.items()
+                    )
+                )
+        return 0
     names = args.robots or registry.names
     report = ik_bench.run(registry, names, samples=args.samples, rounds=args.rounds, seed=args.seed)
     if args.json:
         _print_json(report)
     else:
         print(ik_bench.format_table(report))
+    return 0
+
+
+# teach ----------------------------------------------------------------------------------------
+
+
+def cmd_teach(args: argparse.Namespace) -> int:
+    from robobasis.core.dmp import DMPParameters
+    from robobasis.core.skills import SkillLibrary
+    from robobasis.core.teach import densify_waypoints, read_joint_file, resample, teach
+
+    teacher = _robot(args)
+    times, joints = read_joint_file(args.joints, teacher.dof, degrees=args.deg)
+    if args.waypoints:
+        times, joints = densify_waypoints(teacher, joints, args.rate)
+    elif times is None:
+        if args.duration is None:
+            raise CommandError(
+                f"{args.joints} has no time column: pass --duration S or --waypoints"
+            )
+        times = np.linspace(0.0, args.duration, len(joints))
+    times, joints = resample(times, joints, args.rate)
+    try:
+        params = DMPParameters(formulation=args.formulation, n_kernels=args.kernels)
+    except ValueError as exc:
+        raise CommandError(str(exc)) from exc
+    skill, rms = teach(
+        teacher, times, joints, args.name, parameters=params, source=str(args.joints)
+    )
+    path = SkillLibrary(args.library).save(skill)
+    result = {
+        "skill": skill.name,
+        "file": str(path),
+        "teacher": teacher.name,
+        "samples": len(times),
+        "duration": float(times[-1]),
+        "reproduction_rms_m": rms,
+    }
+    if args.json:
+        _print_json(result)
+    else:
+        print(
+            f"taught {skill.name} from {teacher.name}: {len(times)} samples over "
+            f"{times[-1]:.2f} s, "
+            f"reproduction RMS {rms * 1e3:.4f} mm -> {path}"
+        )
     return 0
 
 
@@ -201,6 +261,43 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+# experiments ----------------------------------------------------------------------------------
+
+
+def cmd_experiments(args: argparse.Namespace) -> int:
+    from robobasis import experiments
+
+    registry = _registry(args)
+    tables = experiments.run_all(registry, args.library)
+    if args.json:
+        _print_json(
+            [
+                {
+                    "title": t.title,
+                    "student": t.student,
+                    "rows": [
+                        {
+                            "label": r.label,
+                            "goal": r.goal.tolist(),
+                            "reached": None if r.reached is None else r.reached.tolist(),
+                            "error_mm": r.error_mm,
+                            "orientation_error_rad": r.orientation_error_rad,
+                            "status": r.status,
+                            "reason": r.reason,
+                        }
+                        for r in t.rows
+                    ],
+                }
+                for t in tables
+            ]
+        )
+    else:
+        for table in tables:
+            print(experiments.format_table(table) + "\n")
+    failed = any(r.status != "succeeded" for t in tables for r in t.rows)
+    return 1 if failed else 0
+
+
 # demo -----------------------------------------------------------------------------------------
 
 
@@ -222,6 +319,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
             f"rotation error {result.rotation_error:.1e} rad"
         )
         failed |= not result.success
+    print("\nThe thesis's experiments (kinematic executor):\n")
+    failed |= bool(
+        cmd_experiments(argparse.Namespace(plugins=args.plugins, library=args.library, json=False))
+    )
     return 1 if failed else 0
 
 
@@ -258,7 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("bench", help="performance benchmarks (JSON with --json)")
-    p.add_argument("suite", choices=["ik"])
+    p.add_argument("suite", choices=["ik", "dmp", "transfer"])
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=int, default=300)
     p.add_argument("--rounds", type=int, default=3)
@@ -266,12 +367,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)
 
+    p = sub.add_parser("teach", help="learn a skill from a teacher's joint trajectory")
+    p.add_argument("robot", metavar="TEACHER")
+    p.add_argument("--joints", type=Path, required=True, help="CSV or NPY: [time,] q1..qn per row")
+    p.add_argument("--name", required=True, help="skill name (file NAME.skill.json)")
+    p.add_argument("--library", type=Path, default=Path("skills"), help="motion library folder")
+    p.add_argument("--waypoints", action="store_true", help="rows are sparse pendant waypoints")
+    p.add_argument("--deg", action="store_true", help="joint values in degrees")
+    p.add_argument("--duration", type=float, help="seconds, for a file without a time column")
+    p.add_argument("--rate", type=float, default=500.0, help="samples per second to learn from")
+    p.add_argument("--kernels", type=int, default=50)
+    p.add_argument("--formulation", choices=["hoffmann", "ijspeert"], default="hoffmann")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_teach)
+
     p = sub.add_parser("schema", help="write the JSON Schema files (schemas/json/)")
     p.add_argument("--out", type=Path, default=None, help="folder (default: schemas/json/)")
     p.add_argument("--check", action="store_true", help="fail if the files are out of date")
     p.set_defaults(func=cmd_schema)
 
-    p = sub.add_parser("demo", help="the main job: robots, FK and IK on each")
+    p = sub.add_parser("experiments", help="the thesis's experiments (sections 5.1, 5.2)")
+    p.add_argument("--library", type=Path, default=Path("skills"), help="where taught skills go")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_experiments)
+
+    p = sub.add_parser("demo", help="the main job: robots, FK and IK, the thesis's experiments")
+    p.add_argument(
+        "--library", type=Path, default=Path("runs/skills"), help="where taught skills go"
+    )
     p.set_defaults(func=cmd_demo)
     return parser
 

@@ -20,3 +20,8 @@ class MotionInput(BaseModel):
     """Fraction of the joint velocity and acceleration limits to use."""
     record_trajectory: bool = False
     """Include the executed joint trajectory in the outcome."""
+    skill: str | None = None
+    """Follow a learned skill (a name in the world's skill library, or a skill file path)
+    instead of a straight line."""
+    skill_tau: float = Field(1.0, gt=0, le=100)
+    """Temporal scaling of the skill: 2 takes twice the demonstration's time."""

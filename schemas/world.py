@@ -31,3 +31,5 @@ class World(BaseModel):
     objects: dict[str, WorldObject] = {}
     camera_pose: Pose | None = None
     """The camera frame in the world frame, from calibration; None when not calibrated."""
+    skill_library: str = "skills"
+    """Folder of skill files (NAME.skill.json) that `skill: NAME` refers to."""

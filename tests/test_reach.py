@@ -92,3 +92,45 @@ def test_non_unit_quaternion_is_refused(connected: Any) -> None:
         connected("ur5"), None, {"target_position": [0.3, 0, 0.2], "orientation": [0, 0, 0, 2]}
     )
     assert out.status == "refused" and "unit quaternion" in out.message
+
+
+def test_reach_with_a_learned_skill(connected: Any, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """skill: NAME follows the skill's rollout from the current pose to the target."""
+    from robobasis.benchmarks.dmp import demonstration
+    from robobasis.core.skills import Skill, SkillLibrary
+    from robobasis.schemas.world import World
+
+    t, x = demonstration()
+    SkillLibrary(tmp_path).save(Skill.fit("wave", t, x, None, teacher="hp3jc"))
+    robot = connected("ur5")
+    world = World(skill_library=str(tmp_path))
+    out = Reach().run(
+        robot,
+        world,
+        {
+            "target_position": [0.35, 0.05, 0.2],
+            "orientation": DOWN,
+            "skill": "wave",
+            "record_trajectory": True,
+        },
+    )
+    assert out.status == "succeeded", out.message
+    assert out.position_error < 1e-4 and out.orientation_error < 1e-3
+    assert out.duration >= 2.0  # the skill's own timing (2 s), slowed only if needed
+
+
+def test_unknown_skill_is_refused_with_the_library(connected: Any, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A skill name not in the library is refused, nothing moves."""
+    from robobasis.schemas.world import World
+
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    out = Reach().run(
+        robot,
+        World(skill_library=str(tmp_path)),
+        {"target_position": [0.3, 0, 0.2], "skill": "nope"},
+    )
+    assert (
+        out.status == "refused" and out.reason == "unknown_skill" and "unknown skill" in out.message
+    )
+    assert np.array_equal(robot.state().joints, before)
