@@ -15,6 +15,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 from robobasis.core.errors import ConfigError, UnknownNameError
+from robobasis.core.executor import ExecutionReport
 from robobasis.core.frames import FloatArray, pose_errors, pose_model
 from robobasis.core.robot import Robot
 from robobasis.core.skills import Skill, SkillLibrary
@@ -139,7 +140,7 @@ def plan_joint(robot: Robot, start: RobotState, goal: FloatArray) -> Plan:
 
 def execute(
     robot: Robot, path: FloatArray, inputs: MotionInput, times: FloatArray | None = None
-) -> tuple[RobotState, float, TrajectoryRecord | None]:
+) -> tuple[RobotState, ExecutionReport, TrajectoryRecord | None]:
     """Time the path (or keep its own times, slowed only where the limits need it), run it,
     and return the state reached, the duration and the record."""
     if times is None:
@@ -154,7 +155,7 @@ def execute(
             times=trajectory.times.tolist(),
             positions=trajectory.positions.tolist(),
         )
-    return robot.state(), report.duration, record
+    return robot.state(), report, record
 
 
 def measured(
@@ -216,6 +217,14 @@ def stayed(state: RobotState) -> dict[str, Any]:
     return {"final_pose": pose_model(state.tool_in_world), "final_joints": state.joints.tolist()}
 
 
-def moved(state: RobotState, duration: float, record: TrajectoryRecord | None) -> dict[str, Any]:
-    """Outcome fields for where a motion ended."""
-    return {**stayed(state), "duration": duration, "trajectory": record}
+def moved(
+    state: RobotState, report: ExecutionReport, record: TrajectoryRecord | None
+) -> dict[str, Any]:
+    """Outcome fields for where a motion ended and how it went."""
+    return {
+        **stayed(state),
+        "duration": report.duration,
+        "trajectory": record,
+        "max_tracking_error": report.max_tracking_error,
+        "max_tool_tracking_error": report.max_tool_tracking_error,
+    }

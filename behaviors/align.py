@@ -66,10 +66,10 @@ class Align(Behavior[AlignInput, AlignOutcome]):
                 object_id=inputs.object_id,
                 **_motion.stayed(start),
             )
-        state, duration, record = _motion.execute(robot, plan.path, inputs, times)
+        state, report, record = _motion.execute(robot, plan.path, inputs, times)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, False),
             object_id=inputs.object_id,
-            **_motion.moved(state, duration, record),
+            **_motion.moved(state, report, record),
         )

@@ -33,11 +33,11 @@ class Home(Behavior[HomeInput, HomeOutcome]):
             )
         plan = _motion.plan_joint(robot, start, goal)
         assert plan.path is not None  # a joint-space line always exists
-        state, duration, record = _motion.execute(robot, plan.path, inputs)
+        state, report, record = _motion.execute(robot, plan.path, inputs)
         target = robot.fk_world(goal)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, False),
             configuration=inputs.configuration,
-            **_motion.moved(state, duration, record),
+            **_motion.moved(state, report, record),
         )

@@ -34,9 +34,9 @@ class Reach(Behavior[ReachInput, ReachOutcome]):
         if plan.path is None:
             status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"
             return self.outcome(robot, status, plan.reason, plan.message, **_motion.stayed(start))
-        state, duration, record = _motion.execute(robot, plan.path, inputs, times)
+        state, report, record = _motion.execute(robot, plan.path, inputs, times)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, free),
-            **_motion.moved(state, duration, record),
+            **_motion.moved(state, report, record),
         )

@@ -198,7 +198,13 @@ def dh_to_urdf(table: DHTable, robot_name: str) -> str:
             )
         )
         parent = child
-    links.append(yourdfpy.Link(name=table.tool_frame))
+    # A frame-only link still needs an inertial: pybullet would give it 1 kg and 1 kg m^2.
+    links.append(
+        yourdfpy.Link(
+            name=table.tool_frame,
+            inertial=yourdfpy.Inertial(origin=np.eye(4), mass=1e-3, inertia=np.eye(3) * 1e-9),
+        )
+    )
     joints.append(
         yourdfpy.Joint(
             name=f"{table.tool_frame}_fixed_joint",

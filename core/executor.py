@@ -46,9 +46,15 @@ class ExecutionReport(NamedTuple):
     final_positions: FloatArray
     """Joints at the end (rad)."""
     duration: float
-    """Seconds the motion took on the executor's clock."""
+    """Seconds the motion took on the executor's clock (settling included)."""
     max_tracking_error: float
     """Largest joint deviation from the commanded trajectory (rad); 0 for an ideal executor."""
+    rms_tracking_error: float = 0.0
+    """RMS over time of the largest joint deviation (rad)."""
+    max_tool_tracking_error: float = 0.0
+    """Largest distance of the tool from its commanded position during the motion (m)."""
+    final_tool_error: float = 0.0
+    """Distance of the tool from the trajectory's last commanded position at the end (m)."""
 
 
 class Executor(ABC):

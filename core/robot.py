@@ -54,6 +54,10 @@ class Robot:
             raise UnknownNameError("executor", config.executor, factories)
         self.executor: Executor = factories[config.executor](self.model)
         """Runs this robot's trajectories; connect it with `connect`."""
+        if hasattr(self.executor, "world_T_base"):  # a simulator places the robot in its world
+            self.executor.world_T_base = se3(
+                config.base_pose.position, config.base_pose.quaternion_xyzw
+            )
         self.world_T_base: pin.SE3 = se3(
             config.base_pose.position, config.base_pose.quaternion_xyzw
         )

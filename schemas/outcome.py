@@ -55,3 +55,7 @@ class MotionOutcome(BehaviorOutcome):
     """Joints after the motion (rad)."""
     trajectory: TrajectoryRecord | None = None
     """The executed trajectory, when the input asked for it."""
+    max_tracking_error: FiniteFloat | None = Field(None, ge=0)
+    """Largest joint deviation from the commanded trajectory during the motion (rad)."""
+    max_tool_tracking_error: FiniteFloat | None = Field(None, ge=0)
+    """Largest tool deviation from its commanded position during the motion (m)."""

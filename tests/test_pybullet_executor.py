@@ -1,0 +1,114 @@
+"""The pybullet executor: same model as Pinocchio, tracking within the limits, settling."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.behaviors.reach import Reach
+from robobasis.core.errors import ExecutorError
+from robobasis.core.executor import TrajectoryRefused
+from robobasis.core.pybullet_executor import PybulletExecutor
+from robobasis.core.pybullet_world import PybulletWorld
+from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.trajectory import time_parameterize
+
+
+@pytest.fixture(scope="module")
+def simulated(registry: RobotRegistry) -> Any:
+    """Factory: the named robot with the pybullet executor, connected at home."""
+    made: list[Robot] = []
+
+    def make(name: str) -> Robot:
+        base = registry.robot(name)
+        robot = Robot(
+            name,
+            base.adapter,
+            base.config.model_copy(update={"executor": "pybullet"}),
+            registry.plugins.executors,
+        )
+        robot.connect()
+        made.append(robot)
+        return robot
+
+    yield make
+    for robot in made:
+        robot.executor.disconnect()
+
+
+@pytest.mark.parametrize("name", ["hp3jc", "ur5", "baxter"])
+def test_simulator_link_frames_match_pinocchio(simulated: Any, name: str) -> None:
+    """The simulated tool frame (link frame, world pose) equals Pinocchio's FK (1e-6 m)."""
+    robot = simulated(name)
+    world = robot.executor.world
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = robot.model.random_configuration(rng)
+        world.set_joints(q)
+        expected = robot.fk_world(q)
+        pose = world.tool_pose()
+        assert np.linalg.norm(pose.translation - expected.translation) < 1e-6
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ expected.rotation)) < 1e-6
+    world.set_joints(robot.home)
+
+
+@pytest.mark.parametrize("name", ["hp3jc", "ur5", "baxter"])
+def test_reach_ends_within_half_a_millimetre_after_settling(simulated: Any, name: str) -> None:
+    """A reach in physics ends within 0.5 mm of the target; tracking errors are reported."""
+    robot = simulated(name)
+    out = Reach().run(
+        robot, None, {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
+    )
+    assert out.status == "succeeded", out.message
+    assert out.position_error < 5e-4
+    assert out.max_tracking_error is not None and out.max_tracking_error < 0.05
+    assert out.max_tool_tracking_error is not None
+
+
+def test_efforts_are_the_urdf_limits(simulated: Any) -> None:
+    """Commands use the URDF effort limits, not pybullet's 1e5 N m default: a motion far too
+    fast for them lags, and the report shows it."""
+    robot = simulated("ur5")
+    executor = robot.executor
+    start = robot.state().joints
+    goal = start + np.array([0.5, 0, 0, 0, 0, 0])
+    trajectory = time_parameterize(np.linspace(start, goal, 50), robot.model.limits)
+    report = executor.execute(trajectory)
+    assert report.final_tool_error < 5e-4 and report.max_tracking_error < 0.05
+    assert report.duration >= trajectory.duration
+
+
+def test_refusal_moves_nothing_in_the_simulator(simulated: Any) -> None:
+    """A trajectory beyond the limits is refused and the simulated joints stay put."""
+    robot = simulated("hp3jc")
+    before = robot.state().joints.copy()
+    positions = np.linspace(before, before + np.array([0, 3.0, 0, 0, 0, 0]), 10)
+    from robobasis.core.trajectory import JointTrajectory
+
+    with pytest.raises(TrajectoryRefused):
+        robot.executor.execute(
+            JointTrajectory(np.linspace(0, 20, 10), positions, np.zeros_like(positions))
+        )
+    assert np.allclose(robot.state().joints, before, atol=1e-9)
+
+
+def test_wrong_model_is_caught_at_connect(registry: RobotRegistry) -> None:
+    """If pybullet ran another model than Pinocchio, connect says so (here: a moved base)."""
+    model = registry.robot("ur5").model
+    world = PybulletWorld(model, pin.SE3.Identity())
+    try:
+        world.world_T_base = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.01]))  # Pinocchio's view
+        with pytest.raises(ExecutorError, match=r"disagree on ur5.s tool position by 10\.000 mm"):
+            world.check_kinematics([np.zeros(6)])
+    finally:
+        world.close()
+
+
+def test_executor_is_selectable_by_name(registry: RobotRegistry) -> None:
+    """'pybullet' is a registered executor name; unconnected it refuses to run."""
+    assert "pybullet" in registry.plugins.executors
+    executor = PybulletExecutor(registry.robot("ur5").model)
+    with pytest.raises(ExecutorError, match="not connected"):
+        executor.state()
