@@ -7,9 +7,11 @@ from pathlib import Path
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
 from robobasis.core.behavior import Behavior
+from robobasis.core.camera import RGBDFrame
 from robobasis.core.color import NAMED_HUES, detect
 from robobasis.core.frames import se3_of
 from robobasis.core.robot import Robot
+from robobasis.core.vision import detect_in_frame
 from robobasis.schemas.find_colored_object import (
     Blob,
     FindColoredObjectInput,
@@ -50,6 +52,12 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
         self, robot: Robot, world: World, inputs: FindColoredObjectInput
     ) -> FindColoredObjectOutcome:
         object_id = inputs.object_id or inputs.color or "object"
+        if inputs.hsv is not None:
+            hue, saturation, value = inputs.hsv.hue, inputs.hsv.saturation, inputs.hsv.value
+        else:
+            hue, saturation, value = NAMED_HUES[str(inputs.color)], (0.4, 1.0), (0.2, 1.0)
+        if inputs.frame_file is not None:
+            return self._in_frame(robot, world, inputs, object_id, (hue, saturation, value))
         if inputs.cloud is not None:
             cloud = inputs.cloud
         else:
@@ -59,10 +67,6 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
                 return self.outcome(
                     robot, "refused", "invalid_input", str(exc), object_id=object_id
                 )
-        if inputs.hsv is not None:
-            hue, saturation, value = inputs.hsv.hue, inputs.hsv.saturation, inputs.hsv.value
-        else:
-            hue, saturation, value = NAMED_HUES[str(inputs.color)], (0.4, 1.0), (0.2, 1.0)
         found = detect(
             np.asarray(cloud),
             hue,
@@ -115,5 +119,66 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             position_world=position_world,
             n_points=found.kept,
             spread=found.spread,
+            blobs=blobs,
+        )
+
+    def _in_frame(
+        self,
+        robot: Robot,
+        world: World,
+        inputs: FindColoredObjectInput,
+        object_id: str,
+        hsv: tuple[tuple[float, float], tuple[float, float], tuple[float, float]],
+    ) -> FindColoredObjectOutcome:
+        """The same detection as on a live render, on a recorded RGB-D frame."""
+        try:
+            frame = RGBDFrame.load(Path(str(inputs.frame_file)))
+        except (OSError, ValueError) as exc:
+            return self.outcome(
+                robot, "refused", "invalid_input", f"frame_file: {exc}", object_id=object_id
+            )
+        found = detect_in_frame(
+            frame,
+            *hsv,
+            shape=inputs.shape,
+            size=inputs.size,
+            outlier_mad=inputs.outlier_mad,
+            min_pixels=inputs.min_points,
+        )
+        blobs = [Blob(position_camera=tuple(c.tolist()), n_points=n) for n, c in found.blobs]
+        if found.centre is None:
+            return self.outcome(
+                robot,
+                "failed",
+                "no_match",
+                f"no blob of {object_id} in the frame",
+                object_id=object_id,
+            )
+        if len(found.blobs) > 1:
+            return self.outcome(
+                robot,
+                "failed",
+                "multiple_blobs",
+                f"{len(blobs)} separate blobs match {object_id} in the frame",
+                object_id=object_id,
+                blobs=blobs,
+            )
+        centre = tuple(float(v) for v in found.centre)
+        position_world = None
+        if world.camera_pose is not None:
+            position_world = tuple(float(v) for v in se3_of(world.camera_pose).act(found.centre))
+        message = f"{found.n_points} points"
+        if found.residual is not None:
+            message += f", {inputs.shape} fit RMS {found.residual * 1e3:.2f} mm"
+        return self.outcome(
+            robot,
+            "succeeded",
+            "found",
+            message,
+            object_id=object_id,
+            position_camera=centre,
+            position_world=position_world,
+            n_points=found.n_points,
+            spread=found.residual,
             blobs=blobs,
         )

@@ -169,8 +169,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import ik as ik_bench
 
     registry = _registry(args)
-    if args.suite in ("dmp", "transfer"):
-        data = dmp_bench.report(args.suite, registry)
+    if args.suite in ("dmp", "transfer", "vision"):
+        if args.suite == "vision":
+            from robobasis.benchmarks import vision as vision_bench
+
+            data = vision_bench.run()
+        else:
+            data = dmp_bench.report(args.suite, registry)
         if args.json:
             _print_json(data)
         else:
@@ -302,27 +307,19 @@ def cmd_experiments(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    """Lists the robots and runs an FK and an IK example on each."""
+    """The main job: the thesis's system end to end in pybullet, with a report."""
+    from robobasis import main_job
+
     registry = _registry(args)
-    print("robobasis demo: the robots, then FK and IK on each (base frame)\n")
-    cmd_robots(argparse.Namespace(plugins=args.plugins, json=False))
-    failed = False
-    for robot in registry.available():
-        q = robot.home + 0.2
-        q = np.minimum(np.maximum(q, robot.model.limits.lower), robot.model.limits.upper)
-        target = robot.model.fk(q)
-        result = robot.ik.solve_pose(target, robot.home)
-        p = target.translation
-        print(
-            f"\n{robot.name}: FK of home + 0.2 rad = ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m; "
-            f"IK from home: {result.reason}, position error {result.position_error * 1e3:.2e} mm, "
-            f"rotation error {result.rotation_error:.1e} rad"
-        )
-        failed |= not result.success
-    print("\nThe thesis's experiments (kinematic executor):\n")
-    failed |= bool(
-        cmd_experiments(argparse.Namespace(plugins=args.plugins, library=args.library, json=False))
-    )
+    run_dir = args.out or main_job.default_run_dir()
+    print("robobasis main job: HP3JC teaches, UR5 and Baxter learn (pybullet, headless)\n")
+    job = main_job.run(registry, run_dir)
+    print()
+    for student in job.students:
+        print(main_job.format_student_table(student) + "\n")
+    report = main_job.write_report(job, run_dir)
+    print(f"report: {report} (with paths.png and errors.png), {job.seconds:.0f} s")
+    failed = any(g.status != "succeeded" for s in job.students for g in s.goals)
     return 1 if failed else 0
 
 
@@ -359,7 +356,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("bench", help="performance benchmarks (JSON with --json)")
-    p.add_argument("suite", choices=["ik", "dmp", "transfer"])
+    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision"])
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=int, default=300)
     p.add_argument("--rounds", type=int, default=3)
@@ -391,10 +388,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_experiments)
 
-    p = sub.add_parser("demo", help="the main job: robots, FK and IK, the thesis's experiments")
-    p.add_argument(
-        "--library", type=Path, default=Path("runs/skills"), help="where taught skills go"
-    )
+    p = sub.add_parser("demo", help="the main job: the thesis's system in pybullet, with a report")
+    p.add_argument("--out", type=Path, default=None, help="run folder (default: runs/DATE-TIME)")
     p.set_defaults(func=cmd_demo)
     return parser
 

@@ -46,6 +46,12 @@ class FindColoredObjectInput(BaseModel):
     """N x 6: x, y, z in the camera frame (m), r, g, b (0-255); non-finite xyz = no depth."""
     cloud_file: str | None = None
     """Or a file: .npy (N x 6) or .npz with an array 'cloud'."""
+    frame_file: str | None = None
+    """Or a recorded RGB-D frame (.npz, as the simulated camera saves them)."""
+    shape: Literal["cube", "sphere"] | None = None
+    """The object's shape, to fit its centre instead of the visible surface's centroid."""
+    size: PositiveFloat | None = None
+    """The cube's side or the sphere's radius (m), with shape."""
     color: NamedColor | None = None
     hsv: HSVRange | None = None
     """Explicit HSV range; overrides color."""
@@ -60,8 +66,10 @@ class FindColoredObjectInput(BaseModel):
 
     @model_validator(mode="after")
     def _sources(self) -> FindColoredObjectInput:
-        if (self.cloud is None) == (self.cloud_file is None):
-            raise ValueError("give exactly one of cloud or cloud_file")
+        if sum(x is not None for x in (self.cloud, self.cloud_file, self.frame_file)) != 1:
+            raise ValueError("give exactly one of cloud, cloud_file or frame_file")
+        if (self.shape is None) != (self.size is None):
+            raise ValueError("give shape and size together")
         if self.color is None and self.hsv is None:
             raise ValueError("give a color or an hsv range")
         return self

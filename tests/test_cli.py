@@ -92,7 +92,7 @@ def test_ik_unreachable_exits_non_zero(capsys: pytest.CaptureFixture[str]) -> No
         (
             ["bench", "sweep"],
             "robobasis bench: error: argument suite: invalid choice: 'sweep' "
-            "(choose from 'ik', 'dmp', 'transfer')",
+            "(choose from 'ik', 'dmp', 'transfer', 'vision')",
         ),
         (
             ["ik", "ur5", "--position", "0", "0", "0", "--quaternion-xyzw", "0", "0", "0", "0"],

@@ -107,3 +107,48 @@ def test_bad_inputs_are_refused(connected: Any, tmp_path: Path) -> None:
     for inputs, expected in cases:
         out = FindColoredObject().run(robot, None, inputs)
         assert out.status == "refused" and expected in out.message, (inputs, out.message)
+
+
+def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) -> None:
+    """A saved RGB-D frame runs through the same detection as the live render, shape fitted."""
+    import pybullet as p
+    from robobasis.core.camera import look_at, render
+    from robobasis.core.color import NAMED_HUES
+    from robobasis.core.scene import add_object
+    from robobasis.core.vision import detect_in_frame
+    from robobasis.schemas.world import WorldObject
+
+    client = p.connect(p.DIRECT)
+    try:
+        add_object(
+            client,
+            WorldObject(
+                pose=Pose(position=(0.45, 0.05, 0.025)), shape="box", size=(0.05,) * 3, color="red"
+            ),
+        )
+        frame = render(client, look_at(np.array([1.4, 0.0, 1.0]), np.array([0.45, 0.0, 0.0])))
+    finally:
+        p.disconnect(client)
+    live = detect_in_frame(frame, NAMED_HUES["red"], shape="cube", size=0.05)
+    world = World(
+        camera_pose=Pose(
+            position=tuple(frame.camera_pose[:3, 3]),
+            quaternion_xyzw=tuple(
+                __import__("robobasis").core.frames.matrix_to_quaternion_xyzw(
+                    frame.camera_pose[:3, :3]
+                )
+            ),
+        )
+    )
+    out = FindColoredObject().run(
+        connected("ur5"),
+        world,
+        {
+            "frame_file": str(frame.save(tmp_path / "frame.npz")),
+            "color": "red",
+            "shape": "cube",
+            "size": 0.05,
+        },
+    )
+    assert out.status == "succeeded" and np.allclose(out.position_camera, live.centre)
+    assert np.linalg.norm(np.array(out.position_world) - [0.45, 0.05, 0.025]) < 3e-3

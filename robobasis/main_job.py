@@ -1,0 +1,392 @@
+"""The main job (`make demo`): the thesis's system end to end, in pybullet.
+
+The HP3JC calibrates the Kinect from a marker on its tool, finds the cube in the camera's
+images and demonstrates reaching it; the motion is learned as a skill. The UR5 and Baxter,
+each in its own simulation at its place in the world, calibrate the camera themselves, find
+the cube at new places, and reach it with the learned skill. Errors are measured against the
+cube's true position, so they include perception and calibration, as the thesis's did.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable
+from datetime import datetime
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from robobasis.behaviors.reach import Reach
+from robobasis.core.color import NAMED_HUES
+from robobasis.core.frames import FloatArray, se3_of
+from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.skills import SkillLibrary
+from robobasis.core.teach import resample, teach
+from robobasis.core.vision import detect_in_frame
+from robobasis.schemas.pose import Pose
+from robobasis.schemas.world import World, WorldObject
+
+from .simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
+
+CUBE = 0.05
+"""Side of the cube (m)."""
+CUBE_COLOR = "yellow"
+"""The thesis's object was red; here Baxter's own meshes are red, so the cube is yellow."""
+STANDOFF = 0.05
+"""The tool stops this far above the cube's top face (m)."""
+DEMO_PLACE = (0.36, 0.0)
+"""Where the cube is when the HP3JC demonstrates (x, y on the table, m)."""
+NEW_PLACES = [
+    (0.36 + dx, dy) for dx, dy in itertools.product((-0.06, 0.0, 0.06), (-0.08, 0.0, 0.08))
+]
+CLEAR_VIEW = (0.25, 0.30, 0.25)
+"""Where a robot holds its tool while the camera looks: beyond the objects as the camera sees
+them, so that the arm does not hide them (Baxter's arm at home would)."""
+TABLE = WorldObject(
+    pose=Pose(position=(0.35, 0.0, -0.01)), shape="box", size=(0.9, 1.0, 0.02), color="white"
+)
+SKILL = "reach_colored_object"
+
+
+def cube_at(x: float, y: float) -> WorldObject:
+    return WorldObject(
+        pose=Pose(position=(x, y, CUBE / 2)), shape="box", size=(CUBE,) * 3, color=CUBE_COLOR
+    )
+
+
+def reach_target(cube_centre: FloatArray) -> FloatArray:
+    """Where the tool goes for a cube centred there: above its top face by STANDOFF."""
+    return np.asarray(cube_centre + np.array([0.0, 0.0, CUBE / 2 + STANDOFF]))
+
+
+def describe(calibration: CameraCalibration) -> str:
+    """One line on a camera calibration against the truth."""
+    rms = calibration.outcome.rms
+    residual = "no fit" if rms is None else f"RMS residual {rms * 1e3:.2f} mm"
+    return (
+        f"{calibration.observations} observations, {residual}; camera within "
+        f"{calibration.position_error_mm:.2f} mm and {calibration.rotation_error_deg:.3f} deg of "
+        f"the truth ({calibration.outcome.quality})"
+    )
+
+
+class Goal(NamedTuple):
+    label: str
+    true_target: FloatArray
+    found_target: FloatArray | None
+    reached: FloatArray | None
+    error_mm: float | None
+    """Reached against the true target."""
+    perception_mm: float | None
+    """Found against the true target."""
+    status: str
+    reason: str
+    path: FloatArray | None
+    """Executed tool positions (world), for the plots."""
+
+
+class StudentRun(NamedTuple):
+    robot: str
+    calibration: CameraCalibration
+    goals: list[Goal]
+
+
+class MainJob(NamedTuple):
+    teacher_calibration: CameraCalibration
+    demonstration: FloatArray
+    """The teacher's tool path (world) while demonstrating."""
+    demo_target: FloatArray
+    students: list[StudentRun]
+    seconds: float
+
+
+def _simulated(registry: RobotRegistry, name: str) -> Robot:
+    base = registry.robot(name)
+    robot = Robot(
+        name,
+        base.adapter,
+        base.config.model_copy(update={"executor": "pybullet"}),
+        registry.plugins.executors,
+    )
+    robot.connect()
+    return robot
+
+
+def _clear_view(robot: Robot, world: World) -> None:
+    out = Reach().run(
+        robot,
+        world,
+        {"target_position": list(CLEAR_VIEW), "orientation": list(TOOL_DOWN), "path": "joint"},
+    )
+    if out.status != "succeeded":
+        raise RuntimeError(f"{robot.name} cannot clear the camera's view: {out.message}")
+
+
+def _find_cube(cell: Cell, calibration: CameraCalibration) -> FloatArray | None:
+    frame = cell.capture()
+    found = detect_in_frame(frame, NAMED_HUES[CUBE_COLOR], shape="cube", size=CUBE)
+    if found.centre is None or len(found.blobs) != 1 or calibration.outcome.camera_pose is None:
+        return None
+    return np.asarray(se3_of(calibration.outcome.camera_pose).act(found.centre))
+
+
+def _tool_path(robot: Robot, positions: list[list[float]]) -> FloatArray:
+    return np.array([robot.fk_world(q).translation for q in positions])
+
+
+def run(registry: RobotRegistry, run_dir: Path, progress: Callable[[str], None] = print) -> MainJob:
+    """The whole job; skills go to run_dir/skills."""
+    started = time.perf_counter()
+    library = SkillLibrary(run_dir / "skills")
+    world = World(skill_library=str(library.folder))
+    teacher = _simulated(registry, "hp3jc")
+    try:
+        cell = Cell(teacher, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
+        progress("[hp3jc] calibrating the camera from the marker on its tool ...")
+        teacher_cal = calibrate_camera(cell)
+        progress(f"[hp3jc] {describe(teacher_cal)}")
+        _clear_view(teacher, world)
+        found = _find_cube(cell, teacher_cal)
+        if found is None:
+            raise RuntimeError(f"the teacher could not find the {CUBE_COLOR} cube")
+        target = reach_target(found)
+        progress(
+            f"[hp3jc] found the cube; demonstrating the reach to {np.round(target, 4).tolist()} m"
+        )
+        demo = Reach().run(
+            teacher,
+            world,
+            {
+                "target_position": target.tolist(),
+                "orientation": list(TOOL_DOWN),
+                "path": "joint",
+                "record_trajectory": True,
+            },
+        )
+        if demo.status != "succeeded" or demo.trajectory is None:
+            raise RuntimeError(f"the demonstration failed: {demo.message}")
+        times, joints = resample(
+            np.array(demo.trajectory.times), np.array(demo.trajectory.positions)
+        )
+        skill, rms = teach(teacher, times, joints, SKILL, source="main job demonstration")
+        library.save(skill)
+        demonstration = _tool_path(teacher, demo.trajectory.positions)
+        progress(
+            f"[hp3jc] learned '{SKILL}' ({len(times)} samples, {times[-1]:.2f} s, "
+            f"reproduction RMS {rms * 1e3:.3f} mm)"
+        )
+    finally:
+        teacher.executor.disconnect()
+    students = []
+    for name in ("ur5", "baxter"):
+        robot = _simulated(registry, name)
+        try:
+            cell = Cell(robot, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
+            progress(f"[{name}] calibrating the camera ...")
+            cal = calibrate_camera(cell)
+            progress(f"[{name}] {describe(cal)}")
+            goals = []
+            for k, (x, y) in enumerate(NEW_PLACES):
+                _clear_view(robot, world)
+                cell.place("cube", cube_at(x, y))
+                true_target = reach_target(np.array([x, y, CUBE / 2]))
+                found = _find_cube(cell, cal)
+                if found is None:
+                    goals.append(
+                        Goal(
+                            f"Test{k + 1}",
+                            true_target,
+                            None,
+                            None,
+                            None,
+                            None,
+                            "failed",
+                            "not found",
+                            None,
+                        )
+                    )
+                    continue
+                target = reach_target(found)
+                out = Reach().run(
+                    robot,
+                    world,
+                    {
+                        "target_position": target.tolist(),
+                        "orientation": list(TOOL_DOWN),
+                        "skill": SKILL,
+                        "record_trajectory": True,
+                    },
+                )
+                if out.status != "succeeded" or out.final_pose is None:
+                    goals.append(
+                        Goal(
+                            f"Test{k + 1}",
+                            true_target,
+                            target,
+                            None,
+                            None,
+                            float(np.linalg.norm(target - true_target) * 1e3),
+                            out.status,
+                            out.reason,
+                            None,
+                        )
+                    )
+                    continue
+                reached = np.array(robot.state().tool_in_world.translation)
+                path = _tool_path(robot, out.trajectory.positions) if out.trajectory else None
+                goals.append(
+                    Goal(
+                        f"Test{k + 1}",
+                        true_target,
+                        target,
+                        reached,
+                        float(np.linalg.norm(reached - true_target) * 1e3),
+                        float(np.linalg.norm(target - true_target) * 1e3),
+                        out.status,
+                        out.reason,
+                        path,
+                    )
+                )
+                progress(
+                    f"[{name}] Test{k + 1}: cube at ({x:.3f}, {y:.3f}); reached within "
+                    f"{goals[-1].error_mm:.2f} mm of the true target"
+                )
+            students.append(StudentRun(name, cal, goals))
+        finally:
+            robot.executor.disconnect()
+    return MainJob(teacher_cal, demonstration, target, students, time.perf_counter() - started)
+
+
+def format_student_table(run: StudentRun) -> str:
+    """The thesis's Table 5.2 / 5.3 layout: goal and reached side by side (m), error (mm)."""
+    number = "5.2" if run.robot == "ur5" else "5.3"
+    lines = [
+        f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number})",
+        "",
+        "| | x_g | x | y_g | y | z_g | z | error (mm) | perception (mm) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for g in run.goals:
+        t = g.true_target
+        if g.reached is None:
+            lines.append(
+                f"| {g.label} | {t[0]:.4f} | - | {t[1]:.4f} | - | {t[2]:.4f} | - "
+                f"| {g.status}: {g.reason} | |"
+            )
+            continue
+        r = g.reached
+        lines.append(
+            f"| {g.label} | {t[0]:.4f} | {r[0]:.4f} | {t[1]:.4f} | {r[1]:.4f} | {t[2]:.4f} "
+            f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.perception_mm:.2f} |"
+        )
+    errors = [g.error_mm for g in run.goals if g.error_mm is not None]
+    thesis = "404-494" if run.robot == "ur5" else "149-880"
+    if errors:
+        lines += [
+            "",
+            f"{len(errors)}/{len(run.goals)} reached; error median {np.median(errors):.2f} mm, "
+            f"largest {max(errors):.2f} mm (the thesis: {thesis} mm).",
+        ]
+    return "\n".join(lines)
+
+
+def write_report(job: MainJob, run_dir: Path) -> Path:
+    """report.md and PNG plots in run_dir."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, (i, j, label) in zip(axes, ((0, 1, "y"), (0, 2, "z")), strict=True):
+        ax.plot(
+            job.demonstration[:, i],
+            job.demonstration[:, j],
+            "k-",
+            lw=2.5,
+            label="hp3jc demonstration",
+        )
+        styles = (("tab:blue", "-"), ("tab:orange", "--"))  # dashed: the paths coincide
+        for student, (color, style) in zip(job.students, styles, strict=True):
+            paths = [g.path for g in student.goals if g.path is not None]
+            for n, tool_path in enumerate(paths):
+                ax.plot(
+                    tool_path[:, i],
+                    tool_path[:, j],
+                    color=color,
+                    ls=style,
+                    lw=1.0,
+                    label=f"{student.robot} with the skill" if n == 0 else None,
+                )
+        ax.set_xlabel("x (m, world)")
+        ax.set_ylabel(f"{label} (m, world)")
+        ax.axis("equal")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    fig.suptitle("Demonstrated and transferred tool paths")
+    fig.tight_layout()
+    fig.savefig(run_dir / "paths.png", dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(9, 4))
+    width = 0.4
+    for n, student in enumerate(job.students):
+        errors = [g.error_mm if g.error_mm is not None else np.nan for g in student.goals]
+        ax.bar(np.arange(len(errors)) + n * width, errors, width, label=student.robot)
+    ax.set_xticks(
+        np.arange(len(NEW_PLACES)) + width / 2, [f"T{k + 1}" for k in range(len(NEW_PLACES))]
+    )
+    ax.set_ylabel("final error against the true target (mm)")
+    ax.set_title("Errors per goal (perception + calibration + motion)")
+    ax.legend()
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(run_dir / "errors.png", dpi=110)
+    plt.close(fig)
+    cal_lines = [
+        "| robot | observations | RMS residual (mm) | camera position error (mm) "
+        "| rotation error (deg) | quality |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, cal in [
+        ("hp3jc", job.teacher_calibration),
+        *((s.robot, s.calibration) for s in job.students),
+    ]:
+        rms = "-" if cal.outcome.rms is None else f"{cal.outcome.rms * 1e3:.2f}"
+        cal_lines.append(
+            f"| {name} | {cal.observations} | {rms} | {cal.position_error_mm:.2f} "
+            f"| {cal.rotation_error_deg:.3f} | {cal.outcome.quality} |"
+        )
+    text = "\n".join(
+        [
+            "# robobasis main job: skill transfer HP3JC -> UR5, Baxter (pybullet)",
+            "",
+            f"Run {run_dir.name}, {job.seconds:.0f} s. Kinematic and physics models: the same "
+            "URDFs (Pinocchio, pybullet DIRECT); camera: 640 x 480 Kinect-like, TinyRenderer, "
+            "depth noise on.",
+            "",
+            "## Camera calibration (marker on the tool, SVD fit), against the camera's true pose",
+            "",
+            *cal_lines,
+            "",
+            *(format_student_table(s) + "\n" for s in job.students),
+            "## Plots",
+            "",
+            "![paths](paths.png)",
+            "",
+            "![errors](errors.png)",
+            "",
+        ]
+    )
+    path = run_dir / "report.md"
+    path.write_text(text)
+    return path
+
+
+def default_run_dir(root: Path = Path("runs")) -> Path:
+    return root / datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+__all__ = ["MainJob", "default_run_dir", "format_student_table", "run", "write_report"]

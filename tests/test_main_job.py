@@ -1,0 +1,42 @@
+"""The main job end to end in pybullet: calibrate, find, teach, transfer, report."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from robobasis.core.robot import RobotRegistry
+
+from robobasis import main_job
+
+
+@pytest.fixture(scope="module")
+def job(
+    registry: RobotRegistry, tmp_path_factory: pytest.TempPathFactory
+) -> tuple[main_job.MainJob, Path]:
+    run_dir = tmp_path_factory.mktemp("run")
+    return main_job.run(registry, run_dir, progress=lambda _: None), run_dir
+
+
+def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Path]) -> None:
+    """UR5 and Baxter reach all 9 new cube places within 5 mm of the true target, perception
+    and calibration included (the thesis: 149-880 mm); every calibration within 2 mm."""
+    result, _ = job
+    assert result.teacher_calibration.position_error_mm < 2.0
+    for student in result.students:
+        assert student.calibration.position_error_mm < 2.0, student.robot
+        assert len(student.goals) == 9
+        for goal in student.goals:
+            assert goal.status == "succeeded", (student.robot, goal)
+            assert goal.error_mm < 5.0
+
+
+def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> None:
+    """The run folder holds report.md with both tables and the two PNG plots."""
+    result, run_dir = job
+    report = main_job.write_report(result, run_dir)
+    text = report.read_text()
+    assert "thesis Table 5.2" in text and "thesis Table 5.3" in text
+    for name in ("paths.png", "errors.png"):
+        assert (run_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (run_dir / "skills" / "reach_colored_object.skill.json").is_file()

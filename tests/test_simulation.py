@@ -1,0 +1,41 @@
+"""Camera calibration in simulation, tested against the camera's true pose."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+from robobasis.core.robot import Robot, RobotRegistry
+
+from robobasis import simulation
+from robobasis.main_job import TABLE
+
+
+@pytest.fixture(scope="module")
+def ur5_cell(registry: RobotRegistry) -> Any:
+    base = registry.robot("ur5")
+    robot = Robot(
+        "ur5",
+        base.adapter,
+        base.config.model_copy(update={"executor": "pybullet"}),
+        registry.plugins.executors,
+    )
+    robot.connect()
+    yield simulation.Cell(robot, {"table": TABLE})
+    robot.executor.disconnect()
+
+
+def test_calibration_recovers_the_true_camera_pose(ur5_cell: Any) -> None:
+    """30 marker observations: camera within 2 mm and 0.1 degree of the truth (a low residual
+    alone would not show that), quality good."""
+    result = simulation.calibrate_camera(ur5_cell)
+    assert result.observations == 30
+    assert result.position_error_mm < 2.0 and result.rotation_error_deg < 0.1
+    assert result.outcome.quality == "good" and result.outcome.usable
+
+
+def test_a_cell_needs_a_pybullet_executor(registry: RobotRegistry) -> None:
+    """Building a cell on the kinematic executor is refused with the reason."""
+    robot = registry.robot("ur5")
+    with pytest.raises(ValueError, match="needs a connected pybullet executor"):
+        simulation.Cell(robot, {})
