@@ -164,9 +164,28 @@ class RobotRegistry:
                 )
 
     @classmethod
-    def load(cls, config_path: Path | None = None, *, entry_points: bool = True) -> RobotRegistry:
-        """Read the configuration and load the plugins it names."""
+    def load(
+        cls,
+        config_path: Path | None = None,
+        *,
+        entry_points: bool = True,
+        executor: str | None = None,
+    ) -> RobotRegistry:
+        """Read the configuration and load the plugins it names.
+
+        executor: run every configured robot on this executor instead (e.g. "pybullet").
+        """
         config, label, base_dir = load_config(config_path)
+        if executor is not None:
+            robots = config.robots or {}
+            config = config.model_copy(
+                update={
+                    "robots": {
+                        name: cfg.model_copy(update={"executor": executor})
+                        for name, cfg in robots.items()
+                    }
+                }
+            )
         plugins = load_plugins(config.plugins, base_dir=base_dir, entry_points=entry_points)
         return cls(config, plugins, label)
 

@@ -38,7 +38,7 @@ def _print_json(data: Any) -> None:
 
 
 def _registry(args: argparse.Namespace) -> RobotRegistry:
-    return RobotRegistry.load(args.plugins)
+    return RobotRegistry.load(args.plugins, executor=getattr(args, "executor", None))
 
 
 def _robot(args: argparse.Namespace) -> Robot:
@@ -333,6 +333,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=Path,
         default=None,
         help="plugins.toml to use (default: ./plugins.toml, else embedded defaults)",
+    )
+    parser.add_argument(
+        "--executor",
+        default=None,
+        metavar="NAME",
+        help="run every robot on this executor for this run (kinematic, pybullet)",
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 

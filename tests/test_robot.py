@@ -130,3 +130,14 @@ def test_embedded_defaults_parse() -> None:
     assert set(config.robots) == {"hp3jc", "ur5", "baxter"}
     assert math.isclose(sum(c * c for c in config.robots["ur5"].base_pose.quaternion_xyzw), 1.0)
     assert tomllib.loads((REPO / "robobasis" / "default_plugins.toml").read_text())
+
+
+def test_executor_override_for_a_run() -> None:
+    """--executor NAME (RobotRegistry.load(executor=...)) moves every robot to that executor."""
+    registry = RobotRegistry.load(REPO / "plugins.toml", executor="pybullet")
+    assert {registry.robot(n).executor.name for n in registry.names} == {"pybullet"}
+    bad = RobotRegistry.load(REPO / "plugins.toml", executor="gazebo")
+    with pytest.raises(
+        PluginError, match="unknown executor 'gazebo'; available: kinematic, pybullet"
+    ):
+        bad.robot("ur5")
