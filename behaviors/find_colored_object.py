@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
 from robobasis.core.behavior import Behavior
 from robobasis.core.camera import RGBDFrame
 from robobasis.core.color import NAMED_HUES, detect
-from robobasis.core.frames import se3_of
+from robobasis.core.frames import FloatArray, se3_of
 from robobasis.core.robot import Robot
 from robobasis.core.vision import detect_in_frame
 from robobasis.schemas.find_colored_object import (
@@ -53,25 +54,22 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
     ) -> FindColoredObjectOutcome:
         object_id = inputs.object_id or inputs.color or "object"
         if inputs.hsv is not None:
-            hue, saturation, value = inputs.hsv.hue, inputs.hsv.saturation, inputs.hsv.value
+            hsv = (inputs.hsv.hue, inputs.hsv.saturation, inputs.hsv.value)
         else:
-            hue, saturation, value = NAMED_HUES[str(inputs.color)], (0.4, 1.0), (0.2, 1.0)
-        if inputs.frame_file is not None:
-            return self._in_frame(robot, world, inputs, object_id, (hue, saturation, value))
-        if inputs.cloud is not None:
-            cloud = inputs.cloud
-        else:
-            try:
-                cloud = load_cloud(str(inputs.cloud_file))
-            except (OSError, ValueError, ValidationError) as exc:
-                return self.outcome(
-                    robot, "refused", "invalid_input", str(exc), object_id=object_id
-                )
+            hsv = (NAMED_HUES[str(inputs.color)], (0.4, 1.0), (0.2, 1.0))
+        try:
+            result = (
+                self._in_frame(inputs, hsv) if inputs.frame_file else self._in_cloud(inputs, hsv)
+            )
+        except (OSError, ValueError, ValidationError) as exc:
+            return self.outcome(robot, "refused", "invalid_input", str(exc), object_id=object_id)
+        return self._decide(robot, world, inputs, object_id, result)
+
+    def _in_cloud(self, inputs: FindColoredObjectInput, hsv: _HSV) -> _Found:
+        cloud = inputs.cloud if inputs.cloud is not None else load_cloud(str(inputs.cloud_file))
         found = detect(
             np.asarray(cloud),
-            hue,
-            saturation,
-            value,
+            *hsv,
             cluster_distance=inputs.cluster_distance,
             outlier_mad=inputs.outlier_mad,
             min_points=inputs.min_points,
@@ -80,63 +78,17 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             Blob(position_camera=tuple(b.mean(axis=0).tolist()), n_points=len(b))
             for b in found.blobs
         ]
-        if found.centroid is None:
-            return self.outcome(
-                robot,
-                "failed",
-                "no_match",
-                f"no blob of at least {inputs.min_points} points matches {object_id} among "
-                f"{len(cloud)} points",
-                object_id=object_id,
-            )
-        if len(found.blobs) > 1:
-            where = "; ".join(
-                f"{b.n_points} points at {np.round(b.position_camera, 3).tolist()}" for b in blobs
-            )
-            return self.outcome(
-                robot,
-                "failed",
-                "multiple_blobs",
-                f"{len(blobs)} separate blobs match {object_id}: {where}; narrow the color range "
-                "or "
-                "the view",
-                object_id=object_id,
-                blobs=blobs,
-            )
-        position_camera = tuple(float(v) for v in found.centroid)
-        position_world = None
-        if world.camera_pose is not None:
-            position_world = tuple(float(v) for v in se3_of(world.camera_pose).act(found.centroid))
-        return self.outcome(
-            robot,
-            "succeeded",
-            "found",
-            f"{found.kept} points, spread {found.spread * 1e3:.1f} mm"
-            if found.spread is not None
-            else "",
-            object_id=object_id,
-            position_camera=position_camera,
-            position_world=position_world,
-            n_points=found.kept,
-            spread=found.spread,
-            blobs=blobs,
+        detail = f"spread {found.spread * 1e3:.1f} mm" if found.spread is not None else ""
+        return _Found(
+            blobs, found.centroid, found.kept, found.spread, detail, f"{len(cloud)} points"
         )
 
-    def _in_frame(
-        self,
-        robot: Robot,
-        world: World,
-        inputs: FindColoredObjectInput,
-        object_id: str,
-        hsv: tuple[tuple[float, float], tuple[float, float], tuple[float, float]],
-    ) -> FindColoredObjectOutcome:
+    def _in_frame(self, inputs: FindColoredObjectInput, hsv: _HSV) -> _Found:
         """The same detection as on a live render, on a recorded RGB-D frame."""
         try:
             frame = RGBDFrame.load(Path(str(inputs.frame_file)))
         except (OSError, ValueError) as exc:
-            return self.outcome(
-                robot, "refused", "invalid_input", f"frame_file: {exc}", object_id=object_id
-            )
+            raise ValueError(f"frame_file: {exc}") from exc
         found = detect_in_frame(
             frame,
             *hsv,
@@ -146,39 +98,70 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             min_pixels=inputs.min_points,
         )
         blobs = [Blob(position_camera=tuple(c.tolist()), n_points=n) for n, c in found.blobs]
+        detail = (
+            ""
+            if found.residual is None
+            else f"{inputs.shape} fit RMS {found.residual * 1e3:.2f} mm"
+        )
+        return _Found(blobs, found.centre, found.n_points, None, detail, "the frame")
+
+    def _decide(
+        self,
+        robot: Robot,
+        world: World,
+        inputs: FindColoredObjectInput,
+        object_id: str,
+        found: _Found,
+    ) -> FindColoredObjectOutcome:
+        """No match, several blobs (a clear failure, never an average), or the object."""
         if found.centre is None:
             return self.outcome(
                 robot,
                 "failed",
                 "no_match",
-                f"no blob of {object_id} in the frame",
+                f"no blob of at least {inputs.min_points} points matches {object_id} "
+                f"in {found.source}",
                 object_id=object_id,
             )
         if len(found.blobs) > 1:
+            where = "; ".join(
+                f"{b.n_points} points at {np.round(b.position_camera, 3).tolist()}"
+                for b in found.blobs
+            )
             return self.outcome(
                 robot,
                 "failed",
                 "multiple_blobs",
-                f"{len(blobs)} separate blobs match {object_id} in the frame",
+                f"{len(found.blobs)} separate blobs match {object_id}: {where}; narrow the color "
+                "range or the view",
                 object_id=object_id,
-                blobs=blobs,
+                blobs=found.blobs,
             )
-        centre = tuple(float(v) for v in found.centre)
         position_world = None
         if world.camera_pose is not None:
             position_world = tuple(float(v) for v in se3_of(world.camera_pose).act(found.centre))
-        message = f"{found.n_points} points"
-        if found.residual is not None:
-            message += f", {inputs.shape} fit RMS {found.residual * 1e3:.2f} mm"
+        message = ", ".join(m for m in (f"{found.n_points} points", found.detail) if m)
         return self.outcome(
             robot,
             "succeeded",
             "found",
             message,
             object_id=object_id,
-            position_camera=centre,
+            position_camera=tuple(float(v) for v in found.centre),
             position_world=position_world,
             n_points=found.n_points,
-            spread=found.residual,
-            blobs=blobs,
+            spread=found.spread,
+            blobs=found.blobs,
         )
+
+
+_HSV = tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
+
+
+class _Found(NamedTuple):
+    blobs: list[Blob]
+    centre: FloatArray | None
+    n_points: int
+    spread: float | None
+    detail: str
+    source: str

@@ -113,12 +113,42 @@ def _filter_coefficients(omega: float, dt: float) -> tuple[FloatArray, FloatArra
     return b_position, b_velocity, a
 
 
+def _fit_weights(params: DMPParameters, s: FloatArray, target: FloatArray) -> FloatArray:
+    """Kernel weights of every dimension from one ridge-regularised least-squares solve."""
+    phi = params.basis(s)
+    gram = phi.T @ phi
+    gram += params.regularization * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
+    return np.asarray(np.linalg.solve(gram, phi.T @ target))
+
+
 def _derivatives(times: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
     velocity = np.gradient(values, times, axis=0, edge_order=2)
     return velocity, np.gradient(velocity, times, axis=0, edge_order=2)
 
 
-class PositionDMP:
+class _Primitive:
+    """What a fitted DMP holds: its parameters, weights and the demonstration's ends."""
+
+    def __init__(
+        self,
+        parameters: DMPParameters,
+        weights: FloatArray,
+        start: FloatArray,
+        goal: FloatArray,
+        duration: float,
+    ) -> None:
+        self.parameters = parameters
+        self.weights = np.asarray(weights, dtype=float)
+        """n_kernels x d."""
+        self.start = np.asarray(start, dtype=float)
+        """The demonstration's start (a position, or a 3 x 3 rotation)."""
+        self.goal = np.asarray(goal, dtype=float)
+        """The demonstration's goal (likewise)."""
+        self.duration = float(duration)
+        """The demonstration's duration (s): tau = 1 reproduces it."""
+
+
+class PositionDMP(_Primitive):
     """A DMP over d dimensions, fitted to one demonstration."""
 
     def __init__(
@@ -130,15 +160,7 @@ class PositionDMP:
         duration: float,
         amplitude: FloatArray,
     ) -> None:
-        self.parameters = parameters
-        self.weights = np.asarray(weights, dtype=float)
-        """n_kernels x d."""
-        self.start = np.asarray(start, dtype=float)
-        """The demonstration's start x0."""
-        self.goal = np.asarray(goal, dtype=float)
-        """The demonstration's goal g."""
-        self.duration = float(duration)
-        """The demonstration's duration (s): tau = 1 reproduces it."""
+        super().__init__(parameters, weights, start, goal, duration)
         self.amplitude = np.asarray(amplitude, dtype=float)
         """The amplitude each dimension was fitted with (ijspeert form; ones otherwise)."""
 
@@ -174,10 +196,7 @@ class PositionDMP:
         else:
             amplitude = np.where(np.abs(g - x0) > AMPLITUDE_EPS, g - x0, 1.0)
             target = (tv_dot + D * v - K * (g - x)) / amplitude
-        phi = params.basis(s)
-        gram = phi.T @ phi
-        gram += params.regularization * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
-        weights = np.linalg.solve(gram, phi.T @ target)
+        weights = _fit_weights(params, s, target)
         return cls(params, weights, x0, g, tau, amplitude)
 
     def _reference(
@@ -252,24 +271,8 @@ class OrientationRollout(NamedTuple):
     converged: bool
 
 
-class OrientationDMP:
+class OrientationDMP(_Primitive):
     """Orientation DMP on SO(3) (Hoffmann-style transformation system on the log map)."""
-
-    def __init__(
-        self,
-        parameters: DMPParameters,
-        weights: FloatArray,
-        start: FloatArray,
-        goal: FloatArray,
-        duration: float,
-    ) -> None:
-        self.parameters = parameters
-        self.weights = np.asarray(weights, dtype=float)
-        self.start = np.asarray(start, dtype=float)
-        """Start rotation (3 x 3)."""
-        self.goal = np.asarray(goal, dtype=float)
-        """Goal rotation (3 x 3)."""
-        self.duration = float(duration)
 
     @classmethod
     def fit(
@@ -295,10 +298,7 @@ class OrientationDMP:
         K, D = params.stiffness, params.damping
         s = np.exp(-params.alpha * t / tau)
         target = (tau * tau * omega_dot + D * tau * omega) / K - e + e0 * s[:, None]
-        phi = params.basis(s)
-        gram = phi.T @ phi
-        gram += params.regularization * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
-        weights = np.linalg.solve(gram, phi.T @ target)
+        weights = _fit_weights(params, s, target)
         return cls(params, weights, R[0], g, tau)
 
     def rollout(

@@ -10,6 +10,7 @@ import tomllib
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -50,6 +51,7 @@ class Robot:
         )
         self.ik: IKSolver = adapter.make_ik_solver(self.model)
         factories = dict(executors) if executors is not None else {"kinematic": KinematicExecutor}
+        self._executor_factories = factories
         if config.executor not in factories:
             raise UnknownNameError("executor", config.executor, factories)
         self.executor: Executor = factories[config.executor](self.model)
@@ -73,6 +75,12 @@ class Robot:
     def dof(self) -> int:
         """Number of joints."""
         return self.model.dof
+
+    def reconfigured(self, **changes: Any) -> Robot:
+        """The same robot with configuration fields changed (executor, base_pose, ...), as a
+        new, unconnected robot."""
+        config = RobotConfig.model_validate({**self.config.model_dump(), **changes})
+        return Robot(self.name, self.adapter, config, self._executor_factories)
 
     def connect(self, joints: ArrayLike | None = None) -> RobotState:
         """Connect the executor with the robot at `joints` (default: home)."""

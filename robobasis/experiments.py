@@ -98,9 +98,7 @@ def student_base(name: str, teacher: Robot, demo_goal: FloatArray) -> pin.SE3:
 
 def _placed(registry: RobotRegistry, name: str, base: pin.SE3) -> Robot:
     """The student robot at the given base pose, connected at home."""
-    robot = registry.robot(name)
-    config = robot.config.model_copy(update={"base_pose": pose_model(base)})
-    placed = Robot(name, robot.adapter, config, registry.plugins.executors)
+    placed = registry.robot(name).reconfigured(base_pose=pose_model(base))
     placed.connect()
     return placed
 

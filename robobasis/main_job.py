@@ -103,13 +103,7 @@ class MainJob(NamedTuple):
 
 
 def _simulated(registry: RobotRegistry, name: str) -> Robot:
-    base = registry.robot(name)
-    robot = Robot(
-        name,
-        base.adapter,
-        base.config.model_copy(update={"executor": "pybullet"}),
-        registry.plugins.executors,
-    )
+    robot = registry.robot(name).reconfigured(executor="pybullet")
     robot.connect()
     return robot
 

@@ -22,13 +22,7 @@ def simulated(registry: RobotRegistry) -> Any:
     made: list[Robot] = []
 
     def make(name: str) -> Robot:
-        base = registry.robot(name)
-        robot = Robot(
-            name,
-            base.adapter,
-            base.config.model_copy(update={"executor": "pybullet"}),
-            registry.plugins.executors,
-        )
+        robot = registry.robot(name).reconfigured(executor="pybullet")
         robot.connect()
         made.append(robot)
         return robot

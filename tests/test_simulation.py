@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
-from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.robot import RobotRegistry
 
 from robobasis import simulation
 from robobasis.main_job import TABLE
@@ -13,13 +13,7 @@ from robobasis.main_job import TABLE
 
 @pytest.fixture(scope="module")
 def ur5_cell(registry: RobotRegistry) -> Any:
-    base = registry.robot("ur5")
-    robot = Robot(
-        "ur5",
-        base.adapter,
-        base.config.model_copy(update={"executor": "pybullet"}),
-        registry.plugins.executors,
-    )
+    robot = registry.robot("ur5").reconfigured(executor="pybullet")
     robot.connect()
     yield simulation.Cell(robot, {"table": TABLE})
     robot.executor.disconnect()
