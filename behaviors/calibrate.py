@@ -40,7 +40,13 @@ class Calibrate(Behavior[CalibrateInput, CalibrateOutcome]):
                 tool.append(robot.model.fk(obs.joints).act(marker))
             else:
                 tool.append(np.asarray(obs.tool_position, dtype=float))
-        fit = fit_rigid_transform(np.array(camera), np.array(tool))
+        tool_points = np.array(tool)
+        if inputs.points_in == "world":  # only the given tool positions; FK ones are in the base
+            base_T_world = robot.world_T_base.inverse()
+            for k, obs in enumerate(inputs.observations):
+                if obs.tool_position is not None:
+                    tool_points[k] = base_T_world.act(tool_points[k])
+        fit = fit_rigid_transform(np.array(camera), tool_points)
         max_residual = float(fit.residuals.max())
         quality: Quality
         if fit.conditioning < DEGENERATE_CONDITIONING:

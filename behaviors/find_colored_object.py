@@ -138,8 +138,9 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
                 blobs=found.blobs,
             )
         position_world = None
-        if world.camera_pose is not None:
-            position_world = tuple(float(v) for v in se3_of(world.camera_pose).act(found.centre))
+        camera = inputs.camera_pose or world.camera_pose
+        if camera is not None:
+            position_world = tuple(float(v) for v in se3_of(camera).act(found.centre))
         message = ", ".join(m for m in (f"{found.n_points} points", found.detail) if m)
         return self.outcome(
             robot,

@@ -29,7 +29,10 @@ class Reach(Behavior[ReachInput, ReachOutcome]):
             rotation = start.tool_in_world.rotation
         else:
             rotation = quaternion_xyzw_to_matrix(inputs.orientation)
-        target = pin.SE3(rotation, np.asarray(inputs.target_position, dtype=float))
+        position = np.asarray(inputs.target_position, dtype=float) + np.asarray(
+            inputs.target_offset
+        )
+        target = pin.SE3(rotation, position)
         plan, times = _motion.plan_motion(robot, world, start, target, free, inputs, inputs.path)
         if plan.path is None:
             status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"

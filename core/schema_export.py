@@ -15,6 +15,7 @@ import robobasis.schemas
 from pydantic import BaseModel
 from robobasis.schemas.dh import DHTable
 from robobasis.schemas.plugins_config import PluginsConfig
+from robobasis.schemas.sequence import Sequence
 from robobasis.schemas.skill import SkillFile
 from robobasis.schemas.world import World
 
@@ -33,6 +34,7 @@ def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, An
         "dh_table.schema.json": (DHTable, "validation"),
         "world.schema.json": (World, "validation"),
         "skill.schema.json": (SkillFile, "validation"),
+        "sequence.schema.json": (Sequence, "validation"),
     }
     for behavior in behaviors:
         models[f"{behavior.name}.input.schema.json"] = (behavior.input_model, "validation")

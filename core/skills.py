@@ -8,8 +8,6 @@ trip exactly, so a saved and reloaded skill gives bit-identical rollouts.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import NamedTuple
 
@@ -27,6 +25,7 @@ from robobasis.schemas.skill import (
 
 from .dmp import DMPParameters, OrientationDMP, PositionDMP
 from .errors import ConfigError, UnknownNameError
+from .files import write_atomically
 from .frames import FloatArray
 
 SKILL_SUFFIX = ".skill.json"
@@ -169,24 +168,6 @@ def _hold(values: FloatArray, n: int) -> FloatArray:
 def _slerp(R0: FloatArray, R1: FloatArray, s: FloatArray) -> FloatArray:
     w = pin.log3(R0.T @ R1)
     return np.array([R0 @ pin.exp3(si * w) for si in s])
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write text to path so that a crash leaves either the old file or the new one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a library file is an ordinary file
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def save_skill(skill: Skill, path: Path) -> Path:

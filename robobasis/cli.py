@@ -242,6 +242,37 @@ def cmd_teach(args: argparse.Namespace) -> int:
     return 0
 
 
+# sequences ------------------------------------------------------------------------------------
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from robobasis.core.sequence import load_and_validate
+
+    registry = _registry(args)
+    loaded = load_and_validate(args.file, registry, args.robot)
+    robot = args.robot or loaded.sequence.robot
+    print(f"{args.file}: valid for {robot} ({len(loaded.sequence.steps)} steps)")
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from robobasis.core.sequence_runner import run_sequence
+
+    if args.run_executor:
+        args.executor = args.run_executor
+    registry = _registry(args)
+    result = run_sequence(args.file, registry, args.robot, results=args.json)
+    failed = sum(1 for s in result.steps if s.status != "succeeded")
+    where = f"; stopped at {result.stopped_at}: {result.reason}" if result.stopped_at else ""
+    print(
+        f"{result.status}: {len(result.steps) - failed}/{len(result.steps)} step runs succeeded on "
+        f"{result.robot} ({result.executor}) in {result.seconds:.2f} s{where}"
+    )
+    if args.json:
+        print(f"results: {args.json}")
+    return 0 if result.status == "succeeded" else (130 if result.status == "interrupted" else 1)
+
+
 # schema ---------------------------------------------------------------------------------------
 
 
@@ -384,6 +415,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_teach)
 
+    p = sub.add_parser("validate", help="check a sequence file before running it")
+    p.add_argument("file", type=Path)
+    p.add_argument("--robot", help="robot to check it for (default: the file's robot:)")
+    p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("run", help="run a sequence file on a robot")
+    p.add_argument("file", type=Path)
+    p.add_argument("--robot", help="robot to run on (default: the file's robot:)")
+    p.add_argument("--executor", dest="run_executor", default=None, help="kinematic or pybullet")
+    p.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the results here")
+    p.set_defaults(func=cmd_run)
+
     p = sub.add_parser("schema", help="write the JSON Schema files (schemas/json/)")
     p.add_argument("--out", type=Path, default=None, help="folder (default: schemas/json/)")
     p.add_argument("--check", action="store_true", help="fail if the files are out of date")
@@ -409,6 +452,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"robobasis {args.command}: error: {exc}\n")
         return 2
     except RobobasisError as exc:
+        from robobasis.core.sequence import SequenceInvalid
+
+        if isinstance(exc, SequenceInvalid):  # one line per error, every error at once
+            for error in exc.errors:
+                sys.stderr.write(f"{error}\n")
+            sys.stderr.write(
+                f"robobasis {args.command}: {len(exc.errors)} error(s); nothing was run\n"
+            )
+            return 2
         message = " | ".join(str(exc).splitlines())
         sys.stderr.write(f"robobasis {args.command}: error: {message}\n")
         return 2 if isinstance(exc, KeyError | ValueError) else 1

@@ -37,6 +37,8 @@ class CalibrateInput(BaseModel):
 
     observations: list[CalibrationObservation] = Field(min_length=3)
     """At least three, not all on one line."""
+    points_in: Literal["base", "world"] = "base"
+    """Frame of the tool_position values: the robot's base frame, or the world frame."""
     marker_offset: Vector3 = (0.0, 0.0, 0.0)
     """Marker position in the tool frame (m), added to FK for observations given by joints."""
     good_rms: PositiveFloat = 0.002

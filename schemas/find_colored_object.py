@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ._types import FiniteFloat, PositiveFloat, Vector3
 from .outcome import BehaviorOutcome
 from .pointcloud import PointCloudArray
+from .pose import Pose
 
 NamedColor = Literal["red", "green", "blue", "yellow", "cyan", "magenta", "orange"]
 
@@ -57,6 +58,8 @@ class FindColoredObjectInput(BaseModel):
     """Explicit HSV range; overrides color."""
     object_id: str | None = None
     """Name for the result (default: the color)."""
+    camera_pose: Pose | None = None
+    """The camera in the world (e.g. a calibrate step's camera_pose); default: the world's."""
     min_points: int = Field(20, ge=1)
     """Fewer matching points than this count as no match."""
     cluster_distance: PositiveFloat = 0.02

@@ -17,6 +17,8 @@ class ReachInput(MotionInput):
     orientation: Literal["keep", "free"] | UnitQuaternionXYZW = "keep"
     """keep: the tool's current orientation; free: any orientation; or a world-frame
     quaternion (x, y, z, w)."""
+    target_offset: Vector3 = (0.0, 0.0, 0.0)
+    """Added to target_position (world, m): e.g. stop 5 cm above a found object."""
     path: Literal["cartesian", "joint"] = "cartesian"
     """cartesian: a straight line of the tool (orientation interpolated); joint: a straight
     line in joint space to the IK solution."""

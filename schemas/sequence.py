@@ -1,0 +1,72 @@
+"""A sequence file: basis behaviors in order, for any robot (YAML, validated before motion)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+
+from .world import World
+
+StepId = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+
+
+class Retry(BaseModel):
+    """Run a failed step again, up to this many times."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    retry: int = Field(ge=1, le=10)
+
+
+class ForEach(BaseModel):
+    """Repeat a step over values: a list, or the grid of every combination of named axes."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    var: StepId = "item"
+    """Name the step's input refers to as ${item} (or ${item.x} for a grid's axis x)."""
+    values: list[Any] | None = None
+    grid: dict[StepId, list[Any]] | None = None
+    """Axes and their values; an item is one value per axis, e.g. {x: 0.3, y: 0.0, z: 0.1};
+    ${item} is then the list of the values in axis order."""
+
+    @model_validator(mode="after")
+    def _one_source(self) -> ForEach:
+        if (self.values is None) == (self.grid is None):
+            raise ValueError("give exactly one of values or grid")
+        if self.values is not None and not self.values:
+            raise ValueError("values must not be empty")
+        if self.grid is not None and (not self.grid or any(not v for v in self.grid.values())):
+            raise ValueError("every grid axis needs at least one value")
+        return self
+
+
+class Step(BaseModel):
+    """One behavior with its input."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    id: StepId | None = None
+    """Name later steps refer to: ${ID.field} is a field of this step's outcome."""
+    behavior: str = Field(min_length=1)
+    """reach, align, home, calibrate, find_colored_object, or a plugin's behavior."""
+    input: dict[str, Any] = {}
+    """The behavior's input; a value may be a reference: ${step.field}, ${world.objects.NAME...},
+    or ${item...} inside for_each."""
+    for_each: ForEach | None = None
+    on_failure: Literal["stop", "continue"] | Retry = "stop"
+    """stop (the default): stop the robot and the sequence; continue; or retry: N."""
+
+
+class Sequence(BaseModel):
+    """The whole file."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    version: Literal[1] = 1
+    robot: str | None = None
+    """Robot to run on (plugins.toml name); `robobasis run --robot` overrides it."""
+    world: World = World()
+    """Objects, camera and skill library (relative paths are relative to this file)."""
+    steps: list[Step] = Field(min_length=1)

@@ -1,0 +1,164 @@
+"""Running sequences: references, for_each, on_failure, interruption, results, examples."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from robobasis.behaviors.reach import Reach
+from robobasis.core.robot import RobotRegistry
+from robobasis.core.sequence import SequenceInvalid
+from robobasis.core.sequence_runner import run_sequence
+
+from robobasis.cli import main
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "sequences"
+
+
+def _file(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "task.yaml"
+    path.write_text(textwrap.dedent(text).lstrip())
+    return path
+
+
+@pytest.mark.parametrize("robot", ["hp3jc", "ur5", "baxter"])
+@pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.yaml")))
+def test_examples_run_on_every_robot(
+    registry: RobotRegistry, connected: Any, robot: str, example: str
+) -> None:
+    """Each example sequence succeeds on each built-in robot."""
+    connected(robot)
+    result = run_sequence(EXAMPLES / example, registry, robot, progress=lambda _: None)
+    assert result.status == "succeeded", [s for s in result.steps if s.status != "succeeded"]
+
+
+def test_references_carry_outcomes_forward(registry: RobotRegistry, connected: Any) -> None:
+    """reach to ${find.position_world} plus an offset ends there (the example's second step)."""
+    robot = connected("ur5")
+    result = run_sequence(
+        EXAMPLES / "calibrate_find_reach_home.yaml", registry, "ur5", progress=lambda _: None
+    )
+    find = next(s for s in result.steps if s.id == "find").outcome
+    above = next(s for s in result.steps if s.id == "above").outcome
+    assert np.allclose(
+        above["final_pose"]["position"], np.add(find["position_world"], [0, 0, 0.08]), atol=1e-4
+    )
+    assert robot.state() is not None
+
+
+def test_a_rejected_file_moves_nothing(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """An invalid file raises before the first step; the robot's joints are unchanged."""
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    path = _file(
+        tmp_path,
+        """
+        robot: ur5
+        steps:
+          - behavior: reach
+            input: {target_position: [0.3, 0.0, 0.2]}
+          - behavior: reach
+            input: {target_position: [0.3, 0.0]}
+    """,
+    )
+    with pytest.raises(SequenceInvalid):
+        run_sequence(path, registry, progress=lambda _: None)
+    assert np.array_equal(robot.state().joints, before)
+
+
+FAILING = """
+    robot: ur5
+    steps:
+      - id: here
+        behavior: reach
+        input: {target_position: [0.3, 0.0, 0.2]}
+      - id: far
+        behavior: reach
+        input:
+          target_position: "${here.final_pose.position}"
+          target_offset: [3.0, 0.0, 0.0]
+        on_failure: ON_FAILURE
+      - behavior: home
+"""
+
+
+def test_on_failure_stop_stops_there(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """A failing step with on_failure: stop ends the run there, recorded, robot stopped."""
+    connected("ur5")
+    result = run_sequence(
+        _file(tmp_path, FAILING.replace("ON_FAILURE", "stop")), registry, progress=lambda _: None
+    )
+    assert result.status == "failed" and result.stopped_at == "far"
+    assert result.reason.startswith("unreachable") and len(result.steps) == 2
+
+
+def test_on_failure_continue_and_retry(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """continue goes on to home (the run still counts as failed); retry: 2 tries three times."""
+    connected("ur5")
+    result = run_sequence(
+        _file(tmp_path, FAILING.replace("ON_FAILURE", "continue")),
+        registry,
+        progress=lambda _: None,
+    )
+    assert (
+        result.status == "failed"
+        and result.stopped_at is None
+        and result.steps[-1].behavior == "home"
+    )
+    result = run_sequence(
+        _file(tmp_path, FAILING.replace("ON_FAILURE", "{retry: 2}")),
+        registry,
+        progress=lambda _: None,
+    )
+    assert [s.attempt for s in result.steps if s.id == "far"] == [1, 2, 3]
+
+
+def test_ctrl_c_stops_the_robot_and_records_where(
+    tmp_path: Path, registry: RobotRegistry, connected: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A KeyboardInterrupt during a step stops the robot; the results say where."""
+    connected("ur5")
+    calls = {"n": 0}
+    original = Reach._run
+
+    def interrupted(self, robot, world, inputs):  # type: ignore[no-untyped-def]
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return original(self, robot, world, inputs)
+
+    monkeypatch.setattr(Reach, "_run", interrupted)
+    results = tmp_path / "results.json"
+    result = run_sequence(
+        _file(tmp_path, FAILING.replace("ON_FAILURE", "stop")),
+        registry,
+        results=results,
+        progress=lambda _: None,
+    )
+    assert result.status == "interrupted" and result.stopped_at == "far"
+    assert json.loads(results.read_text())["status"] == "interrupted"
+
+
+def test_cli_validate_and_run_exit_codes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """validate prints one line per error and exits 2; run exits 1 when a step failed."""
+    bad = _file(tmp_path, "robot: ur5\nsteps:\n  - behavior: fly\n  - behavior: walk\n")
+    assert main(["validate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("unknown behavior") == 2 and "2 error(s); nothing was run" in err
+    failing = _file(tmp_path, FAILING.replace("ON_FAILURE", "stop"))
+    out = tmp_path / "r.json"
+    assert main(["run", str(failing), "--json", str(out)]) == 1
+    assert json.loads(out.read_text())["stopped_at"] == "far"
+    assert main(["validate", str(EXAMPLES / "reach_and_align.yaml"), "--robot", "baxter"]) == 0
