@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` and `make test`. Both bootstrap .venv first.
 PY := .venv/bin/python
 
-.PHONY: bootstrap demo test lint typecheck schema bench clean
+.PHONY: bootstrap demo test example-plugin lint typecheck schema bench clean
 
 bootstrap:
 	@bash scripts/bootstrap.sh
@@ -17,6 +17,13 @@ test: bootstrap
 	$(PY) -m ruff check .
 	$(MYPY)
 	$(PY) -m pytest
+	@$(MAKE) --no-print-directory example-plugin
+
+# docs/adding-a-robot.md, step 3, verbatim: the example plugin installs and passes the contract
+example-plugin: bootstrap
+	.venv/bin/pip install --quiet --disable-pip-version-check -e examples/robobasis-panda 2>&1 | grep -v "^WARNING: Location" || true
+	.venv/bin/robobasis contract panda
+	.venv/bin/python -m pytest examples/robobasis-panda/tests
 
 lint: bootstrap
 	$(PY) -m ruff check .

@@ -18,6 +18,7 @@ from robobasis.schemas.dh import DHTable
 
 from .dh import dh_to_urdf
 from .errors import ModelError
+from .executor import Executor
 from .frames import FloatArray
 from .ik import IKOptions, IKSolver, LevenbergMarquardtIK
 from .model import RobotModel
@@ -59,6 +60,16 @@ class RobotAdapter(ABC):
         Override to supply a closed form; the default is the numeric solver.
         """
         return LevenbergMarquardtIK(model, options)
+
+    def capabilities(self) -> frozenset[str]:
+        """What this robot can do, for the contract suite to test (or skip, with the reason):
+        'orientation' (6+ DoF: full pose control), 'pybullet' (its URDF runs in pybullet)."""
+        return frozenset({"orientation", "pybullet"} if self.model().dof >= 6 else {"pybullet"})
+
+    def executor_factories(self) -> dict[str, Callable[[RobotModel], Executor]]:
+        """Executors this adapter supplies itself (a real controller's driver, say), by name;
+        they take precedence over the registered ones of the same name."""
+        return {}
 
     def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
         """Configurations besides home that `home` can go to by name (none by default)."""

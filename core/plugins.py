@@ -179,6 +179,22 @@ def _collect(
     return found
 
 
+def _checked(
+    adapters: dict[str, RobotAdapter], sources: dict[str, str], failures: list[PluginFailure]
+) -> dict[str, RobotAdapter]:
+    """Adapters that pass the registration-time checks; the others become failures."""
+    from .adapter_checks import registration_problems
+
+    kept = {}
+    for name, adapter in adapters.items():
+        problems = registration_problems(adapter)
+        if problems:
+            failures.append(PluginFailure(name, "adapter check", "; ".join(problems)))
+        else:
+            kept[name] = adapter
+    return kept
+
+
 def load_plugins(
     sources: PluginSources | None = None,
     *,
@@ -239,8 +255,17 @@ def load_plugins(
     for i, plugin in enumerate(extra or []):
         register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
     hook = manager.hook
-    adapters = _collect(
-        hook.robobasis_adapters, _validated_adapters, lambda a: a.name, "adapter", where, failures
+    adapters = _checked(
+        _collect(
+            hook.robobasis_adapters,
+            _validated_adapters,
+            lambda a: a.name,
+            "adapter",
+            where,
+            failures,
+        ),
+        where,
+        failures,
     )
     behaviors = _collect(
         hook.robobasis_behaviors,

@@ -50,7 +50,10 @@ class Robot:
             base_model.with_tool_frame(config.tool_frame) if config.tool_frame else base_model
         )
         self.ik: IKSolver = adapter.make_ik_solver(self.model)
-        factories = dict(executors) if executors is not None else {"kinematic": KinematicExecutor}
+        factories: dict[str, ExecutorFactory] = (
+            dict(executors) if executors is not None else {"kinematic": KinematicExecutor}
+        )
+        factories.update(adapter.executor_factories())
         self._executor_factories = factories
         if config.executor not in factories:
             raise UnknownNameError("executor", config.executor, factories)

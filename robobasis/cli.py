@@ -273,6 +273,60 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if result.status == "succeeded" else (130 if result.status == "interrupted" else 1)
 
 
+# contract -------------------------------------------------------------------------------------
+
+
+class _ClauseResults:
+    """pytest plugin object collecting each clause's result for the summary."""
+
+    def __init__(self) -> None:
+        self.rows: list[tuple[str, str, str]] = []
+
+    def pytest_runtest_logreport(self, report: Any) -> None:
+        if report.when == "call" or (report.when == "setup" and report.outcome != "passed"):
+            clause = report.nodeid.rsplit("::", 1)[-1].removeprefix("test_").replace("_", " ")
+            detail = ""
+            if report.outcome == "failed":
+                detail = (
+                    str(report.longrepr.reprcrash.message)
+                    if hasattr(report.longrepr, "reprcrash")
+                    else ""
+                )
+            elif report.outcome == "skipped" and isinstance(report.longrepr, tuple):
+                detail = str(report.longrepr[2])
+            self.rows.append((report.outcome.upper(), clause, detail))
+
+
+def cmd_contract(args: argparse.Namespace) -> int:
+    import pytest
+
+    results = _ClauseResults()
+    code = pytest.main(
+        [
+            "-p",
+            "robobasis.testing.pytest_plugin",
+            "--robobasis-adapter",
+            args.adapter,
+            "--pyargs",
+            "robobasis.testing.suite",
+            "-o",
+            "python_files=suite.py",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--no-header",
+            "-o",
+            "addopts=",
+        ],
+        plugins=[results],
+    )
+    print(f"\ncontract of adapter '{args.adapter}':")
+    for outcome, clause, detail in results.rows:
+        line = f"  {outcome:<7} {clause}"
+        print(line + (f"\n          {detail}" if detail and outcome != "PASSED" else ""))
+    return int(code)
+
+
 # schema ---------------------------------------------------------------------------------------
 
 
@@ -414,6 +468,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--formulation", choices=["hoffmann", "ijspeert"], default="hoffmann")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_teach)
+
+    p = sub.add_parser("contract", help="run the adapter contract suite on an installed adapter")
+    p.add_argument("adapter", metavar="NAME")
+    p.set_defaults(func=cmd_contract)
 
     p = sub.add_parser("validate", help="check a sequence file before running it")
     p.add_argument("file", type=Path)

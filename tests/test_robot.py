@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from pathlib import Path
 
@@ -87,7 +88,10 @@ def test_unknown_adapter_is_reported_with_the_available_adapters(tmp_path: Path)
     """A robot naming an adapter no plugin provides is a failure listing the adapters."""
     path = _write(tmp_path, '[robots.arm]\nadapter = "kr6"\n')
     registry = RobotRegistry.load(path)
-    assert "unknown adapter 'kr6'; available: baxter, hp3jc, ur5" in registry.failures[0].reason
+    # (installed plugins such as the Panda example add their adapters to the list)
+    assert re.search(
+        r"unknown adapter 'kr6'; available: baxter, hp3jc, (\w+, )*ur5", registry.failures[0].reason
+    )
     with pytest.raises(PluginError, match="robot 'arm' is not available: unknown adapter 'kr6'"):
         registry.robot("arm")
 
@@ -111,7 +115,7 @@ def test_invalid_toml_is_reported_with_the_file(tmp_path: Path) -> None:
 def test_no_robots_table_makes_every_adapter_a_robot(tmp_path: Path) -> None:
     """Without [robots], each adapter is a robot of its own name at the world origin."""
     registry = RobotRegistry.load(_write(tmp_path, "[plugins]\n"))
-    assert registry.names == ["baxter", "hp3jc", "ur5"]
+    assert {"baxter", "hp3jc", "ur5"} <= set(registry.names)  # plus installed plugins' robots
     assert np.allclose(registry.robot("ur5").world_T_base.homogeneous, np.eye(4))
 
 
