@@ -143,6 +143,7 @@ def execute(
 ) -> tuple[RobotState, ExecutionReport, TrajectoryRecord | None]:
     """Time the path (or keep its own times, slowed only where the limits need it), run it,
     and return the state reached, the duration and the record."""
+    robot.check_envelope(path)  # workspace and keep-out boxes, before any motion
     if times is None:
         trajectory = time_parameterize(path, robot.model.limits, speed_scale=inputs.speed_scale)
     else:

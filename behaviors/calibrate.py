@@ -47,6 +47,13 @@ class Calibrate(Behavior[CalibrateInput, CalibrateOutcome]):
                 if obs.tool_position is not None:
                     tool_points[k] = base_T_world.act(tool_points[k])
         fit = fit_rigid_transform(np.array(camera), tool_points)
+        if not (np.isfinite(fit.rotation).all() and np.isfinite(fit.residuals).all()):
+            return self.outcome(
+                robot,
+                "failed",
+                "degenerate",
+                "the fit is not finite (points too far apart for double precision)",
+            )
         max_residual = float(fit.residuals.max())
         quality: Quality
         if fit.conditioning < DEGENERATE_CONDITIONING:

@@ -8,6 +8,7 @@ receives a configured `Robot` and the `World`; it never imports an adapter.
 
 from __future__ import annotations
 
+import contextlib
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar
@@ -18,7 +19,7 @@ from robobasis.schemas.outcome import BehaviorOutcome, Status
 from robobasis.schemas.world import World
 
 from .errors import ExecutorError, PluginError, RobobasisError, UnknownNameError
-from .executor import TrajectoryRefused
+from .executor import ExecutorFault, TrajectoryRefused
 
 if TYPE_CHECKING:
     from .robot import Robot
@@ -71,6 +72,11 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
         except TrajectoryRefused as exc:
             self._stop(robot)
             return self.outcome(robot, "refused", "limits", str(exc))
+        except ExecutorFault as exc:
+            last = None if exc.last_positions is None else [float(v) for v in exc.last_positions]
+            return self.outcome(
+                robot, "failed", "executor_fault", str(exc), **_last_known(self, last)
+            )
         except ExecutorError as exc:
             self._stop(robot)
             return self.outcome(robot, "failed", "executor_error", str(exc))
@@ -106,10 +112,19 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
 
     def _stop(self, robot: Robot) -> None:
         if self.moves:
-            robot.executor.stop()
+            # stopping must never hide the reason it was needed
+            with contextlib.suppress(Exception):
+                robot.executor.stop()
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r})"
+
+
+def _last_known(behavior: Behavior[Any, Any], joints: list[float] | None) -> dict[str, Any]:
+    """The last known joints, for outcome models that carry them."""
+    if joints is not None and "final_joints" in behavior.outcome_model.model_fields:
+        return {"final_joints": joints}
+    return {}
 
 
 class Behaviors:
@@ -120,6 +135,8 @@ class Behaviors:
     ) -> None:
         self._behaviors = dict(behaviors)
         self._manager = manager
+        self.failures: list[tuple[str, str]] = []
+        """(plugin, reason) of override hooks that raised; they are skipped."""
 
     @property
     def names(self) -> list[str]:
@@ -131,12 +148,26 @@ class Behaviors:
             raise UnknownNameError("behavior", name, self._behaviors)
         return self._behaviors[name]
 
+    def _first_override(self, robot: Robot, base: Behavior[Any, Any]) -> Any:
+        """The first override any plugin offers (pluggy's order), each hook called on its own
+        so that one raising is reported by name instead of taking the run down."""
+        arguments = {"adapter": robot.adapter, "behavior": base}
+        for impl in reversed(self._manager.hook.robobasis_behavior_override.get_hookimpls()):
+            try:
+                override = impl.function(**{a: arguments[a] for a in impl.argnames})
+            except Exception as exc:
+                reason = f"robobasis_behavior_override raised {type(exc).__name__}: {exc}"
+                if (impl.plugin_name, reason) not in self.failures:
+                    self.failures.append((impl.plugin_name, reason))
+                continue
+            if override is not None:
+                return override
+        return None
+
     def for_robot(self, name: str, robot: Robot) -> Behavior[Any, Any]:
         """The behavior as it runs on robot: an adapter's override, or the shared one."""
         base = self.get(name)
-        override = self._manager.hook.robobasis_behavior_override(
-            adapter=robot.adapter, behavior=base
-        )
+        override = self._first_override(robot, base)
         if override is None:
             return base
         if not isinstance(override, Behavior) or (override.input_model, override.outcome_model) != (

@@ -8,6 +8,7 @@ limits. Subclasses implement `_run`; the checks live in the template methods her
 
 from __future__ import annotations
 
+import contextlib
 from abc import ABC, abstractmethod
 from typing import ClassVar, NamedTuple
 
@@ -21,12 +22,23 @@ from .trajectory import JointTrajectory
 
 VELOCITY_TOLERANCE = 1e-6
 """Relative slack on velocity limits for rounding in the timing (1 ppm)."""
+ACCELERATION_TOLERANCE = 1e-3
+"""Relative slack on acceleration limits (the finite-difference estimate is coarser)."""
 START_TOLERANCE = 1e-6
 """A trajectory must start within this distance (rad or m) of the current joints."""
 
 
 class TrajectoryRefused(ExecutorError):
     """The executor refused a trajectory before any motion; the message says why."""
+
+
+class ExecutorFault(ExecutorError):
+    """The executor failed during a motion; the robot was stopped where it was."""
+
+    def __init__(self, message: str, last_positions: FloatArray | None) -> None:
+        super().__init__(message)
+        self.last_positions = last_positions
+        """The last joints the executor knew (None if it could not tell)."""
 
 
 class JointState(NamedTuple):
@@ -108,10 +120,40 @@ class Executor(ABC):
             self._stop()
 
     def execute(self, trajectory: JointTrajectory) -> ExecutionReport:
-        """Run a trajectory after checking it; TrajectoryRefused leaves the robot unmoved."""
+        """Run a trajectory after checking it; TrajectoryRefused leaves the robot unmoved.
+
+        A failure during the motion stops the robot and raises ExecutorFault with the last
+        known joints; the executor is then disconnected, and a rerun starts from connect.
+        """
         self._require_connected("execute a trajectory")
         self.check(trajectory)
-        return self._run(trajectory)
+        try:
+            return self._run(trajectory)
+        except ExecutorFault:
+            self._fault()
+            raise
+        except Exception as exc:  # a simulator disconnect, a driver error, a bug: stop, say why
+            last = self._fault()
+            raise ExecutorFault(
+                f"the {self.name} executor of {self.model.name} failed during the motion: "
+                f"{type(exc).__name__}: {exc}",
+                last,
+            ) from exc
+
+    def _fault(self) -> FloatArray | None:
+        """Stop as well as possible after a failure, keep the last known joints, disconnect."""
+        last = None
+        try:
+            last = self._state().positions
+            self._stop()
+        except Exception:  # the connection itself may be what failed
+            pass
+        with contextlib.suppress(Exception):
+            self._disconnect()
+        self._connected = False
+        if last is not None:
+            self._positions = np.asarray(last, dtype=float)
+        return last
 
     def check(self, trajectory: JointTrajectory) -> None:
         """Raise TrajectoryRefused unless the trajectory is safe to start from here."""
@@ -142,6 +184,14 @@ class Executor(ABC):
             raise TrajectoryRefused(
                 f"segment {k} (t = {trajectory.times[k]:.3f} s) moves {m.joint_names[j]} at "
                 f"{velocities[k, j]:.6g} rad/s, above its limit {lim.velocity[j]:.6g}"
+            )
+        accelerations = trajectory.peak_accelerations()
+        too_fast = accelerations > lim.acceleration * (1 + ACCELERATION_TOLERANCE)
+        if too_fast.any():
+            j = int(np.argmax(too_fast))
+            raise TrajectoryRefused(
+                f"the trajectory accelerates {m.joint_names[j]} at {accelerations[j]:.6g} rad/s^2, "
+                f"above its limit {lim.acceleration[j]:.6g}; time it with time_parameterize"
             )
 
     def _require_connected(self, action: str) -> None:

@@ -8,16 +8,21 @@ the end. It reports joint and tool tracking errors.
 
 from __future__ import annotations
 
+import time
 from typing import ClassVar
 
 import numpy as np
 import pinocchio as pin
 
-from .executor import ExecutionReport, Executor, JointState
+from .executor import ExecutionReport, Executor, ExecutorFault, JointState
 from .frames import FloatArray
 from .model import RobotModel
 from .pybullet_world import PybulletWorld
 from .trajectory import JointTrajectory
+
+RUNAWAY_SPEED = 2.0
+"""A joint measured faster than this multiple of its velocity limit stops the motion (the
+commands are within the limits; only a fault or a collision drives a joint that fast)."""
 
 
 class PybulletExecutor(Executor):
@@ -33,6 +38,7 @@ class PybulletExecutor(Executor):
         settle_time: float = 1.0,
         settle_tolerance: float = 1e-5,
         tool_sample_every: int = 10,
+        step_deadline: float = 0.5,
     ) -> None:
         super().__init__(model)
         self.time_step = time_step
@@ -41,6 +47,8 @@ class PybulletExecutor(Executor):
         self.settle_tolerance = settle_tolerance
         """Joint error (rad) and speed (rad/s) below which the robot has settled."""
         self.tool_sample_every = tool_sample_every
+        self.step_deadline = step_deadline
+        """Watchdog: wall-clock seconds one simulation step may take before the motion stops."""
         self.world_T_base = pin.SE3.Identity()
         """Where the robot stands; the Robot that owns the executor sets it."""
         self.world: PybulletWorld | None = None
@@ -77,14 +85,37 @@ class PybulletExecutor(Executor):
         goal_tool = self.world_T_base * self.model.fk(goal)
         errors: list[float] = []
         tool_errors: list[float] = []
+        lim = self.model.limits
         for k in range(n_motion):
             t = (k + 1) * dt
             desired = trajectory.sample(t)
             velocity = (desired - trajectory.sample(t - dt)) / dt
+            started = time.perf_counter()
             world.command(desired, velocity)
             world.compensate_gravity()
             world.step()
-            q, _ = world.joints()
+            q, v = world.joints()
+            took = time.perf_counter() - started
+            if took > self.step_deadline:
+                raise ExecutorFault(
+                    f"watchdog: segment {k} (t = {t:.3f} s) overran its deadline ({took:.3f} s > "
+                    f"{self.step_deadline:.3f} s); motion stopped",
+                    q,
+                )
+            if np.any(q < lim.lower - 1e-3) or np.any(q > lim.upper + 1e-3):
+                raise ExecutorFault(
+                    f"joints left their limits during the motion at t = {t:.3f} s: "
+                    + "; ".join(self.model.limit_violations(q)),
+                    q,
+                )
+            runaway = np.abs(v) > RUNAWAY_SPEED * lim.velocity
+            if runaway.any():
+                j = int(np.argmax(runaway))
+                raise ExecutorFault(
+                    f"{self.model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
+                    f"{lim.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped",
+                    q,
+                )
             errors.append(float(np.max(np.abs(q - desired))))
             if k % self.tool_sample_every == 0:
                 commanded = self.world_T_base * self.model.fk(desired)

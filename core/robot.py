@@ -22,7 +22,7 @@ from ._validation import format_validation_error
 from .adapter import RobotAdapter
 from .behavior import Behaviors
 from .errors import ConfigError, ModelError, PluginError, RobobasisError, UnknownNameError
-from .executor import Executor, KinematicExecutor
+from .executor import Executor, KinematicExecutor, TrajectoryRefused
 from .frames import FloatArray, se3
 from .ik import IKSolver
 from .model import RobotModel
@@ -93,6 +93,27 @@ class Robot:
     def state(self) -> RobotState:
         """The executor's joints with their tool pose (ExecutorError before connect)."""
         return RobotState(self.model, self.world_T_base, self.executor.state().positions)
+
+    def check_envelope(self, joints: ArrayLike) -> None:
+        """Raise TrajectoryRefused if any configuration of a joint path puts the tool outside
+        the configured workspace or inside a keep-out box (checked before any motion)."""
+        cfg = self.config
+        if cfg.workspace is None and not cfg.keep_out:
+            return
+        for k, q in enumerate(np.asarray(joints, dtype=float)):
+            p = self.fk_world(q).translation.tolist()
+            if cfg.workspace is not None and not cfg.workspace.contains(p):
+                raise TrajectoryRefused(
+                    f"waypoint {k} puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m, "
+                    f"outside {self.name}'s workspace {cfg.workspace.min}..{cfg.workspace.max}"
+                )
+            for box in cfg.keep_out:
+                if box.contains(p):
+                    label = f" '{box.name}'" if box.name else ""
+                    raise TrajectoryRefused(
+                        f"waypoint {k} puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m, "
+                        f"inside the keep-out box{label} {box.min}..{box.max}"
+                    )
 
     def named_configuration(self, name: str) -> FloatArray:
         """'home' or another configuration the adapter names."""

@@ -17,6 +17,9 @@ def _finite(value: float) -> float:
 FiniteFloat = Annotated[float, AfterValidator(_finite)]
 PositiveFloat = Annotated[float, AfterValidator(_finite), Field(gt=0)]
 Vector3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
+Coordinate = Annotated[float, AfterValidator(_finite), Field(ge=-1e4, le=1e4)]
+"""A position coordinate in metres: finite and within 10 km (beyond, arithmetic overflows)."""
+Position3 = tuple[Coordinate, Coordinate, Coordinate]
 
 
 def _unit_quaternion(value: tuple[float, float, float, float]) -> tuple[float, ...]:

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, PositiveFloat, Vector3
+from ._types import FiniteFloat, Position3, PositiveFloat, Vector3
 from .outcome import BehaviorOutcome
 from .pose import Pose
 
@@ -16,11 +16,11 @@ class CalibrationObservation(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    camera_position: Vector3
+    camera_position: Position3
     """Marker position in the camera frame (m)."""
     joints: list[FiniteFloat] | None = None
     """Robot joints at that moment (rad); the tool position comes from FK."""
-    tool_position: Vector3 | None = None
+    tool_position: Position3 | None = None
     """Or the tool (marker) position directly, in the robot's base frame (m)."""
 
     @model_validator(mode="after")

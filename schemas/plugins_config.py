@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
 
-from ._types import FiniteFloat
+from ._types import FiniteFloat, Vector3
 from .pose import Pose
 
 RobotName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
@@ -25,6 +25,25 @@ class PluginSources(BaseModel):
     """Entry point names not to load."""
 
 
+class Box(BaseModel):
+    """An axis-aligned box in the world frame (m)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    min: Vector3
+    max: Vector3
+    name: str = ""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Box:
+        if not all(a < b for a, b in zip(self.min, self.max, strict=True)):
+            raise ValueError(f"box min {self.min} must be below max {self.max} on every axis")
+        return self
+
+    def contains(self, point: tuple[float, float, float] | list[float]) -> bool:
+        return all(lo <= p <= hi for lo, p, hi in zip(self.min, point, self.max, strict=True))
+
+
 class RobotConfig(BaseModel):
     """One robot in use: an adapter placed in the world."""
 
@@ -40,6 +59,10 @@ class RobotConfig(BaseModel):
     """Executor that runs this robot's trajectories."""
     home: list[FiniteFloat] | None = None
     """Home configuration (rad); default: the adapter's."""
+    workspace: Box | None = None
+    """The tool must stay inside this box (world frame); a motion leaving it is refused."""
+    keep_out: list[Box] = []
+    """Boxes the tool must never enter (world frame), e.g. a fixture or a person's side."""
 
 
 class PluginsConfig(BaseModel):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict
 
-from ._types import UnitQuaternionXYZW, Vector3
+from ._types import Position3, UnitQuaternionXYZW
 
 
 class Pose(BaseModel):
@@ -12,7 +12,7 @@ class Pose(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    position: Vector3 = (0.0, 0.0, 0.0)
+    position: Position3 = (0.0, 0.0, 0.0)
     """Metres."""
     quaternion_xyzw: UnitQuaternionXYZW = (0.0, 0.0, 0.0, 1.0)
     """Unit quaternion, x, y, z, w."""

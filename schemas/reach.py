@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from ._types import UnitQuaternionXYZW, Vector3
+from ._types import Position3, UnitQuaternionXYZW
 from .motion import MotionInput
 from .outcome import MotionOutcome
 
@@ -12,12 +12,12 @@ from .outcome import MotionOutcome
 class ReachInput(MotionInput):
     """Where the tool goes and how."""
 
-    target_position: Vector3
+    target_position: Position3
     """Tool position to reach, world frame (m)."""
     orientation: Literal["keep", "free"] | UnitQuaternionXYZW = "keep"
     """keep: the tool's current orientation; free: any orientation; or a world-frame
     quaternion (x, y, z, w)."""
-    target_offset: Vector3 = (0.0, 0.0, 0.0)
+    target_offset: Position3 = (0.0, 0.0, 0.0)
     """Added to target_position (world, m): e.g. stop 5 cm above a found object."""
     path: Literal["cartesian", "joint"] = "cartesian"
     """cartesian: a straight line of the tool (orientation interpolated); joint: a straight
