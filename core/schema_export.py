@@ -17,6 +17,7 @@ from robobasis.schemas.dh import DHTable
 from robobasis.schemas.plugins_config import PluginsConfig
 from robobasis.schemas.sequence import Sequence
 from robobasis.schemas.skill import SkillFile
+from robobasis.schemas.sweep import SweepSpec
 from robobasis.schemas.world import World
 
 from .behavior import Behavior
@@ -35,6 +36,7 @@ def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, An
         "world.schema.json": (World, "validation"),
         "skill.schema.json": (SkillFile, "validation"),
         "sequence.schema.json": (Sequence, "validation"),
+        "sweep.schema.json": (SweepSpec, "validation"),
     }
     for behavior in behaviors:
         models[f"{behavior.name}.input.schema.json"] = (behavior.input_model, "validation")

@@ -267,9 +267,14 @@ def _model_has(model: type[BaseModel], path: list[str]) -> str | None:
 
 
 def validate(
-    loaded: LoadedSequence, registry: RobotRegistry, robot_name: str | None = None
+    loaded: LoadedSequence,
+    registry: RobotRegistry,
+    robot_name: str | None = None,
+    extra: dict[str, Any] | None = None,
 ) -> list[SequenceError]:
-    """Every error of the sequence on the chosen robot (empty: it may run)."""
+    """Every error of the sequence on the chosen robot (empty: it may run).
+
+    extra: more names references may use (a sweep's ${point...}), with their values."""
     seq = loaded.sequence
     errors: list[SequenceError] = []
     robot: Robot | None = None
@@ -288,7 +293,8 @@ def validate(
         except (UnknownNameError, PluginError) as exc:
             errors.append(loaded.error(("robot",), str(exc)))
     world = loaded.world()
-    world_dict = world.model_dump(mode="json")
+    world_dict = {**world.model_dump(mode="json")}
+    extra = dict(extra or {})
     library = SkillLibrary(world.skill_library)
     earlier: dict[str, int] = {}
     later = {s.id: i for i, s in enumerate(seq.steps) if s.id}
@@ -329,6 +335,11 @@ def validate(
                             label,
                         )
                     )
+            elif head in extra:
+                try:
+                    _lookup(extra[head], path[1:], f"${{{head}}}")
+                except KeyError as exc:
+                    errors.append(loaded.error(where, str(exc.args[0]), label))
             elif head == "world":
                 try:
                     _lookup(world_dict, path[1:], "world")
@@ -385,6 +396,7 @@ def validate(
                 library,
                 robot,
                 world,
+                extra,
             )
         )
     return errors
@@ -401,12 +413,13 @@ def _validate_inputs(
     library: SkillLibrary,
     robot: Robot | None,
     world: World,
+    extra_context: dict[str, Any],
 ) -> list[SequenceError]:
     errors: list[SequenceError] = []
     seen: set[str] = set()
     var = step.for_each.var if step.for_each else "item"
     for n, item in enumerate(items_of(step)):
-        context = {"world": world_dict, var: item}
+        context = {"world": world_dict, **extra_context, var: item}
         data = {k: v for k, v in step.input.items() if k not in runtime_fields}
         data = file_inputs_relative_to(loaded.path.parent, data)
         try:
@@ -469,11 +482,14 @@ def _unreachable(robot: Robot, inputs: Any) -> str | None:
 
 
 def load_and_validate(
-    path: Path, registry: RobotRegistry, robot_name: str | None = None
+    path: Path,
+    registry: RobotRegistry,
+    robot_name: str | None = None,
+    extra: dict[str, Any] | None = None,
 ) -> LoadedSequence:
     """load + validate; SequenceInvalid with every error when there is any."""
     loaded = load(path)
-    errors = validate(loaded, registry, robot_name)
+    errors = validate(loaded, registry, robot_name, extra)
     if errors:
         raise SequenceInvalid(errors)
     return loaded

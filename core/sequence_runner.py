@@ -63,15 +63,18 @@ def run_sequence(
     *,
     results: Path | None = None,
     progress: Callable[[str], None] = print,
+    extra_context: dict[str, Any] | None = None,
 ) -> RunResult:
-    """Validate (SequenceInvalid before any motion), then run the file on the robot."""
-    loaded = load_and_validate(path, registry, robot_name)
+    """Validate (SequenceInvalid before any motion), then run the file on the robot.
+
+    extra_context: more values references may use, e.g. a sweep's {"point": {...}}."""
+    loaded = load_and_validate(path, registry, robot_name, extra_context)
     name = str(robot_name or loaded.sequence.robot)
     robot = registry.robot(name)
     if not robot.executor.connected:
         robot.connect()
     world = loaded.world()
-    context: dict[str, Any] = {"world": world.model_dump(mode="json")}
+    context: dict[str, Any] = {"world": world.model_dump(mode="json"), **(extra_context or {})}
     records: list[StepRecord] = []
     started, t0 = datetime.now(UTC).isoformat(timespec="seconds"), time.perf_counter()
     status: Literal["succeeded", "failed", "interrupted"] = "succeeded"

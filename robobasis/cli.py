@@ -169,8 +169,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import ik as ik_bench
 
     registry = _registry(args)
-    if args.suite in ("dmp", "transfer", "vision"):
-        if args.suite == "vision":
+    if args.suite in ("dmp", "transfer", "vision", "sweep"):
+        if args.suite == "sweep":
+            from robobasis.benchmarks import sweep as sweep_bench
+
+            data = sweep_bench.run()
+        elif args.suite == "vision":
             from robobasis.benchmarks import vision as vision_bench
 
             data = vision_bench.run()
@@ -271,6 +275,29 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         print(f"results: {args.json}")
     return 0 if result.status == "succeeded" else (130 if result.status == "interrupted" else 1)
+
+
+# sweep ----------------------------------------------------------------------------------------
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from robobasis import sweep_report
+    from robobasis.core.sweep import read_results, run_sweep
+
+    out = args.out or args.spec.with_suffix(".results.jsonl")
+    run_sweep(
+        args.spec,
+        out,
+        config=args.plugins,
+        workers=args.workers,
+        resume=args.resume,
+        ray_address=args.ray,
+    )
+    records = read_results(out)
+    print(sweep_report.format_summary(records))
+    plots = sweep_report.write_plots(records, out.parent)
+    print(f"results: {out} ({len(records)} points); plots: {', '.join(str(p) for p in plots)}")
+    return 0 if all(r["status"] == "succeeded" for r in records) else 1
 
 
 # contract -------------------------------------------------------------------------------------
@@ -447,7 +474,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_ik)
 
     p = sub.add_parser("bench", help="performance benchmarks (JSON with --json)")
-    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision"])
+    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision", "sweep"])
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=int, default=300)
     p.add_argument("--rounds", type=int, default=3)
@@ -468,6 +495,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--formulation", choices=["hoffmann", "ijspeert"], default="hoffmann")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_teach)
+
+    p = sub.add_parser("sweep", help="run a behavior over robots and a grid of values")
+    p.add_argument("spec", type=Path, metavar="SPEC.yaml")
+    p.add_argument(
+        "--out", type=Path, default=None, help="JSON Lines results (default: SPEC.results.jsonl)"
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    p.add_argument("--resume", action="store_true", help="skip the points already in --out")
+    p.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Ray cluster ('auto', or an address)",
+    )
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("contract", help="run the adapter contract suite on an installed adapter")
     p.add_argument("adapter", metavar="NAME")

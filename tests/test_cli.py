@@ -90,9 +90,9 @@ def test_ik_unreachable_exits_non_zero(capsys: pytest.CaptureFixture[str]) -> No
         (["fk", "ur5", "0", "1"], "robobasis fk: error: ur5 has 6 joints (shoulder_pan_joint"),
         (["fk", "ur5", "a"], "robobasis fk: error: argument Q: invalid float value: 'a'"),
         (
-            ["bench", "sweep"],
-            "robobasis bench: error: argument suite: invalid choice: 'sweep' "
-            "(choose from 'ik', 'dmp', 'transfer', 'vision')",
+            ["bench", "fly"],
+            "robobasis bench: error: argument suite: invalid choice: 'fly' "
+            "(choose from 'ik', 'dmp', 'transfer', 'vision', 'sweep')",
         ),
         (
             ["ik", "ur5", "--position", "0", "0", "0", "--quaternion-xyzw", "0", "0", "0", "0"],
