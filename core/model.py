@@ -269,6 +269,19 @@ class RobotModel:
         R = self._base_T_root.rotation
         return np.vstack([R @ J[:3], R @ J[3:]])
 
+    def numeric_jacobian(self, q: ArrayLike, step: float = 1e-6) -> FloatArray:
+        """The Jacobian by central differences of FK (same layout as `jacobian`): the
+        independent check of the analytic one."""
+        arr = self.joint_vector(q)
+        J = np.zeros((6, self.dof))
+        for i in range(self.dof):
+            dq = np.zeros(self.dof)
+            dq[i] = step
+            plus, minus = self.fk(arr + dq), self.fk(arr - dq)
+            J[:3, i] = (plus.translation - minus.translation) / (2 * step)
+            J[3:, i] = pin.log3(plus.rotation @ minus.rotation.T) / (2 * step)
+        return J
+
     def with_tool_frame(self, tool_frame: str) -> RobotModel:
         """The same robot with another tool frame (a link or frame of the model)."""
         return RobotModel(

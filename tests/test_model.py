@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
 from robobasis.core.model import RobotModel
@@ -14,20 +13,21 @@ def test_jacobian_matches_finite_differences_of_fk(
     model: RobotModel, rng: np.random.Generator
 ) -> None:
     """Each Jacobian column equals the FK derivative (linear and angular) within 1e-6."""
-    h = 1e-6
     for _ in range(5):
         q = model.random_configuration(rng)
-        J = model.jacobian(q)
-        base = model.fk(q)
+        J, numeric = model.jacobian(q), model.numeric_jacobian(q)
         for i in range(model.dof):
-            dq = np.zeros(model.dof)
-            dq[i] = h
-            plus, minus = model.fk(q + dq), model.fk(q - dq)
-            linear = (plus.translation - minus.translation) / (2 * h)
-            angular = pin.log3(plus.rotation @ minus.rotation.T) / (2 * h)
-            assert np.allclose(J[:3, i], linear, atol=1e-6), (model.name, i)
-            assert np.allclose(J[3:, i], angular, atol=1e-6), (model.name, i)
-        assert np.isclose(np.linalg.det(base.rotation), 1.0)
+            assert np.allclose(J[:3, i], numeric[:3, i], atol=1e-6), (model.name, i)
+            assert np.allclose(J[3:, i], numeric[3:, i], atol=1e-6), (model.name, i)
+        assert np.isclose(np.linalg.det(model.fk(q).rotation), 1.0)
+
+
+def test_numeric_jacobian_is_central_differences(ur5_model: RobotModel) -> None:
+    """numeric_jacobian's first column is the difference quotient of FK about joint 1."""
+    q = np.array([0.3, -1.0, 1.2, -0.5, 0.4, 0.1])
+    dq = np.r_[1e-6, np.zeros(5)]
+    expected = (ur5_model.fk(q + dq).translation - ur5_model.fk(q - dq).translation) / 2e-6
+    assert np.allclose(ur5_model.numeric_jacobian(q)[:3, 0], expected, atol=1e-12)
 
 
 def test_limits_are_finite_ordered_and_positive(model: RobotModel) -> None:

@@ -111,29 +111,18 @@ class AdapterContract:
     def test_fk_agrees_with_the_jacobian(self, adapter: RobotAdapter) -> None:
         model = adapter.model()
         rng = np.random.default_rng(0)
-        h = 1e-6
         for _ in range(5):
             q = model.random_configuration(rng)
-            J = model.jacobian(q)
-            for i in range(model.dof):
-                dq = np.zeros(model.dof)
-                dq[i] = h
-                plus, minus = model.fk(q + dq), model.fk(q - dq)
-                numeric = np.concatenate(
-                    [
-                        (plus.translation - minus.translation) / (2 * h),
-                        pin.log3(plus.rotation @ minus.rotation.T) / (2 * h),
-                    ]
+            gaps = np.abs(model.jacobian(q) - model.numeric_jacobian(q)).max(axis=0)
+            worst = int(np.argmax(gaps))
+            if gaps[worst] > 1e-5:
+                fail(
+                    "FK agrees with the Jacobian",
+                    adapter,
+                    "column differences < 1e-5 (m/rad, rad/rad)",
+                    f"{gaps[worst]:.3g} at joint {model.joint_names[worst]}",
+                    "check joint axes and the base frame",
                 )
-                gap = float(np.abs(J[:, i] - numeric).max())
-                if gap > 1e-5:
-                    fail(
-                        "FK agrees with the Jacobian",
-                        adapter,
-                        "column differences < 1e-5 (m/rad, rad/rad)",
-                        f"{gap:.3g} at joint {model.joint_names[i]}",
-                        "check joint axes and the base frame",
-                    )
 
     def test_fk_agrees_with_the_executor_model(self, adapter: RobotAdapter) -> None:
         _needs(adapter, "pybullet")
