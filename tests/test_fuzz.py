@@ -247,15 +247,17 @@ def test_near_valid_calibration_inputs(
 ) -> None:
     """Observations with wild, repeated or too few points: refused or flagged, never a crash."""
     rng = np.random.default_rng(seed)
-    observations = [
-        {
-            "camera_position": p,
-            "tool_position": (np.asarray(p, dtype=float) * rng.uniform(0.5, 2)).tolist()
-            if all(math.isfinite(float(v)) for v in p)
-            else p,
-        }
-        for p in points
-    ]
+    # Scaling a near-max float may overflow to inf: that is wanted, an inf tool position.
+    with np.errstate(over="ignore"):
+        observations = [
+            {
+                "camera_position": p,
+                "tool_position": (np.asarray(p, dtype=float) * rng.uniform(0.5, 2)).tolist()
+                if all(math.isfinite(float(v)) for v in p)
+                else p,
+            }
+            for p in points
+        ]
     out = Calibrate().run(registry.robot("ur5"), None, {"observations": observations})
     assert out.reason != "internal_error", out.message
     if out.status == "succeeded":
