@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import pybullet as p
-from robobasis.schemas.world import WorldObject
+from robobasis.schemas.world import SceneColor, WorldObject
 
 from .frames import se3_of
 
-COLORS: dict[str, tuple[float, float, float]] = {
+COLORS: dict[SceneColor, tuple[float, float, float]] = {
     "red": (0.85, 0.08, 0.08),
     "green": (0.1, 0.75, 0.15),
     "blue": (0.1, 0.2, 0.85),
@@ -21,12 +21,9 @@ COLORS: dict[str, tuple[float, float, float]] = {
 }
 
 
-def rgba(color: str | None) -> list[float]:
-    """RGBA of a color name (grey when None); ValueError lists the names."""
-    name = color or "grey"
-    if name not in COLORS:
-        raise ValueError(f"unknown color '{name}'; available: {', '.join(sorted(COLORS))}")
-    return [*COLORS[name], 1.0]
+def rgba(color: SceneColor | None) -> list[float]:
+    """RGBA of a color name (grey when None); WorldObject has already checked the name."""
+    return [*COLORS[color or "grey"], 1.0]
 
 
 def add_object(client: int, obj: WorldObject) -> int:

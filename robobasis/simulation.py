@@ -23,7 +23,7 @@ from robobasis.core.robot import Robot
 from robobasis.core.scene import add_object, move_object, rgba
 from robobasis.core.vision import detect_in_frame
 from robobasis.schemas.calibrate import CalibrateOutcome
-from robobasis.schemas.world import WorldObject
+from robobasis.schemas.world import SceneColor, WorldObject
 
 KINECT_NOISE = DepthNoise()
 TOOL_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -34,7 +34,7 @@ CAMERA_TARGET = np.array([0.33, 0.0, 0.12])
 MARKER_RADIUS = 0.02
 MARKER_OFFSET = (0.0, 0.0, 0.04)
 """Marker centre in the tool frame (m): on the tool's axis, past the flange."""
-MARKER_COLOR = "green"
+MARKER_COLOR: SceneColor = "green"
 
 
 def camera_truth() -> pin.SE3:

@@ -6,12 +6,10 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, PositiveFloat, Vector3
+from ._types import FiniteFloat, NamedColor, PositiveFloat, Vector3
 from .outcome import BehaviorOutcome
 from .pointcloud import PointCloudArray
 from .pose import Pose
-
-NamedColor = Literal["red", "green", "blue", "yellow", "cyan", "magenta", "orange"]
 
 
 class HSVRange(BaseModel):

@@ -6,8 +6,10 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict
 
-from ._types import PositiveFloat
+from ._types import PositiveFloat, SceneColor
 from .pose import Pose
+
+__all__ = ["SceneColor", "World", "WorldObject"]
 
 
 class WorldObject(BaseModel):
@@ -20,7 +22,8 @@ class WorldObject(BaseModel):
     shape: Literal["box", "sphere", "cylinder"] = "box"
     size: tuple[PositiveFloat, ...] = (0.05, 0.05, 0.05)
     """Box: x, y, z extents; sphere: radius; cylinder: radius, length (m)."""
-    color: str | None = None
+    color: SceneColor | None = None
+    """How the simulated scene paints it (grey when None)."""
 
 
 class World(BaseModel):
