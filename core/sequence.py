@@ -111,6 +111,16 @@ def file_inputs_relative_to(folder: Path, value: Any) -> Any:
     return value
 
 
+def _parse(text: str) -> tuple[yaml.Node | None, Any]:
+    """The node tree (for line numbers) and the data it holds, from one safe parse."""
+    loader = yaml.SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        return node, None if node is None else loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
 def _marks(node: yaml.Node, location: Location = ()) -> dict[Location, tuple[int, int]]:
     out = {location: (node.start_mark.line + 1, node.start_mark.column + 1)}
     if isinstance(node, yaml.MappingNode):
@@ -130,8 +140,7 @@ def load(path: Path) -> LoadedSequence:
         raise SequenceInvalid([SequenceError(label, 1, 1, None, "", "no such file")])
     text = path.read_text()
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        node, data = _parse(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)

@@ -57,6 +57,15 @@ def test_no_code_execution(tmp_path: Path, registry: RobotRegistry) -> None:
     assert errors and "not valid YAML" in errors[0]
 
 
+def test_an_empty_or_scalar_file_says_what_a_sequence_is(
+    tmp_path: Path, registry: RobotRegistry
+) -> None:
+    """An empty file or a bare scalar is refused at 1:1 with the expected shape."""
+    for text in ("", "just text\n"):
+        errors = _errors(tmp_path, registry, text)
+        assert errors == [f"{tmp_path / 'task.yaml'}:1:1: a sequence file is a mapping with steps:"]
+
+
 def test_unknown_field_lists_the_valid_ones(tmp_path: Path, registry: RobotRegistry) -> None:
     """A misspelt top-level key names its line and the valid keys."""
     errors = _errors(tmp_path, registry, "robot: ur5\nstep:\n  - behavior: home\n")
