@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 
 def _fields_at(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str] | None:
@@ -41,22 +42,29 @@ def _inner_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
+def describe_error(
+    err: ErrorDetails, model: type[BaseModel], noun: str = "key", echo_lists: bool = True
+) -> str:
+    """What is wrong at the error's place and the fix: the valid {noun}s, or the value given.
+
+    noun is what the file calls its entries (TOML keys, sequence fields); echo_lists=False
+    keeps long list values (inline point clouds, grids) out of the message.
+    """
+    if err["type"] == "extra_forbidden":
+        valid = _fields_at(model, tuple(err["loc"])[:-1])
+        return f"unknown {noun}" + (f"; valid {noun}s: {', '.join(valid)}" if valid else "")
+    if err["type"] == "missing":
+        return f"required {noun} is missing"
+    value = err.get("input")
+    hidden = (dict,) if echo_lists else (dict, list)
+    shown = f" (got {value!r})" if value is not None and not isinstance(value, hidden) else ""
+    return f"{err['msg']}{shown}"
+
+
 def format_validation_error(exc: ValidationError, source: str, model: type[BaseModel]) -> str:
     """One line per error: `source: dotted.key: what is wrong (got VALUE); fix`."""
     lines = []
     for err in exc.errors(include_url=False):
-        loc = tuple(err["loc"])
-        key = ".".join(str(p) for p in loc) or "(top level)"
-        msg = err["msg"]
-        if err["type"] == "extra_forbidden":
-            valid = _fields_at(model, loc[:-1])
-            hint = f"; valid keys: {', '.join(valid)}" if valid else ""
-            lines.append(f"{source}: {key}: unknown key{hint}")
-            continue
-        if err["type"] == "missing":
-            lines.append(f"{source}: {key}: required key is missing")
-            continue
-        value = err.get("input")
-        shown = f" (got {value!r})" if value is not None and not isinstance(value, dict) else ""
-        lines.append(f"{source}: {key}: {msg}{shown}")
+        key = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        lines.append(f"{source}: {key}: {describe_error(err, model)}")
     return "\n".join(lines)

@@ -22,10 +22,11 @@ import numpy as np
 import pinocchio as pin
 import yaml
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 from robobasis.schemas.sequence import Sequence, Step
 from robobasis.schemas.world import World
 
-from ._validation import _inner_model
+from ._validation import _inner_model, describe_error
 from .errors import ConfigError, PluginError, UnknownNameError
 from .frames import quaternion_xyzw_to_matrix
 from .robot import Robot, RobotRegistry
@@ -168,24 +169,12 @@ def load(path: Path) -> LoadedSequence:
 def _pydantic_error(
     loaded: LoadedSequence,
     loc: Location,
-    err: Any,
+    err: ErrorDetails,
     data: Any,
     step: str | None = None,
     model: type[BaseModel] = Sequence,
 ) -> SequenceError:
-    if err["type"] == "extra_forbidden":
-        from ._validation import _fields_at
-
-        valid = _fields_at(model, tuple(p for p in loc[:-1] if not isinstance(p, int)))
-        message = "unknown field" + (f"; valid fields: {', '.join(valid)}" if valid else "")
-    elif err["type"] == "missing":
-        message = "required field is missing"
-    else:
-        value = err.get("input")
-        shown = (
-            f" (got {value!r})" if value is not None and not isinstance(value, dict | list) else ""
-        )
-        message = f"{err['msg']}{shown}"
+    message = describe_error(err, model, noun="field", echo_lists=False)
     if step is None and len(loc) >= 2 and loc[0] == "steps" and isinstance(loc[1], int):
         steps = data.get("steps") if isinstance(data, dict) else None
         if isinstance(steps, list) and loc[1] < len(steps) and isinstance(steps[loc[1]], dict):

@@ -78,6 +78,21 @@ def test_unknown_field_lists_the_valid_ones(tmp_path: Path, registry: RobotRegis
     ), errors
 
 
+def test_unknown_input_field_lists_the_behaviors_fields(
+    tmp_path: Path, registry: RobotRegistry
+) -> None:
+    """A misspelt field in a step's input lists that behavior's input fields."""
+    errors = _errors(
+        tmp_path,
+        registry,
+        "robot: ur5\nsteps:\n  - behavior: reach\n"
+        "    input: {target_position: [0.3, 0, 0.2], sped: 1}\n",
+    )
+    assert len(errors) == 1, errors
+    assert ":4:45: step #1 (reach): input.sped: unknown field; valid fields: " in errors[0]
+    assert "speed_scale" in errors[0] and "target_position" in errors[0]
+
+
 def test_every_error_at_once_with_step_and_field(tmp_path: Path, registry: RobotRegistry) -> None:
     """Unknown behavior, wrong type, missing field, out-of-range value: all four reported,
     each with line:column, the step and the field."""
