@@ -276,7 +276,7 @@ def format_student_table(run: StudentRun) -> str:
             f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
-    thesis = "404-494" if run.robot == "ur5" else "149-880"
+    thesis = "40-49" if run.robot == "ur5" else "15-88"  # Tables 5.2, 5.3: errors in dm
     if errors:
         lines += [
             "",

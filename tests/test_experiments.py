@@ -17,7 +17,7 @@ def tables(
 
 def test_reach_and_align_reproduces_every_taught_pose(tables: list[experiments.Table]) -> None:
     """Section 5.1: the UR5 ends within 1 mm and 1e-3 rad of all ten taught poses (the
-    thesis: 44-673 mm)."""
+    thesis: 4-67 mm)."""
     table = tables[0]
     assert table.student == "ur5" and len(table.rows) == 10
     for row in table.rows:

@@ -20,7 +20,7 @@ def job(
 
 def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Path]) -> None:
     """UR5 and Baxter reach all 9 new cube places within 5 mm of the true target, perception
-    and calibration included (the thesis: 149-880 mm); every calibration within 2 mm."""
+    and calibration included (the thesis: 15-88 mm); every calibration within 2 mm."""
     result, _ = job
     assert result.teacher_calibration.position_error_mm < 2.0
     for student in result.students:
