@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from robobasis.core.behavior import Behavior
-from robobasis.core.hookspecs import hookimpl
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.hookspecs import hookimpl
 
 from .align import Align
 from .calibrate import Calibrate

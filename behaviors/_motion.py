@@ -2,9 +2,10 @@
 
 A Cartesian path is a straight line sampled every 5 mm and 0.02 rad (orientation interpolated
 on SO(3)), or a learned skill's rollout from the current pose to the target. Either is
-followed by IK warm-started from sample to sample (robobasis.core.transfer), so that the joint
-path is continuous; a joint step larger than MAX_JOINT_STEP means the IK switched branch (the
-path crosses a singularity or a limit) and the motion is refused before anything moves.
+followed by IK warm-started from sample to sample (robobasis.core.learning.transfer), so that
+the joint path is continuous; a joint step larger than MAX_JOINT_STEP means the IK switched
+branch (the path crosses a singularity or a limit) and the motion is refused before anything
+moves.
 """
 
 from __future__ import annotations
@@ -15,13 +16,13 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 from robobasis.core.errors import ConfigError, UnknownNameError
-from robobasis.core.executor import ExecutionReport
-from robobasis.core.frames import FloatArray, pose_errors, pose_model
-from robobasis.core.robot import Robot
-from robobasis.core.skills import Skill, SkillLibrary
-from robobasis.core.state import RobotState
-from robobasis.core.trajectory import time_parameterize
-from robobasis.core.transfer import follow_path, retime
+from robobasis.core.execution.executor import ExecutionReport
+from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_model
+from robobasis.core.kinematics.state import RobotState
+from robobasis.core.learning.skills import Skill, SkillLibrary
+from robobasis.core.learning.transfer import follow_path, retime
 from robobasis.schemas.motion import MotionInput
 from robobasis.schemas.outcome import TrajectoryRecord
 from robobasis.schemas.world import World

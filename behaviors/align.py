@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.behavior import Behavior
-from robobasis.core.frames import FloatArray, se3_of
-from robobasis.core.robot import Robot
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import FloatArray, se3_of
 from robobasis.schemas.align import AlignInput, AlignOutcome
 from robobasis.schemas.outcome import Status
 from robobasis.schemas.world import World

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.behavior import Behavior
-from robobasis.core.frames import pose_model
-from robobasis.core.rigid_fit import fit_rigid_transform
-from robobasis.core.robot import Robot
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import pose_model
+from robobasis.core.kinematics.rigid_fit import fit_rigid_transform
 from robobasis.schemas.calibrate import CalibrateInput, CalibrateOutcome, Quality
 from robobasis.schemas.world import World
 

@@ -7,12 +7,12 @@ from typing import NamedTuple
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
-from robobasis.core.behavior import Behavior
-from robobasis.core.camera import RGBDFrame
-from robobasis.core.color import NAMED_HUES, detect
-from robobasis.core.frames import FloatArray, se3_of
-from robobasis.core.robot import Robot
-from robobasis.core.vision import detect_in_frame
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import FloatArray, se3_of
+from robobasis.core.perception.camera import RGBDFrame
+from robobasis.core.perception.color import NAMED_HUES, detect
+from robobasis.core.perception.vision import detect_in_frame
 from robobasis.schemas.find_colored_object import (
     Blob,
     FindColoredObjectInput,

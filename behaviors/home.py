@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from robobasis.core.behavior import Behavior
 from robobasis.core.errors import UnknownNameError
-from robobasis.core.robot import Robot
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.robot import Robot
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.world import World
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.behavior import Behavior
-from robobasis.core.frames import quaternion_xyzw_to_matrix
-from robobasis.core.robot import Robot
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import quaternion_xyzw_to_matrix
 from robobasis.schemas.outcome import Status
 from robobasis.schemas.reach import ReachInput, ReachOutcome
 from robobasis.schemas.world import World

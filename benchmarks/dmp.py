@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.dmp import DMPParameters, PositionDMP
-from robobasis.core.robot import RobotRegistry
-from robobasis.core.transfer import follow_path, retime
+from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.learning.dmp import DMPParameters, PositionDMP
+from robobasis.core.learning.transfer import follow_path, retime
 
 from .ik import machine
 

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 import yaml
-from robobasis.core.sweep import run_sweep
+from robobasis.core.tasks.sweep import run_sweep
 
 from .ik import machine
 

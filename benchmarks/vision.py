@@ -12,10 +12,10 @@ from typing import Any
 
 import numpy as np
 import pybullet as p
-from robobasis.core.camera import DepthNoise, look_at, render
-from robobasis.core.color import NAMED_HUES
-from robobasis.core.scene import add_object, move_object
-from robobasis.core.vision import detect_in_frame
+from robobasis.core.perception.camera import DepthNoise, look_at, render
+from robobasis.core.perception.color import NAMED_HUES
+from robobasis.core.perception.scene import add_object, move_object
+from robobasis.core.perception.vision import detect_in_frame
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 

@@ -13,7 +13,6 @@ if (_source_root / "core" / "__init__.py").is_file() and str(_source_root) not i
 
 __version__ = "0.1.0"
 
-from robobasis.core.adapter import ADAPTER_API_VERSION, DHAdapter, RobotAdapter, UrdfAdapter
 from robobasis.core.errors import (
     ConfigError,
     ExecutorError,
@@ -24,11 +23,17 @@ from robobasis.core.errors import (
     RobobasisError,
     UnknownNameError,
 )
-from robobasis.core.hookspecs import hookimpl
-from robobasis.core.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
-from robobasis.core.model import JointLimits, RobotModel
-from robobasis.core.plugins import PluginFailure, load_plugins
-from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.framework.adapter import (
+    ADAPTER_API_VERSION,
+    DHAdapter,
+    RobotAdapter,
+    UrdfAdapter,
+)
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.framework.plugins import PluginFailure, load_plugins
+from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.kinematics.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
+from robobasis.core.kinematics.model import JointLimits, RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 from robobasis.schemas.pose import Pose
 

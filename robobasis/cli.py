@@ -17,8 +17,8 @@ from typing import Any, NoReturn
 import numpy as np
 
 from robobasis.core.errors import RobobasisError
-from robobasis.core.frames import matrix_to_quaternion_xyzw, se3
-from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
 
 
 class _Parser(argparse.ArgumentParser):
@@ -204,9 +204,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
-    from robobasis.core.dmp import DMPParameters
-    from robobasis.core.skills import SkillLibrary
-    from robobasis.core.teach import densify_waypoints, read_joint_file, resample, teach
+    from robobasis.core.learning.dmp import DMPParameters
+    from robobasis.core.learning.skills import SkillLibrary
+    from robobasis.core.learning.teach import densify_waypoints, read_joint_file, resample, teach
 
     teacher = _robot(args)
     times, joints = read_joint_file(args.joints, teacher.dof, degrees=args.deg)
@@ -250,7 +250,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from robobasis.core.sequence import load_and_validate
+    from robobasis.core.tasks.sequence import load_and_validate
 
     registry = _registry(args)
     loaded = load_and_validate(args.file, registry, args.robot)
@@ -260,7 +260,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from robobasis.core.sequence_runner import run_sequence
+    from robobasis.core.tasks.runner import run_sequence
 
     if args.run_executor:
         args.executor = args.run_executor
@@ -282,7 +282,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from robobasis import sweep_report
-    from robobasis.core.sweep import read_results, run_sweep
+    from robobasis.core.tasks.sweep import read_results, run_sweep
 
     out = args.out or args.spec.with_suffix(".results.jsonl")
     run_sweep(
@@ -358,7 +358,7 @@ def cmd_contract(args: argparse.Namespace) -> int:
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
-    from robobasis.core import schema_export
+    from robobasis.core.tasks import schema_export
 
     registry = _registry(args)
     behaviors = [registry.behaviors.get(name) for name in registry.behaviors.names]
@@ -554,7 +554,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(f"robobasis {args.command}: error: {exc}\n")
         return 2
     except RobobasisError as exc:
-        from robobasis.core.sequence import SequenceInvalid
+        from robobasis.core.tasks.sequence import SequenceInvalid
 
         if isinstance(exc, SequenceInvalid):  # one line per error, every error at once
             for error in exc.errors:

@@ -31,10 +31,15 @@ import pinocchio as pin
 
 from robobasis.behaviors.home import Home
 from robobasis.behaviors.reach import Reach
-from robobasis.core.frames import FloatArray, matrix_to_quaternion_xyzw, pose_model, rotation_angle
-from robobasis.core.robot import Robot, RobotRegistry
-from robobasis.core.skills import SkillLibrary
-from robobasis.core.teach import densify_waypoints, teach
+from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.kinematics.frames import (
+    FloatArray,
+    matrix_to_quaternion_xyzw,
+    pose_model,
+    rotation_angle,
+)
+from robobasis.core.learning.skills import SkillLibrary
+from robobasis.core.learning.teach import densify_waypoints, teach
 from robobasis.schemas.world import World
 
 DECIMETRE = 0.1

@@ -19,12 +19,12 @@ from typing import NamedTuple
 import numpy as np
 
 from robobasis.behaviors.reach import Reach
-from robobasis.core.color import NAMED_HUES
-from robobasis.core.frames import FloatArray, se3_of
-from robobasis.core.robot import Robot, RobotRegistry
-from robobasis.core.skills import SkillLibrary
-from robobasis.core.teach import resample, teach
-from robobasis.core.vision import detect_in_frame
+from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.kinematics.frames import FloatArray, se3_of
+from robobasis.core.learning.skills import SkillLibrary
+from robobasis.core.learning.teach import resample, teach
+from robobasis.core.perception.color import NAMED_HUES
+from robobasis.core.perception.vision import detect_in_frame
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import World, WorldObject
 

@@ -15,13 +15,20 @@ import pybullet as p
 
 from robobasis.behaviors.calibrate import Calibrate
 from robobasis.behaviors.reach import Reach
-from robobasis.core.camera import KINECT, DepthNoise, Intrinsics, RGBDFrame, look_at, render
-from robobasis.core.color import NAMED_HUES
-from robobasis.core.frames import FloatArray, rotation_angle, se3_of
-from robobasis.core.pybullet_executor import PybulletExecutor
-from robobasis.core.robot import Robot
-from robobasis.core.scene import add_object, move_object, rgba
-from robobasis.core.vision import detect_in_frame
+from robobasis.core.execution.pybullet_executor import PybulletExecutor
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import FloatArray, rotation_angle, se3_of
+from robobasis.core.perception.camera import (
+    KINECT,
+    DepthNoise,
+    Intrinsics,
+    RGBDFrame,
+    look_at,
+    render,
+)
+from robobasis.core.perception.color import NAMED_HUES
+from robobasis.core.perception.scene import add_object, move_object, rgba
+from robobasis.core.perception.vision import detect_in_frame
 from robobasis.schemas.calibrate import CalibrateOutcome
 from robobasis.schemas.world import SceneColor, WorldObject
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from robobasis.core.sweep import summarise
+from robobasis.core.tasks.sweep import summarise
 
 
 def format_summary(records: list[dict[str, Any]]) -> str:

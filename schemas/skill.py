@@ -16,7 +16,7 @@ Matrix3 = tuple[
 
 
 class DMPParametersModel(BaseModel):
-    """The DMP's open parameters (see robobasis.core.dmp)."""
+    """The DMP's open parameters (see robobasis.core.learning.dmp)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pybullet as p
-from robobasis.core.camera import DepthNoise, render
-from robobasis.core.scene import add_object
+from robobasis.core.perception.camera import DepthNoise, render
+from robobasis.core.perception.scene import add_object
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from robobasis.adapters import baxter, hp3jc, ur5
-from robobasis.core.adapter import RobotAdapter
-from robobasis.core.model import RobotModel
-from robobasis.core.plugins import load_plugins
-from robobasis.core.robot import RobotRegistry, load_embedded_config
+from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.plugins import load_plugins
+from robobasis.core.framework.robot import RobotRegistry, load_embedded_config
+from robobasis.core.kinematics.model import RobotModel
 
 BUILTIN = ("hp3jc", "ur5", "baxter")
 

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from robobasis.behaviors.align import Align, aligned_rotation
-from robobasis.core.frames import matrix_to_quaternion_xyzw
+from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import World, WorldObject
 

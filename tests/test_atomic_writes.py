@@ -6,8 +6,8 @@ import os
 from pathlib import Path
 
 import pytest
-from robobasis.core import files
-from robobasis.core.files import write_atomically
+from robobasis.core.fileio import atomic as files
+from robobasis.core.fileio.atomic import write_atomically
 
 
 def test_a_crash_before_the_rename_leaves_the_old_file(

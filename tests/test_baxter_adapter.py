@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 from robobasis.adapters.baxter import BAXTER_RIGHT_ARM
-from robobasis.core.model import RobotModel
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 
 def test_seven_right_arm_joints_with_urdf_limits(baxter_model: RobotModel) -> None:

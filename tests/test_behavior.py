@@ -7,10 +7,10 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.behaviors.home import Home
-from robobasis.core.behavior import Behavior, Behaviors
 from robobasis.core.errors import PluginError
-from robobasis.core.hookspecs import hookimpl
-from robobasis.core.robot import Robot, RobotRegistry
+from robobasis.core.framework.behavior import Behavior, Behaviors
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.framework.robot import Robot, RobotRegistry
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.reach import ReachInput, ReachOutcome
 from robobasis.schemas.world import World

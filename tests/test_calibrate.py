@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from robobasis.behaviors.calibrate import Calibrate
-from robobasis.core.frames import se3_of
+from robobasis.core.kinematics.frames import se3_of
 
 from .test_hp3jc_adapter import TABLE_3_2_DEG, TABLE_3_3_DM
 

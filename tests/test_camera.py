@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 import pytest
-from robobasis.core.camera import KINECT, DepthNoise, RGBDFrame, look_at, render
-from robobasis.core.scene import add_object
+from robobasis.core.perception.camera import KINECT, DepthNoise, RGBDFrame, look_at, render
+from robobasis.core.perception.scene import add_object
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from robobasis.core.robot import RobotRegistry
+from robobasis.core.framework.robot import RobotRegistry
 
 from robobasis.cli import main
 
@@ -55,7 +55,7 @@ def test_ik_json_round_trip(capsys: pytest.CaptureFixture[str], registry: RobotR
     """`ik ... --json` solves an FK pose and reports the contract's keys."""
     robot = registry.robot("baxter")
     pose = robot.model.fk(robot.home)
-    from robobasis.core.frames import matrix_to_quaternion_xyzw
+    from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw
 
     quat = matrix_to_quaternion_xyzw(pose.rotation)
     code, out, _ = _run(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import colorsys
 
 import numpy as np
-from robobasis.core.color import cluster, hsv_mask, reject_outliers, rgb_to_hsv
+from robobasis.core.perception.color import cluster, hsv_mask, reject_outliers, rgb_to_hsv
 
 
 def test_rgb_to_hsv_matches_colorsys(rng: np.random.Generator) -> None:

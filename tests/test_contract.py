@@ -12,13 +12,13 @@ from robobasis.adapters import baxter, hp3jc, ur5
 from robobasis.adapters.hp3jc.dh_table import hp3jc_dh_table
 from robobasis.adapters.ur5 import UR5Adapter
 from robobasis.adapters.ur5.analytic_ik import URAnalyticIK
-from robobasis.core.adapter import DHAdapter, RobotAdapter, UrdfAdapter
-from robobasis.core.executor import ExecutionReport, KinematicExecutor
-from robobasis.core.hookspecs import hookimpl
-from robobasis.core.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
-from robobasis.core.model import RobotModel
-from robobasis.core.plugins import load_plugins
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.execution.executor import ExecutionReport, KinematicExecutor
+from robobasis.core.framework.adapter import DHAdapter, RobotAdapter, UrdfAdapter
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.framework.plugins import load_plugins
+from robobasis.core.kinematics.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 from robobasis.testing import AdapterContract, ContractFailure
 

@@ -8,9 +8,9 @@ import numpy as np
 import pybullet
 import pytest
 from pydantic import ValidationError
-from robobasis.core.adapter import DHAdapter
-from robobasis.core.dh import dh_forward_kinematics, dh_to_urdf
-from robobasis.core.model import RobotModel
+from robobasis.core.framework.adapter import DHAdapter
+from robobasis.core.kinematics.dh import dh_forward_kinematics, dh_to_urdf
+from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from robobasis.benchmarks.dmp import demonstration
-from robobasis.core.dmp import DMPParameters, OrientationDMP, PositionDMP
+from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
 
 T, X = demonstration()
 DT = float(T[1] - T[0])

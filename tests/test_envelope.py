@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 from robobasis.behaviors.reach import Reach
-from robobasis.core.executor import KinematicExecutor, TrajectoryRefused
-from robobasis.core.robot import RobotRegistry
-from robobasis.core.trajectory import JointTrajectory
+from robobasis.core.execution.executor import KinematicExecutor, TrajectoryRefused
+from robobasis.core.execution.trajectory import JointTrajectory
+from robobasis.core.framework.robot import RobotRegistry
 from robobasis.schemas.plugins_config import Box
 
 DOWN = [1.0, 0.0, 0.0, 0.0]

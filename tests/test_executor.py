@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from robobasis.core.errors import ExecutorError
-from robobasis.core.executor import KinematicExecutor, TrajectoryRefused
-from robobasis.core.model import RobotModel
-from robobasis.core.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.execution.executor import KinematicExecutor, TrajectoryRefused
+from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.kinematics.model import RobotModel
 
 
 def _move(model: RobotModel, start: np.ndarray, goal: np.ndarray) -> JointTrajectory:

@@ -9,8 +9,8 @@ import numpy as np
 import pybullet as p
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.executor import ExecutionReport, ExecutorFault, KinematicExecutor
-from robobasis.core.robot import RobotRegistry
+from robobasis.core.execution.executor import ExecutionReport, ExecutorFault, KinematicExecutor
+from robobasis.core.framework.robot import RobotRegistry
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
 
@@ -100,7 +100,7 @@ def test_a_sequence_records_the_fault_and_a_rerun_starts_cleanly(
     registry: RobotRegistry, connected: Any, monkeypatch: pytest.MonkeyPatch, tmp_path: Any
 ) -> None:
     """A fault in step 2 stops the sequence there with the reason; run again, it completes."""
-    from robobasis.core.sequence_runner import run_sequence
+    from robobasis.core.tasks.runner import run_sequence
 
     path = tmp_path / "task.yaml"
     path.write_text(

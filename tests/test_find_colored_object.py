@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.behaviors.find_colored_object import FindColoredObject
+from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import World
 
@@ -112,10 +113,10 @@ def test_bad_inputs_are_refused(connected: Any, tmp_path: Path) -> None:
 def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) -> None:
     """A saved RGB-D frame runs through the same detection as the live render, shape fitted."""
     import pybullet as p
-    from robobasis.core.camera import look_at, render
-    from robobasis.core.color import NAMED_HUES
-    from robobasis.core.scene import add_object
-    from robobasis.core.vision import detect_in_frame
+    from robobasis.core.perception.camera import look_at, render
+    from robobasis.core.perception.color import NAMED_HUES
+    from robobasis.core.perception.scene import add_object
+    from robobasis.core.perception.vision import detect_in_frame
     from robobasis.schemas.world import WorldObject
 
     client = p.connect(p.DIRECT)
@@ -133,11 +134,7 @@ def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) ->
     world = World(
         camera_pose=Pose(
             position=tuple(frame.camera_pose[:3, 3]),
-            quaternion_xyzw=tuple(
-                __import__("robobasis").core.frames.matrix_to_quaternion_xyzw(
-                    frame.camera_pose[:3, :3]
-                )
-            ),
+            quaternion_xyzw=tuple(matrix_to_quaternion_xyzw(frame.camera_pose[:3, :3])),
         )
     )
     out = FindColoredObject().run(

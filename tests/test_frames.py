@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from robobasis.core.frames import (
+from robobasis.core.kinematics.frames import (
     matrix_to_quaternion_xyzw,
     pose_errors,
     quaternion_xyzw_to_matrix,

@@ -13,11 +13,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from robobasis.behaviors import Align, Calibrate, FindColoredObject, Home, Reach
 from robobasis.benchmarks.dmp import demonstration
-from robobasis.core.camera import Intrinsics, RGBDFrame
 from robobasis.core.errors import ConfigError
-from robobasis.core.robot import RobotRegistry, load_config
-from robobasis.core.sequence import SequenceInvalid, load_and_validate
-from robobasis.core.skills import Skill, load_skill, save_skill
+from robobasis.core.framework.robot import RobotRegistry, load_config
+from robobasis.core.learning.skills import Skill, load_skill, save_skill
+from robobasis.core.perception.camera import Intrinsics, RGBDFrame
+from robobasis.core.tasks.sequence import SequenceInvalid, load_and_validate
 
 REPO = Path(__file__).resolve().parent.parent
 SETTINGS = settings(

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from robobasis.adapters.hp3jc.dh_table import TABLE_2_1_AS_PRINTED, hp3jc_dh_table
-from robobasis.core.dh import dh_forward_kinematics
-from robobasis.core.model import RobotModel
+from robobasis.core.kinematics.dh import dh_forward_kinematics
+from robobasis.core.kinematics.model import RobotModel
 
 # Table 3.2: joint angles (degrees) of the ten calibration steps; joints 3-6 are all zero.
 TABLE_3_2_DEG = np.array(

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from robobasis.core.adapter import RobotAdapter
-from robobasis.core.ik import IKOptions, LevenbergMarquardtIK
-from robobasis.core.model import RobotModel
+from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.kinematics.ik import IKOptions, LevenbergMarquardtIK
+from robobasis.core.kinematics.model import RobotModel
 
 
 def test_pose_round_trip_on_random_reachable_poses(

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
-from robobasis.core.model import RobotModel
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 
 def test_jacobian_matches_finite_differences_of_fk(

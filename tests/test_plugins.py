@@ -7,13 +7,13 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from robobasis.core import plugins as plugins_module
-from robobasis.core.plugins import load_plugins
+from robobasis.core.framework import plugins as plugins_module
+from robobasis.core.framework.plugins import load_plugins
 from robobasis.schemas.plugins_config import PluginSources
 
 GOOD = """
-from robobasis.core.adapter import DHAdapter
-from robobasis.core.hookspecs import hookimpl
+from robobasis.core.framework.adapter import DHAdapter
+from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.schemas.dh import DHJoint, DHTable
 
 @hookimpl
@@ -25,11 +25,11 @@ def robobasis_adapters():
 BROKEN = {
     "import_error.py": "import definitely_not_installed_module\n",
     "hook_raises.py": (
-        "from robobasis.core.hookspecs import hookimpl\n"
+        "from robobasis.core.framework.hookspecs import hookimpl\n"
         "@hookimpl\ndef robobasis_adapters():\n    raise RuntimeError('calibration file missing')\n"
     ),
     "wrong_type.py": (
-        "from robobasis.core.hookspecs import hookimpl\n"
+        "from robobasis.core.framework.hookspecs import hookimpl\n"
         "@hookimpl\ndef robobasis_adapters():\n    return 'ur5'\n"
     ),
     "duplicate.py": GOOD.replace('"arm1"', '"ur5"'),

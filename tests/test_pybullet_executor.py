@@ -9,11 +9,11 @@ import pinocchio as pin
 import pytest
 from robobasis.behaviors.reach import Reach
 from robobasis.core.errors import ExecutorError
-from robobasis.core.executor import TrajectoryRefused
-from robobasis.core.pybullet_executor import PybulletExecutor
-from robobasis.core.pybullet_world import PybulletWorld
-from robobasis.core.robot import Robot, RobotRegistry
-from robobasis.core.trajectory import time_parameterize
+from robobasis.core.execution.executor import TrajectoryRefused
+from robobasis.core.execution.pybullet_executor import PybulletExecutor
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.framework.robot import Robot, RobotRegistry
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +79,7 @@ def test_refusal_moves_nothing_in_the_simulator(simulated: Any) -> None:
     robot = simulated("hp3jc")
     before = robot.state().joints.copy()
     positions = np.linspace(before, before + np.array([0, 3.0, 0, 0, 0, 0]), 10)
-    from robobasis.core.trajectory import JointTrajectory
+    from robobasis.core.execution.trajectory import JointTrajectory
 
     with pytest.raises(TrajectoryRefused):
         robot.executor.execute(

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.frames import rotation_angle
+from robobasis.core.kinematics.frames import rotation_angle
 
 ROBOTS = ("hp3jc", "ur5", "baxter")
 DOWN = [1.0, 0.0, 0.0, 0.0]  # tool z axis along world -z
@@ -97,7 +97,7 @@ def test_non_unit_quaternion_is_refused(connected: Any) -> None:
 def test_reach_with_a_learned_skill(connected: Any, tmp_path) -> None:  # type: ignore[no-untyped-def]
     """skill: NAME follows the skill's rollout from the current pose to the target."""
     from robobasis.benchmarks.dmp import demonstration
-    from robobasis.core.skills import Skill, SkillLibrary
+    from robobasis.core.learning.skills import Skill, SkillLibrary
     from robobasis.schemas.world import World
 
     t, x = demonstration()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from robobasis.core.rigid_fit import fit_rigid_transform
+from robobasis.core.kinematics.rigid_fit import fit_rigid_transform
 
 
 def test_recovers_a_known_transform_exactly(rng: np.random.Generator) -> None:

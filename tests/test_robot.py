@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from robobasis.core.errors import ConfigError, PluginError, UnknownNameError
-from robobasis.core.robot import RobotRegistry, load_config, load_embedded_config
+from robobasis.core.framework.robot import RobotRegistry, load_config, load_embedded_config
 
 REPO = Path(__file__).resolve().parent.parent
 

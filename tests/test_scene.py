@@ -7,7 +7,7 @@ from typing import get_args
 import pybullet as p
 import pytest
 from pydantic import ValidationError
-from robobasis.core.scene import COLORS, add_object, rgba
+from robobasis.core.perception.scene import COLORS, add_object, rgba
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import SceneColor, World, WorldObject
 

@@ -5,8 +5,14 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-from robobasis.core.robot import RobotRegistry
-from robobasis.core.sequence import SequenceInvalid, items_of, load, load_and_validate, validate
+from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.tasks.sequence import (
+    SequenceInvalid,
+    items_of,
+    load,
+    load_and_validate,
+    validate,
+)
 
 
 def _file(tmp_path: Path, text: str) -> Path:

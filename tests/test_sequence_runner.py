@@ -10,9 +10,9 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.robot import RobotRegistry
-from robobasis.core.sequence import SequenceInvalid
-from robobasis.core.sequence_runner import run_sequence
+from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.tasks.runner import run_sequence
+from robobasis.core.tasks.sequence import SequenceInvalid
 
 from robobasis.cli import main
 

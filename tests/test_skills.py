@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 from robobasis.benchmarks.dmp import demonstration
 from robobasis.core.errors import ConfigError, UnknownNameError
-from robobasis.core.skills import Skill, SkillLibrary, load_skill, save_skill
+from robobasis.core.learning.skills import Skill, SkillLibrary, load_skill, save_skill
 
 T, X = demonstration()
 

@@ -7,7 +7,14 @@ from pathlib import Path
 
 import pytest
 from robobasis.core.errors import ConfigError
-from robobasis.core.sweep import done_keys, load_spec, points, read_results, run_sweep, summarise
+from robobasis.core.tasks.sweep import (
+    done_keys,
+    load_spec,
+    points,
+    read_results,
+    run_sweep,
+    summarise,
+)
 
 SPEC = """
 behavior: reach

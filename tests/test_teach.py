@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.core.errors import ConfigError
-from robobasis.core.skills import SkillLibrary
-from robobasis.core.teach import densify_waypoints, read_joint_file, teach
+from robobasis.core.learning.skills import SkillLibrary
+from robobasis.core.learning.teach import densify_waypoints, read_joint_file, teach
 
 from robobasis.cli import main
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robobasis.core.model import RobotModel
-from robobasis.core.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.kinematics.model import RobotModel
 
 
 def _curved_path(model: RobotModel, rng: np.random.Generator) -> np.ndarray:

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.transfer import follow_path, retime
+from robobasis.core.learning.transfer import follow_path, retime
 
 
 def test_a_thousand_point_path_to_baxter_is_continuous_and_in_limits(connected: Any) -> None:

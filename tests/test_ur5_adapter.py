@@ -12,9 +12,9 @@ from robobasis.adapters.ur5.analytic_ik import (
     nearest_within_limits,
     ur_ik_branches,
 )
-from robobasis.core.dh import dh_forward_kinematics
-from robobasis.core.ik import LevenbergMarquardtIK
-from robobasis.core.model import RobotModel
+from robobasis.core.kinematics.dh import dh_forward_kinematics
+from robobasis.core.kinematics.ik import LevenbergMarquardtIK
+from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
 

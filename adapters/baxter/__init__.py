@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from robobasis.core.adapter import RobotAdapter, UrdfAdapter
-from robobasis.core.hookspecs import hookimpl
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.framework.adapter import RobotAdapter, UrdfAdapter
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 __all__ = ["BAXTER_RIGHT_ARM", "make_adapter", "robobasis_adapters"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from robobasis.core.adapter import DHAdapter, RobotAdapter
-from robobasis.core.hookspecs import hookimpl
+from robobasis.core.framework.adapter import DHAdapter, RobotAdapter
+from robobasis.core.framework.hookspecs import hookimpl
 
 from .dh_table import hp3jc_dh_table
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import math
 
-from robobasis.core.adapter import RobotAdapter, UrdfAdapter
-from robobasis.core.hookspecs import hookimpl
-from robobasis.core.ik import IKOptions, IKSolver
-from robobasis.core.model import RobotModel
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.framework.adapter import RobotAdapter, UrdfAdapter
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.kinematics.ik import IKOptions, IKSolver
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 from .analytic_ik import URAnalyticIK
 

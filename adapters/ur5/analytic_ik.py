@@ -13,15 +13,15 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.frames import FloatArray
-from robobasis.core.ik import (
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.ik import (
     REASON_CONVERGED,
     REASON_UNREACHABLE,
     IKOptions,
     IKResult,
     LevenbergMarquardtIK,
 )
-from robobasis.core.model import RobotModel
+from robobasis.core.kinematics.model import RobotModel
 
 TWO_PI = 2 * math.pi
 

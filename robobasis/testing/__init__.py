@@ -15,7 +15,7 @@ robobasis.testing.pytest_plugin --robobasis-adapter NAME -o python_files=suite.p
 --pyargs robobasis.testing.suite`.
 """
 
-from robobasis.core.adapter_checks import registration_problems
+from robobasis.core.framework.adapter_checks import registration_problems
 
 from .contract import AdapterContract, ContractFailure
 

@@ -15,16 +15,16 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robobasis.core.adapter import ADAPTER_API_VERSION, RobotAdapter
-from robobasis.core.adapter_checks import limits_problems
-from robobasis.core.behavior import Behaviors
 from robobasis.core.errors import ExecutorError
-from robobasis.core.executor import TrajectoryRefused
-from robobasis.core.frames import matrix_to_quaternion_xyzw
-from robobasis.core.ik import IKOptions
-from robobasis.core.plugins import load_plugins
-from robobasis.core.robot import Robot
-from robobasis.core.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.execution.executor import TrajectoryRefused
+from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
+from robobasis.core.framework.adapter_checks import limits_problems
+from robobasis.core.framework.behavior import Behaviors
+from robobasis.core.framework.plugins import load_plugins
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw
+from robobasis.core.kinematics.ik import IKOptions
 from robobasis.schemas.plugins_config import RobotConfig
 
 IK_SAMPLES = 100
@@ -126,7 +126,7 @@ class AdapterContract:
 
     def test_fk_agrees_with_the_executor_model(self, adapter: RobotAdapter) -> None:
         _needs(adapter, "pybullet")
-        from robobasis.core.pybullet_world import PybulletWorld
+        from robobasis.core.execution.pybullet_world import PybulletWorld
 
         model = adapter.model()
         world = PybulletWorld(model, pin.SE3.Identity())

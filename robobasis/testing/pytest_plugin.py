@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from robobasis.core.adapter import RobotAdapter
 from robobasis.core.errors import UnknownNameError
-from robobasis.core.plugins import load_plugins
+from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.plugins import load_plugins
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from robobasis.core.robot_data import example_robot_urdf
+from robobasis.core.kinematics.robot_data import example_robot_urdf
 
 from robobasis import UrdfAdapter, hookimpl
 

@@ -1,0 +1,230 @@
+"""Executors: what runs a joint trajectory on a robot (ideal, simulated, or real).
+
+The lifecycle is enforced: nothing moves before `connect`, `stop` may be called any number of
+times, and `execute` refuses, before any motion, a trajectory that leaves the joint position
+or velocity limits or does not start where the robot is. Nothing is ever clipped into the
+limits. Subclasses implement `_run`; the checks live in the template methods here.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from abc import ABC, abstractmethod
+from typing import ClassVar, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+from robobasis.core.errors import ExecutorError
+from robobasis.core.execution.trajectory import JointTrajectory
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.model import RobotModel
+
+VELOCITY_TOLERANCE = 1e-6
+"""Relative slack on velocity limits for rounding in the timing (1 ppm)."""
+ACCELERATION_TOLERANCE = 1e-3
+"""Relative slack on acceleration limits (the finite-difference estimate is coarser)."""
+START_TOLERANCE = 1e-6
+"""A trajectory must start within this distance (rad or m) of the current joints."""
+
+
+class TrajectoryRefused(ExecutorError):
+    """The executor refused a trajectory before any motion; the message says why."""
+
+
+class ExecutorFault(ExecutorError):
+    """The executor failed during a motion; the robot was stopped where it was."""
+
+    def __init__(self, message: str, last_positions: FloatArray | None) -> None:
+        super().__init__(message)
+        self.last_positions = last_positions
+        """The last joints the executor knew (None if it could not tell)."""
+
+
+class JointState(NamedTuple):
+    """What the executor reports of the robot."""
+
+    positions: FloatArray
+    """Joint positions (rad or m)."""
+    velocities: FloatArray
+    """Joint velocities (rad/s or m/s)."""
+    time: float
+    """Executor clock (s) since connect."""
+
+
+class ExecutionReport(NamedTuple):
+    """What happened when a trajectory ran."""
+
+    final_positions: FloatArray
+    """Joints at the end (rad)."""
+    duration: float
+    """Seconds the motion took on the executor's clock (settling included)."""
+    max_tracking_error: float
+    """Largest joint deviation from the commanded trajectory (rad); 0 for an ideal executor."""
+    rms_tracking_error: float = 0.0
+    """RMS over time of the largest joint deviation (rad)."""
+    max_tool_tracking_error: float = 0.0
+    """Largest distance of the tool from its commanded position during the motion (m)."""
+    final_tool_error: float = 0.0
+    """Distance of the tool from the trajectory's last commanded position at the end (m)."""
+
+
+class Executor(ABC):
+    """Runs joint trajectories for one robot model."""
+
+    name: ClassVar[str] = "executor"
+
+    def __init__(self, model: RobotModel) -> None:
+        self.model = model
+        self._connected = False
+        self._positions = np.zeros(model.dof)
+        self._time = 0.0
+
+    @property
+    def connected(self) -> bool:
+        """True between connect and disconnect."""
+        return self._connected
+
+    def connect(self, initial: ArrayLike) -> None:
+        """Start the executor with the robot at `initial` (inside the limits)."""
+        if self._connected:
+            raise ExecutorError(
+                f"the {self.name} executor of {self.model.name} is already connected; "
+                "disconnect it first"
+            )
+        q = self.model.joint_vector(initial)
+        violations = self.model.limit_violations(q)
+        if violations:
+            raise ExecutorError(
+                f"{self.name} executor of {self.model.name}: initial configuration outside the "
+                f"limits: {'; '.join(violations)}"
+            )
+        self._connect(q)
+        self._positions, self._time, self._connected = q.copy(), 0.0, True
+
+    def disconnect(self) -> None:
+        """Stop and release the executor; safe to call when not connected."""
+        if self._connected:
+            self.stop()
+            self._disconnect()
+        self._connected = False
+
+    def state(self) -> JointState:
+        """Current joints; raises ExecutorError before connect."""
+        self._require_connected("read the state")
+        return self._state()
+
+    def stop(self) -> None:
+        """Bring the robot to rest where it is. Idempotent; a no-op when not connected."""
+        if self._connected:
+            self._stop()
+
+    def execute(self, trajectory: JointTrajectory) -> ExecutionReport:
+        """Run a trajectory after checking it; TrajectoryRefused leaves the robot unmoved.
+
+        A failure during the motion stops the robot and raises ExecutorFault with the last
+        known joints; the executor is then disconnected, and a rerun starts from connect.
+        """
+        self._require_connected("execute a trajectory")
+        self.check(trajectory)
+        try:
+            return self._run(trajectory)
+        except ExecutorFault:
+            self._fault()
+            raise
+        except Exception as exc:  # a simulator disconnect, a driver error, a bug: stop, say why
+            last = self._fault()
+            raise ExecutorFault(
+                f"the {self.name} executor of {self.model.name} failed during the motion: "
+                f"{type(exc).__name__}: {exc}",
+                last,
+            ) from exc
+
+    def _fault(self) -> FloatArray | None:
+        """Stop as well as possible after a failure, keep the last known joints, disconnect."""
+        last = None
+        try:
+            last = self._state().positions
+            self._stop()
+        except Exception:  # the connection itself may be what failed
+            pass
+        with contextlib.suppress(Exception):
+            self._disconnect()
+        self._connected = False
+        if last is not None:
+            self._positions = np.asarray(last, dtype=float)
+        return last
+
+    def check(self, trajectory: JointTrajectory) -> None:
+        """Raise TrajectoryRefused unless the trajectory is safe to start from here."""
+        m = self.model
+        if trajectory.dof != m.dof:
+            raise TrajectoryRefused(f"trajectory has {trajectory.dof} joints, {m.name} has {m.dof}")
+        start_gap = float(np.max(np.abs(trajectory.positions[0] - self._state().positions)))
+        if start_gap > START_TOLERANCE:
+            raise TrajectoryRefused(
+                f"trajectory starts {start_gap:.3g} rad away from the current joints; "
+                "plan it from the current state"
+            )
+        lim = m.limits
+        low = trajectory.positions < lim.lower
+        high = trajectory.positions > lim.upper
+        if low.any() or high.any():
+            k, j = np.argwhere(low | high)[0]
+            value = trajectory.positions[k, j]
+            bound = lim.lower[j] if low[k, j] else lim.upper[j]
+            raise TrajectoryRefused(
+                f"waypoint {k} (t = {trajectory.times[k]:.3f} s) puts {m.joint_names[j]} at "
+                f"{value:.6g}, outside its limit {bound:.6g}"
+            )
+        velocities = np.abs(trajectory.segment_velocities())
+        over = velocities > lim.velocity * (1 + VELOCITY_TOLERANCE)
+        if over.any():
+            k, j = np.argwhere(over)[0]
+            raise TrajectoryRefused(
+                f"segment {k} (t = {trajectory.times[k]:.3f} s) moves {m.joint_names[j]} at "
+                f"{velocities[k, j]:.6g} rad/s, above its limit {lim.velocity[j]:.6g}"
+            )
+        accelerations = trajectory.peak_accelerations()
+        too_fast = accelerations > lim.acceleration * (1 + ACCELERATION_TOLERANCE)
+        if too_fast.any():
+            j = int(np.argmax(too_fast))
+            raise TrajectoryRefused(
+                f"the trajectory accelerates {m.joint_names[j]} at {accelerations[j]:.6g} rad/s^2, "
+                f"above its limit {lim.acceleration[j]:.6g}; time it with time_parameterize"
+            )
+
+    def _require_connected(self, action: str) -> None:
+        if not self._connected:
+            raise ExecutorError(
+                f"cannot {action}: the {self.name} executor of {self.model.name} is not "
+                "connected (call connect first)"
+            )
+
+    # what subclasses provide -------------------------------------------------------------
+
+    @abstractmethod
+    def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
+        """Move along a checked trajectory."""
+
+    def _connect(self, initial: FloatArray) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: set up (e.g. start a simulation) with the robot at initial."""
+
+    def _disconnect(self) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: release resources."""
+
+    def _stop(self) -> None:  # noqa: B027 - an optional hook, empty by default
+        """Hook: halt motion."""
+
+    def _state(self) -> JointState:
+        return JointState(self._positions.copy(), np.zeros(self.model.dof), self._time)
+
+
+class KinematicExecutor(Executor):
+    """Ideal executor: follows every checked trajectory exactly and instantly."""
+
+    name = "kinematic"
+
+    def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
+        self._positions = np.array(trajectory.positions[-1])
+        self._time += trajectory.duration
+        return ExecutionReport(self._positions.copy(), trajectory.duration, 0.0)

@@ -1,0 +1,176 @@
+"""One pybullet simulation (DIRECT, headless) holding a robot at its world pose.
+
+The robot body is the same URDF text the kinematic model was built from (package:// meshes
+already resolved to absolute paths, so the file loads from anywhere). Poses are read from
+link frames (getLinkState indices 4 and 5), not inertial frames, and checked against
+Pinocchio when the world is built.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pybullet as p
+from numpy.typing import ArrayLike
+from robobasis.core.errors import ExecutorError
+from robobasis.core.kinematics.frames import (
+    FloatArray,
+    matrix_to_quaternion_xyzw,
+    quaternion_xyzw_to_matrix,
+)
+from robobasis.core.kinematics.model import RobotModel
+
+GRAVITY = 9.81
+FK_TOLERANCE = 1e-6
+"""Largest disagreement (m) between pybullet's and Pinocchio's tool position at connect."""
+
+
+def pose_to_pybullet(pose: pin.SE3) -> tuple[list[float], list[float]]:
+    """(position, quaternion xyzw) lists, as pybullet takes them."""
+    return pose.translation.tolist(), matrix_to_quaternion_xyzw(pose.rotation).tolist()
+
+
+class PybulletWorld:
+    """A DIRECT pybullet client with one robot loaded at world_T_base."""
+
+    def __init__(
+        self, model: RobotModel, world_T_base: pin.SE3, *, time_step: float = 1e-3
+    ) -> None:
+        self.model = model
+        self.world_T_base = world_T_base
+        self.time_step = time_step
+        self.client = p.connect(p.DIRECT)
+        self._folder = tempfile.TemporaryDirectory(prefix="robobasis-pybullet-")
+        try:
+            self._load()
+        except BaseException:
+            self.close()
+            raise
+
+    def _load(self) -> None:
+        c = self.client
+        urdf = Path(self._folder.name) / f"{self.model.name}.urdf"
+        urdf.write_text(self.model.urdf_xml)
+        # the body's base is the URDF root; the model's base frame sits root_T_base from it
+        position, orientation = pose_to_pybullet(
+            self.world_T_base * self.model.root_T_base.inverse()
+        )
+        try:
+            self.body = p.loadURDF(
+                str(urdf),
+                position,
+                orientation,
+                useFixedBase=True,
+                flags=p.URDF_USE_INERTIA_FROM_FILE,
+                physicsClientId=c,
+            )
+        except p.error as exc:
+            raise ExecutorError(
+                f"pybullet cannot load the URDF of {self.model.name}: {exc}"
+            ) from exc
+        p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
+        p.setTimeStep(self.time_step, physicsClientId=c)
+        joints, links = {}, {}
+        for i in range(p.getNumJoints(self.body, physicsClientId=c)):
+            info = p.getJointInfo(self.body, i, physicsClientId=c)
+            joints[info[1].decode()] = i
+            links[info[12].decode()] = i
+        self.joint_indices = [joints[name] for name in self.model.joint_names]
+        self.locked_indices = [joints[name] for name in self.model.locked_joints]
+        self.locked_values = list(self.model.locked_joints.values())
+        if self.model.tool_frame not in links:
+            raise ExecutorError(
+                f"pybullet has no link '{self.model.tool_frame}' in {self.model.name}'s URDF "
+                "(tool frames must be links for the simulator)"
+            )
+        self.tool_link = links[self.model.tool_frame]
+        every = list(range(p.getNumJoints(self.body, physicsClientId=c)))
+        # pybullet starts every joint with a velocity motor; switch them off
+        p.setJointMotorControlArray(
+            self.body, every, p.VELOCITY_CONTROL, forces=[0.0] * len(every), physicsClientId=c
+        )
+        masses = [(i, p.getDynamicsInfo(self.body, i, physicsClientId=c)[0]) for i in every]
+        self._weighted = [i for i, m in masses if m > 0]
+        self._weights = [m * GRAVITY for i, m in masses if m > 0]
+        for index, value in zip(self.locked_indices, self.locked_values, strict=True):
+            p.resetJointState(self.body, index, value, physicsClientId=c)
+
+    def close(self) -> None:
+        """Disconnect the client and remove the temporary URDF."""
+        if p.isConnected(self.client):
+            p.disconnect(self.client)
+        self._folder.cleanup()
+
+    def set_joints(self, q: ArrayLike) -> None:
+        """Teleport the robot to q at rest."""
+        for index, value in zip(self.joint_indices, np.asarray(q, dtype=float), strict=True):
+            p.resetJointState(self.body, index, float(value), 0.0, physicsClientId=self.client)
+
+    def joints(self) -> tuple[FloatArray, FloatArray]:
+        """(positions, velocities) of the model's joints."""
+        states = p.getJointStates(self.body, self.joint_indices, physicsClientId=self.client)
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    def tool_pose(self) -> pin.SE3:
+        """World pose of the tool's link frame."""
+        state = p.getLinkState(
+            self.body, self.tool_link, computeForwardKinematics=True, physicsClientId=self.client
+        )
+        return pin.SE3(quaternion_xyzw_to_matrix(state[5]), np.array(state[4]))
+
+    def check_kinematics(self, configurations: list[FloatArray]) -> float:
+        """Largest tool-position disagreement with Pinocchio over the configurations (m)."""
+        saved, _ = self.joints()
+        worst = 0.0
+        for q in configurations:
+            self.set_joints(q)
+            expected = self.world_T_base * self.model.fk(q)
+            worst = max(
+                worst, float(np.linalg.norm(self.tool_pose().translation - expected.translation))
+            )
+        self.set_joints(saved)
+        if worst > FK_TOLERANCE:
+            raise ExecutorError(
+                f"pybullet and Pinocchio disagree on {self.model.name}'s tool position by "
+                f"{worst * 1e3:.3f} mm; the simulator is not running the model's URDF"
+            )
+        return worst
+
+    def compensate_gravity(self) -> None:
+        """Apply every robot link's weight upward at its centre of mass for the next step:
+        the ideal gravity compensation industrial controllers perform."""
+        c = self.client
+        states = p.getLinkStates(self.body, self._weighted, physicsClientId=c)
+        for index, state, weight in zip(self._weighted, states, self._weights, strict=True):
+            p.applyExternalForce(
+                self.body, index, [0.0, 0.0, weight], state[0], p.WORLD_FRAME, physicsClientId=c
+            )
+
+    def command(self, positions: FloatArray, velocities: FloatArray) -> None:
+        """Position control toward positions with feed-forward velocities, within the URDF
+        effort limits (pybullet's default motor force is 1e5 N m, which ignores them)."""
+        c = self.client
+        p.setJointMotorControlArray(
+            self.body,
+            self.joint_indices,
+            p.POSITION_CONTROL,
+            targetPositions=positions.tolist(),
+            targetVelocities=velocities.tolist(),
+            forces=self.model.limits.effort.tolist(),
+            physicsClientId=c,
+        )
+        if self.locked_indices:
+            p.setJointMotorControlArray(
+                self.body,
+                self.locked_indices,
+                p.POSITION_CONTROL,
+                targetPositions=self.locked_values,
+                forces=[1000.0] * len(self.locked_indices),
+                physicsClientId=c,
+            )
+
+    def step(self) -> None:
+        p.stepSimulation(physicsClientId=self.client)

@@ -1,0 +1,158 @@
+"""Robot adapters: what differs between robots (kinematics, limits, IK, executor).
+
+Behaviors never see an adapter; they see a configured `Robot`. An adapter is what a plugin
+provides through the `robobasis_adapters` hook. Subclass `RobotAdapter` (one abstract
+method, `build_model`), or use `UrdfAdapter` or `DHAdapter` directly: the next robot a user
+brings will come one of those two ways.
+"""
+
+from __future__ import annotations
+
+import re
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from robobasis.core.errors import ModelError
+from robobasis.core.execution.executor import Executor
+from robobasis.core.kinematics.dh import dh_to_urdf
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.ik import IKOptions, IKSolver, LevenbergMarquardtIK
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.schemas.dh import DHTable
+
+ADAPTER_API_VERSION = 1
+"""Version of the adapter interface; an adapter declares the version it was written for."""
+
+_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+
+
+class RobotAdapter(ABC):
+    """A robot type. Subclasses implement `build_model`; the rest has working defaults."""
+
+    api_version: int = ADAPTER_API_VERSION
+
+    def __init__(self, name: str, description: str = "") -> None:
+        if not _NAME.match(name):
+            raise ModelError(
+                f"adapter name {name!r} must be lower case letters, digits and '_', "
+                "starting with a letter (it is typed on the command line)"
+            )
+        self.name = name
+        self.description = description
+        self._model: RobotModel | None = None
+
+    @abstractmethod
+    def build_model(self) -> RobotModel:
+        """The robot's kinematic model (called once; see `model`)."""
+
+    def model(self) -> RobotModel:
+        """The kinematic model, built on first use and then shared."""
+        if self._model is None:
+            self._model = self.build_model()
+        return self._model
+
+    def make_ik_solver(self, model: RobotModel, options: IKOptions | None = None) -> IKSolver:
+        """The IK solver for `model` (which may have another tool frame than the default).
+
+        Override to supply a closed form; the default is the numeric solver.
+        """
+        return LevenbergMarquardtIK(model, options)
+
+    def capabilities(self) -> frozenset[str]:
+        """What this robot can do, for the contract suite to test (or skip, with the reason):
+        'orientation' (6+ DoF: full pose control), 'pybullet' (its URDF runs in pybullet)."""
+        return frozenset({"orientation", "pybullet"} if self.model().dof >= 6 else {"pybullet"})
+
+    def executor_factories(self) -> dict[str, Callable[[RobotModel], Executor]]:
+        """Executors this adapter supplies itself (a real controller's driver, say), by name;
+        they take precedence over the registered ones of the same name."""
+        return {}
+
+    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
+        """Configurations besides home that `home` can go to by name (none by default)."""
+        return {}
+
+    def home_configuration(self, model: RobotModel) -> FloatArray:
+        """Default home: all zeros, or mid-range for a joint whose limits exclude zero."""
+        lim = model.limits
+        zero_inside = (lim.lower <= 0) & (lim.upper >= 0)
+        return np.where(zero_inside, 0.0, (lim.lower + lim.upper) / 2)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r})"
+
+
+class UrdfAdapter(RobotAdapter):
+    """A robot defined by a URDF: path, base link, tool frame, and the joints to keep.
+
+    urdf may be a callable returning the path, so that locating it (in an installed data
+    package, say) happens when the model is first needed and a failure is reported then.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        urdf: Path | str | Callable[[], Path],
+        base_frame: str,
+        tool_frame: str,
+        *,
+        joints: Sequence[str] | None = None,
+        locked_values: Mapping[str, float] | None = None,
+        home: Sequence[float] | None = None,
+        description: str = "",
+    ) -> None:
+        super().__init__(name, description)
+        self._urdf = urdf
+        self.base_frame = base_frame
+        self.tool_frame = tool_frame
+        self.joints = list(joints) if joints is not None else None
+        self.locked_values = dict(locked_values or {})
+        self._home = None if home is None else np.asarray(home, dtype=float)
+
+    def urdf_path(self) -> Path | str:
+        """The URDF path (or text)."""
+        return self._urdf() if callable(self._urdf) else self._urdf
+
+    def build_model(self) -> RobotModel:
+        return RobotModel.from_urdf(
+            self.urdf_path(),
+            self.base_frame,
+            self.tool_frame,
+            joints=self.joints,
+            locked_values=self.locked_values,
+            name=self.name,
+        )
+
+    def home_configuration(self, model: RobotModel) -> FloatArray:
+        return super().home_configuration(model) if self._home is None else self._home.copy()
+
+
+class DHAdapter(RobotAdapter):
+    """A robot defined by a Denavit-Hartenberg table, converted to a URDF so that Pinocchio
+    and pybullet load the same model as for any URDF robot."""
+
+    def __init__(
+        self,
+        name: str,
+        table: DHTable,
+        *,
+        home: Sequence[float] | None = None,
+        description: str = "",
+    ) -> None:
+        super().__init__(name, description)
+        self.table = table
+        self._home = None if home is None else np.asarray(home, dtype=float)
+
+    def urdf_xml(self) -> str:
+        """The generated URDF text."""
+        return dh_to_urdf(self.table, self.name)
+
+    def build_model(self) -> RobotModel:
+        return RobotModel.from_urdf(
+            self.urdf_xml(), self.table.base_frame, self.table.tool_frame, name=self.name
+        )
+
+    def home_configuration(self, model: RobotModel) -> FloatArray:
+        return super().home_configuration(model) if self._home is None else self._home.copy()

@@ -1,0 +1,47 @@
+"""pluggy hook specifications: what a robobasis plugin can provide.
+
+A plugin is a module (or object) with functions decorated by `hookimpl`, registered through
+the `robobasis.adapters` or `robobasis.behaviors` entry point groups or named in plugins.toml.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import pluggy
+
+if TYPE_CHECKING:
+    from robobasis.core.execution.executor import Executor
+    from robobasis.core.framework.adapter import RobotAdapter
+    from robobasis.core.framework.behavior import Behavior
+    from robobasis.core.kinematics.model import RobotModel
+
+PROJECT = "robobasis"
+hookspec = pluggy.HookspecMarker(PROJECT)
+hookimpl = pluggy.HookimplMarker(PROJECT)
+
+
+@hookspec
+def robobasis_adapters() -> list[RobotAdapter]:  # type: ignore[empty-body]
+    """The robot adapters this plugin provides."""
+
+
+@hookspec
+def robobasis_behaviors() -> list[Behavior[Any, Any]]:  # type: ignore[empty-body]
+    """The basis behaviors this plugin provides (the built-in ones come this way too)."""
+
+
+@hookspec
+def robobasis_executors() -> dict[str, Callable[[RobotModel], Executor]]:  # type: ignore[empty-body]
+    """Executor factories by name (e.g. {"kinematic": KinematicExecutor})."""
+
+
+@hookspec(firstresult=True)
+def robobasis_behavior_override(
+    adapter: RobotAdapter, behavior: Behavior[Any, Any]
+) -> Behavior[Any, Any] | None:
+    """A robot-specific implementation of `behavior` for robots of `adapter`, or None.
+
+    The override must take the same input model and return the same outcome model.
+    """

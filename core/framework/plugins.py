@@ -1,0 +1,287 @@
+"""Plugin discovery and loading, each plugin on its own.
+
+Plugins come from the `robobasis.adapters` and `robobasis.behaviors` entry point groups
+(the built-in robots and behaviors register there too) and from the modules and files named
+in plugins.toml. pluggy's own
+`load_setuptools_entrypoints` stops at the first plugin that fails to import; here every
+plugin is imported, registered and asked for its adapters separately, and a failure is
+recorded by name with the reason while the others load.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.metadata
+import importlib.util
+import sys
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
+from typing import Any, NamedTuple
+
+import pluggy
+from robobasis.core.execution.executor import Executor
+from robobasis.core.framework import _builtin_executors, hookspecs
+from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.schemas.plugins_config import PluginSources
+
+ENTRY_POINT_GROUP = "robobasis.adapters"
+BEHAVIOR_ENTRY_POINT_GROUP = "robobasis.behaviors"
+ENTRY_POINT_GROUPS = (ENTRY_POINT_GROUP, BEHAVIOR_ENTRY_POINT_GROUP)
+
+
+class PluginFailure(NamedTuple):
+    """A plugin, or one of its adapters, that could not be loaded."""
+
+    name: str
+    """Plugin (entry point, module or file) or adapter name."""
+    source: str
+    """Where it came from, e.g. 'entry point robobasis.adapters:ur5 = pkg.mod'."""
+    reason: str
+    """What went wrong, with the exception's type and message."""
+
+
+ExecutorFactory = Callable[[RobotModel], Executor]
+
+
+class LoadedPlugins(NamedTuple):
+    """The outcome of loading: a plugin manager, what the plugins provide, and what failed."""
+
+    manager: pluggy.PluginManager
+    adapters: dict[str, RobotAdapter]
+    behaviors: dict[str, Behavior[Any, Any]]
+    executors: dict[str, ExecutorFactory]
+    failures: list[PluginFailure]
+
+
+def _describe(exc: BaseException) -> str:
+    frame = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
+    where = f" ({Path(frame.filename).name}:{frame.lineno})" if frame else ""
+    return f"{type(exc).__name__}: {exc}{where}"
+
+
+def _import_file(path: Path) -> ModuleType:
+    module_name = f"robobasis_plugin_{path.stem}"
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {path} as a Python module")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[module_name] = module
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[module_name]
+        raise
+    return module
+
+
+def new_plugin_manager() -> pluggy.PluginManager:
+    """A plugin manager with robobasis's hook specifications."""
+    manager = pluggy.PluginManager(hookspecs.PROJECT)
+    manager.add_hookspecs(hookspecs)
+    return manager
+
+
+def _validated_adapters(provided: object) -> tuple[list[RobotAdapter], list[str]]:
+    if not isinstance(provided, list | tuple):
+        return [], [
+            "robobasis_adapters() must return a list of RobotAdapter, got "
+            f"{type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for adapter in provided:
+        if not isinstance(adapter, RobotAdapter):
+            problems.append(
+                f"robobasis_adapters() returned {type(adapter).__name__}, not a RobotAdapter"
+            )
+        elif adapter.api_version != ADAPTER_API_VERSION:
+            problems.append(
+                f"adapter '{adapter.name}' declares API version {adapter.api_version}; this "
+                f"robobasis supports {ADAPTER_API_VERSION}"
+            )
+        else:
+            good.append(adapter)
+    return good, problems
+
+
+def _validated_behaviors(
+    provided: object,
+) -> tuple[list[Behavior[Any, Any]], list[str]]:
+    if not isinstance(provided, list | tuple):
+        return [], [
+            f"robobasis_behaviors() must return a list of Behavior, got {type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for behavior in provided:
+        if isinstance(behavior, Behavior):
+            good.append(behavior)
+        else:
+            problems.append(
+                f"robobasis_behaviors() returned {type(behavior).__name__}, not a Behavior"
+            )
+    return good, problems
+
+
+def _validated_executors(
+    provided: object,
+) -> tuple[list[tuple[str, ExecutorFactory]], list[str]]:
+    if not isinstance(provided, dict):
+        return [], [
+            "robobasis_executors() must return a dict of name -> factory, got "
+            f"{type(provided).__name__}"
+        ]
+    good, problems = [], []
+    for name, factory in provided.items():
+        if isinstance(name, str) and callable(factory):
+            good.append((name, factory))
+        else:
+            problems.append(f"robobasis_executors() entry {name!r} is not a name and a callable")
+    return good, problems
+
+
+def _collect(
+    hook: pluggy.HookCaller,
+    validate: Callable[[object], tuple[list[Any], list[str]]],
+    key: Callable[[Any], str],
+    kind: str,
+    sources: dict[str, str],
+    failures: list[PluginFailure],
+) -> dict[str, Any]:
+    """Call each implementation of a hook on its own; keep what validates, record the rest."""
+    found: dict[str, Any] = {}
+    origin: dict[str, str] = {}
+    for impl in hook.get_hookimpls():  # in registration order
+        plugin = impl.plugin_name
+        source = sources.get(plugin, plugin)
+        try:
+            provided = impl.function()
+        except Exception as exc:  # a plugin's bug must not take down the others
+            failures.append(PluginFailure(plugin, source, f"{hook.name}() raised {_describe(exc)}"))
+            continue
+        items, problems = validate(provided)
+        failures.extend(PluginFailure(plugin, source, p) for p in problems)
+        for item in items:
+            name = key(item)
+            if name in found:
+                failures.append(
+                    PluginFailure(
+                        name,
+                        source,
+                        f"{kind} name '{name}' is already provided by {origin[name]}; rename one",
+                    )
+                )
+                continue
+            found[name], origin[name] = item, source
+    return found
+
+
+def _checked(
+    adapters: dict[str, RobotAdapter], sources: dict[str, str], failures: list[PluginFailure]
+) -> dict[str, RobotAdapter]:
+    """Adapters that pass the registration-time checks; the others become failures."""
+    from robobasis.core.framework.adapter_checks import registration_problems
+
+    kept = {}
+    for name, adapter in adapters.items():
+        problems = registration_problems(adapter)
+        if problems:
+            failures.append(PluginFailure(name, "adapter check", "; ".join(problems)))
+        else:
+            kept[name] = adapter
+    return kept
+
+
+def load_plugins(
+    sources: PluginSources | None = None,
+    *,
+    base_dir: Path | None = None,
+    entry_points: bool = True,
+    extra: list[object] | None = None,
+) -> LoadedPlugins:
+    """Load every plugin; failures are collected, never raised.
+
+    sources: the [plugins] table of plugins.toml; files are relative to base_dir.
+    extra: plugin objects (modules, instances) to register directly, e.g. in tests.
+    """
+    sources = sources or PluginSources()
+    manager = new_plugin_manager()
+    failures: list[PluginFailure] = []
+    where: dict[str, str] = {}
+
+    def register(plugin: object, name: str, source: str) -> None:
+        try:
+            manager.register(plugin, name=name)
+            where[name] = source
+        except Exception as exc:
+            failures.append(PluginFailure(name, source, f"registration failed: {_describe(exc)}"))
+
+    register(_builtin_executors, "robobasis.core.executors", "robobasis (built in)")
+    groups = ENTRY_POINT_GROUPS if entry_points else ()
+    for group in groups:
+        for ep in importlib.metadata.entry_points(group=group):
+            if ep.name in sources.disable or manager.has_plugin(ep.name):
+                continue
+            source = f"entry point {group}:{ep.name} = {ep.value}"
+            try:
+                plugin = ep.load()
+            except Exception as exc:
+                failures.append(PluginFailure(ep.name, source, f"import failed: {_describe(exc)}"))
+                continue
+            register(plugin, ep.name, source)
+    for module_name in sources.modules:
+        source = f"plugins.toml module {module_name}"
+        try:
+            module = importlib.import_module(module_name)
+        except Exception as exc:
+            failures.append(PluginFailure(module_name, source, f"import failed: {_describe(exc)}"))
+            continue
+        register(module, module_name, source)
+    for file in sources.files:
+        path = (base_dir or Path.cwd()) / file
+        source = f"plugins.toml file {path}"
+        if not path.is_file():
+            failures.append(PluginFailure(file, source, f"file not found: {path}"))
+            continue
+        try:
+            module = _import_file(path)
+        except Exception as exc:
+            failures.append(PluginFailure(file, source, f"import failed: {_describe(exc)}"))
+            continue
+        register(module, f"file:{path}", source)
+    for i, plugin in enumerate(extra or []):
+        register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
+    hook = manager.hook
+    adapters = _checked(
+        _collect(
+            hook.robobasis_adapters,
+            _validated_adapters,
+            lambda a: a.name,
+            "adapter",
+            where,
+            failures,
+        ),
+        where,
+        failures,
+    )
+    behaviors = _collect(
+        hook.robobasis_behaviors,
+        _validated_behaviors,
+        lambda b: b.name,
+        "behavior",
+        where,
+        failures,
+    )
+    executors = dict(
+        _collect(
+            hook.robobasis_executors,
+            _validated_executors,
+            lambda e: e[0],
+            "executor",
+            where,
+            failures,
+        ).values()
+    )
+    return LoadedPlugins(manager, adapters, behaviors, executors, failures)

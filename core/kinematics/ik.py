@@ -1,0 +1,482 @@
+"""Inverse kinematics: a typed result, a small solver interface, and a numeric solver.
+
+`IKSolver.solve_pose` / `solve_position` are template methods: they validate the target and
+the seed, call the solver's own algorithm, and then guarantee the contract every caller
+relies on: the joints returned are always inside the position limits, and success means the
+target was met within the tolerances. An unreachable target is an ordinary failed result.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+from pydantic import BaseModel, ConfigDict, Field
+from robobasis.core.kinematics.frames import FloatArray, pose_errors
+from robobasis.core.kinematics.model import RobotModel
+from scipy.linalg.lapack import dposv
+
+REASON_CONVERGED = "converged"
+REASON_UNREACHABLE = "unreachable"
+REASON_INVALID = "invalid target"
+
+# Squared task error below which the posture pull starts (about 3 cm or 0.03 rad).
+_POSTURE_ZONE = 1e-3
+_EYE3 = np.eye(3)
+
+# One attempt from a start configuration: (joints, squared error, iterations, converged).
+_Attempt = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], float, int, bool]]
+# Residual at q: (error, Jacobian, squared error norm, converged).
+_Residual = Callable[
+    [NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.float64], float, bool]
+]
+
+
+class IKResult(NamedTuple):
+    """Outcome of one IK call. `joints` always lies inside the joint limits."""
+
+    success: bool
+    """True when the target was met within the tolerances."""
+    joints: FloatArray
+    """Solution (radians), or the closest configuration found when success is False."""
+    position_error: float
+    """Distance between the reached and the target tool position (m)."""
+    rotation_error: float
+    """Angle between the reached and the target tool orientation (rad); 0 when the call
+    constrained the position only."""
+    iterations: int
+    """Solver iterations over all attempts."""
+    restarts: int
+    """Attempts after the seed's failed (mid-range first, then random configurations)."""
+    reason: str
+    """'converged', 'unreachable' (no solution within the budget), or 'invalid target: ...'."""
+
+
+class PathIKResult(NamedTuple):
+    """Outcome of IK along a path."""
+
+    success: bool
+    joints: FloatArray
+    """Solutions of the waypoints solved (all of them on success), K x dof."""
+    failed_index: int | None
+    """The first waypoint that could not be solved."""
+    reason: str
+
+
+class IKOptions(BaseModel):
+    """Tolerances and budgets of an IK call."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    position_tolerance: float = Field(1e-6, gt=0)
+    """Largest position error accepted as success (m)."""
+    rotation_tolerance: float = Field(1e-6, gt=0)
+    """Largest rotation error accepted as success (rad)."""
+    time_budget: float = Field(0.05, gt=0)
+    """Seconds spent on restarts before the target is declared unreachable."""
+    max_attempts: int = Field(200, ge=1)
+    """Attempts (the seed's plus restarts) before the target is declared unreachable."""
+    max_iterations: int = Field(40, ge=1)
+    """Iterations of one attempt."""
+    stall_iterations: int = Field(3, ge=1)
+    """An attempt stops after this many iterations without a 10 % error decrease."""
+    max_step: float = Field(1.5, gt=0)
+    """Largest joint step of one iteration (rad)."""
+    damping: float = Field(0.05, ge=0)
+    """Levenberg-Marquardt damping per unit of squared error (Sugihara 2011)."""
+    posture_gain: float = Field(0.2, ge=0)
+    """Null-space pull toward the preferred posture, per iteration, for redundant tasks."""
+    random_seed: int = 0
+    """Seed of the restart generator: the same call gives the same answer."""
+
+
+class IKSolver(ABC):
+    """Solves IK for one RobotModel. Subclasses implement `_solve_pose` and `_solve_position`."""
+
+    def __init__(self, model: RobotModel, options: IKOptions | None = None) -> None:
+        self.model = model
+        self.options = options or IKOptions()
+
+    def solve_pose(
+        self,
+        target: pin.SE3,
+        seed: ArrayLike | None = None,
+        *,
+        posture: ArrayLike | None = None,
+    ) -> IKResult:
+        """Joints that put the tool at `target` (a pose in the base frame).
+
+        seed: the configuration to start from (default: mid-range); the solution nearest it
+        is preferred. posture: a configuration the null space of a redundant task is pulled
+        toward (none by default); along a path pass the previous solution so that successive
+        solutions stay continuous.
+        """
+        problem = self._validate(target.translation, seed, posture, target.rotation)
+        if isinstance(problem, IKResult):
+            return problem
+        q0, preferred = problem
+        return self._guard(self._solve_pose(target, q0, preferred), target, position_only=False)
+
+    def solve_position(
+        self,
+        position: ArrayLike,
+        seed: ArrayLike | None = None,
+        *,
+        posture: ArrayLike | None = None,
+    ) -> IKResult:
+        """Joints that put the tool origin at `position` (base frame), any orientation.
+
+        The orientation is left free; the null space is pulled toward `posture` if given.
+        """
+        problem = self._validate(position, seed, posture, None)
+        if isinstance(problem, IKResult):
+            return problem
+        q0, preferred = problem
+        target = pin.SE3(np.eye(3), np.asarray(position, dtype=float).reshape(3))
+        return self._guard(
+            self._solve_position(target.translation, q0, preferred), target, position_only=True
+        )
+
+    def solve_path(
+        self,
+        targets: Sequence[pin.SE3],
+        seed: ArrayLike,
+        *,
+        position_only: bool = False,
+        max_joint_step: float = 0.25,
+    ) -> PathIKResult:
+        """IK of each waypoint (base frame), warm-started from the previous solution.
+
+        Each step is the damped least-squares (minimum-norm) joint change from the previous
+        solution, which is what keeps a redundant arm's joint path continuous; a solver may
+        take a faster route for a waypoint next to the last (see `_path_step`).
+
+        A waypoint whose solution lies more than max_joint_step (rad) from the previous one
+        means the solver switched branch (a singularity or a limit on the way): the path
+        fails there. Every waypoint is verified by FK against the tolerances at the end.
+        """
+        q = self.model.joint_vector(seed)
+        lim = self.model.limits
+        q = np.minimum(np.maximum(q, lim.lower), lim.upper)
+        dof = self.model.dof
+        solved: list[FloatArray] = []
+        for k, target in enumerate(targets):
+            result = self._path_step(target, q, position_only)
+            if not result.success:
+                return PathIKResult(False, np.array(solved).reshape(-1, dof), k, result.reason)
+            jump = float(np.max(np.abs(result.joints - q)))
+            if k > 0 and jump > max_joint_step:
+                return PathIKResult(
+                    False,
+                    np.array(solved).reshape(-1, dof),
+                    k,
+                    f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
+                )
+            q = np.asarray(result.joints)
+            solved.append(q)
+        joints = np.array(solved).reshape(-1, dof)
+        bad = self._verify_path(targets, joints, position_only)
+        if bad is not None:
+            return PathIKResult(False, joints[:bad], bad, f"{REASON_UNREACHABLE}: verification")
+        return PathIKResult(True, joints, None, REASON_CONVERGED)
+
+    def _verify_path(
+        self, targets: Sequence[pin.SE3], joints: FloatArray, position_only: bool
+    ) -> int | None:
+        """Index of the first waypoint outside the limits or the tolerances, else None.
+
+        The bulk form of the guard: one vectorised limits check, and FK per waypoint.
+        """
+        lim = self.model.limits
+        outside = np.flatnonzero(((joints < lim.lower) | (joints > lim.upper)).any(axis=1))
+        first_bad = int(outside[0]) if outside.size else len(joints)
+        model, data, fid = (
+            self.model.pin_model,
+            self.model.pin_model.createData(),
+            self.model.tool_frame_id,
+        )
+        base_T_root = self.model.root_T_base.inverse()
+        ptol2, rtol2 = self.options.position_tolerance**2, self.options.rotation_tolerance**2
+        slack = 1.0 + 1e-9
+        for k in range(first_bad):
+            pin.forwardKinematics(model, data, joints[k])
+            reached = base_T_root * pin.updateFramePlacement(model, data, fid)
+            dp = reached.translation - targets[k].translation
+            if float(dp @ dp) > ptol2 * slack:
+                return k
+            if not position_only:
+                dr = pin.log3(reached.rotation.T @ targets[k].rotation)
+                if float(dr @ dr) > rtol2 * slack:
+                    return k
+        return None if first_bad == len(joints) else first_bad
+
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        """One waypoint of solve_path, from the previous waypoint's solution."""
+        if position_only:
+            return self._solve_position(np.asarray(target.translation), q, None)
+        return self._solve_pose(target, q, None)
+
+    @abstractmethod
+    def _solve_pose(
+        self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        """The algorithm proper; inputs are validated and the seed is inside the limits."""
+
+    @abstractmethod
+    def _solve_position(
+        self, position: FloatArray, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        """Position-only variant of `_solve_pose`."""
+
+    # helpers --------------------------------------------------------------------------------
+
+    def _validate(
+        self,
+        position: ArrayLike,
+        seed: ArrayLike | None,
+        posture: ArrayLike | None,
+        rotation: ArrayLike | None,
+    ) -> tuple[FloatArray, FloatArray | None] | IKResult:
+        lim = self.model.limits
+        q0 = (lim.lower + lim.upper) / 2 if seed is None else self.model.joint_vector(seed)
+        preferred = None if posture is None else self.model.joint_vector(posture)
+        p = np.asarray(position, dtype=float).reshape(-1)
+        bad = None
+        if p.shape != (3,) or not np.isfinite(p).all():
+            bad = f"position must be 3 finite numbers, got {p.tolist()}"
+        elif rotation is not None:
+            R = np.asarray(rotation, dtype=float)
+            # np.allclose costs ~15 us; this check is the IK hot path of a path follower.
+            if not np.isfinite(R).all() or np.abs(R.T @ R - _EYE3).max() > 1e-6:
+                bad = "orientation is not a rotation (check that the quaternion is unit and finite)"
+        # A seed outside the limits is moved inside: it is a starting guess, not a command.
+        q0 = np.minimum(np.maximum(q0, lim.lower), lim.upper)
+        if bad is not None:
+            return IKResult(False, q0, math.inf, math.inf, 0, 0, f"{REASON_INVALID}: {bad}")
+        if preferred is not None:
+            preferred = np.minimum(np.maximum(preferred, lim.lower), lim.upper)
+        return q0, preferred
+
+    def _guard(self, result: IKResult, target: pin.SE3, *, position_only: bool) -> IKResult:
+        """Re-measures the result against the target and enforces the limits contract."""
+        q = np.asarray(result.joints, dtype=float)
+        success, reason = result.success, result.reason
+        if not self.model.within_limits(q):
+            # A solver bug must never reach a caller as an out-of-limit command.
+            lim = self.model.limits
+            q = np.minimum(np.maximum(q, lim.lower), lim.upper)
+            success, reason = False, f"{REASON_UNREACHABLE}: the solver left the joint limits"
+        position_error, rotation_error = pose_errors(self.model.fk(q), target)
+        if position_only:
+            rotation_error = 0.0
+        slack = 1.0 + 1e-9
+        met = position_error <= self.options.position_tolerance * slack and (
+            rotation_error <= self.options.rotation_tolerance * slack
+        )
+        if success and not met:
+            success, reason = False, REASON_UNREACHABLE
+        return result._replace(
+            success=success,
+            joints=q,
+            position_error=position_error,
+            rotation_error=rotation_error,
+            reason=reason,
+        )
+
+
+class LevenbergMarquardtIK(IKSolver):
+    """Damped least squares with an active set at the limits, null-space posture, restarts.
+
+    Each attempt runs Levenberg-Marquardt on the SE3 log error (damping proportional to the
+    squared error, after Sugihara 2011). Joints pinned at a limit with the step pushing
+    outward leave the Jacobian for that iteration, so the other joints take up the motion
+    instead of the step being clipped away. An attempt that stalls gives way to one from a
+    configuration (mid-range first, then random), until the time or attempt budget runs out.
+    """
+
+    def _solve_pose(
+        self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        root_target = self.model.root_T_base * target
+        return self._restarts(lambda q0: self._attempt_pose(root_target, q0, posture), seed)
+
+    def _solve_position(
+        self, position: FloatArray, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        root_position = self.model.root_T_base.act(np.asarray(position, dtype=float))
+        return self._restarts(lambda q0: self._attempt_position(root_position, q0, posture), seed)
+
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        # Next to the last solution one attempt nearly always converges in 1-2 iterations;
+        # restarts (and their bookkeeping) only when it does not.
+        if position_only:
+            position = self.model.root_T_base.act(np.asarray(target.translation))
+            qk, _, its, ok = self._attempt_position(position, q, None)
+        else:
+            qk, _, its, ok = self._attempt_pose(self.model.root_T_base * target, q, None)
+        if ok:
+            return IKResult(True, qk, 0.0, 0.0, its, 0, REASON_CONVERGED)
+        return super()._path_step(target, q, position_only)
+
+    def _restarts(self, attempt: _Attempt, seed: FloatArray) -> IKResult:
+        opts = self.options
+        rng: np.random.Generator | None = None  # made on the first restart: it costs ~15 us
+        start = time.perf_counter()
+        best_q, best_err = seed, math.inf
+        iterations = 0
+        q0 = seed
+        for n in range(opts.max_attempts):
+            q, err, its, ok = attempt(q0)
+            iterations += its
+            if ok:
+                return IKResult(True, q, 0.0, 0.0, iterations, n, REASON_CONVERGED)
+            if err < best_err:
+                best_q, best_err = q, err
+            if time.perf_counter() - start > opts.time_budget:
+                break
+            if n == 0:
+                # Mid-range, far from every limit, converges more often than a random start
+                # (measured on baxter: 0.75 restarts per solve instead of 1.27, p95 -40 %).
+                q0 = (self.model.limits.lower + self.model.limits.upper) / 2
+                continue
+            if rng is None:
+                rng = np.random.default_rng(opts.random_seed)
+            q0 = self.model.random_configuration(rng)
+        return IKResult(False, best_q, math.inf, math.inf, iterations, n, REASON_UNREACHABLE)
+
+    def _attempt_pose(
+        self, target: pin.SE3, q: FloatArray, posture: FloatArray | None
+    ) -> tuple[FloatArray, float, int, bool]:
+        m = self.model
+        model, data, fid = m.pin_model, self._data, m.tool_frame_id
+        # A quarter of the smaller tolerance: the log's parts only approximate the errors.
+        tol2 = (0.5 * min(self.options.position_tolerance, self.options.rotation_tolerance)) ** 2
+        return self._iterate(
+            q,
+            posture,
+            lambda qk: _pose_residual(model, data, fid, target, qk, tol2),
+            m.dof > 6,
+        )
+
+    def _attempt_position(
+        self, position: FloatArray, q: FloatArray, posture: FloatArray | None
+    ) -> tuple[FloatArray, float, int, bool]:
+        m = self.model
+        model, data, fid = m.pin_model, self._data, m.tool_frame_id
+        tol2 = self.options.position_tolerance**2
+        return self._iterate(
+            q,
+            posture,
+            lambda qk: _position_residual(model, data, fid, position, qk, tol2),
+            m.dof > 3,
+        )
+
+    def _iterate(
+        self,
+        q: FloatArray,
+        posture: FloatArray | None,
+        residual: _Residual,
+        redundant: bool,
+    ) -> tuple[FloatArray, float, int, bool]:
+        opts = self.options
+        lo, hi = self.model.limits.lower, self.model.limits.upper
+        eye = self._eye
+        pull = posture if redundant and opts.posture_gain > 0 else None
+        q = q.copy()
+        best, since = math.inf, 0
+        err2 = math.inf
+        for it in range(opts.max_iterations):
+            e, J, err2, done = residual(q)
+            if done:
+                return q, err2, it + 1, True
+            if err2 < best * 0.9:
+                best, since = err2, 0
+            else:
+                since += 1
+                if since >= opts.stall_iterations:
+                    return q, err2, it + 1, False
+            lam = opts.damping * err2 + 1e-6
+            H = J.T @ J + lam * eye
+            dq = dposv(H, J.T @ e)[1]
+            at_lo, at_hi = q <= lo, q >= hi
+            if (at_lo | at_hi).any():
+                blocked = (at_lo & (dq < 0)) | (at_hi & (dq > 0))
+                if blocked.any():
+                    J = J.copy()
+                    J[:, blocked] = 0.0
+                    H = J.T @ J + lam * eye
+                    dq = dposv(H, J.T @ e)[1]
+                    dq[blocked] = 0.0
+            if pull is not None and err2 < _POSTURE_ZONE:
+                # Null-space pull toward the preferred posture, once near the target: far
+                # away (heavy damping) the projection leaks into the task and stalls it.
+                # The step is bounded by the task error so that it fades as the task
+                # converges instead of undoing it (second-order drift of a large step).
+                z = opts.posture_gain * (pull - q)
+                z_norm = math.sqrt(float(z @ z))
+                if z_norm > math.sqrt(err2):
+                    z *= math.sqrt(err2) / z_norm
+                dq += z - dposv(H, J.T @ (J @ z))[1]
+            norm = math.sqrt(float(dq @ dq))
+            if norm > opts.max_step:
+                dq *= opts.max_step / norm
+            q = np.minimum(np.maximum(q + dq, lo), hi)
+        return q, err2, opts.max_iterations, False
+
+    @property
+    def _eye(self) -> FloatArray:
+        eye = self.__dict__.get("_eye_matrix")
+        if eye is None:
+            eye = np.eye(self.model.dof)
+            self.__dict__["_eye_matrix"] = eye
+        return eye
+
+    @property
+    def _data(self) -> pin.Data:
+        # One Data per solver: a solver is not shared between threads.
+        data = self.__dict__.get("_pin_data")
+        if data is None:
+            data = self.model.pin_model.createData()
+            self.__dict__["_pin_data"] = data
+        return data
+
+
+def _pose_residual(
+    model: pin.Model,
+    data: pin.Data,
+    fid: int,
+    target: pin.SE3,
+    q: FloatArray,
+    tol2: float,
+) -> tuple[FloatArray, FloatArray, float, bool]:
+    pin.computeJointJacobians(model, data, q)
+    current = pin.updateFramePlacement(model, data, fid)
+    # Error in the tool frame; its Jacobian is the LOCAL frame Jacobian (Jlog6 ~ I). Near
+    # the target the log's parts are the position and rotation errors, and the guard
+    # re-measures both exactly, so one norm test suffices here.
+    e = pin.log6(current.actInv(target)).vector
+    err2 = float(e @ e)
+    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL)
+    return e, J, err2, err2 <= tol2
+
+
+def _position_residual(
+    model: pin.Model,
+    data: pin.Data,
+    fid: int,
+    position: FloatArray,
+    q: FloatArray,
+    tol2: float,
+) -> tuple[FloatArray, FloatArray, float, bool]:
+    pin.computeJointJacobians(model, data, q)
+    current = pin.updateFramePlacement(model, data, fid)
+    e = position - current.translation
+    err2 = float(e @ e)
+    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+    return e, J, err2, err2 <= tol2

@@ -1,0 +1,307 @@
+"""A robot's kinematic model: a fixed-base chain from a base frame to a tool frame, on Pinocchio.
+
+The model is immutable after construction. Poses and Jacobians are expressed in the base
+frame; the world placement of the base belongs to the robot's configuration, not the model.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.robot_data import package_dirs_for, resolve_package_uris
+
+
+class JointLimits(NamedTuple):
+    """Per-joint limits in SI units, ordered like the model's joints."""
+
+    lower: FloatArray
+    """Lowest position (rad or m)."""
+    upper: FloatArray
+    """Highest position (rad or m)."""
+    velocity: FloatArray
+    """Largest speed (rad/s or m/s), > 0."""
+    effort: FloatArray
+    """Largest torque or force (N m or N)."""
+    acceleration: FloatArray
+    """Largest acceleration (rad/s^2 or m/s^2), > 0. URDFs carry none: unless the adapter
+    gives them, they are assumed to be DEFAULT_ACCELERATION_PER_VELOCITY x velocity."""
+
+
+DEFAULT_ACCELERATION_PER_VELOCITY = 2.0
+"""Assumed acceleration limit per unit of velocity limit (full speed in 0.5 s)."""
+
+
+class RobotModel:
+    """Kinematics of one serial chain, `base_frame` to `tool_frame`.
+
+    Build one with `RobotModel.from_urdf` (which also handles `package://` meshes and
+    locks the joints a 7-DoF arm of a larger robot does not use).
+    """
+
+    def __init__(
+        self,
+        name: str,
+        model: pin.Model,
+        base_frame: str,
+        tool_frame: str,
+        urdf_xml: str,
+        locked_joints: Mapping[str, float] | None = None,
+        acceleration: ArrayLike | None = None,
+    ) -> None:
+        self.name = name
+        self.pin_model = model
+        self.urdf_xml = urdf_xml
+        """The URDF text (absolute mesh paths) that pybullet loads for the same robot."""
+        self.locked_joints: dict[str, float] = dict(locked_joints or {})
+        """Joints of the URDF that this model holds fixed, with their values."""
+        self._data = model.createData()
+        self.base_frame = base_frame
+        self.tool_frame = tool_frame
+        self._base_id = self._frame_id(base_frame)
+        self._tool_id = self._frame_id(tool_frame)
+        self.joint_names: list[str] = [str(n) for n in model.names[1:]]
+        self._check_joint_types()
+        self._check_chain()
+        pin.framesForwardKinematics(model, self._data, pin.neutral(model))
+        self._root_T_base = pin.SE3(self._data.oMf[self._base_id])
+        self._base_T_root = self._root_T_base.inverse()
+        self.limits = JointLimits(
+            lower=np.array(model.lowerPositionLimit, dtype=float),
+            upper=np.array(model.upperPositionLimit, dtype=float),
+            velocity=np.array(model.velocityLimit, dtype=float),
+            effort=np.array(model.effortLimit, dtype=float),
+            acceleration=(
+                DEFAULT_ACCELERATION_PER_VELOCITY * np.array(model.velocityLimit, dtype=float)
+                if acceleration is None
+                else np.asarray(acceleration, dtype=float).reshape(-1)
+            ),
+        )
+        self._check_limits()
+
+    # construction ---------------------------------------------------------------------------
+
+    @classmethod
+    def from_urdf(
+        cls,
+        urdf: Path | str,
+        base_frame: str,
+        tool_frame: str,
+        *,
+        joints: Sequence[str] | None = None,
+        locked_values: Mapping[str, float] | None = None,
+        name: str | None = None,
+        package_dirs: Sequence[Path] | None = None,
+    ) -> RobotModel:
+        """Model of a URDF file (a Path) or URDF text (a str starting with '<').
+
+        joints: the joints to keep, in order; every other movable joint is locked at its
+        value in locked_values (default 0, or the nearest limit when 0 is outside them).
+        """
+        if isinstance(urdf, Path) or not urdf.lstrip().startswith("<"):
+            path = Path(urdf)
+            if not path.is_file():
+                raise ModelError(f"URDF file {path} does not exist")
+            dirs = list(package_dirs) if package_dirs is not None else package_dirs_for(path)
+            xml = resolve_package_uris(path.read_text(), dirs)
+            label = name or path.stem
+        else:
+            xml = resolve_package_uris(urdf, list(package_dirs or []))
+            label = name or "robot"
+        try:
+            full = pin.buildModelFromXML(xml)
+        except (RuntimeError, ValueError) as exc:
+            raise ModelError(f"Pinocchio cannot read the URDF of {label}: {exc}") from exc
+        names = [str(n) for n in full.names[1:]]
+        keep = list(joints) if joints is not None else names
+        unknown = [j for j in keep if j not in names]
+        if unknown:
+            raise UnknownNameError("joint", unknown[0], names)
+        if len(set(keep)) != len(keep):
+            raise ModelError(f"joints to keep are listed twice: {keep}")
+        values = dict(locked_values or {})
+        q_ref = pin.neutral(full)
+        locked: dict[str, float] = {}
+        lock_ids = []
+        for jname in names:
+            if jname in keep:
+                continue
+            jid = full.getJointId(jname)
+            idx = full.joints[jid].idx_q
+            lo, hi = full.lowerPositionLimit[idx], full.upperPositionLimit[idx]
+            value = float(np.clip(values.get(jname, 0.0), lo, hi))
+            q_ref[idx] = value
+            locked[jname] = value
+            lock_ids.append(jid)
+        model = pin.buildReducedModel(full, lock_ids, q_ref) if lock_ids else full
+        order = [str(n) for n in model.names[1:]]
+        if order != keep:
+            raise ModelError(
+                f"{label}: keep joints in chain order {order} (got {keep}); robobasis "
+                "orders joint vectors as the URDF's tree does"
+            )
+        return cls(label, model, base_frame, tool_frame, xml, locked)
+
+    # checks ---------------------------------------------------------------------------------
+
+    def _frame_id(self, frame: str) -> int:
+        if not self.pin_model.existFrame(frame):
+            links = [f.name for f in self.pin_model.frames if f.type == pin.FrameType.BODY]
+            raise FrameNotFound(frame, links)
+        return int(self.pin_model.getFrameId(frame))
+
+    def _check_joint_types(self) -> None:
+        m = self.pin_model
+        for jid in range(1, m.njoints):
+            if m.joints[jid].nq != 1 or m.joints[jid].nv != 1:
+                raise ModelError(
+                    f"{self.name}: joint '{m.names[jid]}' ({m.joints[jid].shortname()}) is not "
+                    "a bounded 1-DoF joint; robobasis needs revolute or prismatic joints with "
+                    "limits (make continuous joints revolute with limits in the URDF)"
+                )
+
+    def _check_chain(self) -> None:
+        m = self.pin_model
+        if m.frames[self._base_id].parentJoint != 0:
+            raise ModelError(
+                f"{self.name}: base frame '{self.base_frame}' moves with joint "
+                f"'{m.names[m.frames[self._base_id].parentJoint]}'; pick a link upstream of "
+                "every kept joint"
+            )
+        chain = set(m.supports[m.frames[self._tool_id].parentJoint])
+        off_chain = [self.joint_names[j - 1] for j in range(1, m.njoints) if j not in chain]
+        if off_chain:
+            raise ModelError(
+                f"{self.name}: joints {off_chain} do not move tool frame '{self.tool_frame}'; "
+                "lock them (leave them out of `joints`) or pick another tool frame"
+            )
+
+    def _check_limits(self) -> None:
+        lim = self.limits
+        if lim.acceleration.shape != (self.dof,) or not np.all(
+            np.isfinite(lim.acceleration) & (lim.acceleration > 0)
+        ):
+            raise ModelError(
+                f"{self.name}: acceleration limits must be {self.dof} finite values > 0, got "
+                f"{lim.acceleration.tolist()}"
+            )
+        for i, jname in enumerate(self.joint_names):
+            lo, hi, vel = lim.lower[i], lim.upper[i], lim.velocity[i]
+            if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+                raise ModelError(
+                    f"{self.name}: joint '{jname}' has position limits [{lo}, {hi}]; they must "
+                    "be finite with lower < upper (set <limit lower= upper=> in the URDF)"
+                )
+            if not (np.isfinite(vel) and vel > 0):
+                raise ModelError(
+                    f"{self.name}: joint '{jname}' has velocity limit {vel}; it must be a "
+                    "finite value > 0 (set <limit velocity=> in the URDF)"
+                )
+
+    # queries --------------------------------------------------------------------------------
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return len(self.joint_names)
+
+    def joint_vector(self, q: ArrayLike) -> FloatArray:
+        """q as a float array, after checking its length and that every value is finite."""
+        arr = np.asarray(q, dtype=float).reshape(-1)
+        if arr.shape[0] != self.dof:
+            raise JointCountError(self.name, self.joint_names, arr.shape[0])
+        if not np.isfinite(arr).all():
+            raise ValueError(f"{self.name}: joint values must be finite, got {arr.tolist()}")
+        return arr
+
+    def within_limits(self, q: ArrayLike, tolerance: float = 0.0) -> bool:
+        """True when every joint of q lies inside its position limits (± tolerance)."""
+        arr = np.asarray(q, dtype=float)
+        lim = self.limits
+        return bool((arr >= lim.lower - tolerance).all() and (arr <= lim.upper + tolerance).all())
+
+    def limit_violations(self, q: ArrayLike) -> list[str]:
+        """One line per joint of q outside its limits, e.g. 'elbow_joint = 3.5 > 3.1416'."""
+        arr = np.asarray(q, dtype=float)
+        lim = self.limits
+        out = []
+        for i, jname in enumerate(self.joint_names):
+            if arr[i] < lim.lower[i]:
+                out.append(f"{jname} = {arr[i]:.6g} < {lim.lower[i]:.6g}")
+            elif arr[i] > lim.upper[i]:
+                out.append(f"{jname} = {arr[i]:.6g} > {lim.upper[i]:.6g}")
+        return out
+
+    def random_configuration(self, rng: np.random.Generator) -> FloatArray:
+        """A configuration drawn uniformly inside the position limits."""
+        return rng.uniform(self.limits.lower, self.limits.upper)
+
+    def fk(self, q: ArrayLike) -> pin.SE3:
+        """Pose of the tool frame in the base frame."""
+        arr = self.joint_vector(q)
+        pin.forwardKinematics(self.pin_model, self._data, arr)
+        root_T_tool = pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
+        return self._base_T_root * root_T_tool
+
+    def frame_pose(self, q: ArrayLike, frame: str) -> pin.SE3:
+        """Pose of any model frame in the base frame."""
+        fid = self._frame_id(frame)
+        arr = self.joint_vector(q)
+        pin.forwardKinematics(self.pin_model, self._data, arr)
+        return self._base_T_root * pin.updateFramePlacement(self.pin_model, self._data, fid)
+
+    def jacobian(self, q: ArrayLike) -> FloatArray:
+        """6 x dof Jacobian of the tool frame: rows are (linear, angular) velocity of the tool
+        origin, both expressed in the base frame axes."""
+        arr = self.joint_vector(q)
+        pin.computeJointJacobians(self.pin_model, self._data, arr)
+        pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
+        J = pin.getFrameJacobian(
+            self.pin_model, self._data, self._tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        )
+        R = self._base_T_root.rotation
+        return np.vstack([R @ J[:3], R @ J[3:]])
+
+    def numeric_jacobian(self, q: ArrayLike, step: float = 1e-6) -> FloatArray:
+        """The Jacobian by central differences of FK (same layout as `jacobian`): the
+        independent check of the analytic one."""
+        arr = self.joint_vector(q)
+        J = np.zeros((6, self.dof))
+        for i in range(self.dof):
+            dq = np.zeros(self.dof)
+            dq[i] = step
+            plus, minus = self.fk(arr + dq), self.fk(arr - dq)
+            J[:3, i] = (plus.translation - minus.translation) / (2 * step)
+            J[3:, i] = pin.log3(plus.rotation @ minus.rotation.T) / (2 * step)
+        return J
+
+    def with_tool_frame(self, tool_frame: str) -> RobotModel:
+        """The same robot with another tool frame (a link or frame of the model)."""
+        return RobotModel(
+            self.name,
+            self.pin_model,
+            self.base_frame,
+            tool_frame,
+            self.urdf_xml,
+            self.locked_joints,
+            self.limits.acceleration,
+        )
+
+    @property
+    def tool_frame_id(self) -> int:
+        """Pinocchio frame id of the tool frame."""
+        return self._tool_id
+
+    @property
+    def root_T_base(self) -> pin.SE3:
+        """Constant pose of the base frame in the model's root frame."""
+        return pin.SE3(self._root_T_base)
+
+    def __repr__(self) -> str:
+        return f"RobotModel({self.name!r}, dof={self.dof}, {self.base_frame} -> {self.tool_frame})"

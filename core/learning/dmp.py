@@ -1,0 +1,339 @@
+"""Dynamic movement primitives: position DMPs and an orientation DMP on SO(3).
+
+Position, default formulation (Hoffmann et al. 2009, Pastor et al. 2009):
+
+    tau v' = K (g - x) - D v - K (g - x0) s + K f(s),   tau x' = v,   tau s' = -alpha s
+
+critically damped (D = 2 sqrt(K)), f(s) = sum_i psi_i(s) w_i s / sum_i psi_i(s). The
+thesis's form (Ijspeert et al., thesis Eq. 4.3) is offered as `formulation="ijspeert"`:
+
+    tau v' = K (g - x) - D v + (g - x0) f(s)
+
+where a dimension with |g - x0| below AMPLITUDE_EPS takes the demonstration's amplitude
+instead (the literal form divides zero by zero there). The weights of all dimensions come
+from one regularized least-squares solve over all samples.
+
+Both forms are a critically damped filter x'' + 2 w x' + w^2 x = w^2 r(t), w = sqrt(K) /
+tau, driven by a known r(t) (the phase is s = exp(-alpha t / tau)). A rollout therefore
+integrates exactly: the zero-order-hold discretisation of w^2 / (p + w)^2, fed with r at
+each step's midpoint, runs as one IIR filter over all dimensions (scipy.signal.lfilter).
+
+Orientation (after Ude et al. 2014): the same transformation system on the rotation vector
+e = log(R_g R^T) (twice the quaternion log of g * conj(q)), integrated on SO(3) with the
+exponential map; never independent DMPs on the quaternion's components.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from robobasis.core.kinematics.frames import FloatArray
+from scipy.signal import lfilter
+
+Formulation = Literal["hoffmann", "ijspeert"]
+AMPLITUDE_EPS = 1e-6
+"""|g - x0| below this (m) counts as no displacement (ijspeert form)."""
+
+
+@dataclass(frozen=True)
+class DMPParameters:
+    """The open parameters shared by every dimension."""
+
+    formulation: Formulation = "hoffmann"
+    n_kernels: int = 50
+    stiffness: float = 150.0
+    """K; the damping is 2 sqrt(K) (critical)."""
+    alpha: float = 4.6
+    """Canonical decay: s = exp(-alpha) = 0.01 at the end of the demonstration."""
+    width: float = 1.0
+    """Kernel width factor: h_i = width / (c_{i+1} - c_i)^2."""
+    regularization: float = 1e-9
+    """Ridge term of the least-squares fit, relative to the trace of Phi^T Phi."""
+
+    def __post_init__(self) -> None:
+        if self.n_kernels < 2:
+            raise ValueError(f"n_kernels must be >= 2, got {self.n_kernels}")
+        for name in ("stiffness", "alpha", "width"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value}")
+        if self.formulation not in ("hoffmann", "ijspeert"):
+            raise ValueError(
+                f"formulation must be 'hoffmann' or 'ijspeert', got {self.formulation!r}"
+            )
+
+    @property
+    def damping(self) -> float:
+        """D = 2 sqrt(K)."""
+        return 2.0 * math.sqrt(self.stiffness)
+
+    def centers(self) -> FloatArray:
+        """Kernel centres in phase, evenly spaced in time over the demonstration."""
+        return np.exp(-self.alpha * np.linspace(0.0, 1.0, self.n_kernels))
+
+    def widths(self) -> FloatArray:
+        c = self.centers()
+        gaps = np.abs(np.diff(c))
+        return self.width / np.append(gaps, gaps[-1]) ** 2
+
+    def basis(self, s: FloatArray) -> FloatArray:
+        """Normalised kernels times the phase (N x n_kernels): f(s) = basis(s) @ w."""
+        psi = np.exp(-self.widths() * (s[:, None] - self.centers()) ** 2)
+        return np.asarray(psi * (s / np.maximum(psi.sum(axis=1), 1e-300))[:, None])
+
+
+class Rollout(NamedTuple):
+    """A generated movement."""
+
+    times: FloatArray
+    """Seconds from the start (N)."""
+    positions: FloatArray
+    """N x d."""
+    velocities: FloatArray
+    """N x d, dx/dt."""
+    accelerations: FloatArray
+    """N x d, d2x/dt2."""
+    converged: bool
+    """Whether |x - g| fell below the goal threshold within the time allowed."""
+
+
+def _filter_coefficients(omega: float, dt: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Exact ZOH discretisation of w^2/(p+w)^2 (position) and of its derivative (velocity)."""
+    p = math.exp(-omega * dt)
+    wt = omega * dt
+    b_position = np.array([0.0, 1.0 - p - wt * p, p * p - p + wt * p])
+    b_velocity = omega * omega * dt * p * np.array([0.0, 1.0, -1.0])
+    a = np.array([1.0, -2.0 * p, p * p])
+    return b_position, b_velocity, a
+
+
+def _fit_weights(params: DMPParameters, s: FloatArray, target: FloatArray) -> FloatArray:
+    """Kernel weights of every dimension from one ridge-regularised least-squares solve."""
+    phi = params.basis(s)
+    gram = phi.T @ phi
+    gram += params.regularization * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
+    return np.asarray(np.linalg.solve(gram, phi.T @ target))
+
+
+def _derivatives(times: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
+    velocity = np.gradient(values, times, axis=0, edge_order=2)
+    return velocity, np.gradient(velocity, times, axis=0, edge_order=2)
+
+
+class _Primitive:
+    """What a fitted DMP holds: its parameters, weights and the demonstration's ends."""
+
+    def __init__(
+        self,
+        parameters: DMPParameters,
+        weights: FloatArray,
+        start: FloatArray,
+        goal: FloatArray,
+        duration: float,
+    ) -> None:
+        self.parameters = parameters
+        self.weights = np.asarray(weights, dtype=float)
+        """n_kernels x d."""
+        self.start = np.asarray(start, dtype=float)
+        """The demonstration's start (a position, or a 3 x 3 rotation)."""
+        self.goal = np.asarray(goal, dtype=float)
+        """The demonstration's goal (likewise)."""
+        self.duration = float(duration)
+        """The demonstration's duration (s): tau = 1 reproduces it."""
+
+
+class PositionDMP(_Primitive):
+    """A DMP over d dimensions, fitted to one demonstration."""
+
+    def __init__(
+        self,
+        parameters: DMPParameters,
+        weights: FloatArray,
+        start: FloatArray,
+        goal: FloatArray,
+        duration: float,
+        amplitude: FloatArray,
+    ) -> None:
+        super().__init__(parameters, weights, start, goal, duration)
+        self.amplitude = np.asarray(amplitude, dtype=float)
+        """The amplitude each dimension was fitted with (ijspeert form; ones otherwise)."""
+
+    @property
+    def dims(self) -> int:
+        return int(self.weights.shape[1])
+
+    @classmethod
+    def fit(
+        cls, times: ArrayLike, positions: ArrayLike, parameters: DMPParameters | None = None
+    ) -> PositionDMP:
+        """Fit to a demonstration sampled at `times` (N, increasing) with `positions` (N x d)."""
+        params = parameters or DMPParameters()
+        t = np.asarray(times, dtype=float).reshape(-1)
+        x = np.asarray(positions, dtype=float)
+        if x.ndim == 1:
+            x = x[:, None]
+        if x.shape[0] != t.shape[0] or t.shape[0] < 3:
+            raise ValueError(f"need N >= 3 times and N x d positions, got {t.shape} and {x.shape}")
+        if not (np.isfinite(t).all() and np.isfinite(x).all()) or np.any(np.diff(t) <= 0):
+            raise ValueError("demonstration times must increase and all values be finite")
+        t = t - t[0]
+        tau = float(t[-1])
+        xd, xdd = _derivatives(t, x)
+        x0, g = x[0], x[-1]
+        K, D = params.stiffness, params.damping
+        s = np.exp(-params.alpha * t / tau)
+        # v = tau x', tau v' = tau^2 x''
+        tv_dot, v = tau * tau * xdd, tau * xd
+        if params.formulation == "hoffmann":
+            target = (tv_dot + D * v) / K - (g - x) + (g - x0) * s[:, None]
+            amplitude = np.ones(x.shape[1])
+        else:
+            amplitude = np.where(np.abs(g - x0) > AMPLITUDE_EPS, g - x0, 1.0)
+            target = (tv_dot + D * v - K * (g - x)) / amplitude
+        weights = _fit_weights(params, s, target)
+        return cls(params, weights, x0, g, tau, amplitude)
+
+    def _reference(
+        self, t: FloatArray, tau: float, start: FloatArray, goal: FloatArray
+    ) -> FloatArray:
+        """r(t): the input of the critically damped filter x'' + 2w x' + w^2 x = w^2 r."""
+        params = self.parameters
+        s = np.exp(-params.alpha * t / tau)
+        forcing = params.basis(s) @ self.weights
+        if params.formulation == "hoffmann":
+            return np.asarray(goal - (goal - start) * s[:, None] + forcing)
+        amplitude = np.where(np.abs(goal - start) > AMPLITUDE_EPS, goal - start, self.amplitude)
+        return np.asarray(goal + amplitude * forcing / params.stiffness)
+
+    def rollout(
+        self,
+        start: ArrayLike | None = None,
+        goal: ArrayLike | None = None,
+        *,
+        tau: float = 1.0,
+        dt: float | None = None,
+        goal_threshold: float = 1e-5,
+        max_duration: float = 5.0,
+    ) -> Rollout:
+        """The movement from start to goal (defaults: the demonstration's), tau x slower.
+
+        Runs past the demonstration's (scaled) duration until |x - g| < goal_threshold, up
+        to max_duration times the scaled duration.
+        """
+        x0 = self.start if start is None else np.asarray(start, dtype=float).reshape(-1)
+        g = self.goal if goal is None else np.asarray(goal, dtype=float).reshape(-1)
+        if x0.shape != (self.dims,) or g.shape != (self.dims,):
+            raise ValueError(f"start and goal need {self.dims} values")
+        if not (np.isfinite(x0).all() and np.isfinite(g).all()) or not (
+            tau > 0 and math.isfinite(tau)
+        ):
+            raise ValueError("start, goal and tau must be finite (tau > 0)")
+        T = self.duration * tau
+        step = dt if dt is not None else T / 1000.0
+        omega = math.sqrt(self.parameters.stiffness) / T
+        b_x, b_v, a = _filter_coefficients(omega, step)
+        n = math.ceil(T / step) + 1
+        limit = math.ceil(max_duration * T / step) + 1
+        while True:
+            t: FloatArray = np.arange(n, dtype=float) * step
+            r = self._reference(t + step / 2, T, x0, g) - x0  # deviation form: rest at 0
+            # Output k depends on inputs before k; the filter starts at rest at x0.
+            y = lfilter(b_x, a, r, axis=0)
+            v = lfilter(b_v, a, r, axis=0)
+            done = np.linalg.norm(y[-1] + x0 - g) < goal_threshold
+            if done or n >= limit:
+                break
+            n = min(limit, 2 * n)
+        positions = y + x0
+        r_now = self._reference(t, T, x0, g)
+        accelerations = omega * omega * (r_now - positions) - 2 * omega * v
+        if done:  # trim the tail once the threshold holds from there on
+            inside = np.linalg.norm(positions - g, axis=1) < goal_threshold
+            last_out = np.flatnonzero(~inside)
+            end = int(last_out[-1]) + 2 if last_out.size else 1
+            end = max(end, math.ceil(T / step) + 1)
+            t, positions, v, accelerations = t[:end], positions[:end], v[:end], accelerations[:end]
+        return Rollout(t, positions, v, accelerations, bool(done))
+
+
+class OrientationRollout(NamedTuple):
+    times: FloatArray
+    rotations: FloatArray
+    """N x 3 x 3."""
+    angular_velocities: FloatArray
+    """N x 3, world frame (rad/s)."""
+    converged: bool
+
+
+class OrientationDMP(_Primitive):
+    """Orientation DMP on SO(3) (Hoffmann-style transformation system on the log map)."""
+
+    @classmethod
+    def fit(
+        cls, times: ArrayLike, rotations: ArrayLike, parameters: DMPParameters | None = None
+    ) -> OrientationDMP:
+        """Fit to rotations (N x 3 x 3) sampled at times."""
+        params = parameters or DMPParameters()
+        t = np.asarray(times, dtype=float).reshape(-1)
+        R = np.asarray(rotations, dtype=float)
+        if R.shape != (t.shape[0], 3, 3) or t.shape[0] < 3:
+            raise ValueError(f"need N >= 3 rotations as N x 3 x 3, got {R.shape}")
+        t = t - t[0]
+        tau = float(t[-1])
+        g = R[-1]
+        # angular velocity (world) between samples, then at the samples
+        steps = (
+            np.array([pin.log3(R[k + 1] @ R[k].T) for k in range(len(t) - 1)]) / np.diff(t)[:, None]
+        )
+        omega = np.vstack([steps[:1], (steps[:-1] + steps[1:]) / 2, steps[-1:]])
+        omega_dot = np.gradient(omega, t, axis=0, edge_order=2)
+        e = np.array([pin.log3(g @ Rk.T) for Rk in R])
+        e0 = e[0]
+        K, D = params.stiffness, params.damping
+        s = np.exp(-params.alpha * t / tau)
+        target = (tau * tau * omega_dot + D * tau * omega) / K - e + e0 * s[:, None]
+        weights = _fit_weights(params, s, target)
+        return cls(params, weights, R[0], g, tau)
+
+    def rollout(
+        self,
+        start: ArrayLike | None = None,
+        goal: ArrayLike | None = None,
+        *,
+        tau: float = 1.0,
+        dt: float | None = None,
+        goal_threshold: float = 1e-5,
+        max_duration: float = 5.0,
+    ) -> OrientationRollout:
+        """Semi-implicit Euler on SO(3) from start to goal rotation (3 x 3 each)."""
+        R = np.array(self.start if start is None else start, dtype=float)
+        G = np.array(self.goal if goal is None else goal, dtype=float)
+        params = self.parameters
+        T = self.duration * tau
+        step = dt if dt is not None else T / 1000.0
+        K, D = params.stiffness, params.damping
+        e0 = pin.log3(G @ R.T)
+        n_demo = math.ceil(T / step) + 1
+        limit = math.ceil(max_duration * T / step) + 1
+        t_all: FloatArray = np.arange(limit, dtype=float) * step
+        forcing = params.basis(np.exp(-params.alpha * t_all / T)) @ self.weights
+        s_all = np.exp(-params.alpha * t_all / T)
+        eta = np.zeros(3)  # tau * angular velocity
+        rotations, rates = [R.copy()], [np.zeros(3)]
+        converged = False
+        for k in range(limit - 1):
+            e = pin.log3(G @ R.T)
+            eta = eta + step / T * (K * e - D * eta - K * e0 * s_all[k] + K * forcing[k])
+            R = pin.exp3(eta * step / T) @ R
+            rotations.append(R.copy())
+            rates.append(eta / T)
+            if k + 2 >= n_demo and np.linalg.norm(pin.log3(G @ R.T)) < goal_threshold:
+                converged = True
+                break
+        n = len(rotations)
+        return OrientationRollout(t_all[:n], np.array(rotations), np.array(rates), converged)

@@ -1,0 +1,228 @@
+"""Skills and the motion library: Cartesian DMPs (position and orientation) saved as files.
+
+A skill is learned in the world frame from a teacher's tool poses, and rolled out from any
+start pose toward any goal. Files are JSON written atomically; floats survive the round
+trip exactly, so a saved and reloaded skill gives bit-identical rollouts.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from pydantic import ValidationError
+from robobasis.core.errors import ConfigError, UnknownNameError
+from robobasis.core.fileio.atomic import write_atomically
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
+from robobasis.schemas.skill import (
+    Demonstration,
+    DMPParametersModel,
+    OrientationPrimitive,
+    PositionPrimitive,
+    SkillFile,
+)
+
+SKILL_SUFFIX = ".skill.json"
+DEFAULT_LIBRARY = Path("skills")
+
+
+class CartesianRollout(NamedTuple):
+    """Tool poses over time."""
+
+    times: FloatArray
+    positions: FloatArray
+    """N x 3 (world, m)."""
+    rotations: FloatArray
+    """N x 3 x 3 (world)."""
+    converged: bool
+
+
+class Skill:
+    """A named Cartesian movement primitive."""
+
+    def __init__(
+        self,
+        name: str,
+        position: PositionDMP,
+        orientation: OrientationDMP | None,
+        demonstration: Demonstration,
+    ) -> None:
+        self.name = name
+        self.position = position
+        self.orientation = orientation
+        self.demonstration = demonstration
+
+    @classmethod
+    def fit(
+        cls,
+        name: str,
+        times: ArrayLike,
+        positions: ArrayLike,
+        rotations: ArrayLike | None,
+        *,
+        teacher: str,
+        parameters: DMPParameters | None = None,
+        source: str = "",
+    ) -> Skill:
+        """Learn from tool positions (N x 3) and rotations (N x 3 x 3, optional) over time."""
+        params = parameters or DMPParameters()
+        t = np.asarray(times, dtype=float)
+        position = PositionDMP.fit(t, positions, params)
+        orientation = None if rotations is None else OrientationDMP.fit(t, rotations, params)
+        demo = Demonstration(
+            teacher=teacher, duration=position.duration, samples=len(t), source=source
+        )
+        return cls(name, position, orientation, demo)
+
+    def rollout(
+        self,
+        start: pin.SE3,
+        goal_position: ArrayLike,
+        goal_rotation: ArrayLike | None = None,
+        *,
+        tau: float = 1.0,
+        dt: float | None = None,
+    ) -> CartesianRollout:
+        """From the start pose to the goal (rotation kept from the start when not given)."""
+        step = dt if dt is not None else self.position.duration * tau / 500.0
+        p = self.position.rollout(start.translation, goal_position, tau=tau, dt=step)
+        goal_R = start.rotation if goal_rotation is None else np.asarray(goal_rotation, dtype=float)
+        if self.orientation is None:
+            rotations = _slerp(start.rotation, goal_R, np.clip(p.times / p.times[-1], 0, 1))
+            return CartesianRollout(p.times, p.positions, rotations, p.converged)
+        o = self.orientation.rollout(start.rotation, goal_R, tau=tau, dt=step)
+        n = max(len(p.times), len(o.times))
+        positions = _hold(p.positions, n)
+        rotations = _hold(o.rotations, n)
+        times: FloatArray = np.arange(n, dtype=float) * step
+        return CartesianRollout(times, positions, rotations, p.converged and o.converged)
+
+    def to_file(self) -> SkillFile:
+        """The file model of this skill."""
+        prm = self.position.parameters
+        orientation = None
+        if self.orientation is not None:
+            orientation = OrientationPrimitive(
+                weights=self.orientation.weights.tolist(),
+                start_rotation=self.orientation.start.tolist(),
+                goal_rotation=self.orientation.goal.tolist(),
+            )
+        return SkillFile(
+            name=self.name,
+            parameters=DMPParametersModel(
+                formulation=prm.formulation,
+                n_kernels=prm.n_kernels,
+                stiffness=prm.stiffness,
+                alpha=prm.alpha,
+                width=prm.width,
+                regularization=prm.regularization,
+            ),
+            position=PositionPrimitive(
+                weights=self.position.weights.tolist(),
+                start=self.position.start.tolist(),
+                goal=self.position.goal.tolist(),
+                amplitude=self.position.amplitude.tolist(),
+            ),
+            orientation=orientation,
+            demonstration=self.demonstration,
+        )
+
+    @classmethod
+    def from_file(cls, data: SkillFile) -> Skill:
+        """The skill a file describes."""
+        params = DMPParameters(**data.parameters.model_dump())
+        duration = data.demonstration.duration
+        position = PositionDMP(
+            params,
+            np.array(data.position.weights),
+            np.array(data.position.start),
+            np.array(data.position.goal),
+            duration,
+            np.array(data.position.amplitude),
+        )
+        orientation = None
+        if data.orientation is not None:
+            orientation = OrientationDMP(
+                params,
+                np.array(data.orientation.weights),
+                np.array(data.orientation.start_rotation),
+                np.array(data.orientation.goal_rotation),
+                duration,
+            )
+        return cls(data.name, position, orientation, data.demonstration)
+
+
+def _hold(values: FloatArray, n: int) -> FloatArray:
+    """values padded to n rows by repeating the last (a converged rollout stays put)."""
+    if len(values) >= n:
+        return values[:n]
+    return np.concatenate([values, np.repeat(values[-1:], n - len(values), axis=0)])
+
+
+def _slerp(R0: FloatArray, R1: FloatArray, s: FloatArray) -> FloatArray:
+    w = pin.log3(R0.T @ R1)
+    return np.array([R0 @ pin.exp3(si * w) for si in s])
+
+
+def save_skill(skill: Skill, path: Path) -> Path:
+    """Write the skill file (JSON, exact floats) atomically."""
+    write_atomically(path, json.dumps(skill.to_file().model_dump(mode="json"), indent=1) + "\n")
+    return path
+
+
+def load_skill(path: Path) -> Skill:
+    """Read and validate a skill file; ConfigError names the file and the field."""
+    try:
+        data = json.loads(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the skill file: {exc}") from exc
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"{path}: not valid JSON: {exc}") from exc
+    try:
+        return Skill.from_file(SkillFile.model_validate(data))
+    except ValidationError as exc:
+        from robobasis.core.fileio.messages import format_validation_error
+
+        raise ConfigError(format_validation_error(exc, str(path), SkillFile)) from exc
+
+
+class SkillLibrary:
+    """A folder of skill files, NAME.skill.json."""
+
+    def __init__(self, folder: Path | str = DEFAULT_LIBRARY) -> None:
+        self.folder = Path(folder)
+        self._cache: dict[Path, tuple[float, Skill]] = {}
+
+    def path_for(self, name: str) -> Path:
+        return self.folder / f"{name}{SKILL_SUFFIX}"
+
+    def names(self) -> list[str]:
+        if not self.folder.is_dir():
+            return []
+        return sorted(p.name[: -len(SKILL_SUFFIX)] for p in self.folder.glob(f"*{SKILL_SUFFIX}"))
+
+    def save(self, skill: Skill) -> Path:
+        return save_skill(skill, self.path_for(skill.name))
+
+    def load(self, name_or_path: str) -> Skill:
+        """A skill by name (in the library) or by path; UnknownNameError lists the names."""
+        candidate = Path(name_or_path)
+        path = (
+            candidate
+            if candidate.suffix == ".json" and candidate.is_file()
+            else self.path_for(name_or_path)
+        )
+        if not path.is_file():
+            raise UnknownNameError(f"skill (in {self.folder})", name_or_path, self.names())
+        mtime = path.stat().st_mtime
+        cached = self._cache.get(path)
+        if cached is not None and cached[0] == mtime:
+            return cached[1]
+        skill = load_skill(path)
+        self._cache[path] = (mtime, skill)
+        return skill

@@ -1,0 +1,95 @@
+"""Transfer: a Cartesian path in the world frame becomes a student's joint trajectory.
+
+IK along the path (warm-started, limit-aware, redundancy resolved: IKSolver.solve_path),
+then timing: the path keeps its own timing (a DMP rollout's) where the joint velocity and
+acceleration limits allow it, and is slowed down uniformly where they do not. The path is
+never changed and nothing is clipped; a point the student cannot reach fails the transfer
+before any motion, naming the point.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from robobasis.core.execution.trajectory import JointTrajectory
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.model import JointLimits
+
+
+class Transfer(NamedTuple):
+    """A joint path for a Cartesian path, or where and why there is none."""
+
+    joints: FloatArray | None
+    """N x dof joint path, or None."""
+    failed_index: int | None
+    message: str
+
+
+def follow_path(
+    robot: Robot,
+    positions: ArrayLike,
+    rotations: ArrayLike | None,
+    seed: ArrayLike,
+    *,
+    max_joint_step: float = 0.25,
+) -> Transfer:
+    """Joint path through world-frame tool positions (N x 3) and rotations (N x 3 x 3, or
+    None for position only), starting from seed."""
+    p = np.asarray(positions, dtype=float)
+    base = robot.world_T_base.inverse()
+    Rb, tb = base.rotation, base.translation
+    p_base = p @ Rb.T + tb
+    if rotations is None:
+        targets = [pin.SE3(np.eye(3), pk) for pk in p_base]
+    else:
+        R = np.asarray(rotations, dtype=float)
+        targets = [pin.SE3(Rb @ Rk, pk) for Rk, pk in zip(R, p_base, strict=True)]
+    result = robot.ik.solve_path(
+        targets, seed, position_only=rotations is None, max_joint_step=max_joint_step
+    )
+    if result.success:
+        return Transfer(result.joints, None, "")
+    k = int(result.failed_index or 0)
+    x, y, z = p[k]
+    return Transfer(
+        None,
+        k,
+        f"path point {k + 1}/{len(p)} at ({x:+.4f}, {y:+.4f}, {z:+.4f}) m (world) is out of "
+        f"{robot.name}'s reach: {result.reason}",
+    )
+
+
+def retime(
+    times: ArrayLike, joints: ArrayLike, limits: JointLimits, *, speed_scale: float = 1.0
+) -> tuple[JointTrajectory, float]:
+    """The joint path on the given timing, slowed uniformly until the (scaled) velocity and
+    acceleration limits hold; returns the trajectory and the slow-down factor (>= 1)."""
+    t = np.asarray(times, dtype=float)
+    q = np.asarray(joints, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    t, q = t[keep] - t[0], q[keep]
+    vmax, amax = limits.velocity * speed_scale, limits.acceleration * speed_scale
+    factor = 1.0
+    trajectory = _trajectory(t, q)
+    for _ in range(30):
+        v_ratio = float(np.max(np.abs(trajectory.segment_velocities()) / vmax, initial=0.0))
+        a_ratio = float(np.max(trajectory.peak_accelerations() / amax, initial=0.0))
+        need = max(v_ratio, math.sqrt(a_ratio))
+        if need <= 1.0:
+            return trajectory, factor
+        factor *= need * 1.0001
+        trajectory = _trajectory(t * factor, q)
+    raise RuntimeError("retiming did not converge")  # not reached: each pass scales exactly
+
+
+def _trajectory(t: FloatArray, q: FloatArray) -> JointTrajectory:
+    if len(t) < 2:
+        return JointTrajectory(np.zeros(1), q[:1].copy(), np.zeros((1, q.shape[1])))
+    velocities = np.gradient(q, t, axis=0)
+    velocities[0] = velocities[-1] = 0.0
+    return JointTrajectory(t, q.copy(), velocities)
