@@ -12,9 +12,12 @@ demo: bootstrap
 # mypy runs from .venv/: in the repository root it would resolve `robobasis` to the bare
 # robobasis/ folder instead of the strict editable install's link tree (README, Development).
 MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.toml
+# import-linter, for the same reason from .venv/: the layer contracts in pyproject.toml
+LINT_IMPORTS := cd .venv && bin/lint-imports ../pyproject.toml --no-logo --no-cache
 
 test: bootstrap
 	$(PY) -m ruff check .
+	$(LINT_IMPORTS)
 	$(MYPY)
 	$(PY) -m pytest
 	@$(MAKE) --no-print-directory example-plugin
@@ -27,6 +30,7 @@ example-plugin: bootstrap
 
 lint: bootstrap
 	$(PY) -m ruff check .
+	$(LINT_IMPORTS)
 	$(PY) -m ruff format --check .
 
 typecheck: bootstrap

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.learning.dmp import DMPParameters, PositionDMP
 from robobasis.core.learning.transfer import follow_path, retime
 

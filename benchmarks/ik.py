@@ -16,7 +16,7 @@ import time
 from typing import Any
 
 import numpy as np
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 POSITION_OK = 1e-4
 ROTATION_OK = 1e-3

@@ -26,6 +26,7 @@ def _spec(folder: Path, executor: str, n: int) -> Path:
         "behavior": "reach",
         "robots": ["ur5"],
         "executor": executor,
+        "before_each": {"behavior": "home"},
         "input": {
             "target_position": "${point}",
             "orientation": [1.0, 0.0, 0.0, 0.0],

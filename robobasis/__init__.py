@@ -31,7 +31,8 @@ from robobasis.core.framework.adapter import (
 )
 from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.core.framework.plugins import PluginFailure, load_plugins
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import JointLimits, RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable

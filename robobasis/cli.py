@@ -17,7 +17,8 @@ from typing import Any, NoReturn
 import numpy as np
 
 from robobasis.core.errors import RobobasisError
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
 
 

@@ -31,7 +31,8 @@ import pinocchio as pin
 
 from robobasis.behaviors.home import Home
 from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import (
     FloatArray,
     matrix_to_quaternion_xyzw,

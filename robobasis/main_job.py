@@ -19,7 +19,8 @@ from typing import NamedTuple
 import numpy as np
 
 from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, se3_of
 from robobasis.core.learning.skills import SkillLibrary
 from robobasis.core.learning.teach import resample, teach

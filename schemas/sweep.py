@@ -9,6 +9,15 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from .sequence import StepId
 
 
+class BehaviorCall(BaseModel):
+    """A behavior with a literal input, e.g. {behavior: home} to reset the robot."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    behavior: str = Field(min_length=1)
+    input: dict[str, Any] = {}
+
+
 class SweepSpec(BaseModel):
     """Every combination of robot and grid point is one independent run."""
 
@@ -27,8 +36,9 @@ class SweepSpec(BaseModel):
     """Executor for every robot (default: each robot's in plugins.toml)."""
     grid: dict[StepId, list[Any]] = Field(min_length=1)
     """Axes and their values; the points are every combination."""
-    home_between: bool = True
-    """Send the robot home before each point, so that points do not depend on their order."""
+    before_each: BehaviorCall | None = None
+    """A behavior run before each point, e.g. {behavior: home}, so that points do not depend on
+    their order (none by default: each point starts where the last one ended)."""
 
     @model_validator(mode="after")
     def _one_task(self) -> SweepSpec:

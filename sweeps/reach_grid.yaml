@@ -7,6 +7,7 @@ input:
   target_position: ${point}
   orientation: [1.0, 0.0, 0.0, 0.0]
   path: joint
+before_each: {behavior: home}   # every point starts at home: the order does not matter
 grid:
   x: [0.25, 0.29, 0.33, 0.37, 0.41]
   y: [-0.10, -0.05, 0.0, 0.05, 0.10]

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from robobasis.adapters import baxter, hp3jc, ur5
 from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.config import load_embedded_config
 from robobasis.core.framework.plugins import load_plugins
-from robobasis.core.framework.robot import RobotRegistry, load_embedded_config
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.kinematics.model import RobotModel
 
 BUILTIN = ("hp3jc", "ur5", "baxter")

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 from robobasis.behaviors.home import Home
 from robobasis.core.errors import PluginError
-from robobasis.core.framework.behavior import Behavior, Behaviors
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.hookspecs import hookimpl
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.reach import ReachInput, ReachOutcome
 from robobasis.schemas.world import World

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from robobasis.benchmarks import ik as ik_bench
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 
 def test_ik_benchmark_report_has_the_protocol_fields(registry: RobotRegistry) -> None:

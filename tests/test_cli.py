@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 from robobasis.cli import main
 

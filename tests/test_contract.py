@@ -76,7 +76,7 @@ class _IgnoresLimits(KinematicExecutor):
 
 class _LimitIgnoringExecutorAdapter(UrdfAdapter):
     def executor_factories(self) -> dict[str, Any]:
-        return {"kinematic": _IgnoresLimits}
+        return {"kinematic": lambda model, context: _IgnoresLimits(model)}
 
 
 class _RawIK(LevenbergMarquardtIK):

@@ -11,7 +11,7 @@ from pydantic import ValidationError
 from robobasis.behaviors.reach import Reach
 from robobasis.core.execution.executor import KinematicExecutor, TrajectoryRefused
 from robobasis.core.execution.trajectory import JointTrajectory
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.schemas.plugins_config import Box
 
 DOWN = [1.0, 0.0, 0.0, 0.0]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 from robobasis import experiments
 

@@ -10,7 +10,7 @@ import pybullet as p
 import pytest
 from robobasis.behaviors.reach import Reach
 from robobasis.core.execution.executor import ExecutionReport, ExecutorFault, KinematicExecutor
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
 

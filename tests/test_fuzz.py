@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 from robobasis.behaviors import Align, Calibrate, FindColoredObject, Home, Reach
 from robobasis.benchmarks.dmp import demonstration
 from robobasis.core.errors import ConfigError
-from robobasis.core.framework.robot import RobotRegistry, load_config
+from robobasis.core.framework.config import load_config
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.learning.skills import Skill, load_skill, save_skill
 from robobasis.core.perception.camera import Intrinsics, RGBDFrame
 from robobasis.core.tasks.sequence import SequenceInvalid, load_and_validate

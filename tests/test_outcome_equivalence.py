@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 ROBOTS = ("hp3jc", "ur5", "baxter")
 DOWN = [1.0, 0.0, 0.0, 0.0]

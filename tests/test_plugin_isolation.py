@@ -5,10 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 from robobasis.behaviors.home import Home
-from robobasis.core.framework.behavior import Behaviors
+from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.core.framework.plugins import load_plugins
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 
 
 class _Exploding:

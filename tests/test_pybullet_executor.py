@@ -13,7 +13,8 @@ from robobasis.core.execution.executor import TrajectoryRefused
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import time_parameterize
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from robobasis.core.errors import ConfigError, PluginError, UnknownNameError
-from robobasis.core.framework.robot import RobotRegistry, load_config, load_embedded_config
+from robobasis.core.framework.config import load_config, load_embedded_config
+from robobasis.core.framework.registry import RobotRegistry
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -69,7 +70,7 @@ def test_unknown_key_names_the_key_and_the_valid_keys(tmp_path: Path) -> None:
         load_config(path)
     assert str(info.value) == (
         f"{path}: robots.ur5.executer: unknown key; valid keys: adapter, base_pose, tool_frame, "
-        "executor, home, workspace, keep_out"
+        "executor, executor_options, home, workspace, keep_out"
     )
 
 
@@ -145,3 +146,30 @@ def test_executor_override_for_a_run() -> None:
         PluginError, match="unknown executor 'gazebo'; available: kinematic, pybullet"
     ):
         bad.robot("ur5")
+
+
+def test_executor_options_reach_the_executor_factory(tmp_path: Path) -> None:
+    """[robots.NAME] executor_options are passed to the factory: pybullet gets its deadline
+    and the robot's base pose, without any attribute set from outside."""
+    path = _write(
+        tmp_path,
+        '[robots.ur5]\nadapter = "ur5"\nexecutor = "pybullet"\n'
+        "executor_options = { step_deadline = 0.2, time_step = 0.002 }\n"
+        "base_pose = { position = [0.8, 0.0, 0.0] }\n",
+    )
+    robot = RobotRegistry.load(path).robot("ur5")
+    executor = robot.executor
+    assert executor.step_deadline == 0.2  # type: ignore[attr-defined]
+    assert executor.time_step == 0.002  # type: ignore[attr-defined]
+    assert np.allclose(executor.world_T_base.translation, [0.8, 0.0, 0.0])  # type: ignore[attr-defined]
+
+
+def test_unknown_executor_option_names_the_table_to_fix(tmp_path: Path) -> None:
+    """An option the executor does not take is a ConfigError naming the robot's table."""
+    path = _write(
+        tmp_path,
+        '[robots.ur5]\nadapter = "ur5"\nexecutor = "kinematic"\n'
+        'executor_options = { address = "10.0.0.2" }\n',
+    )
+    with pytest.raises(PluginError, match=r"robots\.ur5\.executor_options in plugins\.toml"):
+        RobotRegistry.load(path).robot("ur5")

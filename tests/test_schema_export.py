@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks import schema_export
 
 FOLDER = Path(__file__).resolve().parent.parent / "schemas" / "json"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks.sequence import (
     SequenceInvalid,
     items_of,

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks.runner import run_sequence
 from robobasis.core.tasks.sequence import SequenceInvalid
 

@@ -19,6 +19,7 @@ from robobasis.core.tasks.sweep import (
 SPEC = """
 behavior: reach
 robots: [ur5, baxter]
+before_each: {behavior: home}
 input: {target_position: "${point}", orientation: [1.0, 0.0, 0.0, 0.0], path: joint}
 grid: {x: [0.3, 0.4], y: [-0.05, 0.05], z: [0.1, 0.2]}
 """

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import contextlib
 from abc import ABC, abstractmethod
-from typing import ClassVar, NamedTuple
+from collections.abc import Callable, Mapping
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import ExecutorError
 from robobasis.core.execution.trajectory import JointTrajectory
@@ -38,6 +40,19 @@ class ExecutorFault(ExecutorError):
         super().__init__(message)
         self.last_positions = last_positions
         """The last joints the executor knew (None if it could not tell)."""
+
+
+class ExecutorContext(NamedTuple):
+    """What an executor factory receives besides the model, from the robot's configuration."""
+
+    world_T_base: pin.SE3  # noqa: N815 (the frames' notation, as everywhere)
+    """Where the robot's base stands in the world (a simulator places the robot there)."""
+    options: Mapping[str, Any]
+    """The robot's `executor_options` table in plugins.toml (a driver's address, rates, ...)."""
+
+
+ExecutorFactory = Callable[[RobotModel, ExecutorContext], "Executor"]
+"""Builds one robot's executor: factory(model, context)."""
 
 
 class JointState(NamedTuple):

@@ -33,6 +33,7 @@ class PybulletExecutor(Executor):
         self,
         model: RobotModel,
         *,
+        world_T_base: pin.SE3 | None = None,
         time_step: float = 1e-3,
         settle_time: float = 1.0,
         settle_tolerance: float = 1e-5,
@@ -48,8 +49,8 @@ class PybulletExecutor(Executor):
         self.tool_sample_every = tool_sample_every
         self.step_deadline = step_deadline
         """Watchdog: wall-clock seconds one simulation step may take before the motion stops."""
-        self.world_T_base = pin.SE3.Identity()
-        """Where the robot stands; the Robot that owns the executor sets it."""
+        self.world_T_base = pin.SE3.Identity() if world_T_base is None else world_T_base
+        """Where the robot's base stands in the simulated world."""
         self.world: PybulletWorld | None = None
 
     def _connect(self, initial: FloatArray) -> None:

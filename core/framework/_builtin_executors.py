@@ -2,15 +2,29 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
-from robobasis.core.execution.executor import Executor, KinematicExecutor
+from robobasis.core.execution.executor import (
+    Executor,
+    ExecutorContext,
+    ExecutorFactory,
+    KinematicExecutor,
+)
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.core.kinematics.model import RobotModel
 
 
+def kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
+    """The ideal executor: instant and exact; it takes no options."""
+    return KinematicExecutor(model, **context.options)
+
+
+def pybullet(model: RobotModel, context: ExecutorContext) -> Executor:
+    """The physics executor at the robot's base pose; options: time_step, settle_time,
+    settle_tolerance, tool_sample_every, step_deadline."""
+    return PybulletExecutor(model, world_T_base=context.world_T_base, **context.options)
+
+
 @hookimpl
-def robobasis_executors() -> dict[str, Callable[[RobotModel], Executor]]:
+def robobasis_executors() -> dict[str, ExecutorFactory]:
     """The ideal kinematic executor and the pybullet physics executor."""
-    return {"kinematic": KinematicExecutor, "pybullet": PybulletExecutor}
+    return {"kinematic": kinematic, "pybullet": pybullet}

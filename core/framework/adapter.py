@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from robobasis.core.errors import ModelError
-from robobasis.core.execution.executor import Executor
+from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.kinematics.dh import dh_to_urdf
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.ik import IKOptions, IKSolver, LevenbergMarquardtIK
@@ -65,7 +65,7 @@ class RobotAdapter(ABC):
         'orientation' (6+ DoF: full pose control), 'pybullet' (its URDF runs in pybullet)."""
         return frozenset({"orientation", "pybullet"} if self.model().dof >= 6 else {"pybullet"})
 
-    def executor_factories(self) -> dict[str, Callable[[RobotModel], Executor]]:
+    def executor_factories(self) -> dict[str, ExecutorFactory]:
         """Executors this adapter supplies itself (a real controller's driver, say), by name;
         they take precedence over the registered ones of the same name."""
         return {}

@@ -6,16 +6,14 @@ the `robobasis.adapters` or `robobasis.behaviors` entry point groups or named in
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import pluggy
 
 if TYPE_CHECKING:
-    from robobasis.core.execution.executor import Executor
+    from robobasis.core.execution.executor import ExecutorFactory
     from robobasis.core.framework.adapter import RobotAdapter
     from robobasis.core.framework.behavior import Behavior
-    from robobasis.core.kinematics.model import RobotModel
 
 PROJECT = "robobasis"
 hookspec = pluggy.HookspecMarker(PROJECT)
@@ -33,11 +31,12 @@ def robobasis_behaviors() -> list[Behavior[Any, Any]]:  # type: ignore[empty-bod
 
 
 @hookspec
-def robobasis_executors() -> dict[str, Callable[[RobotModel], Executor]]:  # type: ignore[empty-body]
-    """Executor factories by name (e.g. {"kinematic": KinematicExecutor})."""
+def robobasis_executors() -> dict[str, ExecutorFactory]:  # type: ignore[empty-body]
+    """Executor factories by name: factory(model, context) -> Executor, where context holds the
+    robot's base pose and its `executor_options` from plugins.toml."""
 
 
-@hookspec(firstresult=True)
+@hookspec
 def robobasis_behavior_override(
     adapter: RobotAdapter, behavior: Behavior[Any, Any]
 ) -> Behavior[Any, Any] | None:

@@ -21,11 +21,10 @@ from types import ModuleType
 from typing import Any, NamedTuple
 
 import pluggy
-from robobasis.core.execution.executor import Executor
+from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.framework import _builtin_executors, hookspecs
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.framework.behavior import Behavior
-from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.plugins_config import PluginSources
 
 ENTRY_POINT_GROUP = "robobasis.adapters"
@@ -44,7 +43,6 @@ class PluginFailure(NamedTuple):
     """What went wrong, with the exception's type and message."""
 
 
-ExecutorFactory = Callable[[RobotModel], Executor]
 
 
 class LoadedPlugins(NamedTuple):

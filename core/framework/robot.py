@@ -1,4 +1,4 @@
-"""Configured robots: an adapter placed in the world, and the registry that builds them.
+"""A configured robot: an adapter placed in the world.
 
 A `Robot` is what behaviors receive: its model (with the configured tool frame), its IK
 solver, its base pose in the world and its home configuration, all checked when it is built.
@@ -6,40 +6,58 @@ solver, its base pose in the world and its home configuration, all checked when 
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
-from importlib import resources
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from pydantic import ValidationError
-from robobasis.core.errors import (
-    ConfigError,
-    ModelError,
-    PluginError,
-    RobobasisError,
-    UnknownNameError,
-)
-from robobasis.core.execution.executor import Executor, KinematicExecutor, TrajectoryRefused
-from robobasis.core.fileio.messages import format_validation_error
-from robobasis.core.framework.adapter import RobotAdapter
-from robobasis.core.framework.behavior import Behaviors
-from robobasis.core.framework.plugins import (
+from robobasis.core.errors import ConfigError, ModelError, PluginError, UnknownNameError
+from robobasis.core.execution.executor import (
+    Executor,
+    ExecutorContext,
     ExecutorFactory,
-    LoadedPlugins,
-    PluginFailure,
-    load_plugins,
+    KinematicExecutor,
+    TrajectoryRefused,
 )
+from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.state import RobotState
-from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
+from robobasis.schemas.plugins_config import RobotConfig
 
-DEFAULT_CONFIG_NAME = "plugins.toml"
+
+def _kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
+    return KinematicExecutor(model, **context.options)
+
+
+def _build_executor(
+    name: str,
+    config: RobotConfig,
+    factory: ExecutorFactory,
+    model: RobotModel,
+    world_T_base: pin.SE3,
+) -> Executor:
+    """The configured executor; a factory that refuses its options or returns something
+    else than an Executor is a configuration error naming the robot and the executor."""
+    context = ExecutorContext(world_T_base, dict(config.executor_options))
+    where = f"robot '{name}': executor '{config.executor}'"
+    try:
+        executor = factory(model, context)
+    except TypeError as exc:  # an unknown or ill-typed option, or a factory of another shape
+        if config.executor_options:
+            raise ConfigError(
+                f"{where}: {exc}; check robots.{name}.executor_options in plugins.toml"
+            ) from exc
+        raise PluginError(
+            f"{where}: {exc}; an executor factory is called as factory(model, context)"
+        ) from exc
+    if not isinstance(executor, Executor):
+        raise PluginError(
+            f"{where}: the factory returned {type(executor).__name__}, not an Executor"
+        )
+    return executor
 
 
 class Robot:
@@ -61,21 +79,19 @@ class Robot:
         )
         self.ik: IKSolver = adapter.make_ik_solver(self.model)
         factories: dict[str, ExecutorFactory] = (
-            dict(executors) if executors is not None else {"kinematic": KinematicExecutor}
+            dict(executors) if executors is not None else {"kinematic": _kinematic}
         )
         factories.update(adapter.executor_factories())
         self._executor_factories = factories
         if config.executor not in factories:
             raise UnknownNameError("executor", config.executor, factories)
-        self.executor: Executor = factories[config.executor](self.model)
-        """Runs this robot's trajectories; connect it with `connect`."""
-        if hasattr(self.executor, "world_T_base"):  # a simulator places the robot in its world
-            self.executor.world_T_base = se3(
-                config.base_pose.position, config.base_pose.quaternion_xyzw
-            )
         self.world_T_base: pin.SE3 = se3(
             config.base_pose.position, config.base_pose.quaternion_xyzw
         )
+        self.executor: Executor = _build_executor(
+            name, config, factories[config.executor], self.model, self.world_T_base
+        )
+        """Runs this robot's trajectories; connect it with `connect`."""
         home = adapter.home_configuration(self.model) if config.home is None else config.home
         self.home: FloatArray = self.model.joint_vector(home)
         if not self.model.within_limits(self.home):
@@ -142,128 +158,3 @@ class Robot:
 
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, adapter={self.adapter.name!r}, dof={self.dof})"
-
-
-def _parse_config(text: str, label: str) -> PluginsConfig:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{label}: not valid TOML: {exc}") from exc
-    try:
-        return PluginsConfig.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(format_validation_error(exc, label, PluginsConfig)) from exc
-
-
-def load_embedded_config() -> PluginsConfig:
-    """The defaults shipped in the package (robobasis/default_plugins.toml)."""
-    text = resources.files("robobasis").joinpath("default_plugins.toml").read_text()
-    return _parse_config(text, "embedded default plugins.toml")
-
-
-def load_config(path: Path | None) -> tuple[PluginsConfig, str, Path]:
-    """plugins.toml at path; None means ./plugins.toml if present, else the embedded defaults.
-
-    Returns the config, a label for messages, and the folder plugin files are relative to.
-    """
-    if path is None and Path(DEFAULT_CONFIG_NAME).is_file():
-        path = Path(DEFAULT_CONFIG_NAME)
-    if path is None:
-        return load_embedded_config(), "embedded default plugins.toml", Path.cwd()
-    if not path.is_file():
-        raise ConfigError(f"{path}: no such file (pass an existing plugins.toml)")
-    return _parse_config(path.read_text(), str(path)), str(path), path.resolve().parent
-
-
-class RobotRegistry:
-    """The robots of one configuration, built on first use.
-
-    Failures of plugins (import, hook, validation) and of robots (model building) are
-    collected in `failures`; asking for a failed robot raises with its reason.
-    """
-
-    def __init__(
-        self, config: PluginsConfig, plugins: LoadedPlugins, label: str = "plugins.toml"
-    ) -> None:
-        self.config = config
-        self.plugins = plugins
-        self.label = label
-        self.failures: list[PluginFailure] = list(plugins.failures)
-        self._robots: dict[str, Robot] = {}
-        self.behaviors = Behaviors(plugins.behaviors, plugins.manager)
-        """The registered behaviors (built-in and from plugins)."""
-        self._robot_configs: dict[str, RobotConfig] = dict(config.robots) or {
-            name: RobotConfig(adapter=name) for name in plugins.adapters
-        }
-        for name, cfg in self._robot_configs.items():
-            if cfg.adapter not in plugins.adapters:
-                self.failures.append(
-                    PluginFailure(
-                        name,
-                        f"{label} robots.{name}",
-                        str(UnknownNameError("adapter", cfg.adapter, plugins.adapters)),
-                    )
-                )
-
-    @classmethod
-    def load(
-        cls,
-        config_path: Path | None = None,
-        *,
-        entry_points: bool = True,
-        executor: str | None = None,
-    ) -> RobotRegistry:
-        """Read the configuration and load the plugins it names.
-
-        executor: run every configured robot on this executor instead (e.g. "pybullet").
-        """
-        config, label, base_dir = load_config(config_path)
-        if executor is not None:
-            robots = config.robots or {}
-            config = config.model_copy(
-                update={
-                    "robots": {
-                        name: cfg.model_copy(update={"executor": executor})
-                        for name, cfg in robots.items()
-                    }
-                }
-            )
-        plugins = load_plugins(config.plugins, base_dir=base_dir, entry_points=entry_points)
-        return cls(config, plugins, label)
-
-    @property
-    def names(self) -> list[str]:
-        """Configured robot names, including those that failed to build."""
-        return sorted(self._robot_configs)
-
-    def robot(self, name: str) -> Robot:
-        """The robot called name; raises UnknownNameError or PluginError with the reason."""
-        if name in self._robots:
-            return self._robots[name]
-        cfg = self._robot_configs.get(name)
-        if cfg is None:
-            raise UnknownNameError("robot", name, self._robot_configs)
-        failed = [f for f in self.failures if f.name == name or f.name == cfg.adapter]
-        if failed:
-            raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
-        try:
-            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg, self.plugins.executors)
-        except RobobasisError as exc:
-            self.failures.append(PluginFailure(name, f"{self.label} robots.{name}", str(exc)))
-            raise PluginError(f"robot '{name}' is not available: {exc}") from exc
-        except Exception as exc:  # an adapter's own bug while building its model
-            reason = f"{type(exc).__name__}: {exc}"
-            self.failures.append(PluginFailure(name, f"adapter {cfg.adapter}", reason))
-            raise PluginError(f"robot '{name}' is not available: {reason}") from exc
-        self._robots[name] = robot
-        return robot
-
-    def available(self) -> list[Robot]:
-        """Every robot that builds; the others are added to `failures`."""
-        out = []
-        for name in self.names:
-            try:
-                out.append(self.robot(name))
-            except PluginError:
-                continue
-        return out

@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict
 from robobasis.core.fileio.atomic import write_atomically
-from robobasis.core.framework.robot import RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks.sequence import (
     LoadedSequence,
     file_inputs_relative_to,

@@ -25,7 +25,8 @@ from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 from robobasis.core.errors import ConfigError, PluginError, UnknownNameError
 from robobasis.core.fileio.messages import _inner_model, describe_error
-from robobasis.core.framework.robot import Robot, RobotRegistry
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import quaternion_xyzw_to_matrix
 from robobasis.core.learning.skills import SkillLibrary
 from robobasis.schemas.sequence import Sequence, Step

@@ -10,7 +10,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from robobasis.core.errors import ConfigError
-from robobasis.core.tasks.sweep import Point, Worker
+from robobasis.core.tasks.sweep_points import Point, Worker
 
 
 def execute(

@@ -20,7 +20,7 @@ from robobasis.core.execution.executor import TrajectoryRefused
 from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.framework.adapter_checks import limits_problems
-from robobasis.core.framework.behavior import Behaviors
+from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.plugins import load_plugins
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw

@@ -1,0 +1,106 @@
+"""The registry: the robots of one configuration, built on first use, and its behaviors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from robobasis.core.errors import PluginError, RobobasisError, UnknownNameError
+from robobasis.core.framework.behaviors_registry import Behaviors
+from robobasis.core.framework.config import load_config
+from robobasis.core.framework.plugins import LoadedPlugins, PluginFailure, load_plugins
+from robobasis.core.framework.robot import Robot
+from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
+
+
+class RobotRegistry:
+    """The robots of one configuration, built on first use.
+
+    Failures of plugins (import, hook, validation) and of robots (model building) are
+    collected in `failures`; asking for a failed robot raises with its reason.
+    """
+
+    def __init__(
+        self, config: PluginsConfig, plugins: LoadedPlugins, label: str = "plugins.toml"
+    ) -> None:
+        self.config = config
+        self.plugins = plugins
+        self.label = label
+        self.failures: list[PluginFailure] = list(plugins.failures)
+        self._robots: dict[str, Robot] = {}
+        self.behaviors = Behaviors(plugins.behaviors, plugins.manager)
+        """The registered behaviors (built-in and from plugins)."""
+        self._robot_configs: dict[str, RobotConfig] = dict(config.robots) or {
+            name: RobotConfig(adapter=name) for name in plugins.adapters
+        }
+        for name, cfg in self._robot_configs.items():
+            if cfg.adapter not in plugins.adapters:
+                self.failures.append(
+                    PluginFailure(
+                        name,
+                        f"{label} robots.{name}",
+                        str(UnknownNameError("adapter", cfg.adapter, plugins.adapters)),
+                    )
+                )
+
+    @classmethod
+    def load(
+        cls,
+        config_path: Path | None = None,
+        *,
+        entry_points: bool = True,
+        executor: str | None = None,
+    ) -> RobotRegistry:
+        """Read the configuration and load the plugins it names.
+
+        executor: run every configured robot on this executor instead (e.g. "pybullet").
+        """
+        config, label, base_dir = load_config(config_path)
+        if executor is not None:
+            robots = config.robots or {}
+            config = config.model_copy(
+                update={
+                    "robots": {
+                        name: cfg.model_copy(update={"executor": executor})
+                        for name, cfg in robots.items()
+                    }
+                }
+            )
+        plugins = load_plugins(config.plugins, base_dir=base_dir, entry_points=entry_points)
+        return cls(config, plugins, label)
+
+    @property
+    def names(self) -> list[str]:
+        """Configured robot names, including those that failed to build."""
+        return sorted(self._robot_configs)
+
+    def robot(self, name: str) -> Robot:
+        """The robot called name; raises UnknownNameError or PluginError with the reason."""
+        if name in self._robots:
+            return self._robots[name]
+        cfg = self._robot_configs.get(name)
+        if cfg is None:
+            raise UnknownNameError("robot", name, self._robot_configs)
+        failed = [f for f in self.failures if f.name == name or f.name == cfg.adapter]
+        if failed:
+            raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
+        try:
+            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg, self.plugins.executors)
+        except RobobasisError as exc:
+            self.failures.append(PluginFailure(name, f"{self.label} robots.{name}", str(exc)))
+            raise PluginError(f"robot '{name}' is not available: {exc}") from exc
+        except Exception as exc:  # an adapter's own bug while building its model
+            reason = f"{type(exc).__name__}: {exc}"
+            self.failures.append(PluginFailure(name, f"adapter {cfg.adapter}", reason))
+            raise PluginError(f"robot '{name}' is not available: {reason}") from exc
+        self._robots[name] = robot
+        return robot
+
+    def available(self) -> list[Robot]:
+        """Every robot that builds; the others are added to `failures`."""
+        out = []
+        for name in self.names:
+            try:
+                out.append(self.robot(name))
+            except PluginError:
+                continue
+        return out
