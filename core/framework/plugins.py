@@ -43,8 +43,6 @@ class PluginFailure(NamedTuple):
     """What went wrong, with the exception's type and message."""
 
 
-
-
 class LoadedPlugins(NamedTuple):
     """The outcome of loading: a plugin manager, what the plugins provide, and what failed."""
 

@@ -127,9 +127,7 @@ class Worker:
 _WORKER: Worker | None = None
 
 
-def init_worker(
-    config: Path | None, executor: str | None, spec: SweepSpec, spec_dir: Path
-) -> None:
+def init_worker(config: Path | None, executor: str | None, spec: SweepSpec, spec_dir: Path) -> None:
     global _WORKER
     _WORKER = Worker(config, executor, spec, spec_dir)
 
