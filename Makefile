@@ -11,7 +11,7 @@ demo: bootstrap
 
 # mypy runs from .venv/: in the repository root it would resolve `robobasis` to the bare
 # robobasis/ folder instead of the strict editable install's link tree (README, Development).
-MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.toml
+MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.toml && bin/python -m mypy ../tests --config-file ../pyproject.toml
 # import-linter, for the same reason from .venv/: the layer contracts in pyproject.toml
 LINT_IMPORTS := cd .venv && bin/lint-imports ../pyproject.toml --no-logo --no-cache
 

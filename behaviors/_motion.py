@@ -18,13 +18,14 @@ import pinocchio as pin
 from robobasis.core.errors import ConfigError, UnknownNameError
 from robobasis.core.execution.executor import ExecutionReport
 from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.framework.behavior import Problem
 from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_model
+from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_se3
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
 from robobasis.schemas.motion import MotionInput
-from robobasis.schemas.outcome import TrajectoryRecord
+from robobasis.schemas.outcome import Reason, TrajectoryRecord
 from robobasis.schemas.world import World
 
 CARTESIAN_STEP = 0.005
@@ -41,8 +42,8 @@ class Plan(NamedTuple):
     """A joint path, or why there is none."""
 
     path: FloatArray | None
-    reason: str
-    """'' when planned; otherwise a short code (unreachable, path_unreachable)."""
+    reason: Reason
+    """Why there is no path (unreachable, path_unreachable, ...); "reached" when planned."""
     message: str
 
 
@@ -115,6 +116,7 @@ def plan_skill(
 
 
 def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:
+    """No plan: the target has no IK solution (reason: the IK's)."""
     return Plan(
         None,
         "unreachable",
@@ -129,14 +131,14 @@ def _follow(
     transfer = follow_path(robot, positions, rotations, start.joints, max_joint_step=MAX_JOINT_STEP)
     if transfer.joints is None:
         return Plan(None, "path_unreachable", f"{what}: {transfer.message}")
-    return Plan(np.vstack([start.joints, transfer.joints]), "", "")
+    return Plan(np.vstack([start.joints, transfer.joints]), "reached", "")
 
 
-def plan_joint(robot: Robot, start: RobotState, goal: FloatArray) -> Plan:
+def plan_joint(start: RobotState, goal: FloatArray) -> Plan:
     """Straight line in joint space from the current joints to goal."""
     span = float(np.max(np.abs(goal - start.joints)))
     n = max(1, math.ceil(span / JOINT_STEP))
-    return Plan(np.linspace(start.joints, goal, n + 1), "", "")
+    return Plan(np.linspace(start.joints, goal, n + 1), "reached", "")
 
 
 def execute(
@@ -206,8 +208,35 @@ def plan_motion(
         goal = solve_target(robot, target_world, start.joints, free_orientation)
         if not goal.success:
             return _unreachable(robot, target_world, goal.reason), None
-        return plan_joint(robot, start, goal.joints), None
+        return plan_joint(start, goal.joints), None
     return plan_cartesian(robot, start, target_world, free_orientation), None
+
+
+def skill_problems(world: World, inputs: MotionInput) -> list[Problem]:
+    """The input's skill is in the world's library and its file loads."""
+    if inputs.skill is None:
+        return []
+    try:
+        SkillLibrary(world.skill_library).load(inputs.skill)
+    except (UnknownNameError, ConfigError) as exc:
+        return [Problem(("skill",), str(exc))]
+    return []
+
+
+def reach_problems(
+    robot: Robot, target_world: pin.SE3, free_orientation: bool, field: str
+) -> list[Problem]:
+    """The target has an IK solution within the limits (from home, before any motion)."""
+    goal = solve_target(robot, target_world, robot.home, free_orientation)
+    if goal.success:
+        return []
+    return [
+        Problem(
+            (field,),
+            f"target {_where(target_world.translation)} (world) is out of {robot.name}'s reach "
+            "within its joint limits; move it or choose another robot",
+        )
+    ]
 
 
 REFUSALS = ("unknown_skill", "invalid_skill")
@@ -216,7 +245,7 @@ REFUSALS = ("unknown_skill", "invalid_skill")
 
 def stayed(state: RobotState) -> dict[str, Any]:
     """Outcome fields for a robot that did not move."""
-    return {"final_pose": pose_model(state.tool_in_world), "final_joints": state.joints.tolist()}
+    return {"final_pose": pose_from_se3(state.tool_in_world), "final_joints": state.joints.tolist()}
 
 
 def moved(

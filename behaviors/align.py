@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray, se3_of
+from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
 from robobasis.schemas.align import AlignInput, AlignOutcome
 from robobasis.schemas.outcome import Status
 from robobasis.schemas.world import World
@@ -25,6 +25,13 @@ def aligned_rotation(approach: FloatArray, current: FloatArray) -> FloatArray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
+def _unknown_object(object_id: str, world: World) -> str:
+    known = ", ".join(sorted(world.objects)) or "(none)"
+    return (
+        f"object '{object_id}' has no object_pose and is not in the world; known objects: {known}"
+    )
+
+
 class Align(Behavior[AlignInput, AlignOutcome]):
     """Reach the grasp point (or a standoff before it) along a straight line, aligned."""
 
@@ -32,23 +39,28 @@ class Align(Behavior[AlignInput, AlignOutcome]):
     input_model = AlignInput
     outcome_model = AlignOutcome
 
+    def check(self, robot: Robot | None, world: World, inputs: AlignInput) -> list[Problem]:
+        """The object has a pose (given, or in the world); the skill exists."""
+        problems = _motion.skill_problems(world, inputs)
+        if inputs.object_pose is None and inputs.object_id not in world.objects:
+            problems.append(Problem(("object_id",), _unknown_object(inputs.object_id, world)))
+        return problems
+
     def _run(self, robot: Robot, world: World, inputs: AlignInput) -> AlignOutcome:
         start = robot.state()
         pose = inputs.object_pose
         if pose is None:
             if inputs.object_id not in world.objects:
-                known = ", ".join(sorted(world.objects)) or "(none)"
                 return self.outcome(
                     robot,
                     "refused",
                     "unknown_object",
-                    f"object '{inputs.object_id}' has no object_pose and is not in the world; "
-                    f"known objects: {known}",
+                    _unknown_object(inputs.object_id, world),
                     object_id=inputs.object_id,
                     **_motion.stayed(start),
                 )
             pose = world.objects[inputs.object_id].pose
-        object_T = se3_of(pose)
+        object_T = se3_from_pose(pose)
         approach = object_T.rotation @ np.asarray(inputs.approach_direction)
         grasp = object_T.act(np.asarray(inputs.grasp_point, dtype=float))
         target = pin.SE3(

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import pose_model
+from robobasis.core.kinematics.frames import pose_from_se3
 from robobasis.core.kinematics.rigid_fit import fit_rigid_transform
 from robobasis.schemas.calibrate import CalibrateInput, CalibrateOutcome, Quality
 from robobasis.schemas.world import World
@@ -30,6 +30,20 @@ class Calibrate(Behavior[CalibrateInput, CalibrateOutcome]):
     input_model = CalibrateInput
     outcome_model = CalibrateOutcome
     moves = False
+
+    def check(self, robot: Robot | None, world: World, inputs: CalibrateInput) -> list[Problem]:
+        """Each observation's joints have one value per joint of this robot."""
+        if robot is None:
+            return []
+        return [
+            Problem(
+                ("observations", k, "joints"),
+                f"{robot.name} has {robot.dof} joints ({', '.join(robot.model.joint_names)}), "
+                f"got {len(obs.joints)} values",
+            )
+            for k, obs in enumerate(inputs.observations)
+            if obs.joints is not None and len(obs.joints) != robot.dof
+        ]
 
     def _run(self, robot: Robot, world: World, inputs: CalibrateInput) -> CalibrateOutcome:
         marker = np.asarray(inputs.marker_offset, dtype=float)
@@ -79,8 +93,8 @@ class Calibrate(Behavior[CalibrateInput, CalibrateOutcome]):
             "succeeded" if usable else "failed",
             "calibrated" if usable else ("degenerate" if quality == "degenerate" else "poor_fit"),
             message,
-            camera_pose=pose_model(robot.world_T_base * camera_in_base),
-            camera_in_base=pose_model(camera_in_base),
+            camera_pose=pose_from_se3(robot.world_T_base * camera_in_base),
+            camera_in_base=pose_from_se3(camera_in_base),
             rotation=fit.rotation.tolist(),
             translation=tuple(float(v) for v in fit.translation),
             residuals=fit.residuals.tolist(),

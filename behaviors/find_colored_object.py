@@ -7,12 +7,13 @@ from typing import NamedTuple
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
-from robobasis.core.framework.behavior import Behavior
+from robobasis.core.errors import InvalidValue
+from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray, se3_of
+from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
 from robobasis.core.perception.camera import RGBDFrame
-from robobasis.core.perception.color import NAMED_HUES, detect
-from robobasis.core.perception.vision import detect_in_frame
+from robobasis.core.perception.detection import detect, detect_in_frame
+from robobasis.schemas.colors import hue_range
 from robobasis.schemas.find_colored_object import (
     Blob,
     FindColoredObjectInput,
@@ -28,17 +29,18 @@ def load_cloud(path: str) -> np.ndarray:
     """An N x 6 cloud from .npy, or from .npz holding an array named 'cloud'."""
     file = Path(path)
     if not file.is_file():
-        raise FileNotFoundError(f"cloud_file {path}: no such file")
+        what = "a folder, not a file" if file.is_dir() else "no such file"
+        raise FileNotFoundError(f"cloud_file {path}: {what}")
     if file.suffix == ".npz":
         with np.load(file) as data:
             if "cloud" not in data:
-                raise ValueError(
+                raise InvalidValue(
                     f"cloud_file {path}: no array 'cloud' (has: {', '.join(data.files)})"
                 )
             return _CLOUD.validate_python(data["cloud"])
     if file.suffix == ".npy":
         return _CLOUD.validate_python(np.load(file, allow_pickle=False))
-    raise ValueError(f"cloud_file {path}: expected a .npy or .npz file")
+    raise InvalidValue(f"cloud_file {path}: expected a .npy or .npz file")
 
 
 class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcome]):
@@ -49,6 +51,20 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
     outcome_model = FindColoredObjectOutcome
     moves = False
 
+    def check(
+        self, robot: Robot | None, world: World, inputs: FindColoredObjectInput
+    ) -> list[Problem]:
+        """The cloud or frame file exists and holds what it should."""
+        try:
+            if inputs.frame_file is not None:
+                RGBDFrame.load(Path(inputs.frame_file))
+            elif inputs.cloud_file is not None:
+                load_cloud(inputs.cloud_file)
+        except (OSError, ValueError, ValidationError) as exc:
+            field = "frame_file" if inputs.frame_file is not None else "cloud_file"
+            return [Problem((field,), str(exc))]
+        return []
+
     def _run(
         self, robot: Robot, world: World, inputs: FindColoredObjectInput
     ) -> FindColoredObjectOutcome:
@@ -56,7 +72,7 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
         if inputs.hsv is not None:
             hsv = (inputs.hsv.hue, inputs.hsv.saturation, inputs.hsv.value)
         else:
-            hsv = (NAMED_HUES[str(inputs.color)], (0.4, 1.0), (0.2, 1.0))
+            hsv = (hue_range(str(inputs.color)), (0.4, 1.0), (0.2, 1.0))
         try:
             result = (
                 self._in_frame(inputs, hsv) if inputs.frame_file else self._in_cloud(inputs, hsv)
@@ -88,7 +104,7 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
         try:
             frame = RGBDFrame.load(Path(str(inputs.frame_file)))
         except (OSError, ValueError) as exc:
-            raise ValueError(f"frame_file: {exc}") from exc
+            raise InvalidValue(f"frame_file: {exc}") from exc
         found = detect_in_frame(
             frame,
             *hsv,
@@ -140,7 +156,7 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
         position_world = None
         camera = inputs.camera_pose or world.camera_pose
         if camera is not None:
-            position_world = tuple(float(v) for v in se3_of(camera).act(found.centre))
+            position_world = tuple(float(v) for v in se3_from_pose(camera).act(found.centre))
         message = ", ".join(m for m in (f"{found.n_points} points", found.detail) if m)
         return self.outcome(
             robot,

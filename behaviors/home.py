@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from robobasis.core.errors import UnknownNameError
-from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.world import World
@@ -18,6 +18,16 @@ class Home(Behavior[HomeInput, HomeOutcome]):
     input_model = HomeInput
     outcome_model = HomeOutcome
 
+    def check(self, robot: Robot | None, world: World, inputs: HomeInput) -> list[Problem]:
+        """The named configuration exists on this robot."""
+        problems = _motion.skill_problems(world, inputs)
+        try:
+            if robot is not None:
+                robot.named_configuration(inputs.configuration)
+        except UnknownNameError as exc:
+            problems.append(Problem(("configuration",), str(exc)))
+        return problems
+
     def _run(self, robot: Robot, world: World, inputs: HomeInput) -> HomeOutcome:
         start = robot.state()
         try:
@@ -31,7 +41,7 @@ class Home(Behavior[HomeInput, HomeOutcome]):
                 configuration=inputs.configuration,
                 **_motion.stayed(start),
             )
-        plan = _motion.plan_joint(robot, start, goal)
+        plan = _motion.plan_joint(start, goal)
         assert plan.path is not None  # a joint-space line always exists
         state, report, record = _motion.execute(robot, plan.path, inputs)
         target = robot.fk_world(goal)

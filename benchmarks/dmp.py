@@ -34,7 +34,8 @@ def demonstration() -> tuple[np.ndarray, np.ndarray]:
     return t, x
 
 
-def _best_of(repeats: int, fn: Any) -> float:
+def _median_of(repeats: int, fn: Any) -> float:
+    """Median seconds of repeats calls (robust to the odd slow run on a noisy machine)."""
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -46,12 +47,12 @@ def _best_of(repeats: int, fn: Any) -> float:
 def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
     t, x = demonstration()
     dt = float(t[1] - t[0])
-    params = DMPParameters(formulation=formulation)  # type: ignore[arg-type]
+    params = DMPParameters(formulation=formulation)
     gc.disable()
     try:
-        fit_s = _best_of(repeats, lambda: PositionDMP.fit(t, x, params))
+        fit_s = _median_of(repeats, lambda: PositionDMP.fit(t, x, params))
         dmp = PositionDMP.fit(t, x, params)
-        rollout_s = _best_of(repeats, lambda: dmp.rollout(dt=dt))
+        rollout_s = _median_of(repeats, lambda: dmp.rollout(dt=dt))
     finally:
         gc.enable()
     reproduction = dmp.rollout(dt=dt)

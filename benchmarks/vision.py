@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 import pybullet as p
 from robobasis.core.perception.camera import DepthNoise, look_at, render
-from robobasis.core.perception.color import NAMED_HUES
+from robobasis.core.perception.detection import detect_in_frame
 from robobasis.core.perception.scene import add_object, move_object
-from robobasis.core.perception.vision import detect_in_frame
+from robobasis.schemas.colors import hue_range
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 
@@ -65,7 +65,7 @@ def run(frames: int = 50, seed: int = 0) -> dict[str, Any]:
             render_s.append(time.perf_counter() - t0)
             gc.disable()
             t0 = time.perf_counter()
-            found = detect_in_frame(frame, NAMED_HUES["red"], shape="cube", size=0.05)
+            found = detect_in_frame(frame, hue_range("red"), shape="cube", size=0.05)
             detect_s.append(time.perf_counter() - t0)
             gc.enable()
             if found.centre is None or found.surface_centroid is None:

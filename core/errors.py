@@ -1,4 +1,10 @@
-"""The error hierarchy: everything robobasis raises on purpose derives from RobobasisError."""
+"""The root of the error hierarchy and the errors every layer shares.
+
+Everything robobasis raises on purpose derives from `RobobasisError`, and from the builtin
+it matches (a bad value is also a `ValueError`, an unknown name also a `KeyError`), so that
+callers' `except ValueError` keeps working. Each sub-package keeps its own errors in one
+`errors` module; `robobasis.errors` re-exports them all. Anything else that escapes is a bug.
+"""
 
 from __future__ import annotations
 
@@ -9,11 +15,16 @@ class RobobasisError(Exception):
     """Root of every error robobasis raises on purpose."""
 
 
-class ConfigError(RobobasisError):
+class InvalidValue(RobobasisError, ValueError):
+    """A value outside its domain (a NaN joint, a zero quaternion, too few points, ...); the
+    message names the value and what is expected."""
+
+
+class ConfigError(RobobasisError, ValueError):
     """A configuration file or value is invalid; the message names where and how to fix it."""
 
 
-class PluginError(RobobasisError):
+class PluginError(RobobasisError, RuntimeError):
     """A plugin failed to import, to register or to validate."""
 
 
@@ -29,27 +40,3 @@ class UnknownNameError(RobobasisError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0])
-
-
-class ModelError(RobobasisError):
-    """A robot model (URDF, DH table) cannot be used as given."""
-
-
-class FrameNotFound(UnknownNameError, ModelError):
-    """A frame named in an adapter or a call does not exist in the model."""
-
-    def __init__(self, name: str, available: Iterable[str]) -> None:
-        super().__init__("frame", name, available)
-
-
-class JointCountError(RobobasisError, ValueError):
-    """A joint vector has the wrong length for the robot."""
-
-    def __init__(self, robot: str, joint_names: list[str], got: int) -> None:
-        super().__init__(
-            f"{robot} has {len(joint_names)} joints ({', '.join(joint_names)}), got {got} values"
-        )
-
-
-class ExecutorError(RobobasisError):
-    """An executor was used out of order or failed."""

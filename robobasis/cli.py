@@ -1,14 +1,19 @@
 """The `robobasis` command line.
 
-Every error is one line on stderr naming what was wrong and the valid choices, with a
-non-zero exit status: 2 for a bad command line, 1 for a failure while running.
+Every deliberate error (a `RobobasisError`) is one line on stderr naming what was wrong and
+the valid choices. Exit status: 0 done; 1 the work ran and failed (a failed step, a failed
+goal) or a failure while running; 2 bad input (command line, files, values); 3 a bug (any
+other exception: one line, its traceback logged to the log file, or on stderr with --debug);
+130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,6 +25,10 @@ from robobasis.core.errors import RobobasisError
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
+from robobasis.core.tasks.errors import SequenceInvalid
+
+log = logging.getLogger("robobasis")
+EXIT_FAILED, EXIT_BAD_INPUT, EXIT_BUG, EXIT_INTERRUPTED = 1, 2, 3, 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -30,7 +39,7 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-class CommandError(RobobasisError):
+class CommandError(RobobasisError, ValueError):
     """A command-line value that parsed but makes no sense (exit status 2)."""
 
 
@@ -205,6 +214,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
+    from pydantic import ValidationError
+
+    from robobasis.core.fileio.messages import describe_validation_error
     from robobasis.core.learning.dmp import DMPParameters
     from robobasis.core.learning.skills import SkillLibrary
     from robobasis.core.learning.teach import densify_waypoints, read_joint_file, resample, teach
@@ -222,8 +234,8 @@ def cmd_teach(args: argparse.Namespace) -> int:
     times, joints = resample(times, joints, args.rate)
     try:
         params = DMPParameters(formulation=args.formulation, n_kernels=args.kernels)
-    except ValueError as exc:
-        raise CommandError(str(exc)) from exc
+    except ValidationError as exc:
+        raise CommandError(describe_validation_error(exc, DMPParameters)) from exc
     skill, rms = teach(
         teacher, times, joints, args.name, parameters=params, source=str(args.joints)
     )
@@ -251,7 +263,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from robobasis.core.tasks.sequence import load_and_validate
+    from robobasis.core.tasks.validation import load_and_validate
 
     registry = _registry(args)
     loaded = load_and_validate(args.file, registry, args.robot)
@@ -263,8 +275,6 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_run(args: argparse.Namespace) -> int:
     from robobasis.core.tasks.runner import run_sequence
 
-    if args.run_executor:
-        args.executor = args.run_executor
     registry = _registry(args)
     result = run_sequence(args.file, registry, args.robot, results=args.json)
     failed = sum(1 for s in result.steps if s.status != "succeeded")
@@ -282,7 +292,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from robobasis import sweep_report
+    from robobasis.core.tasks import sweep_report
     from robobasis.core.tasks.sweep import read_results, run_sweep
 
     out = args.out or args.spec.with_suffix(".results.jsonl")
@@ -328,6 +338,13 @@ class _ClauseResults:
 def cmd_contract(args: argparse.Namespace) -> int:
     import pytest
 
+    from robobasis.core.errors import UnknownNameError
+    from robobasis.core.framework.plugins import load_plugins
+
+    installed = load_plugins().adapters
+    if args.adapter not in installed:
+        raise UnknownNameError("adapter", args.adapter, installed)
+
     results = _ClauseResults()
     code = pytest.main(
         [
@@ -364,7 +381,7 @@ def cmd_schema(args: argparse.Namespace) -> int:
     registry = _registry(args)
     behaviors = [registry.behaviors.get(name) for name in registry.behaviors.names]
     docs = schema_export.documents(behaviors)
-    folder = args.out or schema_export.default_folder()
+    folder = args.out or schema_export.DEFAULT_FOLDER
     if args.check:
         stale = schema_export.stale(folder, docs)
         if stale:
@@ -383,10 +400,12 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 
 def cmd_experiments(args: argparse.Namespace) -> int:
-    from robobasis import experiments
+    from robobasis.thesis import experiments
 
     registry = _registry(args)
-    tables = experiments.run_all(registry, args.library)
+    tables = experiments.run_all(
+        registry, args.library, teacher=args.teacher, students=tuple(args.students)
+    )
     if args.json:
         _print_json(
             [
@@ -421,12 +440,15 @@ def cmd_experiments(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """The main job: the thesis's system end to end in pybullet, with a report."""
-    from robobasis import main_job
+    from robobasis.thesis import main_job
 
     registry = _registry(args)
     run_dir = args.out or main_job.default_run_dir()
-    print("robobasis main job: HP3JC teaches, UR5 and Baxter learn (pybullet, headless)\n")
-    job = main_job.run(registry, run_dir)
+    print(
+        f"robobasis main job: {args.teacher} teaches, {', '.join(args.students)} learn "
+        "(pybullet, headless)\n"
+    )
+    job = main_job.run(registry, run_dir, teacher=args.teacher, students=tuple(args.students))
     print()
     for student in job.students:
         print(main_job.format_student_table(student) + "\n")
@@ -439,71 +461,135 @@ def cmd_demo(args: argparse.Namespace) -> int:
 # parser ---------------------------------------------------------------------------------------
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="robobasis", description=__doc__.splitlines()[0] if __doc__ else None)
+def _positive(kind: type[int] | type[float]) -> Any:
+    """An argparse type: a finite number > 0 of that kind, else a one-line usage error."""
+
+    def parse(text: str) -> int | float:
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
+
+
+def _finite(text: str) -> float:
+    """An argparse type: a finite float."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
+    return value
+
+
+def _global_options(parser: argparse.ArgumentParser, default: Any) -> None:
+    """Options every command takes, before or after its name (default SUPPRESS on the
+    subcommands, so that one given before the name is not reset after it)."""
     parser.add_argument(
         "--plugins",
         type=Path,
-        default=None,
+        default=default(None),
         help="plugins.toml to use (default: ./plugins.toml, else embedded defaults)",
     )
     parser.add_argument(
         "--executor",
-        default=None,
+        default=default(None),
         metavar="NAME",
         help="run every robot on this executor for this run (kinematic, pybullet)",
     )
+    parser.add_argument(
+        "--debug",
+        action="store_true",
+        default=default(False),
+        help="show the traceback of an internal error on stderr",
+    )
+
+
+def _thesis_robots(parser: argparse.ArgumentParser) -> None:
+    from robobasis.thesis import STUDENTS, TEACHER
+
+    parser.add_argument("--teacher", default=TEACHER, help=f"teacher robot (default {TEACHER})")
+    parser.add_argument(
+        "--students",
+        nargs="+",
+        default=list(STUDENTS),
+        metavar="ROBOT",
+        help=f"student robots (default {' '.join(STUDENTS)})",
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="robobasis", description=__doc__.splitlines()[0] if __doc__ else None)
+    _global_options(parser, lambda value: value)
+    common = argparse.ArgumentParser(add_help=False)
+    _global_options(common, lambda value: argparse.SUPPRESS)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    p = sub.add_parser("robots", help="list the registered robots and the plugins that failed")
+    def add(name: str, help: str) -> argparse.ArgumentParser:
+        return sub.add_parser(name, help=help, parents=[common])  # type: ignore[list-item]
+
+    p = add("robots", help="list the registered robots and the plugins that failed")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_robots)
 
-    p = sub.add_parser("fk", help="tool pose in the robot's base frame")
+    p = add("fk", help="tool pose in the robot's base frame")
     p.add_argument("robot")
     p.add_argument("joints", nargs="+", type=float, metavar="Q")
     p.add_argument("--deg", action="store_true", help="joint values in degrees")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_fk)
 
-    p = sub.add_parser("ik", help="joints that reach a pose (or a position) in the base frame")
+    p = add("ik", help="joints that reach a pose (or a position) in the base frame")
     p.add_argument("robot")
-    p.add_argument("--position", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"))
-    p.add_argument("--quaternion-xyzw", nargs=4, type=float, metavar=("X", "Y", "Z", "W"))
+    p.add_argument("--position", nargs=3, type=_finite, required=True, metavar=("X", "Y", "Z"))
+    p.add_argument("--quaternion-xyzw", nargs=4, type=_finite, metavar=("X", "Y", "Z", "W"))
     p.add_argument("--seed", nargs="+", type=float, metavar="Q")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_ik)
 
-    p = sub.add_parser("bench", help="performance benchmarks (JSON with --json)")
+    p = add("bench", help="performance benchmarks (JSON with --json)")
     p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision", "sweep"])
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
-    p.add_argument("--samples", type=int, default=300)
-    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--samples", type=_positive(int), default=300)
+    p.add_argument("--rounds", type=_positive(int), default=3)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)
 
-    p = sub.add_parser("teach", help="learn a skill from a teacher's joint trajectory")
+    p = add("teach", help="learn a skill from a teacher's joint trajectory")
     p.add_argument("robot", metavar="TEACHER")
     p.add_argument("--joints", type=Path, required=True, help="CSV or NPY: [time,] q1..qn per row")
     p.add_argument("--name", required=True, help="skill name (file NAME.skill.json)")
     p.add_argument("--library", type=Path, default=Path("skills"), help="motion library folder")
     p.add_argument("--waypoints", action="store_true", help="rows are sparse pendant waypoints")
     p.add_argument("--deg", action="store_true", help="joint values in degrees")
-    p.add_argument("--duration", type=float, help="seconds, for a file without a time column")
-    p.add_argument("--rate", type=float, default=500.0, help="samples per second to learn from")
-    p.add_argument("--kernels", type=int, default=50)
+    p.add_argument(
+        "--duration", type=_positive(float), help="seconds, for a file without a time column"
+    )
+    p.add_argument(
+        "--rate", type=_positive(float), default=500.0, help="samples per second to learn from"
+    )
+    p.add_argument("--kernels", type=_positive(int), default=50)
     p.add_argument("--formulation", choices=["hoffmann", "ijspeert"], default="hoffmann")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_teach)
 
-    p = sub.add_parser("sweep", help="run a behavior over robots and a grid of values")
+    p = add("sweep", help="run a behavior over robots and a grid of values")
     p.add_argument("spec", type=Path, metavar="SPEC.yaml")
     p.add_argument(
         "--out", type=Path, default=None, help="JSON Lines results (default: SPEC.results.jsonl)"
     )
     p.add_argument(
-        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+        "--workers",
+        type=_positive(int),
+        default=None,
+        help="worker processes (default: all cores)",
     )
     p.add_argument("--resume", action="store_true", help="skip the points already in --out")
     p.add_argument(
@@ -514,59 +600,125 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("contract", help="run the adapter contract suite on an installed adapter")
+    p = add("contract", help="run the adapter contract suite on an installed adapter")
     p.add_argument("adapter", metavar="NAME")
     p.set_defaults(func=cmd_contract)
 
-    p = sub.add_parser("validate", help="check a sequence file before running it")
+    p = add("validate", help="check a sequence file before running it")
     p.add_argument("file", type=Path)
     p.add_argument("--robot", help="robot to check it for (default: the file's robot:)")
     p.set_defaults(func=cmd_validate)
 
-    p = sub.add_parser("run", help="run a sequence file on a robot")
+    p = add("run", help="run a sequence file on a robot")
     p.add_argument("file", type=Path)
     p.add_argument("--robot", help="robot to run on (default: the file's robot:)")
-    p.add_argument("--executor", dest="run_executor", default=None, help="kinematic or pybullet")
     p.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the results here")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("schema", help="write the JSON Schema files (schemas/json/)")
-    p.add_argument("--out", type=Path, default=None, help="folder (default: schemas/json/)")
+    p = add("schema", help="write the JSON Schema files (./schemas/json/)")
+    p.add_argument(
+        "--out", type=Path, default=None, help="folder (default: ./schemas/json/ under the cwd)"
+    )
     p.add_argument("--check", action="store_true", help="fail if the files are out of date")
     p.set_defaults(func=cmd_schema)
 
-    p = sub.add_parser("experiments", help="the thesis's experiments (sections 5.1, 5.2)")
+    p = add("experiments", help="the thesis's experiments (sections 5.1, 5.2)")
     p.add_argument("--library", type=Path, default=Path("skills"), help="where taught skills go")
+    _thesis_robots(p)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_experiments)
 
-    p = sub.add_parser("demo", help="the main job: the thesis's system in pybullet, with a report")
+    p = add("demo", help="the main job: the thesis's system in pybullet, with a report")
     p.add_argument("--out", type=Path, default=None, help="run folder (default: runs/DATE-TIME)")
+    _thesis_robots(p)
     p.set_defaults(func=cmd_demo)
     return parser
+
+
+def log_file() -> Path:
+    """Where internal errors are logged with their tracebacks."""
+    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return cache / "robobasis" / "robobasis.log"
+
+
+def _setup_logging(debug: bool) -> None:
+    """Warnings and errors of robobasis on stderr as one line each (tracebacks with --debug);
+    internal errors with their tracebacks in log_file()."""
+    log.setLevel(logging.DEBUG if debug else logging.INFO)
+    log.propagate = False
+    console = logging.StreamHandler(sys.stderr)
+    console.setLevel(logging.DEBUG if debug else logging.WARNING)
+    console.setFormatter(_OneLine(debug))
+    log.handlers = [console]
+    try:
+        path = log_file()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        file = logging.FileHandler(path, encoding="utf-8")
+    except OSError:  # a read-only home: the console still says what happened
+        return
+    file.setLevel(logging.ERROR)
+    file.setFormatter(logging.Formatter("%(asctime)s %(name)s %(levelname)s %(message)s"))
+    log.addHandler(file)
+
+
+class _OneLine(logging.Formatter):
+    """'robobasis: LEVEL: message' without the traceback (unless debugging)."""
+
+    def __init__(self, debug: bool) -> None:
+        super().__init__("robobasis: %(levelname)s: %(message)s")
+        self.debug = debug
+
+    def format(self, record: logging.LogRecord) -> str:
+        if self.debug:
+            return super().format(record)
+        saved = record.exc_info, record.exc_text
+        record.exc_info, record.exc_text = None, None
+        try:
+            return super().format(record)
+        finally:
+            record.exc_info, record.exc_text = saved
+
+
+def _report(command: str, exc: RobobasisError) -> int:
+    """One line per deliberate error; the exit status for its kind."""
+    if isinstance(exc, SequenceInvalid):  # one line per problem, every problem at once
+        for problem in exc.errors:
+            sys.stderr.write(f"{problem}\n")
+        sys.stderr.write(f"robobasis {command}: {len(exc.errors)} error(s); nothing was run\n")
+        return EXIT_BAD_INPUT
+    message = " | ".join(str(exc).splitlines())
+    sys.stderr.write(f"robobasis {command}: error: {message}\n")
+    return EXIT_BAD_INPUT if isinstance(exc, KeyError | ValueError) else EXIT_FAILED
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    _setup_logging(args.debug)
     try:
         return int(args.func(args))
-    except CommandError as exc:
-        sys.stderr.write(f"robobasis {args.command}: error: {exc}\n")
-        return 2
     except RobobasisError as exc:
-        from robobasis.core.tasks.sequence import SequenceInvalid
-
-        if isinstance(exc, SequenceInvalid):  # one line per error, every error at once
-            for error in exc.errors:
-                sys.stderr.write(f"{error}\n")
-            sys.stderr.write(
-                f"robobasis {args.command}: {len(exc.errors)} error(s); nothing was run\n"
-            )
-            return 2
-        message = " | ".join(str(exc).splitlines())
-        sys.stderr.write(f"robobasis {args.command}: error: {message}\n")
-        return 2 if isinstance(exc, KeyError | ValueError) else 1
+        return _report(args.command, exc)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"robobasis {args.command}: interrupted\n")
+        return EXIT_INTERRUPTED
+    except (FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
+        sys.stderr.write(f"robobasis {args.command}: error: {exc}\n")  # a path the user gave
+        return EXIT_FAILED
+    except BrokenPipeError:  # the reader (`| head`) went away: nothing left to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except Exception as exc:
+        log.getChild("bug").error(
+            "internal error in `robobasis %s`: %s: %s (a bug; traceback in %s, or run with "
+            "--debug)",
+            args.command,
+            type(exc).__name__,
+            exc,
+            log_file(),
+            exc_info=exc,
+        )
+        return EXIT_BUG
 
 
 if __name__ == "__main__":

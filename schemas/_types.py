@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated
 
 from pydantic import AfterValidator, Field
 
@@ -20,11 +20,6 @@ Vector3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
 Coordinate = Annotated[float, AfterValidator(_finite), Field(ge=-1e4, le=1e4)]
 """A position coordinate in metres: finite and within 10 km (beyond, arithmetic overflows)."""
 Position3 = tuple[Coordinate, Coordinate, Coordinate]
-
-NamedColor = Literal["red", "green", "blue", "yellow", "cyan", "magenta", "orange"]
-"""A color that find_colored_object has a hue range for."""
-SceneColor = Literal[NamedColor, "grey", "white", "brown"]
-"""A color a simulated scene object can be painted: the named colors and the neutral ones."""
 
 
 def _unit_quaternion(value: tuple[float, float, float, float]) -> tuple[float, ...]:

@@ -6,7 +6,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, NamedColor, PositiveFloat, Vector3
+from ._types import FiniteFloat, PositiveFloat, Vector3
+from .colors import NamedColor
 from .outcome import BehaviorOutcome
 from .pointcloud import PointCloudArray
 from .pose import Pose

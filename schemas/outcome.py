@@ -14,6 +14,49 @@ Status = Literal["succeeded", "failed", "refused"]
 refused: not started, because the input or the motion it needs breaks a rule (nothing moved)."""
 
 
+Reason = Literal[
+    # succeeded
+    "reached",
+    "found",
+    "calibrated",
+    # refused: nothing moved
+    "invalid_input",
+    "not_connected",
+    "limits",
+    "unknown_skill",
+    "invalid_skill",
+    "unknown_configuration",
+    "unknown_object",
+    # failed: the robot is stopped
+    "tolerance",
+    "unreachable",
+    "path_unreachable",
+    "no_match",
+    "multiple_blobs",
+    "degenerate",
+    "poor_fit",
+    "executor_fault",
+    "executor_error",
+    "error",
+    "internal_error",
+]
+"""Why an outcome has its status, as a short code:
+
+- reached / found / calibrated: the behavior did its job.
+- invalid_input: the input does not validate (the message names the field); not_connected: the
+  executor was not connected; limits: the motion would leave the joint limits or the envelope;
+  unknown_skill / invalid_skill / unknown_configuration / unknown_object: a name in the input
+  does not exist or its file is unusable.
+- tolerance: the motion ran but ended outside the tolerance; unreachable: no joints reach the
+  target within the limits; path_unreachable: the target is reachable but the path to it is
+  not; no_match / multiple_blobs: perception found no object or several; degenerate / poor_fit:
+  a calibration that cannot be used.
+- executor_fault: the executor failed during the motion (the robot was stopped where it was);
+  executor_error: the executor was used out of order; error: another deliberate robobasis
+  error (the message says which); internal_error: a bug in robobasis or a plugin.
+"""
+
+
 class TrajectoryRecord(BaseModel):
     """The executed joint trajectory, for reports."""
 
@@ -34,8 +77,8 @@ class BehaviorOutcome(BaseModel):
     behavior: str
     robot: str
     status: Status
-    reason: str
-    """A short code: reached, unreachable, limits, invalid_input, not_connected, ..."""
+    reason: Reason
+    """A short code (see `Reason`): reached, unreachable, limits, invalid_input, ..."""
     message: str = ""
     """What happened, for a person."""
     duration: FiniteFloat = Field(0.0, ge=0)

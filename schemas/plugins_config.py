@@ -9,7 +9,9 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_vali
 from ._types import FiniteFloat, Vector3
 from .pose import Pose
 
-RobotName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
+NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
+"""The rule for robot and adapter names: lower-case letters, digits and '_'."""
+RobotName = Annotated[str, StringConstraints(pattern=NAME_PATTERN)]
 
 
 class PluginSources(BaseModel):

@@ -59,7 +59,7 @@ class Step(BaseModel):
     """stop (the default): stop the robot and the sequence; continue; or retry: N."""
 
 
-class Sequence(BaseModel):
+class SequenceFile(BaseModel):
     """The whole file."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)

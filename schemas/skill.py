@@ -15,17 +15,27 @@ Matrix3 = tuple[
 ]
 
 
-class DMPParametersModel(BaseModel):
-    """The DMP's open parameters (see robobasis.core.learning.dmp)."""
+Formulation = Literal["hoffmann", "ijspeert"]
+"""hoffmann: Hoffmann/Pastor (2009), the default; ijspeert: the thesis's form."""
+
+
+class DMPParameters(BaseModel):
+    """The DMP's open parameters, shared by every dimension (see robobasis.core.learning.dmp);
+    the same model is the skill file's `parameters`."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    formulation: Literal["hoffmann", "ijspeert"] = "hoffmann"
+    formulation: Formulation = "hoffmann"
     n_kernels: int = Field(50, ge=2)
+    """Gaussian kernels of the forcing term."""
     stiffness: PositiveFloat = 150.0
+    """K; the damping is 2 sqrt(K) (critical)."""
     alpha: PositiveFloat = 4.6
+    """Canonical decay: s = exp(-alpha) = 0.01 at the end of the demonstration."""
     width: PositiveFloat = 1.0
+    """Kernel width factor: h_i = width / (c_{i+1} - c_i)^2."""
     regularization: float = Field(1e-9, ge=0)
+    """Ridge term of the least-squares fit, relative to the trace of Phi^T Phi."""
 
 
 class PositionPrimitive(BaseModel):
@@ -73,7 +83,7 @@ class SkillFile(BaseModel):
     format: Literal["robobasis-skill"] = "robobasis-skill"
     version: Literal[1] = 1
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
-    parameters: DMPParametersModel
+    parameters: DMPParameters
     position: PositionPrimitive
     orientation: OrientationPrimitive | None = None
     demonstration: Demonstration

@@ -2,14 +2,29 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, model_validator
 
-from ._types import PositiveFloat, SceneColor
+from ._types import PositiveFloat
+from .colors import SceneColor
 from .pose import Pose
 
 __all__ = ["SceneColor", "World", "WorldObject"]
+
+
+Shape = Literal["box", "sphere", "cylinder"]
+SIZES: dict[str, tuple[str, ...]] = {
+    "box": ("x extent", "y extent", "z extent"),
+    "sphere": ("radius",),
+    "cylinder": ("radius", "length"),
+}
+"""What the size values of each shape are (m)."""
+DEFAULT_SIZE: dict[str, tuple[float, ...]] = {
+    "box": (0.05, 0.05, 0.05),
+    "sphere": (0.025,),
+    "cylinder": (0.025, 0.05),
+}
 
 
 class WorldObject(BaseModel):
@@ -19,11 +34,28 @@ class WorldObject(BaseModel):
 
     pose: Pose
     """Pose in the world frame."""
-    shape: Literal["box", "sphere", "cylinder"] = "box"
+    shape: Shape = "box"
     size: tuple[PositiveFloat, ...] = (0.05, 0.05, 0.05)
-    """Box: x, y, z extents; sphere: radius; cylinder: radius, length (m)."""
+    """Box: x, y, z extents; sphere: radius; cylinder: radius, length (m). Default: a 5 cm
+    cube, sphere or cylinder."""
     color: SceneColor | None = None
     """How the simulated scene paints it (grey when None)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_size_for_the_shape(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "size" not in data and data.get("shape") in SIZES:
+            return {**data, "size": DEFAULT_SIZE[data["shape"]]}
+        return data
+
+    @model_validator(mode="after")
+    def _size_fits_the_shape(self) -> WorldObject:
+        if len(self.size) != len(SIZES[self.shape]):
+            raise ValueError(
+                f"a {self.shape} has {len(SIZES[self.shape])} size value(s) "
+                f"({', '.join(SIZES[self.shape])}), got {len(self.size)}: {list(self.size)}"
+            )
+        return self
 
 
 class World(BaseModel):

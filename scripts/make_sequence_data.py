@@ -19,7 +19,7 @@ from robobasis.core.perception.scene import add_object
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 
-from robobasis.simulation import camera_truth
+from robobasis.thesis.simulation import camera_truth
 
 OUT = Path(__file__).resolve().parent.parent / "sequences" / "data"
 CUBE_CENTRE = np.array([0.36, 0.0, 0.025])

@@ -6,7 +6,6 @@ import os
 from pathlib import Path
 
 import pytest
-from robobasis.core.fileio import atomic as files
 from robobasis.core.fileio.atomic import write_atomically
 
 
@@ -20,7 +19,7 @@ def test_a_crash_before_the_rename_leaves_the_old_file(
     def crash(src: str, dst: str) -> None:
         raise OSError("power lost")
 
-    monkeypatch.setattr(files.os, "replace", crash)
+    monkeypatch.setattr("os.replace", crash)
     with pytest.raises(OSError, match="power lost"):
         write_atomically(path, '{"new": true, "half": ')
     assert path.read_text() == '{"old": true}\n'

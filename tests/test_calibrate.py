@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from robobasis.behaviors.calibrate import Calibrate
-from robobasis.core.kinematics.frames import se3_of
+from robobasis.core.kinematics.frames import se3_from_pose
 
 from .test_hp3jc_adapter import TABLE_3_2_DEG, TABLE_3_3_DM
 
@@ -35,6 +35,7 @@ def test_thesis_data_gives_the_optimum_and_is_flagged_poor(connected: Any) -> No
     out = Calibrate().run(robot, None, {"observations": _thesis_observations()})
     assert out.status == "failed" and out.reason == "poor_fit" and not out.usable
     assert out.quality == "poor"
+    assert out.rms is not None and out.max_residual is not None and out.residuals is not None
     assert 0.100 < out.rms < 0.115 and 0.23 < out.max_residual < 0.24
     assert len(out.residuals) == 10
     R, d = np.array(out.rotation), np.array(out.translation)
@@ -74,12 +75,13 @@ def test_exact_observations_by_joints_recover_the_camera(connected: Any) -> None
         robot, None, {"observations": observations, "marker_offset": [0, 0, 0.02]}
     )
     assert out.status == "succeeded" and out.quality == "good" and out.usable
+    assert out.rms is not None and out.camera_in_base is not None and out.camera_pose is not None
     assert out.rms < 1e-9
     assert np.allclose(
-        se3_of(out.camera_in_base).homogeneous, camera_in_base.homogeneous, atol=1e-9
+        se3_from_pose(out.camera_in_base).homogeneous, camera_in_base.homogeneous, atol=1e-9
     )
     world = robot.world_T_base * camera_in_base
-    assert np.allclose(se3_of(out.camera_pose).homogeneous, world.homogeneous, atol=1e-9)
+    assert np.allclose(se3_from_pose(out.camera_pose).homogeneous, world.homogeneous, atol=1e-9)
 
 
 def test_noisy_observations_are_marginal(connected: Any) -> None:
@@ -122,4 +124,5 @@ def test_table_3_2_is_the_observation_pose_sequence(connected: Any) -> None:
     ]
     a = Calibrate().run(robot, None, {"observations": by_joints})
     b = Calibrate().run(robot, None, {"observations": _thesis_observations()})
+    assert a.rms is not None and b.rms is not None
     assert abs(a.rms - b.rms) < 1e-4

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -113,3 +117,109 @@ def test_bad_arguments_give_one_line_and_a_non_zero_status(
     err = capsys.readouterr().err
     assert code != 0
     assert err.count("\n") == 1 and err.startswith(expected), err
+
+
+BAD_COMMANDS = [
+    ["robots", "--plugins", "{tmp}/missing.toml"],
+    ["fk", "ur5", "nan", "0", "0", "0", "0", "0"],
+    ["fk", "ur5", "1", "2"],
+    ["fk", "nosuch", "0"],
+    ["ik", "ur5", "--position", "0.4", "0.1", "0.3", "--seed", "nan", "0", "0", "0", "0", "0"],
+    ["ik", "ur5", "--position", "nan", "0", "0"],
+    ["ik", "ur5", "--position", "0.4", "0.1", "0.3", "--quaternion-xyzw", "0", "0", "0", "0"],
+    ["bench", "ik", "--robots", "nosuch"],
+    ["bench", "ik", "--samples", "0"],
+    ["bench", "ik", "--rounds", "-1"],
+    ["teach", "ur5", "--joints", "{tmp}/missing.csv", "--name", "x"],
+    ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x", "--duration", "nan"],
+    ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x", "--rate", "0"],
+    [
+        "teach",
+        "ur5",
+        "--joints",
+        "{tmp}/six.csv",
+        "--name",
+        "x",
+        "--duration",
+        "1",
+        "--kernels",
+        "1",
+    ],
+    ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "a/b", "--duration", "1"],
+    ["sweep", "{tmp}/missing.yaml"],
+    ["sweep", "{tmp}/teleport.yaml", "--workers", "1"],
+    ["sweep", "{tmp}/teleport.yaml", "--workers", "0"],
+    ["contract", "nosuch"],
+    ["validate", "{tmp}/missing.yaml"],
+    ["validate", "{tmp}/fly.yaml"],
+    ["run", "{tmp}/fly.yaml"],
+    ["run", "{tmp}/fly.yaml", "--executor", "nosuch"],
+    ["schema", "--out", "/dev/null/x"],
+    ["experiments", "--teacher", "nosuch"],
+    ["demo", "--teacher", "nosuch", "--out", "{tmp}/run"],
+]
+
+
+@pytest.mark.parametrize("argv", BAD_COMMANDS, ids=lambda argv: " ".join(argv))
+def test_every_subcommand_answers_bad_values_in_one_line(
+    argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Each subcommand given a bad value says so in one line (a line per problem for a task
+    file) with a bad-input or failure status: never a traceback, never an internal error."""
+    np.savetxt(tmp_path / "six.csv", np.zeros((5, 6)), delimiter=",")
+    (tmp_path / "fly.yaml").write_text("robot: ur5\nsteps:\n  - behavior: fly\n")
+    (tmp_path / "teleport.yaml").write_text("behavior: teleport\nrobots: [ur5]\ngrid: {x: [1]}\n")
+    args = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    try:
+        code = main(args)
+    except SystemExit as exc:  # argparse's usage errors
+        code = int(exc.code or 0)
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code in (1, 2), err
+    assert "Traceback" not in err and "internal error" not in err, err
+    if argv[0] not in ("validate", "run"):
+        assert len(lines) == 1, err
+    assert not (tmp_path / "run").exists() and not (Path("skills") / "x.skill.json").exists()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["fk", "ur5", "nan", "0", "0", "0", "0", "0"],
+        ["ik", "ur5", "--position", "0.4", "0.1", "0.3", "--seed", "nan", "0", "0", "0", "0", "0"],
+    ],
+)
+def test_the_process_prints_one_line_and_no_traceback(argv: list[str]) -> None:
+    """As a user runs it, the whole process: one line on stderr, exit status 2."""
+    done = subprocess.run(
+        [sys.executable, "-m", "robobasis", *argv], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "robobasis " + argv[0] + ": error: ur5: joint values must be finite, got "
+        "[nan, 0.0, 0.0, 0.0, 0.0, 0.0]"
+    ]
+
+
+def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bug (an exception that is no RobobasisError) is one line on stderr naming the log
+    file, exit status 3; the traceback is in the log file, and on stderr with --debug."""
+    from robobasis import cli
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+
+    def broken(args: Any) -> int:
+        raise ZeroDivisionError("deliberately broken for the test")
+
+    monkeypatch.setattr(cli, "cmd_robots", broken)
+    code = main(["robots"])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert code == 3 and len(lines) == 1
+    assert "internal error in `robobasis robots`: ZeroDivisionError" in lines[0]
+    log = (tmp_path / "robobasis" / "robobasis.log").read_text()
+    assert "Traceback" in log and "deliberately broken" in log
+    code = main(["robots", "--debug"])
+    assert code == 3 and "Traceback" in capsys.readouterr().err

@@ -22,7 +22,7 @@ def _table(convention: str) -> DHTable:
         (0.0, -0.3, 0.0, 0.7),
     ]
     return DHTable(
-        convention=convention,  # type: ignore[arg-type]
+        convention=convention,
         joints=[
             DHJoint(
                 name=f"j{i}",

@@ -63,7 +63,7 @@ def _bump_after_flip(formulation: str) -> float:
     mj = 10 * s**3 - 15 * s**4 + 6 * s**5
     with_bump = np.column_stack([0.2 * mj + 0.05 * np.sin(np.pi * mj)])
     without = np.column_stack([0.2 * mj])
-    params = DMPParameters(formulation=formulation)  # type: ignore[arg-type]
+    params = DMPParameters(formulation=formulation)
     a = PositionDMP.fit(T, with_bump, params).rollout(goal=[-0.2], dt=DT)
     b = PositionDMP.fit(T, without, params).rollout(goal=[-0.2], dt=DT)
     n = min(len(a.times), len(b.times))
@@ -97,7 +97,7 @@ def test_invalid_parameters_are_rejected() -> None:
     with pytest.raises(ValueError, match="stiffness"):
         DMPParameters(stiffness=-1.0)
     with pytest.raises(ValueError, match="formulation"):
-        DMPParameters(formulation="mine")  # type: ignore[arg-type]
+        DMPParameters(formulation="mine")
 
 
 def test_orientation_dmp_reproduces_and_generalises() -> None:

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 from robobasis.behaviors.reach import Reach
-from robobasis.core.execution.executor import KinematicExecutor, TrajectoryRefused
+from robobasis.core.execution.errors import TrajectoryRefused
+from robobasis.core.execution.executor import KinematicExecutor
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.schemas.plugins_config import Box

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robobasis.core.errors import ExecutorError
-from robobasis.core.execution.executor import KinematicExecutor, TrajectoryRefused
+from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
+from robobasis.core.execution.executor import KinematicExecutor
 from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
 from robobasis.core.kinematics.model import RobotModel
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from robobasis.core.framework.registry import RobotRegistry
 
-from robobasis import experiments
+from robobasis.thesis import experiments
 
 
 @pytest.fixture(scope="module")
@@ -22,6 +22,7 @@ def test_reach_and_align_reproduces_every_taught_pose(tables: list[experiments.T
     assert table.student == "ur5" and len(table.rows) == 10
     for row in table.rows:
         assert row.status == "succeeded", row
+        assert row.error_mm is not None and row.orientation_error_rad is not None
         assert row.error_mm < 1.0 and row.orientation_error_rad < 1e-3
 
 
@@ -35,6 +36,7 @@ def test_find_colored_object_reaches_all_27_goals(
     assert len(table.rows) == 27
     for row in table.rows:
         assert row.status == "succeeded", row
+        assert row.error_mm is not None and row.orientation_error_rad is not None
         assert row.error_mm < 1.0 and row.orientation_error_rad < 1e-3
 
 

@@ -9,7 +9,8 @@ import numpy as np
 import pybullet as p
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.execution.executor import ExecutionReport, ExecutorFault, KinematicExecutor
+from robobasis.core.execution.errors import ExecutorFault
+from robobasis.core.execution.executor import ExecutionReport, KinematicExecutor
 from robobasis.core.framework.registry import RobotRegistry
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
@@ -93,6 +94,7 @@ def test_the_watchdog_stops_an_overrunning_segment(
 def test_executor_fault_carries_the_last_state() -> None:
     """ExecutorFault keeps the last known joints for the outcome."""
     fault = ExecutorFault("x", np.array([1.0, 2.0]))
+    assert fault.last_positions is not None
     assert np.array_equal(fault.last_positions, [1.0, 2.0])
 
 

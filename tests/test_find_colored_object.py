@@ -39,6 +39,7 @@ def test_finds_the_red_cube(connected: Any, rng: np.random.Generator) -> None:
     assert out.status == "succeeded" and out.reason == "found" and out.object_id == "red"
     assert np.linalg.norm(np.array(out.position_camera) - [0.1, -0.05, 0.9]) < 0.003
     assert out.n_points > 350 and out.position_world is None
+    assert out.spread is not None
     assert 0.02 < out.spread < 0.03  # a 5 cm cube's points: RMS radius 25 mm
 
 
@@ -48,6 +49,7 @@ def test_world_position_uses_the_camera_calibration(
     """With a calibrated camera in the world, the world position is the mapped centroid."""
     world = World(camera_pose=Pose(position=(1.0, 0.0, 1.5), quaternion_xyzw=(1.0, 0.0, 0.0, 0.0)))
     out = FindColoredObject().run(connected("ur5"), world, {"cloud": _scene(rng), "color": "green"})
+    assert out.position_camera is not None and out.position_world is not None
     x, y, z = out.position_camera
     assert np.allclose(out.position_world, [1.0 + x, -y, 1.5 - z])
 
@@ -98,7 +100,7 @@ def test_cloud_from_a_file(
 def test_bad_inputs_are_refused(connected: Any, tmp_path: Path) -> None:
     """Wrong shapes, colors out of range, missing files and bad HSV bounds are refused."""
     robot = connected("ur5")
-    cases = [
+    cases: list[tuple[dict[str, Any], str]] = [
         ({"cloud": np.zeros((5, 4)), "color": "red"}, "shape N x 6"),
         ({"cloud": np.full((5, 6), 300.0), "color": "red"}, "0..255"),
         ({"cloud_file": str(tmp_path / "none.npy"), "color": "red"}, "no such file"),
@@ -114,9 +116,9 @@ def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) ->
     """A saved RGB-D frame runs through the same detection as the live render, shape fitted."""
     import pybullet as p
     from robobasis.core.perception.camera import look_at, render
-    from robobasis.core.perception.color import NAMED_HUES
+    from robobasis.core.perception.detection import detect_in_frame
     from robobasis.core.perception.scene import add_object
-    from robobasis.core.perception.vision import detect_in_frame
+    from robobasis.schemas.colors import hue_range
     from robobasis.schemas.world import WorldObject
 
     client = p.connect(p.DIRECT)
@@ -130,7 +132,7 @@ def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) ->
         frame = render(client, look_at(np.array([1.4, 0.0, 1.0]), np.array([0.45, 0.0, 0.0])))
     finally:
         p.disconnect(client)
-    live = detect_in_frame(frame, NAMED_HUES["red"], shape="cube", size=0.05)
+    live = detect_in_frame(frame, hue_range("red"), shape="cube", size=0.05)
     world = World(
         camera_pose=Pose(
             position=tuple(frame.camera_pose[:3, 3]),
@@ -146,6 +148,11 @@ def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) ->
             "shape": "cube",
             "size": 0.05,
         },
+    )
+    assert (
+        out.position_camera is not None
+        and live.centre is not None
+        and out.position_world is not None
     )
     assert out.status == "succeeded" and np.allclose(out.position_camera, live.centre)
     assert np.linalg.norm(np.array(out.position_world) - [0.45, 0.05, 0.025]) < 3e-3

@@ -14,11 +14,13 @@ from hypothesis import strategies as st
 from robobasis.behaviors import Align, Calibrate, FindColoredObject, Home, Reach
 from robobasis.benchmarks.dmp import demonstration
 from robobasis.core.errors import ConfigError
+from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.config import load_config
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.learning.skills import Skill, load_skill, save_skill
 from robobasis.core.perception.camera import Intrinsics, RGBDFrame
-from robobasis.core.tasks.sequence import SequenceInvalid, load_and_validate
+from robobasis.core.tasks.errors import SequenceInvalid
+from robobasis.core.tasks.validation import load_and_validate
 
 REPO = Path(__file__).resolve().parent.parent
 SETTINGS = settings(
@@ -44,7 +46,7 @@ def _inputs(model: Any) -> st.SearchStrategy[dict[str, Any]]:
     return st.dictionaries(keys, values, max_size=6)
 
 
-BEHAVIORS = [Reach(), Align(), Home(), Calibrate(), FindColoredObject()]
+BEHAVIORS: list[Behavior[Any, Any]] = [Reach(), Align(), Home(), Calibrate(), FindColoredObject()]
 
 
 @SETTINGS

@@ -3,11 +3,21 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
+from robobasis.behaviors.home import Home
+from robobasis.core.framework.behavior import Behavior
+from robobasis.core.framework.config import load_embedded_config
+from robobasis.core.framework.hookspecs import hookimpl
+from robobasis.core.framework.plugins import load_plugins
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
+from robobasis.schemas.home import HomeInput, HomeOutcome
+from robobasis.schemas.world import World
 
-from robobasis import main_job
+from robobasis.thesis import main_job
+from robobasis.thesis.errors import ThesisRunFailed
 
 
 @pytest.fixture(scope="module")
@@ -28,6 +38,7 @@ def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Pa
         assert len(student.goals) == 9
         for goal in student.goals:
             assert goal.status == "succeeded", (student.robot, goal)
+            assert goal.error_mm is not None
             assert goal.error_mm < 5.0
 
 
@@ -40,3 +51,25 @@ def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> Non
     for name in ("paths.png", "errors.png"):
         assert (run_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (run_dir / "skills" / "reach_colored_object.skill.json").is_file()
+
+
+class _RefusingHome(Home):
+    """A robot's own homing routine that reports it cannot run."""
+
+    def _run(self, robot: Robot, world: World, inputs: HomeInput) -> HomeOutcome:
+        return self.outcome(robot, "refused", "error", "native homing unavailable")
+
+
+class _HomeOverride:
+    @hookimpl
+    def robobasis_behavior_override(self, adapter: Any, behavior: Behavior[Any, Any]) -> Any:
+        return _RefusingHome() if adapter.name == "hp3jc" and behavior.name == "home" else None
+
+
+def test_the_main_job_uses_an_adapters_home_override(tmp_path: Path) -> None:
+    """The teacher goes home through its adapter's override: a refusing one stops the job at
+    once, naming the robot and the override's message."""
+    config = load_embedded_config()
+    registry = RobotRegistry(config, load_plugins(config.plugins, extra=[_HomeOverride()]))
+    with pytest.raises(ThesisRunFailed, match="hp3jc could not go home: error: native homing"):
+        main_job.run(registry, tmp_path, progress=lambda _: None)

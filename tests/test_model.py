@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
+from robobasis.core.errors import UnknownNameError
+from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.robot_data import example_robot_urdf
 
@@ -122,3 +123,11 @@ def test_limit_violations_name_joint_value_and_bound(hp3jc_model: RobotModel) ->
     q = np.zeros(6)
     q[1] = 3.0
     assert hp3jc_model.limit_violations(q) == ["joint_l = 3 > 1.91986"]
+
+
+def test_joint_limits_are_read_only(ur5_model: RobotModel) -> None:
+    """Writing into a model's limits raises instead of changing every robot of the adapter."""
+    with pytest.raises(ValueError, match="read-only"):
+        ur5_model.limits.upper[0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        ur5_model.limits.velocity[:] = 1.0

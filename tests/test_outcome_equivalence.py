@@ -28,6 +28,11 @@ def test_same_inputs_same_outcome_over_a_grid(connected: Any) -> None:
         for target in GRID:
             out = Reach().run(robot, None, {"target_position": target, "orientation": DOWN})
             assert out.status == "succeeded", (name, target, out.message)
+            assert (
+                out.position_error is not None
+                and out.orientation_error is not None
+                and out.final_pose is not None
+            )
             assert out.position_error < 1e-4 and out.orientation_error < 1e-3
             finals[name].append(np.array(out.final_pose.position))
     for a, b in itertools.combinations(ROBOTS, 2):
@@ -50,4 +55,5 @@ def test_target_beyond_one_robot_fails_only_there_and_it_does_not_move(
             assert np.array_equal(robot.state().joints, before)
         else:
             assert out.status == "succeeded", (name, out.message)
+            assert out.position_error is not None
             assert out.position_error < 1e-4

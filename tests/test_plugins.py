@@ -7,7 +7,6 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from robobasis.core.framework import plugins as plugins_module
 from robobasis.core.framework.plugins import load_plugins
 from robobasis.schemas.plugins_config import PluginSources
 
@@ -86,7 +85,7 @@ def test_broken_entry_point_does_not_stop_the_others(monkeypatch: pytest.MonkeyP
         broken = importlib.metadata.EntryPoint("aaa_broken", "no_such_robot_pkg.adapter", group)
         return [broken, *real(group=group)]
 
-    monkeypatch.setattr(plugins_module.importlib.metadata, "entry_points", entry_points)
+    monkeypatch.setattr("importlib.metadata.entry_points", entry_points)
     loaded = load_plugins()
     assert [f.name for f in loaded.failures] == ["aaa_broken"]
     assert "entry point robobasis.adapters:aaa_broken" in loaded.failures[0].source

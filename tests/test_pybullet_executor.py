@@ -8,8 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.errors import ExecutorError
-from robobasis.core.execution.executor import TrajectoryRefused
+from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import time_parameterize
@@ -57,6 +56,7 @@ def test_reach_ends_within_half_a_millimetre_after_settling(simulated: Any, name
         robot, None, {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
     )
     assert out.status == "succeeded", out.message
+    assert out.position_error is not None
     assert out.position_error < 5e-4
     assert out.max_tracking_error is not None and out.max_tracking_error < 0.05
     assert out.max_tool_tracking_error is not None

@@ -19,6 +19,11 @@ def test_reach_with_a_given_orientation(connected: Any, name: str) -> None:
     robot = connected(name)
     out = Reach().run(robot, None, {"target_position": [0.35, 0.05, 0.15], "orientation": DOWN})
     assert out.status == "succeeded", out.message
+    assert (
+        out.position_error is not None
+        and out.orientation_error is not None
+        and out.final_pose is not None
+    )
     assert out.position_error < 1e-4 and out.orientation_error < 1e-3
     assert np.allclose(out.final_pose.position, [0.35, 0.05, 0.15], atol=1e-4)
     assert robot.model.within_limits(robot.state().joints)
@@ -43,6 +48,7 @@ def test_reach_with_free_orientation_and_a_joint_path(connected: Any, name: str)
         robot, None, {"target_position": [0.3, 0.1, 0.25], "orientation": "free", "path": "joint"}
     )
     assert out.status == "succeeded", out.message
+    assert out.position_error is not None
     assert out.position_error < 1e-4 and out.orientation_error is None
 
 
@@ -55,6 +61,7 @@ def test_cartesian_path_is_straight_and_inside_the_limits(connected: Any, name: 
     b = np.array([0.42, 0.12, 0.08])
     out = Reach().run(robot, None, {"target_position": b.tolist(), "record_trajectory": True})
     assert out.status == "succeeded", out.message
+    assert out.trajectory is not None
     positions = np.array(out.trajectory.positions)
     assert all(robot.model.within_limits(q) for q in positions)
     for q in positions:
@@ -115,6 +122,7 @@ def test_reach_with_a_learned_skill(connected: Any, tmp_path) -> None:  # type: 
         },
     )
     assert out.status == "succeeded", out.message
+    assert out.position_error is not None and out.orientation_error is not None
     assert out.position_error < 1e-4 and out.orientation_error < 1e-3
     assert out.duration >= 2.0  # the skill's own timing (2 s), slowed only if needed
 

@@ -173,3 +173,10 @@ def test_unknown_executor_option_names_the_table_to_fix(tmp_path: Path) -> None:
     )
     with pytest.raises(PluginError, match=r"robots\.ur5\.executor_options in plugins\.toml"):
         RobotRegistry.load(path).robot("ur5")
+
+
+def test_a_robots_home_is_read_only(registry: RobotRegistry) -> None:
+    """robot.home cannot be written to: every behavior that sends the robot home shares it."""
+    robot = registry.robot("ur5")
+    with pytest.raises(ValueError, match="read-only"):
+        robot.home[0] = 1.0

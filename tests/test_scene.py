@@ -7,7 +7,8 @@ from typing import get_args
 import pybullet as p
 import pytest
 from pydantic import ValidationError
-from robobasis.core.perception.scene import COLORS, add_object, rgba
+from robobasis.core.perception.scene import add_object, rgba
+from robobasis.schemas.colors import COLORS
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import SceneColor, World, WorldObject
 
@@ -38,7 +39,25 @@ def test_the_body_is_painted_its_color() -> None:
             rgba("red")
         )
         assert list(p.getVisualShapeData(plain, physicsClientId=client)[0][7]) == pytest.approx(
-            [*COLORS["grey"], 1.0]
+            [*COLORS["grey"].rgb, 1.0]
         )
     finally:
         p.disconnect(client)
+
+
+def test_a_size_that_does_not_fit_the_shape_is_refused_where_the_world_is_read() -> None:
+    """`shape: cylinder, size: [0.05]` is refused when validated (naming what the values
+    are), not later by the scene with an IndexError."""
+    with pytest.raises(
+        ValidationError, match=r"a cylinder has 2 size value\(s\) \(radius, length\), got 1"
+    ):
+        WorldObject.model_validate(
+            {"pose": {"position": [0, 0, 0]}, "shape": "cylinder", "size": [0.05]}
+        )
+
+
+def test_each_shape_has_a_default_size_of_its_own() -> None:
+    """Without a size, a sphere is 5 cm across and a cylinder 5 cm long, like the cube."""
+    sphere = WorldObject.model_validate({"pose": {"position": [0, 0, 0]}, "shape": "sphere"})
+    cylinder = WorldObject.model_validate({"pose": {"position": [0, 0, 0]}, "shape": "cylinder"})
+    assert sphere.size == (0.025,) and cylinder.size == (0.025, 0.05)

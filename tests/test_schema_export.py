@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks import schema_export
 
@@ -42,3 +43,15 @@ def test_stale_detects_changes(tmp_path: Path, registry: RobotRegistry) -> None:
     (tmp_path / "reach.input.schema.json").write_text("{}")
     (tmp_path / "old.schema.json").write_text("{}")
     assert schema_export.stale(tmp_path, docs) == ["old.schema.json", "reach.input.schema.json"]
+
+
+def test_the_command_writes_under_the_working_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`robobasis schema` without --out writes ./schemas/json/ where it is run, never into
+    the installed package."""
+    from robobasis.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["schema"]) == 0
+    assert (tmp_path / "schemas" / "json" / "sequence.schema.json").is_file()

@@ -6,13 +6,9 @@ import textwrap
 from pathlib import Path
 
 from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.tasks.sequence import (
-    SequenceInvalid,
-    items_of,
-    load,
-    load_and_validate,
-    validate,
-)
+from robobasis.core.tasks.errors import SequenceInvalid
+from robobasis.core.tasks.sequence import items_of, load
+from robobasis.core.tasks.validation import load_and_validate, validate
 
 
 def _file(tmp_path: Path, text: str) -> Path:

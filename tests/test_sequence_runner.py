@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from robobasis.behaviors.reach import Reach
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.tasks.errors import SequenceInvalid
 from robobasis.core.tasks.runner import run_sequence
-from robobasis.core.tasks.sequence import SequenceInvalid
 
 from robobasis.cli import main
 
@@ -44,6 +44,7 @@ def test_references_carry_outcomes_forward(registry: RobotRegistry, connected: A
     )
     find = next(s for s in result.steps if s.id == "find").outcome
     above = next(s for s in result.steps if s.id == "above").outcome
+    assert above is not None and find is not None
     assert np.allclose(
         above["final_pose"]["position"], np.add(find["position_world"], [0, 0, 0.08]), atol=1e-4
     )

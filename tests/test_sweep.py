@@ -9,12 +9,11 @@ import pytest
 from robobasis.core.errors import ConfigError
 from robobasis.core.tasks.sweep import (
     done_keys,
-    load_spec,
-    points,
     read_results,
     run_sweep,
     summarise,
 )
+from robobasis.core.tasks.sweep_points import load_spec, points
 
 SPEC = """
 behavior: reach

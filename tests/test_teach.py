@@ -19,6 +19,7 @@ def test_csv_with_header_and_time_column(tmp_path: Path) -> None:
     path = tmp_path / "demo.csv"
     path.write_text("t,q1,q2\n0,0,0\n0.5,0.1,0.2\n1.0,0.2,0.4\n")
     times, joints = read_joint_file(path, 2)
+    assert times is not None
     assert np.allclose(times, [0, 0.5, 1.0]) and joints.shape == (3, 2)
 
 

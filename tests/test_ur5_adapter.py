@@ -70,7 +70,8 @@ def test_nearest_branch_respects_the_limits() -> None:
     lower, upper = -np.ones(6) * 3.5, np.ones(6) * 3.5
     seed = np.array([-3.2, 0, 0, 0, 0, 0])
     # 3.0 - 2 pi = -3.28 is nearest the seed and inside [-3.5, 3.5]
-    assert np.isclose(nearest_within_limits(branches, seed, lower, upper)[0], 3.0 - 2 * np.pi)
+    nearest = nearest_within_limits(branches, seed, lower, upper)
+    assert nearest is not None and np.isclose(nearest[0], 3.0 - 2 * np.pi)
     upper[0] = 0.4
     lower[0] = -0.4
     assert nearest_within_limits(branches, seed, lower, upper) is None

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core.errors import ExecutorError
+from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
@@ -27,19 +27,6 @@ ACCELERATION_TOLERANCE = 1e-3
 """Relative slack on acceleration limits (the finite-difference estimate is coarser)."""
 START_TOLERANCE = 1e-6
 """A trajectory must start within this distance (rad or m) of the current joints."""
-
-
-class TrajectoryRefused(ExecutorError):
-    """The executor refused a trajectory before any motion; the message says why."""
-
-
-class ExecutorFault(ExecutorError):
-    """The executor failed during a motion; the robot was stopped where it was."""
-
-    def __init__(self, message: str, last_positions: FloatArray | None) -> None:
-        super().__init__(message)
-        self.last_positions = last_positions
-        """The last joints the executor knew (None if it could not tell)."""
 
 
 class ExecutorContext(NamedTuple):

@@ -13,7 +13,8 @@ from typing import ClassVar
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.execution.executor import ExecutionReport, Executor, ExecutorFault, JointState
+from robobasis.core.execution.errors import ExecutorFault
+from robobasis.core.execution.executor import ExecutionReport, Executor, JointState
 from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
@@ -59,7 +60,6 @@ class PybulletExecutor(Executor):
         checks = [initial, *(self.model.random_configuration(rng) for _ in range(3))]
         self.world.check_kinematics(checks)
         self.world.set_joints(initial)
-        self._hold = np.array(initial)
 
     def _disconnect(self) -> None:
         if self.world is not None:
@@ -67,9 +67,10 @@ class PybulletExecutor(Executor):
             self.world = None
 
     def _stop(self) -> None:
-        # hold where the robot is now
+        """Command the motors to hold the joints where they are now, at rest."""
         assert self.world is not None
-        self._hold, _ = self.world.joints()
+        q, _ = self.world.joints()
+        self.world.command(q, np.zeros(self.model.dof))
 
     def _state(self) -> JointState:
         assert self.world is not None
@@ -135,7 +136,6 @@ class PybulletExecutor(Executor):
             ):
                 break
         q, _ = world.joints()
-        self._hold = goal.copy()
         elapsed = (n_motion + settle_steps) * dt
         self._time += elapsed
         final_tool = float(np.linalg.norm(world.tool_pose().translation - goal_tool.translation))

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
 from numpy.typing import ArrayLike
-from robobasis.core.errors import ExecutorError
+from robobasis.core._pybullet import p
+from robobasis.core.execution.errors import ExecutorError
 from robobasis.core.kinematics.frames import (
     FloatArray,
     matrix_to_quaternion_xyzw,

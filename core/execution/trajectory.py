@@ -11,10 +11,12 @@ path itself is never changed.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import JointLimits
 
@@ -33,16 +35,16 @@ class JointTrajectory:
     def __post_init__(self) -> None:
         t, q, v = self.times, self.positions, self.velocities
         if t.ndim != 1 or q.ndim != 2 or q.shape[0] != t.shape[0] or v.shape != q.shape:
-            raise ValueError(
+            raise InvalidValue(
                 f"trajectory shapes do not match: times {t.shape}, positions {q.shape}, "
                 f"velocities {v.shape}"
             )
         if t.shape[0] < 1:
-            raise ValueError("a trajectory needs at least one waypoint")
+            raise InvalidValue("a trajectory needs at least one waypoint")
         if not (np.isfinite(t).all() and np.isfinite(q).all() and np.isfinite(v).all()):
-            raise ValueError("trajectory values must be finite")
+            raise InvalidValue("trajectory values must be finite")
         if t[0] != 0.0 or (t.shape[0] > 1 and np.any(np.diff(t) <= 0)):
-            raise ValueError("trajectory times must start at 0 and increase strictly")
+            raise InvalidValue("trajectory times must start at 0 and increase strictly")
         for array in (t, q, v):
             array.setflags(write=False)
 
@@ -73,6 +75,14 @@ class JointTrajectory:
         spans = np.concatenate([[dt[0]], (dt[:-1] + dt[1:]) / 2, [dt[-1]]])
         return np.asarray(np.max(np.abs(np.diff(v, axis=0)) / spans[:, None], axis=0))
 
+    def limit_ratio(self, velocity: FloatArray, acceleration: FloatArray) -> float:
+        """How many times too fast the trajectory is for these limits (<= 1: within them):
+        the uniform slow-down that brings it inside, since slowing by c divides velocities by
+        c and accelerations by c^2."""
+        v_ratio = float(np.max(np.abs(self.segment_velocities()) / velocity, initial=0.0))
+        a_ratio = float(np.max(self.peak_accelerations() / acceleration, initial=0.0))
+        return max(v_ratio, math.sqrt(a_ratio))
+
     def sample(self, t: float) -> FloatArray:
         """Positions at time t (clamped to the trajectory's span)."""
         if t <= 0 or self.times.shape[0] == 1:
@@ -93,9 +103,9 @@ def time_parameterize(
     """
     q = np.asarray(path, dtype=float)
     if q.ndim != 2 or q.shape[0] < 1:
-        raise ValueError(f"path must be N x dof waypoints, got shape {q.shape}")
+        raise InvalidValue(f"path must be N x dof waypoints, got shape {q.shape}")
     if not 0 < speed_scale <= 1:
-        raise ValueError(f"speed_scale must be in (0, 1], got {speed_scale}")
+        raise InvalidValue(f"speed_scale must be in (0, 1], got {speed_scale}")
     if q.shape[0] == 1 or not np.any(np.abs(np.diff(q, axis=0)) > 0):
         return JointTrajectory(np.zeros(1), q[:1].copy(), np.zeros((1, q.shape[1])))
     # Drop repeated waypoints: zero-length segments have no time of their own.
@@ -122,18 +132,25 @@ def time_parameterize(
     for k in range(n - 2, -1, -1):
         speed[k] = min(speed[k], math.sqrt(speed[k + 1] ** 2 + 2 * seg_accel[k]))
     dt = 2.0 / (speed[:-1] + speed[1:])
-    trajectory = _with_times(q, dt)
-    # Finite-difference check; a uniform slow-down by c divides velocities by c and
-    # accelerations by c^2.
-    for _ in range(20):
-        v_ratio = float(np.max(np.abs(trajectory.segment_velocities()) / vmax))
-        a_ratio = float(np.max(trajectory.peak_accelerations() / amax))
-        factor = max(v_ratio, math.sqrt(a_ratio))
-        if factor <= 1.0:
-            return trajectory
-        dt = dt * factor * 1.0001
-        trajectory = _with_times(q, dt)
-    raise RuntimeError("time parameterization did not converge")  # not reached in practice
+    # the profile holds the limits in the continuum; the finite differences may not quite
+    trajectory, _ = slowed_to_limits(lambda c: _with_times(q, dt * c), vmax, amax)
+    return trajectory
+
+
+def slowed_to_limits(
+    timed: Callable[[float], JointTrajectory], velocity: FloatArray, acceleration: FloatArray
+) -> tuple[JointTrajectory, float]:
+    """timed(c) is a trajectory with its times scaled by c; the smallest c >= 1 (within
+    0.01 %) whose trajectory holds the velocity and acceleration limits, and that trajectory."""
+    factor = 1.0
+    trajectory = timed(factor)
+    for _ in range(30):  # each pass scales exactly; more than two means rounding noise
+        need = trajectory.limit_ratio(velocity, acceleration)
+        if need <= 1.0:
+            return trajectory, factor
+        factor *= need * 1.0001
+        trajectory = timed(factor)
+    raise AssertionError(f"the slow-down did not converge (factor {factor:.6g})")
 
 
 def _with_times(q: FloatArray, dt: FloatArray) -> JointTrajectory:

@@ -61,6 +61,15 @@ def describe_error(
     return f"{err['msg']}{shown}"
 
 
+def describe_validation_error(exc: ValidationError, model: type[BaseModel]) -> str:
+    """The errors of one input as 'field: what is wrong' items joined by '; '."""
+    return "; ".join(
+        f"{'.'.join(str(p) for p in err['loc']) or '(input)'}: "
+        + describe_error(err, model, noun="field", echo_lists=False)
+        for err in exc.errors(include_url=False)
+    )
+
+
 def format_validation_error(exc: ValidationError, source: str, model: type[BaseModel]) -> str:
     """One line per error: `source: dotted.key: what is wrong (got VALUE); fix`."""
     lines = []

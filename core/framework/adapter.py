@@ -14,9 +14,9 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-from robobasis.core.errors import ModelError
 from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.kinematics.dh import dh_to_urdf
+from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.ik import IKOptions, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel

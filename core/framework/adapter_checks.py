@@ -12,12 +12,13 @@ import re
 import numpy as np
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.schemas.plugins_config import NAME_PATTERN
 
 MAX_REVOLUTE_RANGE = 4 * math.pi
 """A joint range beyond two turns each way is almost surely in degrees."""
 MAX_SPEED = 50.0
 """rad/s; more is almost surely deg/s."""
-_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+_NAME = re.compile(NAME_PATTERN)
 
 
 def limits_problems(model: RobotModel) -> list[str]:
@@ -62,8 +63,6 @@ def registration_problems(adapter: RobotAdapter) -> list[str]:
         model = adapter.model()
     except Exception as exc:  # a plugin's model may fail in any way; say how
         return [*problems, f"its model does not build: {type(exc).__name__}: {exc}"]
-    if len(set(model.joint_names)) != len(model.joint_names):
-        problems.append(f"joint names repeat: {model.joint_names}; give each joint its own name")
     problems.extend(limits_problems(model))
     home = adapter.home_configuration(model)
     if np.shape(home) != (model.dof,) or not model.within_limits(home):

@@ -9,30 +9,34 @@ receives a configured `Robot` and the `World`; it never imports an adapter.
 from __future__ import annotations
 
 import contextlib
+import logging
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Generic, NamedTuple, TypeVar
 
 from pydantic import BaseModel, ValidationError
-from robobasis.core.errors import ExecutorError, RobobasisError
-from robobasis.core.execution.executor import ExecutorFault, TrajectoryRefused
-from robobasis.schemas.outcome import BehaviorOutcome, Status
+from robobasis.core.errors import RobobasisError
+from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
+from robobasis.core.fileio.messages import describe_validation_error
+from robobasis.schemas.outcome import BehaviorOutcome, Reason, Status
 from robobasis.schemas.world import World
 
 if TYPE_CHECKING:
     from robobasis.core.framework.robot import Robot
 
+_log = logging.getLogger("robobasis.behavior")
 InputT = TypeVar("InputT", bound=BaseModel)
 OutcomeT = TypeVar("OutcomeT", bound=BehaviorOutcome)
 
 
-def describe_validation_error(exc: ValidationError) -> str:
-    """pydantic's errors as 'field: message' items joined by '; '."""
-    parts = []
-    for err in exc.errors(include_url=False):
-        field = ".".join(str(p) for p in err["loc"]) or "(input)"
-        parts.append(f"{field}: {err['msg']}")
-    return "; ".join(parts)
+class Problem(NamedTuple):
+    """Something in a behavior's input that rules it out on this robot and world, found
+    before anything moves."""
+
+    field: tuple[str | int, ...]
+    """Where in the input, e.g. ("target_position",) or ("observations", 3, "joints")."""
+    message: str
+    """What is wrong and the fix."""
 
 
 class Behavior(ABC, Generic[InputT, OutcomeT]):
@@ -55,7 +59,10 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
                 validated = self.input_model.model_validate(inputs)
             except ValidationError as exc:
                 return self.outcome(
-                    robot, "refused", "invalid_input", describe_validation_error(exc)
+                    robot,
+                    "refused",
+                    "invalid_input",
+                    describe_validation_error(exc, self.input_model),
                 )
         if self.moves and not robot.executor.connected:
             return self.outcome(
@@ -82,6 +89,13 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             self._stop(robot)
             return self.outcome(robot, "failed", "error", str(exc))
         except Exception as exc:  # a bug must still leave the robot stopped and say why
+            _log.error(
+                "behavior %s on %s raised %s",
+                self.name,
+                robot.name,
+                type(exc).__name__,
+                exc_info=exc,
+            )
             self._stop(robot)
             return self.outcome(
                 robot, "failed", "internal_error", f"{type(exc).__name__}: {exc} (a robobasis bug)"
@@ -90,12 +104,19 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             self._stop(robot)
         return outcome
 
+    def check(self, robot: Robot | None, world: World, inputs: InputT) -> list[Problem]:
+        """Problems with these (validated) inputs on this robot and world, found without
+        moving: an unknown name, a missing file, a target out of reach. `robobasis validate`
+        calls it for every step of a task file, with robot None when the file's robot is
+        unknown (check what you can without it); the default finds none."""
+        return []
+
     @abstractmethod
     def _run(self, robot: Robot, world: World, inputs: InputT) -> OutcomeT:
         """The behavior proper; inputs are validated and the executor is connected."""
 
     def outcome(
-        self, robot: Robot, status: Status, reason: str, message: str = "", **fields: Any
+        self, robot: Robot, status: Status, reason: Reason, message: str = "", **fields: Any
     ) -> OutcomeT:
         """This behavior's outcome model, filled in."""
         out = self.outcome_model(

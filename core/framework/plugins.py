@@ -23,7 +23,8 @@ from typing import Any, NamedTuple
 import pluggy
 from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.framework import _builtin_executors, hookspecs
-from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
+from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.adapter_checks import registration_problems
 from robobasis.core.framework.behavior import Behavior
 from robobasis.schemas.plugins_config import PluginSources
 
@@ -93,12 +94,7 @@ def _validated_adapters(provided: object) -> tuple[list[RobotAdapter], list[str]
             problems.append(
                 f"robobasis_adapters() returned {type(adapter).__name__}, not a RobotAdapter"
             )
-        elif adapter.api_version != ADAPTER_API_VERSION:
-            problems.append(
-                f"adapter '{adapter.name}' declares API version {adapter.api_version}; this "
-                f"robobasis supports {ADAPTER_API_VERSION}"
-            )
-        else:
+        else:  # the API version and the rest: registration_problems, when it is checked
             good.append(adapter)
     return good, problems
 
@@ -175,11 +171,9 @@ def _collect(
 
 
 def _checked(
-    adapters: dict[str, RobotAdapter], sources: dict[str, str], failures: list[PluginFailure]
+    adapters: dict[str, RobotAdapter], failures: list[PluginFailure]
 ) -> dict[str, RobotAdapter]:
     """Adapters that pass the registration-time checks; the others become failures."""
-    from robobasis.core.framework.adapter_checks import registration_problems
-
     kept = {}
     for name, adapter in adapters.items():
         problems = registration_problems(adapter)
@@ -188,6 +182,96 @@ def _checked(
         else:
             kept[name] = adapter
     return kept
+
+
+class _Loader:
+    """Registers plugins from each kind of source, each on its own: a failure is recorded by
+    name with the reason, and the others still load."""
+
+    def __init__(self) -> None:
+        self.manager = new_plugin_manager()
+        self.failures: list[PluginFailure] = []
+        self.sources: dict[str, str] = {}
+        """Plugin name -> where it came from, for messages."""
+
+    def register(self, plugin: object, name: str, source: str) -> None:
+        try:
+            self.manager.register(plugin, name=name)
+            self.sources[name] = source
+        except Exception as exc:
+            self.fail(name, source, f"registration failed: {_describe(exc)}")
+
+    def fail(self, name: str, source: str, reason: str) -> None:
+        self.failures.append(PluginFailure(name, source, reason))
+
+    def entry_points(self, disabled: list[str]) -> None:
+        for group in ENTRY_POINT_GROUPS:
+            for ep in importlib.metadata.entry_points(group=group):
+                if ep.name in disabled or self.manager.has_plugin(ep.name):
+                    continue
+                source = f"entry point {group}:{ep.name} = {ep.value}"
+                try:
+                    plugin = ep.load()
+                except Exception as exc:
+                    self.fail(ep.name, source, f"import failed: {_describe(exc)}")
+                    continue
+                self.register(plugin, ep.name, source)
+
+    def modules(self, names: list[str]) -> None:
+        for module_name in names:
+            source = f"plugins.toml module {module_name}"
+            try:
+                module = importlib.import_module(module_name)
+            except Exception as exc:
+                self.fail(module_name, source, f"import failed: {_describe(exc)}")
+                continue
+            self.register(module, module_name, source)
+
+    def files(self, files: list[str], base_dir: Path) -> None:
+        for file in files:
+            path = base_dir / file
+            source = f"plugins.toml file {path}"
+            if not path.is_file():
+                self.fail(file, source, f"file not found: {path}")
+                continue
+            try:
+                module = _import_file(path)
+            except Exception as exc:
+                self.fail(file, source, f"import failed: {_describe(exc)}")
+                continue
+            self.register(module, f"file:{path}", source)
+
+    def provided(self) -> LoadedPlugins:
+        """What the registered plugins provide, each hook implementation called on its own."""
+        hook = self.manager.hook
+        found = _collect(
+            hook.robobasis_adapters,
+            _validated_adapters,
+            lambda a: a.name,
+            "adapter",
+            self.sources,
+            self.failures,
+        )
+        adapters = _checked(found, self.failures)
+        behaviors = _collect(
+            hook.robobasis_behaviors,
+            _validated_behaviors,
+            lambda b: b.name,
+            "behavior",
+            self.sources,
+            self.failures,
+        )
+        executors = _collect(
+            hook.robobasis_executors,
+            _validated_executors,
+            lambda e: e[0],
+            "executor",
+            self.sources,
+            self.failures,
+        )
+        return LoadedPlugins(
+            self.manager, adapters, behaviors, dict(executors.values()), self.failures
+        )
 
 
 def load_plugins(
@@ -203,81 +287,12 @@ def load_plugins(
     extra: plugin objects (modules, instances) to register directly, e.g. in tests.
     """
     sources = sources or PluginSources()
-    manager = new_plugin_manager()
-    failures: list[PluginFailure] = []
-    where: dict[str, str] = {}
-
-    def register(plugin: object, name: str, source: str) -> None:
-        try:
-            manager.register(plugin, name=name)
-            where[name] = source
-        except Exception as exc:
-            failures.append(PluginFailure(name, source, f"registration failed: {_describe(exc)}"))
-
-    register(_builtin_executors, "robobasis.core.executors", "robobasis (built in)")
-    groups = ENTRY_POINT_GROUPS if entry_points else ()
-    for group in groups:
-        for ep in importlib.metadata.entry_points(group=group):
-            if ep.name in sources.disable or manager.has_plugin(ep.name):
-                continue
-            source = f"entry point {group}:{ep.name} = {ep.value}"
-            try:
-                plugin = ep.load()
-            except Exception as exc:
-                failures.append(PluginFailure(ep.name, source, f"import failed: {_describe(exc)}"))
-                continue
-            register(plugin, ep.name, source)
-    for module_name in sources.modules:
-        source = f"plugins.toml module {module_name}"
-        try:
-            module = importlib.import_module(module_name)
-        except Exception as exc:
-            failures.append(PluginFailure(module_name, source, f"import failed: {_describe(exc)}"))
-            continue
-        register(module, module_name, source)
-    for file in sources.files:
-        path = (base_dir or Path.cwd()) / file
-        source = f"plugins.toml file {path}"
-        if not path.is_file():
-            failures.append(PluginFailure(file, source, f"file not found: {path}"))
-            continue
-        try:
-            module = _import_file(path)
-        except Exception as exc:
-            failures.append(PluginFailure(file, source, f"import failed: {_describe(exc)}"))
-            continue
-        register(module, f"file:{path}", source)
+    loader = _Loader()
+    loader.register(_builtin_executors, "robobasis.core.executors", "robobasis (built in)")
+    if entry_points:
+        loader.entry_points(sources.disable)
+    loader.modules(sources.modules)
+    loader.files(sources.files, base_dir or Path.cwd())
     for i, plugin in enumerate(extra or []):
-        register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
-    hook = manager.hook
-    adapters = _checked(
-        _collect(
-            hook.robobasis_adapters,
-            _validated_adapters,
-            lambda a: a.name,
-            "adapter",
-            where,
-            failures,
-        ),
-        where,
-        failures,
-    )
-    behaviors = _collect(
-        hook.robobasis_behaviors,
-        _validated_behaviors,
-        lambda b: b.name,
-        "behavior",
-        where,
-        failures,
-    )
-    executors = dict(
-        _collect(
-            hook.robobasis_executors,
-            _validated_executors,
-            lambda e: e[0],
-            "executor",
-            where,
-            failures,
-        ).values()
-    )
-    return LoadedPlugins(manager, adapters, behaviors, executors, failures)
+        loader.register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
+    return loader.provided()

@@ -12,15 +12,16 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core.errors import ConfigError, ModelError, PluginError, UnknownNameError
+from robobasis.core.errors import ConfigError, PluginError, UnknownNameError
+from robobasis.core.execution.errors import TrajectoryRefused
 from robobasis.core.execution.executor import (
     Executor,
     ExecutorContext,
     ExecutorFactory,
     KinematicExecutor,
-    TrajectoryRefused,
 )
 from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
 from robobasis.core.kinematics.model import RobotModel
@@ -61,7 +62,8 @@ def _build_executor(
 
 
 class Robot:
-    """One configured robot. Built by `RobotRegistry.robot`; immutable."""
+    """One configured robot. Built by `RobotRegistry.robot`; its model, limits and home are
+    read-only, and `reconfigured` gives a changed copy."""
 
     def __init__(
         self,
@@ -93,7 +95,8 @@ class Robot:
         )
         """Runs this robot's trajectories; connect it with `connect`."""
         home = adapter.home_configuration(self.model) if config.home is None else config.home
-        self.home: FloatArray = self.model.joint_vector(home)
+        self.home: FloatArray = np.array(self.model.joint_vector(home))
+        self.home.flags.writeable = False  # shared by every behavior that sends it home
         if not self.model.within_limits(self.home):
             raise ModelError(
                 f"robot '{name}': home configuration is outside the joint limits: "

@@ -13,6 +13,7 @@ import math
 import numpy as np
 import yourdfpy
 from numpy.typing import ArrayLike
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.schemas.dh import DHJoint, DHTable
 
@@ -46,7 +47,7 @@ def dh_forward_kinematics(table: DHTable, q: ArrayLike) -> FloatArray:
     then the table's tool offset."""
     values = np.asarray(q, dtype=float).reshape(-1)
     if values.shape[0] != len(table.joints):
-        raise ValueError(f"DH table has {len(table.joints)} joints, got {values.shape[0]} values")
+        raise InvalidValue(f"DH table has {len(table.joints)} joints, got {values.shape[0]} values")
     out = np.eye(4)
     for joint, value in zip(table.joints, values, strict=True):
         out = out @ dh_link_transform(joint, float(value), table.convention)

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
+from robobasis.core.errors import InvalidValue
 from robobasis.schemas.pose import Pose
 
 FloatArray = NDArray[np.float64]
@@ -21,7 +22,7 @@ def quaternion_xyzw_to_matrix(quaternion_xyzw: ArrayLike) -> FloatArray:
     x, y, z, w = np.asarray(quaternion_xyzw, dtype=float)
     norm = math.sqrt(x * x + y * y + z * z + w * w)
     if not math.isfinite(norm) or norm < 1e-12:
-        raise ValueError(f"quaternion {list(map(float, (x, y, z, w)))} has no direction")
+        raise InvalidValue(f"quaternion {list(map(float, (x, y, z, w)))} has no direction")
     return np.asarray(pin.Quaternion(w / norm, x / norm, y / norm, z / norm).matrix())
 
 
@@ -51,7 +52,7 @@ def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
     return math.sqrt(float(dp @ dp)), math.sqrt(float(dr @ dr))
 
 
-def pose_model(pose: pin.SE3) -> Pose:
+def pose_from_se3(pose: pin.SE3) -> Pose:
     """A pinocchio SE3 as the schemas' Pose (position, xyzw quaternion)."""
     q = matrix_to_quaternion_xyzw(pose.rotation)
     return Pose(
@@ -60,6 +61,6 @@ def pose_model(pose: pin.SE3) -> Pose:
     )
 
 
-def se3_of(pose: Pose) -> pin.SE3:
+def se3_from_pose(pose: Pose) -> pin.SE3:
     """The schemas' Pose as a pinocchio SE3."""
     return se3(pose.position, pose.quaternion_xyzw)

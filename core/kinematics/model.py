@@ -13,7 +13,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core.errors import FrameNotFound, JointCountError, ModelError, UnknownNameError
+from robobasis.core.errors import InvalidValue, UnknownNameError
+from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.robot_data import package_dirs_for, resolve_package_uris
 
@@ -32,6 +33,13 @@ class JointLimits(NamedTuple):
     acceleration: FloatArray
     """Largest acceleration (rad/s^2 or m/s^2), > 0. URDFs carry none: unless the adapter
     gives them, they are assumed to be DEFAULT_ACCELERATION_PER_VELOCITY x velocity."""
+
+
+def _read_only(values: ArrayLike) -> FloatArray:
+    """A float copy that cannot be written to (limits are shared by every robot of an adapter)."""
+    array = np.array(values, dtype=float)
+    array.flags.writeable = False
+    return array
 
 
 DEFAULT_ACCELERATION_PER_VELOCITY = 2.0
@@ -73,16 +81,17 @@ class RobotModel:
         self._root_T_base = pin.SE3(self._data.oMf[self._base_id])
         self._base_T_root = self._root_T_base.inverse()
         self.limits = JointLimits(
-            lower=np.array(model.lowerPositionLimit, dtype=float),
-            upper=np.array(model.upperPositionLimit, dtype=float),
-            velocity=np.array(model.velocityLimit, dtype=float),
-            effort=np.array(model.effortLimit, dtype=float),
-            acceleration=(
+            lower=_read_only(model.lowerPositionLimit),
+            upper=_read_only(model.upperPositionLimit),
+            velocity=_read_only(model.velocityLimit),
+            effort=_read_only(model.effortLimit),
+            acceleration=_read_only(
                 DEFAULT_ACCELERATION_PER_VELOCITY * np.array(model.velocityLimit, dtype=float)
                 if acceleration is None
                 else np.asarray(acceleration, dtype=float).reshape(-1)
             ),
         )
+        """Read-only arrays: every robot of an adapter shares them, so none may change them."""
         self._check_limits()
 
     # construction ---------------------------------------------------------------------------
@@ -217,7 +226,7 @@ class RobotModel:
         if arr.shape[0] != self.dof:
             raise JointCountError(self.name, self.joint_names, arr.shape[0])
         if not np.isfinite(arr).all():
-            raise ValueError(f"{self.name}: joint values must be finite, got {arr.tolist()}")
+            raise InvalidValue(f"{self.name}: joint values must be finite, got {arr.tolist()}")
         return arr
 
     def within_limits(self, q: ArrayLike, tolerance: float = 0.0) -> bool:

@@ -11,6 +11,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
 
 
@@ -34,11 +35,11 @@ def fit_rigid_transform(x: ArrayLike, y: ArrayLike) -> RigidFit:
     """The rotation and translation minimising sum |R x_i + d - y_i|^2."""
     xs, ys = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if xs.shape != ys.shape or xs.ndim != 2 or xs.shape[1] != 3:
-        raise ValueError(f"need two N x 3 arrays of paired points, got {xs.shape} and {ys.shape}")
+        raise InvalidValue(f"need two N x 3 arrays of paired points, got {xs.shape} and {ys.shape}")
     if xs.shape[0] < 3:
-        raise ValueError(f"need at least 3 point pairs, got {xs.shape[0]}")
+        raise InvalidValue(f"need at least 3 point pairs, got {xs.shape[0]}")
     if not (np.isfinite(xs).all() and np.isfinite(ys).all()):
-        raise ValueError("points must be finite")
+        raise InvalidValue("points must be finite")
     x_mean, y_mean = xs.mean(axis=0), ys.mean(axis=0)
     A, B = (xs - x_mean).T, (ys - y_mean).T
     U, _, Vt = np.linalg.svd(B @ A.T)

@@ -12,7 +12,7 @@ import importlib.metadata
 import re
 from pathlib import Path
 
-from robobasis.core.errors import ModelError
+from robobasis.core.kinematics.errors import ModelError
 
 _PACKAGE_URI = re.compile(r'filename="package://([^/"]+)/([^"]*)"')
 

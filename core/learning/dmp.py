@@ -26,65 +26,39 @@ exponential map; never independent DMPs on the quaternion's components.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.schemas.skill import DMPParameters
 from scipy.signal import lfilter
 
-Formulation = Literal["hoffmann", "ijspeert"]
 AMPLITUDE_EPS = 1e-6
 """|g - x0| below this (m) counts as no displacement (ijspeert form)."""
 
 
-@dataclass(frozen=True)
-class DMPParameters:
-    """The open parameters shared by every dimension."""
+def damping(params: DMPParameters) -> float:
+    """D = 2 sqrt(K): critical damping."""
+    return 2.0 * math.sqrt(params.stiffness)
 
-    formulation: Formulation = "hoffmann"
-    n_kernels: int = 50
-    stiffness: float = 150.0
-    """K; the damping is 2 sqrt(K) (critical)."""
-    alpha: float = 4.6
-    """Canonical decay: s = exp(-alpha) = 0.01 at the end of the demonstration."""
-    width: float = 1.0
-    """Kernel width factor: h_i = width / (c_{i+1} - c_i)^2."""
-    regularization: float = 1e-9
-    """Ridge term of the least-squares fit, relative to the trace of Phi^T Phi."""
 
-    def __post_init__(self) -> None:
-        if self.n_kernels < 2:
-            raise ValueError(f"n_kernels must be >= 2, got {self.n_kernels}")
-        for name in ("stiffness", "alpha", "width"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value}")
-        if self.formulation not in ("hoffmann", "ijspeert"):
-            raise ValueError(
-                f"formulation must be 'hoffmann' or 'ijspeert', got {self.formulation!r}"
-            )
+def _centers(params: DMPParameters) -> FloatArray:
+    """Kernel centres in phase, evenly spaced in time over the demonstration."""
+    return np.exp(-params.alpha * np.linspace(0.0, 1.0, params.n_kernels))
 
-    @property
-    def damping(self) -> float:
-        """D = 2 sqrt(K)."""
-        return 2.0 * math.sqrt(self.stiffness)
 
-    def centers(self) -> FloatArray:
-        """Kernel centres in phase, evenly spaced in time over the demonstration."""
-        return np.exp(-self.alpha * np.linspace(0.0, 1.0, self.n_kernels))
+def _widths(params: DMPParameters) -> FloatArray:
+    gaps = np.abs(np.diff(_centers(params)))
+    return params.width / np.append(gaps, gaps[-1]) ** 2
 
-    def widths(self) -> FloatArray:
-        c = self.centers()
-        gaps = np.abs(np.diff(c))
-        return self.width / np.append(gaps, gaps[-1]) ** 2
 
-    def basis(self, s: FloatArray) -> FloatArray:
-        """Normalised kernels times the phase (N x n_kernels): f(s) = basis(s) @ w."""
-        psi = np.exp(-self.widths() * (s[:, None] - self.centers()) ** 2)
-        return np.asarray(psi * (s / np.maximum(psi.sum(axis=1), 1e-300))[:, None])
+def basis(params: DMPParameters, s: FloatArray) -> FloatArray:
+    """Normalised kernels times the phase (N x n_kernels): f(s) = basis(params, s) @ w."""
+    psi = np.exp(-_widths(params) * (s[:, None] - _centers(params)) ** 2)
+    return np.asarray(psi * (s / np.maximum(psi.sum(axis=1), 1e-300))[:, None])
 
 
 class Rollout(NamedTuple):
@@ -114,7 +88,7 @@ def _filter_coefficients(omega: float, dt: float) -> tuple[FloatArray, FloatArra
 
 def _fit_weights(params: DMPParameters, s: FloatArray, target: FloatArray) -> FloatArray:
     """Kernel weights of every dimension from one ridge-regularised least-squares solve."""
-    phi = params.basis(s)
+    phi = basis(params, s)
     gram = phi.T @ phi
     gram += params.regularization * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
     return np.asarray(np.linalg.solve(gram, phi.T @ target))
@@ -178,14 +152,16 @@ class PositionDMP(_Primitive):
         if x.ndim == 1:
             x = x[:, None]
         if x.shape[0] != t.shape[0] or t.shape[0] < 3:
-            raise ValueError(f"need N >= 3 times and N x d positions, got {t.shape} and {x.shape}")
+            raise InvalidValue(
+                f"need N >= 3 times and N x d positions, got {t.shape} and {x.shape}"
+            )
         if not (np.isfinite(t).all() and np.isfinite(x).all()) or np.any(np.diff(t) <= 0):
-            raise ValueError("demonstration times must increase and all values be finite")
+            raise InvalidValue("demonstration times must increase and all values be finite")
         t = t - t[0]
         tau = float(t[-1])
         xd, xdd = _derivatives(t, x)
         x0, g = x[0], x[-1]
-        K, D = params.stiffness, params.damping
+        K, D = params.stiffness, damping(params)
         s = np.exp(-params.alpha * t / tau)
         # v = tau x', tau v' = tau^2 x''
         tv_dot, v = tau * tau * xdd, tau * xd
@@ -204,7 +180,7 @@ class PositionDMP(_Primitive):
         """r(t): the input of the critically damped filter x'' + 2w x' + w^2 x = w^2 r."""
         params = self.parameters
         s = np.exp(-params.alpha * t / tau)
-        forcing = params.basis(s) @ self.weights
+        forcing = basis(params, s) @ self.weights
         if params.formulation == "hoffmann":
             return np.asarray(goal - (goal - start) * s[:, None] + forcing)
         amplitude = np.where(np.abs(goal - start) > AMPLITUDE_EPS, goal - start, self.amplitude)
@@ -228,11 +204,11 @@ class PositionDMP(_Primitive):
         x0 = self.start if start is None else np.asarray(start, dtype=float).reshape(-1)
         g = self.goal if goal is None else np.asarray(goal, dtype=float).reshape(-1)
         if x0.shape != (self.dims,) or g.shape != (self.dims,):
-            raise ValueError(f"start and goal need {self.dims} values")
+            raise InvalidValue(f"start and goal need {self.dims} values")
         if not (np.isfinite(x0).all() and np.isfinite(g).all()) or not (
             tau > 0 and math.isfinite(tau)
         ):
-            raise ValueError("start, goal and tau must be finite (tau > 0)")
+            raise InvalidValue("start, goal and tau must be finite (tau > 0)")
         T = self.duration * tau
         step = dt if dt is not None else T / 1000.0
         omega = math.sqrt(self.parameters.stiffness) / T
@@ -282,7 +258,7 @@ class OrientationDMP(_Primitive):
         t = np.asarray(times, dtype=float).reshape(-1)
         R = np.asarray(rotations, dtype=float)
         if R.shape != (t.shape[0], 3, 3) or t.shape[0] < 3:
-            raise ValueError(f"need N >= 3 rotations as N x 3 x 3, got {R.shape}")
+            raise InvalidValue(f"need N >= 3 rotations as N x 3 x 3, got {R.shape}")
         t = t - t[0]
         tau = float(t[-1])
         g = R[-1]
@@ -294,7 +270,7 @@ class OrientationDMP(_Primitive):
         omega_dot = np.gradient(omega, t, axis=0, edge_order=2)
         e = np.array([pin.log3(g @ Rk.T) for Rk in R])
         e0 = e[0]
-        K, D = params.stiffness, params.damping
+        K, D = params.stiffness, damping(params)
         s = np.exp(-params.alpha * t / tau)
         target = (tau * tau * omega_dot + D * tau * omega) / K - e + e0 * s[:, None]
         weights = _fit_weights(params, s, target)
@@ -316,12 +292,12 @@ class OrientationDMP(_Primitive):
         params = self.parameters
         T = self.duration * tau
         step = dt if dt is not None else T / 1000.0
-        K, D = params.stiffness, params.damping
+        K, D = params.stiffness, damping(params)
         e0 = pin.log3(G @ R.T)
         n_demo = math.ceil(T / step) + 1
         limit = math.ceil(max_duration * T / step) + 1
         t_all: FloatArray = np.arange(limit, dtype=float) * step
-        forcing = params.basis(np.exp(-params.alpha * t_all / T)) @ self.weights
+        forcing = basis(params, np.exp(-params.alpha * t_all / T)) @ self.weights
         s_all = np.exp(-params.alpha * t_all / T)
         eta = np.zeros(3)  # tau * angular velocity
         rotations, rates = [R.copy()], [np.zeros(3)]
@@ -337,3 +313,15 @@ class OrientationDMP(_Primitive):
                 break
         n = len(rotations)
         return OrientationRollout(t_all[:n], np.array(rotations), np.array(rates), converged)
+
+
+__all__ = [
+    "AMPLITUDE_EPS",
+    "DMPParameters",
+    "OrientationDMP",
+    "OrientationRollout",
+    "PositionDMP",
+    "Rollout",
+    "basis",
+    "damping",
+]

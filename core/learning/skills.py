@@ -8,6 +8,7 @@ trip exactly, so a saved and reloaded skill gives bit-identical rollouts.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import NamedTuple
 
@@ -15,13 +16,12 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 from pydantic import ValidationError
-from robobasis.core.errors import ConfigError, UnknownNameError
+from robobasis.core.errors import ConfigError, InvalidValue, UnknownNameError
 from robobasis.core.fileio.atomic import write_atomically
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
 from robobasis.schemas.skill import (
     Demonstration,
-    DMPParametersModel,
     OrientationPrimitive,
     PositionPrimitive,
     SkillFile,
@@ -29,6 +29,8 @@ from robobasis.schemas.skill import (
 
 SKILL_SUFFIX = ".skill.json"
 DEFAULT_LIBRARY = Path("skills")
+SKILL_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+"""What a skill name may hold (the skill file schema's pattern)."""
 
 
 class CartesianRollout(NamedTuple):
@@ -52,6 +54,11 @@ class Skill:
         orientation: OrientationDMP | None,
         demonstration: Demonstration,
     ) -> None:
+        if not SKILL_NAME.fullmatch(name):
+            raise InvalidValue(
+                f"skill name {name!r}: use letters, digits, '_', '.' and '-' only (it names the "
+                f"file NAME{SKILL_SUFFIX} in the motion library)"
+            )
         self.name = name
         self.position = position
         self.orientation = orientation
@@ -114,14 +121,7 @@ class Skill:
             )
         return SkillFile(
             name=self.name,
-            parameters=DMPParametersModel(
-                formulation=prm.formulation,
-                n_kernels=prm.n_kernels,
-                stiffness=prm.stiffness,
-                alpha=prm.alpha,
-                width=prm.width,
-                regularization=prm.regularization,
-            ),
+            parameters=prm,
             position=PositionPrimitive(
                 weights=self.position.weights.tolist(),
                 start=self.position.start.tolist(),
@@ -135,7 +135,7 @@ class Skill:
     @classmethod
     def from_file(cls, data: SkillFile) -> Skill:
         """The skill a file describes."""
-        params = DMPParameters(**data.parameters.model_dump())
+        params = data.parameters
         duration = data.demonstration.duration
         position = PositionDMP(
             params,

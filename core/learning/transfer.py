@@ -9,19 +9,18 @@ before any motion, naming the point.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core.execution.trajectory import JointTrajectory
+from robobasis.core.execution.trajectory import JointTrajectory, slowed_to_limits
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import JointLimits
 
 
-class Transfer(NamedTuple):
+class JointPathResult(NamedTuple):
     """A joint path for a Cartesian path, or where and why there is none."""
 
     joints: FloatArray | None
@@ -37,7 +36,7 @@ def follow_path(
     seed: ArrayLike,
     *,
     max_joint_step: float = 0.25,
-) -> Transfer:
+) -> JointPathResult:
     """Joint path through world-frame tool positions (N x 3) and rotations (N x 3 x 3, or
     None for position only), starting from seed."""
     p = np.asarray(positions, dtype=float)
@@ -53,10 +52,10 @@ def follow_path(
         targets, seed, position_only=rotations is None, max_joint_step=max_joint_step
     )
     if result.success:
-        return Transfer(result.joints, None, "")
+        return JointPathResult(result.joints, None, "")
     k = int(result.failed_index or 0)
     x, y, z = p[k]
-    return Transfer(
+    return JointPathResult(
         None,
         k,
         f"path point {k + 1}/{len(p)} at ({x:+.4f}, {y:+.4f}, {z:+.4f}) m (world) is out of "
@@ -74,17 +73,7 @@ def retime(
     keep = np.concatenate([[True], np.diff(t) > 0])
     t, q = t[keep] - t[0], q[keep]
     vmax, amax = limits.velocity * speed_scale, limits.acceleration * speed_scale
-    factor = 1.0
-    trajectory = _trajectory(t, q)
-    for _ in range(30):
-        v_ratio = float(np.max(np.abs(trajectory.segment_velocities()) / vmax, initial=0.0))
-        a_ratio = float(np.max(trajectory.peak_accelerations() / amax, initial=0.0))
-        need = max(v_ratio, math.sqrt(a_ratio))
-        if need <= 1.0:
-            return trajectory, factor
-        factor *= need * 1.0001
-        trajectory = _trajectory(t * factor, q)
-    raise RuntimeError("retiming did not converge")  # not reached: each pass scales exactly
+    return slowed_to_limits(lambda c: _trajectory(t * c, q), vmax, amax)
 
 
 def _trajectory(t: FloatArray, q: FloatArray) -> JointTrajectory:

@@ -16,7 +16,8 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
+from robobasis.core._pybullet import p
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
 
 
@@ -85,7 +86,7 @@ class RGBDFrame:
         with np.load(path) as data:
             missing = {"rgb", "depth", "intrinsics", "camera_pose"} - set(data.files)
             if missing:
-                raise ValueError(
+                raise InvalidValue(
                     f"{path}: not an RGB-D frame, missing {', '.join(sorted(missing))}"
                 )
             rgb, depth = data["rgb"], data["depth"].astype(np.float32)
@@ -96,7 +97,7 @@ class RGBDFrame:
             or depth.shape != (int(h), int(w))
             or pose.shape != (4, 4)
         ):
-            raise ValueError(f"{path}: image sizes do not match the intrinsics")
+            raise InvalidValue(f"{path}: image sizes do not match the intrinsics")
         return cls(rgb.astype(np.uint8), depth, Intrinsics(int(w), int(h), fx, fy, cx, cy), pose)
 
     def points(self, mask: np.ndarray | None = None, *, world: bool = False) -> FloatArray:

@@ -16,15 +16,14 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict
 from robobasis.core.fileio.atomic import write_atomically
+from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.tasks.sequence import (
-    LoadedSequence,
-    file_inputs_relative_to,
-    items_of,
-    load_and_validate,
-    resolve,
-)
-from robobasis.schemas.sequence import Retry
+from robobasis.core.framework.robot import Robot
+from robobasis.core.tasks.references import resolve
+from robobasis.core.tasks.sequence import LoadedSequence, file_inputs_relative_to, items_of
+from robobasis.core.tasks.validation import load_and_validate
+from robobasis.schemas.outcome import BehaviorOutcome
+from robobasis.schemas.sequence import Retry, Step
 
 
 class StepRecord(BaseModel):
@@ -61,6 +60,77 @@ class RunResult(BaseModel):
     steps: list[StepRecord]
 
 
+class _Run:
+    """One run of a validated sequence: the robot, the references' context and the records."""
+
+    def __init__(
+        self,
+        loaded: LoadedSequence,
+        registry: RobotRegistry,
+        robot: Robot,
+        progress: Callable[[str], None],
+        extra_context: dict[str, Any] | None,
+    ) -> None:
+        self.loaded, self.registry, self.robot, self.progress = loaded, registry, robot, progress
+        self.world = loaded.world()
+        self.context: dict[str, Any] = {
+            "world": self.world.model_dump(mode="json"),
+            **(extra_context or {}),
+        }
+        self.records: list[StepRecord] = []
+        self.total = sum(len(items_of(s)) for s in loaded.sequence.steps)
+        self.done = 0
+        self.failed = False
+
+    def step(self, index: int, step: Step) -> str | None:
+        """Every item of one step, with its retries; why the sequence stops here, or None."""
+        behavior = self.registry.behaviors.for_robot(step.behavior, self.robot)
+        for item in items_of(step):
+            self.done += 1
+            outcome = self._attempts(index, step, behavior, item)
+            if step.id:  # a for_each step's reference is its last item's outcome
+                self.context[step.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
+            if outcome.status != "succeeded":
+                self.failed = True
+                if step.on_failure != "continue":
+                    return f"{outcome.reason}: {outcome.message}"
+        return None
+
+    def _attempts(
+        self, index: int, step: Step, behavior: Behavior[Any, Any], item: Any
+    ) -> BehaviorOutcome:
+        """One item of a step, tried again as on_failure allows; the last outcome."""
+        var = step.for_each.var if step.for_each else "item"
+        context = {**self.context, var: item}
+        attempts = 1 + (step.on_failure.retry if isinstance(step.on_failure, Retry) else 0)
+        folder = self.loaded.path.parent
+        for attempt in range(1, attempts + 1):
+            inputs = resolve(file_inputs_relative_to(folder, step.input), context, var)
+            outcome: BehaviorOutcome = behavior.run(self.robot, self.world, inputs)
+            self.records.append(
+                StepRecord(
+                    index=index + 1,
+                    id=step.id,
+                    behavior=step.behavior,
+                    item=item,
+                    attempt=attempt,
+                    status=outcome.status,
+                    reason=outcome.reason,
+                    message=outcome.message,
+                    outcome=outcome.model_dump(mode="json", exclude={"trajectory"}),
+                )
+            )
+            failed = outcome.status != "succeeded" and outcome.message
+            tail = f" ({outcome.message})" if failed else ""
+            self.progress(
+                f"[{self.done}/{self.total}] {self.loaded.step_label(index)}: {outcome.status} "
+                f"({outcome.reason}){tail}"
+            )
+            if outcome.status == "succeeded":
+                break
+        return outcome
+
+
 def run_sequence(
     path: Path,
     registry: RobotRegistry,
@@ -78,73 +148,24 @@ def run_sequence(
     robot = registry.robot(name)
     if not robot.executor.connected:
         robot.connect()
-    world = loaded.world()
-    context: dict[str, Any] = {"world": world.model_dump(mode="json"), **(extra_context or {})}
-    records: list[StepRecord] = []
+    run = _Run(loaded, registry, robot, progress, extra_context)
     started, t0 = datetime.now(UTC).isoformat(timespec="seconds"), time.perf_counter()
     status: Literal["succeeded", "failed", "interrupted"] = "succeeded"
     stopped_at, why = None, ""
-    total = sum(len(items_of(s)) for s in loaded.sequence.steps)
-    done = 0
+    index = 0
     try:
         for index, step in enumerate(loaded.sequence.steps):
-            behavior = registry.behaviors.for_robot(step.behavior, robot)
-            var = step.for_each.var if step.for_each else "item"
-            attempts = 1 + (step.on_failure.retry if isinstance(step.on_failure, Retry) else 0)
-            stop = False
-            for item in items_of(step):
-                done += 1
-                for attempt in range(1, attempts + 1):
-                    inputs = resolve(
-                        file_inputs_relative_to(path.parent, step.input),
-                        {**context, var: item},
-                        var,
-                    )
-                    outcome = behavior.run(robot, world, inputs)
-                    dumped = outcome.model_dump(mode="json", exclude={"trajectory"})
-                    records.append(
-                        StepRecord(
-                            index=index + 1,
-                            id=step.id,
-                            behavior=step.behavior,
-                            item=item,
-                            attempt=attempt,
-                            status=outcome.status,
-                            reason=outcome.reason,
-                            message=outcome.message,
-                            outcome=dumped,
-                        )
-                    )
-                    label = loaded.step_label(index)
-                    tail = (
-                        f" ({outcome.message})"
-                        if outcome.status != "succeeded" and outcome.message
-                        else ""
-                    )
-                    progress(f"[{done}/{total}] {label}: {outcome.status} ({outcome.reason}){tail}")
-                    if outcome.status == "succeeded":
-                        break
-                if step.id:
-                    context[step.id] = dumped  # a for_each step's reference is its last item's
-                if outcome.status != "succeeded":
-                    status = "failed"
-                    if step.on_failure != "continue":
-                        stopped_at, why = (
-                            loaded.step_label(index),
-                            f"{outcome.reason}: {outcome.message}",
-                        )
-                        robot.executor.stop()
-                        stop = True
-                        break
-            if stop:
+            reason = run.step(index, step)
+            if reason is not None:
+                robot.executor.stop()
+                stopped_at, why = loaded.step_label(index), reason
                 break
+        if run.failed:
+            status = "failed"
     except KeyboardInterrupt:
         robot.executor.stop()
-        status, stopped_at, why = (
-            "interrupted",
-            loaded.step_label(index),
-            "interrupted (Ctrl-C); robot stopped",
-        )
+        status, stopped_at = "interrupted", loaded.step_label(index)
+        why = "interrupted (Ctrl-C); robot stopped"
     result = RunResult(
         file=str(path),
         robot=name,
@@ -154,11 +175,11 @@ def run_sequence(
         status=status,
         stopped_at=stopped_at,
         reason=why,
-        steps=records,
+        steps=run.records,
     )
     if results is not None:
         write_atomically(results, json.dumps(result.model_dump(mode="json"), indent=1) + "\n")
     return result
 
 
-__all__ = ["LoadedSequence", "RunResult", "StepRecord", "run_sequence"]
+__all__ = ["RunResult", "StepRecord", "run_sequence"]

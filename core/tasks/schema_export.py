@@ -11,20 +11,18 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-import robobasis.schemas
 from pydantic import BaseModel
 from robobasis.core.framework.behavior import Behavior
 from robobasis.schemas.dh import DHTable
 from robobasis.schemas.plugins_config import PluginsConfig
-from robobasis.schemas.sequence import Sequence
+from robobasis.schemas.sequence import SequenceFile
 from robobasis.schemas.skill import SkillFile
 from robobasis.schemas.sweep import SweepSpec
 from robobasis.schemas.world import World
 
-
-def default_folder() -> Path:
-    """schemas/json/ in the source tree (resolving the editable install's file links)."""
-    return Path(robobasis.schemas.__file__).resolve().parent / "json"
+DEFAULT_FOLDER = Path("schemas") / "json"
+"""Where `robobasis schema` writes without --out: relative to the working directory (in the
+repository root, the committed schemas), never into the installed package."""
 
 
 def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, Any]]:
@@ -34,7 +32,7 @@ def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, An
         "dh_table.schema.json": (DHTable, "validation"),
         "world.schema.json": (World, "validation"),
         "skill.schema.json": (SkillFile, "validation"),
-        "sequence.schema.json": (Sequence, "validation"),
+        "sequence.schema.json": (SequenceFile, "validation"),
         "sweep.schema.json": (SweepSpec, "validation"),
     }
     for behavior in behaviors:

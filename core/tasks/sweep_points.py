@@ -19,7 +19,7 @@ from robobasis.core.errors import ConfigError
 from robobasis.core.fileio.messages import format_validation_error
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
-from robobasis.core.tasks.sequence import resolve
+from robobasis.core.tasks.references import resolve
 from robobasis.schemas.sweep import SweepSpec
 
 

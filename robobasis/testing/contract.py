@@ -15,8 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robobasis.core.errors import ExecutorError
-from robobasis.core.execution.executor import TrajectoryRefused
+from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
 from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.framework.adapter_checks import limits_problems

@@ -14,22 +14,27 @@ import time
 from collections.abc import Callable
 from datetime import datetime
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray, se3_of
-from robobasis.core.learning.skills import SkillLibrary
-from robobasis.core.learning.teach import resample, teach
-from robobasis.core.perception.color import NAMED_HUES
-from robobasis.core.perception.vision import detect_in_frame
-from robobasis.schemas.pose import Pose
-from robobasis.schemas.world import World, WorldObject
-
-from .simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
+from robobasis import (
+    FloatArray,
+    Pose,
+    Robot,
+    RobotRegistry,
+    SkillLibrary,
+    World,
+    WorldObject,
+    detect_in_frame,
+    hue_range,
+    resample,
+    se3_from_pose,
+    teach,
+)
+from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis.errors import ThesisRunFailed
+from robobasis.thesis.simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
 
 CUBE = 0.05
 """Side of the cube (m)."""
@@ -95,6 +100,7 @@ class StudentRun(NamedTuple):
 
 
 class MainJob(NamedTuple):
+    teacher: str
     teacher_calibration: CameraCalibration
     demonstration: FloatArray
     """The teacher's tool path (world) while demonstrating."""
@@ -104,159 +110,186 @@ class MainJob(NamedTuple):
 
 
 def _simulated(registry: RobotRegistry, name: str) -> Robot:
+    """The robot on the pybullet executor, connected, and sent home by its home behavior
+    (an adapter's override of home is used)."""
     robot = registry.robot(name).reconfigured(executor="pybullet")
     robot.connect()
+    _do(registry, robot, "home", None, {}, "go home")
     return robot
 
 
-def _clear_view(robot: Robot, world: World) -> None:
-    out = Reach().run(
-        robot,
-        world,
-        {"target_position": list(CLEAR_VIEW), "orientation": list(TOOL_DOWN), "path": "joint"},
-    )
+def _do(
+    registry: RobotRegistry,
+    robot: Robot,
+    behavior: str,
+    world: World | None,
+    inputs: dict[str, Any],
+    what: str,
+) -> Any:
+    """Run a behavior as it runs on this robot; ThesisRunFailed says what could not be done."""
+    out = registry.behaviors.for_robot(behavior, robot).run(robot, world, inputs)
     if out.status != "succeeded":
-        raise RuntimeError(f"{robot.name} cannot clear the camera's view: {out.message}")
+        raise ThesisRunFailed(f"{robot.name} could not {what}: {out.reason}: {out.message}")
+    return out
+
+
+def _clear_view(registry: RobotRegistry, robot: Robot, world: World) -> None:
+    inputs = {"target_position": list(CLEAR_VIEW), "orientation": list(TOOL_DOWN), "path": "joint"}
+    _do(registry, robot, "reach", world, inputs, "clear the camera's view")
 
 
 def _find_cube(cell: Cell, calibration: CameraCalibration) -> FloatArray | None:
     frame = cell.capture()
-    found = detect_in_frame(frame, NAMED_HUES[CUBE_COLOR], shape="cube", size=CUBE)
+    found = detect_in_frame(frame, hue_range(CUBE_COLOR), shape="cube", size=CUBE)
     if found.centre is None or len(found.blobs) != 1 or calibration.outcome.camera_pose is None:
         return None
-    return np.asarray(se3_of(calibration.outcome.camera_pose).act(found.centre))
+    return np.asarray(se3_from_pose(calibration.outcome.camera_pose).act(found.centre))
 
 
 def _tool_path(robot: Robot, positions: list[list[float]]) -> FloatArray:
     return np.array([robot.fk_world(q).translation for q in positions])
 
 
-def run(registry: RobotRegistry, run_dir: Path, progress: Callable[[str], None] = print) -> MainJob:
-    """The whole job; skills go to run_dir/skills."""
-    started = time.perf_counter()
-    library = SkillLibrary(run_dir / "skills")
-    world = World(skill_library=str(library.folder))
-    teacher = _simulated(registry, "hp3jc")
+def _calibrated_cell(
+    registry: RobotRegistry, robot: Robot, progress: Callable[[str], None]
+) -> tuple[Cell, CameraCalibration]:
+    """The robot's cell with the table and the cube at the demonstration place, and the
+    camera calibrated by the robot from the marker on its tool."""
+    cell = Cell(robot, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
+    progress(f"[{robot.name}] calibrating the camera from the marker on its tool ...")
+    calibration = calibrate_camera(cell, registry.behaviors)
+    progress(f"[{robot.name}] {describe(calibration)}")
+    return cell, calibration
+
+
+class _Teaching(NamedTuple):
+    calibration: CameraCalibration
+    demonstration: FloatArray
+    target: FloatArray
+
+
+def _teach(
+    registry: RobotRegistry,
+    name: str,
+    library: SkillLibrary,
+    world: World,
+    progress: Callable[[str], None],
+) -> _Teaching:
+    """The teacher calibrates the camera, finds the cube, demonstrates reaching it, and the
+    demonstration is learned as the skill."""
+    teacher = _simulated(registry, name)
     try:
-        cell = Cell(teacher, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
-        progress("[hp3jc] calibrating the camera from the marker on its tool ...")
-        teacher_cal = calibrate_camera(cell)
-        progress(f"[hp3jc] {describe(teacher_cal)}")
-        _clear_view(teacher, world)
-        found = _find_cube(cell, teacher_cal)
+        cell, calibration = _calibrated_cell(registry, teacher, progress)
+        _clear_view(registry, teacher, world)
+        found = _find_cube(cell, calibration)
         if found is None:
-            raise RuntimeError(f"the teacher could not find the {CUBE_COLOR} cube")
+            raise ThesisRunFailed(f"the teacher {name} could not find the {CUBE_COLOR} cube")
         target = reach_target(found)
         progress(
-            f"[hp3jc] found the cube; demonstrating the reach to {np.round(target, 4).tolist()} m"
+            f"[{name}] found the cube; demonstrating the reach to {np.round(target, 4).tolist()} m"
         )
-        demo = Reach().run(
-            teacher,
-            world,
-            {
-                "target_position": target.tolist(),
-                "orientation": list(TOOL_DOWN),
-                "path": "joint",
-                "record_trajectory": True,
-            },
-        )
-        if demo.status != "succeeded" or demo.trajectory is None:
-            raise RuntimeError(f"the demonstration failed: {demo.message}")
+        inputs = {
+            "target_position": target.tolist(),
+            "orientation": list(TOOL_DOWN),
+            "path": "joint",
+            "record_trajectory": True,
+        }
+        demo = _do(registry, teacher, "reach", world, inputs, "demonstrate the reach")
         times, joints = resample(
             np.array(demo.trajectory.times), np.array(demo.trajectory.positions)
         )
         skill, rms = teach(teacher, times, joints, SKILL, source="main job demonstration")
         library.save(skill)
-        demonstration = _tool_path(teacher, demo.trajectory.positions)
         progress(
-            f"[hp3jc] learned '{SKILL}' ({len(times)} samples, {times[-1]:.2f} s, "
+            f"[{name}] learned '{SKILL}' ({len(times)} samples, {times[-1]:.2f} s, "
             f"reproduction RMS {rms * 1e3:.3f} mm)"
         )
+        return _Teaching(calibration, _tool_path(teacher, demo.trajectory.positions), target)
     finally:
         teacher.executor.disconnect()
-    students = []
-    for name in ("ur5", "baxter"):
-        robot = _simulated(registry, name)
-        try:
-            cell = Cell(robot, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
-            progress(f"[{name}] calibrating the camera ...")
-            cal = calibrate_camera(cell)
-            progress(f"[{name}] {describe(cal)}")
-            goals = []
-            for k, (x, y) in enumerate(NEW_PLACES):
-                _clear_view(robot, world)
-                cell.place("cube", cube_at(x, y))
-                true_target = reach_target(np.array([x, y, CUBE / 2]))
-                found = _find_cube(cell, cal)
-                if found is None:
-                    goals.append(
-                        Goal(
-                            f"Test{k + 1}",
-                            true_target,
-                            None,
-                            None,
-                            None,
-                            None,
-                            "failed",
-                            "not found",
-                            None,
-                        )
-                    )
-                    continue
-                target = reach_target(found)
-                out = Reach().run(
-                    robot,
-                    world,
-                    {
-                        "target_position": target.tolist(),
-                        "orientation": list(TOOL_DOWN),
-                        "skill": SKILL,
-                        "record_trajectory": True,
-                    },
-                )
-                if out.status != "succeeded" or out.final_pose is None:
-                    goals.append(
-                        Goal(
-                            f"Test{k + 1}",
-                            true_target,
-                            target,
-                            None,
-                            None,
-                            float(np.linalg.norm(target - true_target) * 1e3),
-                            out.status,
-                            out.reason,
-                            None,
-                        )
-                    )
-                    continue
-                reached = np.array(robot.state().tool_in_world.translation)
-                path = _tool_path(robot, out.trajectory.positions) if out.trajectory else None
-                goals.append(
-                    Goal(
-                        f"Test{k + 1}",
-                        true_target,
-                        target,
-                        reached,
-                        float(np.linalg.norm(reached - true_target) * 1e3),
-                        float(np.linalg.norm(target - true_target) * 1e3),
-                        out.status,
-                        out.reason,
-                        path,
-                    )
-                )
+
+
+def _goal(
+    registry: RobotRegistry, robot: Robot, world: World, cell: Cell, cal: CameraCalibration, k: int
+) -> Goal:
+    """Test k: the cube at its new place, found by the camera, reached with the skill."""
+    label, (x, y) = f"Test{k + 1}", NEW_PLACES[k]
+    _clear_view(registry, robot, world)
+    cell.place("cube", cube_at(x, y))
+    true_target = reach_target(np.array([x, y, CUBE / 2]))
+    found = _find_cube(cell, cal)
+    if found is None:
+        return Goal(label, true_target, None, None, None, None, "failed", "not found", None)
+    target = reach_target(found)
+    perception_mm = float(np.linalg.norm(target - true_target) * 1e3)
+    inputs = {
+        "target_position": target.tolist(),
+        "orientation": list(TOOL_DOWN),
+        "skill": SKILL,
+        "record_trajectory": True,
+    }
+    out = registry.behaviors.for_robot("reach", robot).run(robot, world, inputs)
+    if out.status != "succeeded" or out.final_pose is None:
+        return Goal(
+            label, true_target, target, None, None, perception_mm, out.status, out.reason, None
+        )
+    reached = np.array(robot.state().tool_in_world.translation)
+    path = _tool_path(robot, out.trajectory.positions) if out.trajectory else None
+    error_mm = float(np.linalg.norm(reached - true_target) * 1e3)
+    return Goal(
+        label, true_target, target, reached, error_mm, perception_mm, out.status, out.reason, path
+    )
+
+
+def _student(
+    registry: RobotRegistry, name: str, world: World, progress: Callable[[str], None]
+) -> StudentRun:
+    """The student calibrates the camera itself and reaches the cube at every new place."""
+    robot = _simulated(registry, name)
+    try:
+        cell, calibration = _calibrated_cell(registry, robot, progress)
+        goals = []
+        for k in range(len(NEW_PLACES)):
+            goal = _goal(registry, robot, world, cell, calibration, k)
+            goals.append(goal)
+            if goal.error_mm is not None:
+                x, y = NEW_PLACES[k]
                 progress(
-                    f"[{name}] Test{k + 1}: cube at ({x:.3f}, {y:.3f}); reached within "
-                    f"{goals[-1].error_mm:.2f} mm of the true target"
+                    f"[{name}] {goal.label}: cube at ({x:.3f}, {y:.3f}); reached within "
+                    f"{goal.error_mm:.2f} mm of the true target"
                 )
-            students.append(StudentRun(name, cal, goals))
-        finally:
-            robot.executor.disconnect()
-    return MainJob(teacher_cal, demonstration, target, students, time.perf_counter() - started)
+        return StudentRun(name, calibration, goals)
+    finally:
+        robot.executor.disconnect()
+
+
+def run(
+    registry: RobotRegistry,
+    run_dir: Path,
+    progress: Callable[[str], None] = print,
+    *,
+    teacher: str = TEACHER,
+    students: tuple[str, ...] = STUDENTS,
+) -> MainJob:
+    """The whole job; skills go to run_dir/skills."""
+    started = time.perf_counter()
+    library = SkillLibrary(run_dir / "skills")
+    world = World(skill_library=str(library.folder))
+    taught = _teach(registry, teacher, library, world, progress)
+    runs = [_student(registry, name, world, progress) for name in students]
+    return MainJob(
+        teacher,
+        taught.calibration,
+        taught.demonstration,
+        taught.target,
+        runs,
+        time.perf_counter() - started,
+    )
 
 
 def format_student_table(run: StudentRun) -> str:
     """The thesis's Table 5.2 / 5.3 layout: goal and reached side by side (m), error (mm)."""
-    number = "5.2" if run.robot == "ur5" else "5.3"
+    number = {"ur5": "5.2", "baxter": "5.3"}.get(run.robot, "5.2/5.3")
     lines = [
         f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number})",
         "",
@@ -277,12 +310,12 @@ def format_student_table(run: StudentRun) -> str:
             f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
-    thesis = "40-49" if run.robot == "ur5" else "15-88"  # Tables 5.2, 5.3: errors in dm
+    thesis = {"ur5": "40-49", "baxter": "15-88"}.get(run.robot)  # Tables 5.2, 5.3: dm
     if errors:
         lines += [
             "",
             f"{len(errors)}/{len(run.goals)} reached; error median {np.median(errors):.2f} mm, "
-            f"largest {max(errors):.2f} mm (the thesis: {thesis} mm).",
+            f"largest {max(errors):.2f} mm" + (f" (the thesis: {thesis} mm)." if thesis else "."),
         ]
     return "\n".join(lines)
 
@@ -302,7 +335,7 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
             job.demonstration[:, j],
             "k-",
             lw=2.5,
-            label="hp3jc demonstration",
+            label=f"{job.teacher} demonstration",
         )
         styles = (("tab:blue", "-"), ("tab:orange", "--"))  # dashed: the paths coincide
         for student, (color, style) in zip(job.students, styles, strict=True):
@@ -346,7 +379,7 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
         "|---|---|---|---|---|---|",
     ]
     for name, cal in [
-        ("hp3jc", job.teacher_calibration),
+        (job.teacher, job.teacher_calibration),
         *((s.robot, s.calibration) for s in job.students),
     ]:
         rms = "-" if cal.outcome.rms is None else f"{cal.outcome.rms * 1e3:.2f}"
@@ -356,7 +389,8 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
         )
     text = "\n".join(
         [
-            "# robobasis main job: skill transfer HP3JC -> UR5, Baxter (pybullet)",
+            f"# robobasis main job: skill transfer {job.teacher} -> "
+            f"{', '.join(s.robot for s in job.students)} (pybullet)",
             "",
             f"Run {run_dir.name}, {job.seconds:.0f} s. Kinematic and physics models: the same "
             "URDFs (Pinocchio, pybullet DIRECT); camera: 640 x 480 Kinect-like, TinyRenderer, "

@@ -29,19 +29,20 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from robobasis.behaviors.home import Home
-from robobasis.behaviors.reach import Reach
-from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import (
+from robobasis import (
     FloatArray,
+    Robot,
+    RobotRegistry,
+    SkillLibrary,
+    World,
+    densify_waypoints,
     matrix_to_quaternion_xyzw,
-    pose_model,
+    pose_from_se3,
     rotation_angle,
+    teach,
 )
-from robobasis.core.learning.skills import SkillLibrary
-from robobasis.core.learning.teach import densify_waypoints, teach
-from robobasis.schemas.world import World
+from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis.errors import ThesisRunFailed
 
 DECIMETRE = 0.1
 # Table 5.1: the goals the HP3JC was taught (x_g, y_g, z_g in dm).
@@ -61,8 +62,11 @@ TABLE_5_1_GOALS_DM = (
 TABLE_5_2_DEMO_GOAL_DM = (6.437, -0.187, 1.709)
 DEMO_START = (0.40, 0.0, 0.30)
 """Where the colored-object demonstration starts (m, facing forward)."""
-BAXTER_GOAL_IN_BASE = (1.0243, 0.0, 0.6326)
-"""The centre of Table 5.3's grid in Baxter's base frame (m)."""
+GOAL_IN_BASE = {"baxter": (1.0243, 0.0, 0.6326)}
+"""Where a student stands: the demonstrated goal at this point of its base frame (m; Baxter:
+the centre of Table 5.3's grid). A student not listed stands where the teacher stands."""
+THESIS_TABLE = {"ur5": "5.2", "baxter": "5.3"}
+"""The thesis's table for each of its students."""
 GRID_FRACTION = 0.2
 """New goals lie +- this fraction of the demonstrated reach length from its goal."""
 
@@ -97,14 +101,14 @@ def facing_forward(position: FloatArray) -> FloatArray:
 
 def student_base(name: str, teacher: Robot, demo_goal: FloatArray) -> pin.SE3:
     """Where a student stands in the experiments (see the module docstring)."""
-    if name == "baxter":
-        return pin.SE3(np.eye(3), demo_goal - np.asarray(BAXTER_GOAL_IN_BASE))
+    if name in GOAL_IN_BASE:
+        return pin.SE3(np.eye(3), demo_goal - np.asarray(GOAL_IN_BASE[name]))
     return teacher.world_T_base
 
 
 def _placed(registry: RobotRegistry, name: str, base: pin.SE3) -> Robot:
     """The student robot at the given base pose, connected at home."""
-    placed = registry.robot(name).reconfigured(base_pose=pose_model(base))
+    placed = registry.robot(name).reconfigured(base_pose=pose_from_se3(base))
     placed.connect()
     return placed
 
@@ -126,7 +130,7 @@ def _taught_joints(robot: Robot, position: FloatArray, seed: FloatArray) -> Floa
             )
             if result.success:
                 return np.asarray(result.joints)
-    raise RuntimeError(f"{robot.name} cannot take a forward-facing pose at {position}")
+    raise ThesisRunFailed(f"{robot.name} cannot take a forward-facing pose at {position}")
 
 
 def _row(label: str, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome: object) -> Row:
@@ -146,9 +150,14 @@ def _row(label: str, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome
     )
 
 
-def reach_and_align(registry: RobotRegistry, library: SkillLibrary, student: str = "ur5") -> Table:
+def reach_and_align(
+    registry: RobotRegistry,
+    library: SkillLibrary,
+    student: str = STUDENTS[0],
+    teacher_name: str = TEACHER,
+) -> Table:
     """Section 5.1: taught poses, one skill per move, reproduced by the student."""
-    teacher = registry.robot("hp3jc")
+    teacher = registry.robot(teacher_name)
     teacher.executor.disconnect()
     teacher.connect()
     waypoints = [teacher.home]
@@ -164,8 +173,9 @@ def reach_and_align(registry: RobotRegistry, library: SkillLibrary, student: str
     robot = _placed(registry, student, student_base(student, teacher, taught[-1].translation))
     world = World(skill_library=str(library.folder))
     rows = []
+    reach = registry.behaviors.for_robot("reach", robot)
     for k, pose in enumerate(taught):  # the student reproduces the taught poses
-        outcome = Reach().run(
+        outcome = reach.run(
             robot,
             world,
             {
@@ -179,10 +189,13 @@ def reach_and_align(registry: RobotRegistry, library: SkillLibrary, student: str
 
 
 def find_colored_object(
-    registry: RobotRegistry, library: SkillLibrary, students: tuple[str, ...] = ("ur5", "baxter")
+    registry: RobotRegistry,
+    library: SkillLibrary,
+    students: tuple[str, ...] = STUDENTS,
+    teacher_name: str = TEACHER,
 ) -> list[Table]:
     """Section 5.2: one demonstrated reach, replayed to a 3 x 3 x 3 grid of goals."""
-    teacher = registry.robot("hp3jc")
+    teacher = registry.robot(teacher_name)
     teacher.executor.disconnect()
     teacher.connect()
     demo_goal = np.array(TABLE_5_2_DEMO_GOAL_DM) * DECIMETRE
@@ -199,10 +212,12 @@ def find_colored_object(
     for name in students:
         robot = _placed(registry, name, student_base(name, teacher, demo_goal))
         rows = []
+        home = registry.behaviors.for_robot("home", robot)
+        reach = registry.behaviors.for_robot("reach", robot)
         for k, goal in enumerate(grid):
-            Home().run(robot, world, {})
+            home.run(robot, world, {})
             R = facing_forward(goal)
-            outcome = Reach().run(
+            outcome = reach.run(
                 robot,
                 world,
                 {
@@ -214,7 +229,7 @@ def find_colored_object(
             rows.append(_row(f"Test{k + 1}", goal, R, robot, outcome))
         tables.append(
             Table(
-                f"Find Colored Object, {name} (thesis Table 5.{2 if name == 'ur5' else 3})",
+                f"Find Colored Object, {name} (thesis Table {THESIS_TABLE.get(name, '5.2')})",
                 name,
                 rows,
             )
@@ -253,7 +268,16 @@ def format_table(table: Table) -> str:
     return "\n".join(lines)
 
 
-def run_all(registry: RobotRegistry, library_folder: Path) -> list[Table]:
+def run_all(
+    registry: RobotRegistry,
+    library_folder: Path,
+    *,
+    teacher: str = TEACHER,
+    students: tuple[str, ...] = STUDENTS,
+) -> list[Table]:
     """Both experiments; the skills they learn go to library_folder."""
     library = SkillLibrary(library_folder)
-    return [reach_and_align(registry, library), *find_colored_object(registry, library)]
+    return [
+        reach_and_align(registry, library, students[0], teacher),
+        *find_colored_object(registry, library, students, teacher),
+    ]

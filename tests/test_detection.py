@@ -1,14 +1,22 @@
-"""Colored-object detection in RGB-D frames: the cube's centre, not its visible surface."""
+"""Colored-object detection: one HSV mask for frames and clouds, blobs, outliers, and the
+cube's centre in RGB-D frames (not its visible surface)."""
 
 from __future__ import annotations
+
+import colorsys
 
 import numpy as np
 import pybullet as p
 import pytest
-from robobasis.core.perception.camera import DepthNoise, look_at, render
-from robobasis.core.perception.color import NAMED_HUES
+from robobasis.core.perception.camera import DepthNoise, RGBDFrame, look_at, render
+from robobasis.core.perception.detection import (
+    cluster,
+    detect_in_frame,
+    hsv_mask,
+    reject_outliers,
+)
 from robobasis.core.perception.scene import add_object, move_object
-from robobasis.core.perception.vision import detect_in_frame, hsv_mask
+from robobasis.schemas.colors import hue_range
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 
@@ -44,8 +52,9 @@ def scene():  # type: ignore[no-untyped-def]
     p.disconnect(client)
 
 
-def _world(frame, point):  # type: ignore[no-untyped-def]
-    return frame.camera_pose[:3, :3] @ point + frame.camera_pose[:3, 3]
+def _world(frame: RGBDFrame, point: np.ndarray | None) -> np.ndarray:
+    assert point is not None
+    return np.asarray(frame.camera_pose[:3, :3] @ point + frame.camera_pose[:3, 3])
 
 
 def test_cube_centre_within_3_mm_over_random_placements(scene) -> None:  # type: ignore[no-untyped-def]
@@ -58,7 +67,7 @@ def test_cube_centre_within_3_mm_over_random_placements(scene) -> None:  # type:
         x, y, yaw = rng.uniform(0.25, 0.7), rng.uniform(-0.3, 0.3), rng.uniform(0, np.pi)
         move_object(client, cube, _cube(x, y, yaw))
         frame = render(client, CAMERA, noise=DepthNoise(seed=i))
-        found = detect_in_frame(frame, NAMED_HUES["red"], shape="cube", size=0.05)
+        found = detect_in_frame(frame, hue_range("red"), shape="cube", size=0.05)
         truth = np.array([x, y, 0.025])
         errors.append(np.linalg.norm(_world(frame, found.centre) - truth))
         surface.append(np.linalg.norm(_world(frame, found.surface_centroid) - truth))
@@ -70,7 +79,7 @@ def test_sphere_centre_from_its_known_radius(scene) -> None:  # type: ignore[no-
     """A 3 cm sphere's centre within 3 mm."""
     client, _, _ = scene
     frame = render(client, CAMERA, noise=DepthNoise(seed=3))
-    found = detect_in_frame(frame, NAMED_HUES["green"], shape="sphere", size=0.03)
+    found = detect_in_frame(frame, hue_range("green"), shape="sphere", size=0.03)
     assert np.linalg.norm(_world(frame, found.centre) - [0.3, -0.2, 0.03]) < 3e-3
 
 
@@ -79,10 +88,10 @@ def test_no_match_and_several_blobs(scene) -> None:  # type: ignore[no-untyped-d
     client, cube, _ = scene
     move_object(client, cube, _cube(0.5, 0.1, 0.0))
     frame = render(client, CAMERA)
-    assert detect_in_frame(frame, NAMED_HUES["blue"]).centre is None
+    assert detect_in_frame(frame, hue_range("blue")).centre is None
     second = add_object(client, _cube(0.35, -0.25, 0.3))
     try:
-        assert len(detect_in_frame(render(client, CAMERA), NAMED_HUES["red"]).blobs) == 2
+        assert len(detect_in_frame(render(client, CAMERA), hue_range("red")).blobs) == 2
     finally:
         p.removeBody(second, physicsClientId=client)
 
@@ -91,3 +100,45 @@ def test_red_hue_wraps_around_zero() -> None:
     """OpenCV's hue scale (0-180) and the wrap through 0 degrees are handled."""
     rgb = np.array([[[230, 10, 40], [230, 40, 10], [10, 230, 10]]], dtype=np.uint8)
     assert hsv_mask(rgb, (340, 15), (0.4, 1), (0.2, 1)).tolist() == [[True, True, False]]
+
+
+def test_the_mask_of_a_color_list_agrees_with_colorsys(rng: np.random.Generator) -> None:
+    """On random colors (N x 3, as a cloud holds them) the mask agrees with the standard
+    library's HSV wherever the hue is not within OpenCV's 2-degree quantum of a bound."""
+    rgb = rng.integers(0, 256, size=(2000, 3))
+    hue, saturation, value = (85.0, 150.0), (0.4, 1.0), (0.2, 1.0)
+    mask = hsv_mask(rgb, hue, saturation, value)
+    assert mask.shape == (2000,)
+    checked = 0
+    for (r, g, b), got in zip(rgb, mask, strict=True):
+        h, s, v = colorsys.rgb_to_hsv(r / 255, g / 255, b / 255)
+        h *= 360
+        near_bound = min(abs(h - hue[0]), abs(h - hue[1])) < 2.5 or abs(s - 0.4) < 0.01
+        if near_bound or abs(v - 0.2) < 0.01:
+            continue
+        checked += 1
+        assert got == (hue[0] <= h <= hue[1] and s >= 0.4 and v >= 0.2), (r, g, b)
+    assert checked > 1500
+
+
+def test_an_image_and_its_pixels_as_a_list_give_the_same_mask(rng: np.random.Generator) -> None:
+    """A frame (H x W x 3) and the same colors as a cloud's rows (N x 3) mask alike."""
+    image = rng.integers(0, 256, size=(24, 32, 3)).astype(np.uint8)
+    flat = hsv_mask(image.reshape(-1, 3).astype(float), (340, 15))
+    assert flat.tolist() == hsv_mask(image, (340, 15)).reshape(-1).tolist()
+
+
+def test_clusters_are_separated_by_distance(rng: np.random.Generator) -> None:
+    """Two groups 20 cm apart are two clusters at 2 cm linkage, largest first."""
+    a = rng.normal(scale=0.005, size=(50, 3))
+    b = rng.normal(scale=0.005, size=(30, 3)) + np.array([0.2, 0.0, 0.0])
+    groups = cluster(np.vstack([b, a]), 0.02)
+    assert [len(g) for g in groups] == [50, 30]
+
+
+def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> None:
+    """Stray points far from the body are rejected; the body is kept."""
+    body = rng.normal(scale=0.01, size=(100, 3))
+    stray = np.array([[0.5, 0, 0], [0, 0.4, 0]])
+    kept = reject_outliers(np.vstack([body, stray]), 3.0)
+    assert kept.shape[0] >= 95 and np.abs(kept).max() < 0.1

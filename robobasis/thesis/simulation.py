@@ -13,24 +13,28 @@ import numpy as np
 import pinocchio as pin
 import pybullet as p
 
-from robobasis.behaviors.calibrate import Calibrate
-from robobasis.behaviors.reach import Reach
-from robobasis.core.execution.pybullet_executor import PybulletExecutor
-from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray, rotation_angle, se3_of
-from robobasis.core.perception.camera import (
+from robobasis import (
     KINECT,
+    Behaviors,
     DepthNoise,
+    FloatArray,
     Intrinsics,
+    InvalidValue,
+    PybulletExecutor,
     RGBDFrame,
+    Robot,
+    WorldObject,
+    add_object,
+    detect_in_frame,
+    hue_range,
     look_at,
+    move_object,
     render,
+    rgba,
+    rotation_angle,
+    se3_from_pose,
 )
-from robobasis.core.perception.color import NAMED_HUES
-from robobasis.core.perception.scene import add_object, move_object, rgba
-from robobasis.core.perception.vision import detect_in_frame
 from robobasis.schemas.calibrate import CalibrateOutcome
-from robobasis.schemas.world import SceneColor, WorldObject
 
 KINECT_NOISE = DepthNoise()
 TOOL_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -41,7 +45,7 @@ CAMERA_TARGET = np.array([0.33, 0.0, 0.12])
 MARKER_RADIUS = 0.02
 MARKER_OFFSET = (0.0, 0.0, 0.04)
 """Marker centre in the tool frame (m): on the tool's axis, past the flange."""
-MARKER_COLOR: SceneColor = "green"
+MARKER_COLOR = "green"
 
 
 def camera_truth() -> pin.SE3:
@@ -62,7 +66,7 @@ class Cell:
         noise: DepthNoise | None = KINECT_NOISE,
     ) -> None:
         if not isinstance(robot.executor, PybulletExecutor) or robot.executor.world is None:
-            raise ValueError(f"{robot.name}: a cell needs a connected pybullet executor")
+            raise InvalidValue(f"{robot.name}: a cell needs a connected pybullet executor")
         self.robot = robot
         self.client = robot.executor.world.client
         self.camera_pose = camera_pose or camera_truth()
@@ -111,7 +115,7 @@ class Cell:
         return render(self.client, self.camera_pose, self.intrinsics, noise=noise)
 
 
-def calibration_targets(robot: Robot) -> list[FloatArray]:
+def calibration_targets() -> list[FloatArray]:
     """Marker positions for calibration (world), like the thesis's Table 3.2 sweep: two
     heights, a 3 x 5 grid of stations across the workspace, reached with the tool down."""
     targets = []
@@ -129,14 +133,17 @@ class CameraCalibration(NamedTuple):
     observations: int
 
 
-def calibrate_camera(cell: Cell, *, speed_scale: float = 1.0) -> CameraCalibration:
+def calibrate_camera(
+    cell: Cell, behaviors: Behaviors, *, speed_scale: float = 1.0
+) -> CameraCalibration:
     """Move the marker through the calibration targets, detect it in each frame, and fit."""
     robot = cell.robot
+    reach = behaviors.for_robot("reach", robot)
     observations: list[dict[str, Any]] = []
     marker = np.array(MARKER_OFFSET)
-    for target in calibration_targets(robot):
+    for target in calibration_targets():
         tool_target = target + np.array([0.0, 0.0, marker[2]])  # tool down: the marker hangs below
-        out = Reach().run(
+        out = reach.run(
             robot,
             None,
             {
@@ -151,19 +158,19 @@ def calibrate_camera(cell: Cell, *, speed_scale: float = 1.0) -> CameraCalibrati
         cell.marker_visible(True)
         frame = cell.capture()
         cell.marker_visible(False)
-        found = detect_in_frame(frame, NAMED_HUES[MARKER_COLOR], shape="sphere", size=MARKER_RADIUS)
+        found = detect_in_frame(frame, hue_range(MARKER_COLOR), shape="sphere", size=MARKER_RADIUS)
         if found.centre is None or len(found.blobs) != 1:
             continue
         observations.append(
             {"camera_position": found.centre.tolist(), "joints": robot.state().joints.tolist()}
         )
-    outcome = Calibrate().run(
+    outcome = behaviors.for_robot("calibrate", robot).run(
         robot, None, {"observations": observations, "marker_offset": list(MARKER_OFFSET)}
     )
     truth = cell.camera_pose
     if outcome.camera_pose is None:
         return CameraCalibration(outcome, math.inf, math.inf, len(observations))
-    estimate = se3_of(outcome.camera_pose)
+    estimate = se3_from_pose(outcome.camera_pose)
     return CameraCalibration(
         outcome,
         float(np.linalg.norm(estimate.translation - truth.translation) * 1e3),

@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from robobasis.core.tasks.sweep import summarise
 
 

@@ -1,0 +1,186 @@
+"""Finding a colored object: one pipeline for RGB-D frames and for colored point clouds.
+
+The steps are the thesis's (chapter 3): an HSV threshold (OpenCV's cvtColor + inRange, 0.75 ms
+per 640 x 480 frame against 40-55 ms in numpy), blobs of matching points, outlier rejection by
+median absolute deviation, the centroid, and, given the object's shape, a fit of its centre.
+A frame is an organized cloud, so its blobs are connected pixel regions; an unorganized cloud's
+blobs are Euclidean clusters (points within `cluster_distance` of each other).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal, NamedTuple
+
+import cv2
+import numpy as np
+from numpy.typing import ArrayLike
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.perception.camera import RGBDFrame
+from robobasis.core.perception.shape_fit import fit_sphere, fit_upright_cube
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+Shape = Literal["cube", "sphere"]
+MAX_FIT_POINTS = 150
+"""Points used by a shape fit (a fixed random subset of the blob)."""
+SATURATION = (0.4, 1.0)
+"""Default saturation range of a named color."""
+VALUE = (0.2, 1.0)
+"""Default value (brightness) range of a named color."""
+
+
+def hsv_mask(
+    rgb: ArrayLike,
+    hue: tuple[float, float],
+    saturation: tuple[float, float] = SATURATION,
+    value: tuple[float, float] = VALUE,
+) -> np.ndarray:
+    """Boolean mask of the colors inside the range, for an image (H x W x 3) or a list of
+    colors (N x 3), channels in 0..255; hue in degrees (low > high wraps through 0), S and V
+    in [0, 1]."""
+    colors = np.asarray(rgb)
+    shape = colors.shape[:-1]
+    if colors.size == 0:
+        return np.zeros(shape, dtype=bool)
+    if colors.dtype != np.uint8:
+        colors = np.clip(np.rint(colors), 0, 255).astype(np.uint8)
+    image = colors.reshape(-1, 1, 3) if colors.ndim != 3 else colors
+    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)  # H in [0, 180), S and V in [0, 255]
+    s_lo, s_hi = round(saturation[0] * 255), round(saturation[1] * 255)
+    v_lo, v_hi = round(value[0] * 255), round(value[1] * 255)
+    h_lo, h_hi = hue[0] / 2, hue[1] / 2
+
+    def band(a: float, b: float) -> np.ndarray:
+        return cv2.inRange(
+            hsv, np.array([math.floor(a), s_lo, v_lo]), np.array([math.ceil(b), s_hi, v_hi])
+        )
+
+    mask = band(h_lo, h_hi) if h_lo <= h_hi else cv2.bitwise_or(band(h_lo, 179), band(0, h_hi))
+    return np.asarray(mask > 0).reshape(shape)
+
+
+class Detection(NamedTuple):
+    """Result of locating colored points."""
+
+    blobs: list[FloatArray]
+    """Matching points grouped into blobs, largest first (each M x 3)."""
+    centroid: FloatArray | None
+    """Centroid of the largest blob after outlier rejection."""
+    kept: int
+    """Points of the largest blob kept after outlier rejection."""
+    spread: float | None
+    """RMS distance of the kept points from the centroid (m)."""
+
+
+def cluster(points: FloatArray, distance: float) -> list[FloatArray]:
+    """Euclidean clusters (single linkage at `distance`), largest first."""
+    if points.shape[0] == 0:
+        return []
+    tree = cKDTree(points)
+    pairs = tree.query_pairs(distance, output_type="ndarray")
+    n = points.shape[0]
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    count, labels = connected_components(graph, directed=False)
+    groups = [points[labels == k] for k in range(count)]
+    return sorted(groups, key=len, reverse=True)
+
+
+def reject_outliers(points: FloatArray, mad_factor: float) -> FloatArray:
+    """Points within mad_factor median absolute deviations of the median distance."""
+    if points.shape[0] < 4:
+        return points
+    median = np.median(points, axis=0)
+    dist = np.linalg.norm(points - median, axis=1)
+    mad = np.median(np.abs(dist - np.median(dist)))
+    if mad == 0:
+        return points
+    return np.asarray(points[np.abs(dist - np.median(dist)) <= mad_factor * 1.4826 * mad])
+
+
+def detect(
+    cloud: FloatArray,
+    hue: tuple[float, float],
+    saturation: tuple[float, float],
+    value: tuple[float, float],
+    *,
+    cluster_distance: float,
+    outlier_mad: float,
+    min_points: int,
+) -> Detection:
+    """Blobs of matching points with at least min_points each, and the largest's centroid
+    (an unorganized cloud: N x 6 rows of x, y, z, r, g, b)."""
+    finite = np.isfinite(cloud[:, :3]).all(axis=1)
+    cloud = cloud[finite]
+    mask = hsv_mask(cloud[:, 3:], hue, saturation, value)
+    blobs = [b for b in cluster(cloud[mask, :3], cluster_distance) if b.shape[0] >= min_points]
+    if not blobs:
+        return Detection([], None, 0, None)
+    kept = reject_outliers(blobs[0], outlier_mad)
+    centroid = kept.mean(axis=0)
+    spread = float(np.sqrt(np.mean(np.sum((kept - centroid) ** 2, axis=1))))
+    return Detection(blobs, centroid, int(kept.shape[0]), spread)
+
+
+class FrameDetection(NamedTuple):
+    """Result of looking for one color in a frame."""
+
+    blobs: list[tuple[int, FloatArray]]
+    """(pixel count, surface centroid in the camera frame) per blob, largest first."""
+    centre: FloatArray | None
+    """The object's centre in the camera frame (shape-fitted when a shape was given)."""
+    surface_centroid: FloatArray | None
+    n_points: int
+    residual: float | None
+    """RMS distance of the points from the fitted shape's surface (m)."""
+
+
+def detect_in_frame(
+    frame: RGBDFrame,
+    hue: tuple[float, float],
+    saturation: tuple[float, float] = SATURATION,
+    value: tuple[float, float] = VALUE,
+    *,
+    shape: Shape | None = None,
+    size: float | None = None,
+    min_pixels: int = 30,
+    outlier_mad: float = 3.0,
+) -> FrameDetection:
+    """The largest blob of the color, its 3-D points and centre (camera frame)."""
+    mask = hsv_mask(frame.rgb, hue, saturation, value) & np.isfinite(frame.depth)
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if rows.size == 0:
+        return FrameDetection([], None, None, 0, None)
+    # label only the region that holds the color: most of a frame is something else
+    r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+    crop = mask[r0:r1, c0:c1]
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(
+        crop.astype(np.uint8), connectivity=8
+    )
+    order = sorted(
+        (k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= min_pixels),
+        key=lambda k: -stats[k, cv2.CC_STAT_AREA],
+    )
+    if not order:
+        return FrameDetection([], None, None, 0, None)
+    all_points = frame.points(mask)  # once, in the row-major order of np.nonzero(mask)
+    pixel_labels = labels[crop]
+    grouped = {k: all_points[pixel_labels == k] for k in order}
+    blobs = [(int(stats[k, cv2.CC_STAT_AREA]), grouped[k].mean(axis=0)) for k in order]
+    points = reject_outliers(grouped[order[0]], outlier_mad)
+    surface = points.mean(axis=0)
+    if shape is None or size is None:
+        return FrameDetection(blobs, surface, surface, len(points), None)
+    rng = np.random.default_rng(0)
+    subset = (
+        points
+        if len(points) <= MAX_FIT_POINTS
+        else points[rng.choice(len(points), MAX_FIT_POINTS, replace=False)]
+    )
+    if shape == "sphere":
+        centre, residual = fit_sphere(subset, size)
+    else:
+        up = frame.camera_pose[:3, :3].T @ np.array([0.0, 0.0, 1.0])  # world up, camera frame
+        centre, residual = fit_upright_cube(subset, size, up)
+    return FrameDetection(blobs, centre, surface, len(points), residual)

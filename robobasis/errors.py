@@ -1,0 +1,37 @@
+"""Every error robobasis raises on purpose, in one place.
+
+All derive from `RobobasisError` and from the builtin they match (`ValueError`, `KeyError`,
+`RuntimeError`), so `except ValueError` in existing code keeps catching bad values. The CLI
+prints a `RobobasisError` as one line (exit status 2 for bad input, 1 for a failure while
+running); anything else is a bug, logged with its traceback.
+"""
+
+from __future__ import annotations
+
+from robobasis.core.errors import (
+    ConfigError,
+    InvalidValue,
+    PluginError,
+    RobobasisError,
+    UnknownNameError,
+)
+from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
+from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
+from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem, UnresolvedReference
+
+__all__ = [
+    "ConfigError",
+    "ExecutorError",
+    "ExecutorFault",
+    "FrameNotFound",
+    "InvalidValue",
+    "JointCountError",
+    "ModelError",
+    "PluginError",
+    "RobobasisError",
+    "SequenceInvalid",
+    "SequenceProblem",
+    "TrajectoryRefused",
+    "UnknownNameError",
+    "UnresolvedReference",
+]
