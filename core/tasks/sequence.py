@@ -63,7 +63,8 @@ def file_inputs_relative_to(folder: Path, value: Any) -> Any:
     if isinstance(value, dict):
         out = {}
         for key, inner in value.items():
-            if key.endswith("_file") and isinstance(inner, str) and not REFERENCE.match(inner):
+            is_file = isinstance(key, str) and key.endswith("_file")  # YAML keys may be bools
+            if is_file and isinstance(inner, str) and not REFERENCE.match(inner):
                 path = Path(inner)
                 out[key] = str(path if path.is_absolute() else folder / path)
             else:
