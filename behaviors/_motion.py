@@ -17,13 +17,16 @@ import numpy as np
 import pinocchio as pin
 from robobasis.core.errors import ConfigError, UnknownNameError
 from robobasis.core.execution.executor import ExecutionReport
-from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
 from robobasis.core.framework.behavior import Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_se3
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
+from robobasis.core.planning.collision import PathCollision
+from robobasis.core.planning.errors import CollisionRefused
+from robobasis.core.planning.planner import plan_joint_path
 from robobasis.schemas.motion import MotionInput
 from robobasis.schemas.outcome import Reason, TrajectoryRecord
 from robobasis.schemas.world import World
@@ -142,15 +145,39 @@ def plan_joint(start: RobotState, goal: FloatArray) -> Plan:
 
 
 def execute(
-    robot: Robot, path: FloatArray, inputs: MotionInput, times: FloatArray | None = None
+    robot: Robot,
+    world: World,
+    path: FloatArray,
+    inputs: MotionInput,
+    times: FloatArray | None = None,
+    touching: frozenset[str] = frozenset(),
 ) -> tuple[RobotState, ExecutionReport, TrajectoryRecord | None]:
-    """Time the path (or keep its own times, slowed only where the limits need it), run it,
-    and return the state reached, the duration and the record."""
-    robot.check_envelope(path)  # workspace and keep-out boxes, before any motion
-    if times is None:
-        trajectory = time_parameterize(path, robot.model.limits, speed_scale=inputs.speed_scale)
-    else:
-        trajectory, _ = retime(times, path, robot.model.limits, speed_scale=inputs.speed_scale)
+    """Check the path for collision (planning around when the input allows it), time it (or
+    keep its own times, slowed only where the limits need it), run it, and return the state
+    reached, the duration and the record. CollisionRefused before anything moves."""
+    checker = robot.collision_checker(world, touching)
+    target_hit = checker.contact(path[-1])
+    if target_hit is not None:
+        raise CollisionRefused(
+            f"the target configuration itself collides: {target_hit}; move the target"
+        )
+    trajectory = _timed(robot, path, inputs, times)
+    hit = checker.path_collision(trajectory.positions)
+    if hit is not None and inputs.avoid == "plan":
+        around = plan_joint_path(checker, path[0], path[-1])
+        if around is None:
+            raise CollisionRefused(
+                f"the path collides ({_where_on(hit, trajectory)}) and no way around was "
+                "found within the planning time; nothing moved"
+            )
+        trajectory = _timed(robot, around, inputs, None)
+        hit = checker.path_collision(trajectory.positions)
+    if hit is not None:
+        raise CollisionRefused(
+            f"the path collides: {_where_on(hit, trajectory)}; nothing moved (avoid: plan "
+            "looks for a way around)"
+        )
+    robot.check_envelope(trajectory.positions)  # workspace and keep-out boxes
     report = robot.executor.execute(trajectory)
     record = None
     if inputs.record_trajectory:
@@ -160,6 +187,23 @@ def execute(
             positions=trajectory.positions.tolist(),
         )
     return robot.state(), report, record
+
+
+def _timed(
+    robot: Robot, path: FloatArray, inputs: MotionInput, times: FloatArray | None
+) -> JointTrajectory:
+    if times is None:
+        return time_parameterize(path, robot.model.limits, speed_scale=inputs.speed_scale)
+    trajectory, _ = retime(times, path, robot.model.limits, speed_scale=inputs.speed_scale)
+    return trajectory
+
+
+def _where_on(hit: PathCollision, trajectory: JointTrajectory) -> str:
+    """'wrist_3_link / cube at 42 % of the path (t = 0.81 s)'."""
+    t = trajectory.times
+    k = hit.segment
+    time = t[0] if k == 0 else t[k - 1] + hit.within * (t[k] - t[k - 1])
+    return f"{hit.contact} at {hit.fraction:.0%} of the path (t = {time:.2f} s)"
 
 
 def measured(
@@ -223,13 +267,40 @@ def skill_problems(world: World, inputs: MotionInput) -> list[Problem]:
     return []
 
 
+TARGET_SEEDS = 10
+"""IK restarts that look for a collision-free solution before a target counts as colliding."""
+
+
+def _collision_problems(
+    robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any, field: str
+) -> list[Problem]:
+    """None when some IK solution of the target is collision-free (the home one, or one of
+    TARGET_SEEDS from random seeds); else the contact of the home one."""
+    checker = robot.collision_checker(world)
+    contact = checker.contact(goal.joints)
+    if contact is None:
+        return []
+    rng = np.random.default_rng(0)
+    for _ in range(TARGET_SEEDS):
+        other = solve_target(robot, target_world, robot.model.random_configuration(rng), free)
+        if other.success and checker.contact(other.joints) is None:
+            return []
+    return [
+        Problem(
+            (field,),
+            f"target {_where(target_world.translation)} (world): every joint solution found "
+            f"collides ({contact}); move the target or the obstacle",
+        )
+    ]
+
+
 def reach_problems(
-    robot: Robot, target_world: pin.SE3, free_orientation: bool, field: str
+    robot: Robot, world: World, target_world: pin.SE3, free_orientation: bool, field: str
 ) -> list[Problem]:
     """The target has an IK solution within the limits (from home, before any motion)."""
     goal = solve_target(robot, target_world, robot.home, free_orientation)
     if goal.success:
-        return []
+        return _collision_problems(robot, world, target_world, free_orientation, goal, field)
     return [
         Problem(
             (field,),

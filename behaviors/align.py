@@ -78,7 +78,9 @@ class Align(Behavior[AlignInput, AlignOutcome]):
                 object_id=inputs.object_id,
                 **_motion.stayed(start),
             )
-        state, report, record = _motion.execute(robot, plan.path, inputs, times)
+        state, report, record = _motion.execute(
+            robot, world, plan.path, inputs, times, touching=frozenset({inputs.object_id})
+        )
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, False),

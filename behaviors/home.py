@@ -43,7 +43,7 @@ class Home(Behavior[HomeInput, HomeOutcome]):
             )
         plan = _motion.plan_joint(start, goal)
         assert plan.path is not None  # a joint-space line always exists
-        state, report, record = _motion.execute(robot, plan.path, inputs)
+        state, report, record = _motion.execute(robot, world, plan.path, inputs)
         target = robot.fk_world(goal)
         return self.outcome(
             robot,

@@ -39,7 +39,7 @@ class Reach(Behavior[ReachInput, ReachOutcome]):
         if robot is not None:
             target = _target(inputs, robot.fk_world(robot.home).rotation)
             free = isinstance(inputs.orientation, str)
-            problems += _motion.reach_problems(robot, target, free, "target_position")
+            problems += _motion.reach_problems(robot, world, target, free, "target_position")
         return problems
 
     def _run(self, robot: Robot, world: World, inputs: ReachInput) -> ReachOutcome:
@@ -50,7 +50,7 @@ class Reach(Behavior[ReachInput, ReachOutcome]):
         if plan.path is None:
             status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"
             return self.outcome(robot, status, plan.reason, plan.message, **_motion.stayed(start))
-        state, report, record = _motion.execute(robot, plan.path, inputs, times)
+        state, report, record = _motion.execute(robot, world, plan.path, inputs, times)
         return self.outcome(
             robot,
             **_motion.measured(state, target, inputs, free),

@@ -69,6 +69,8 @@ def _robot_summary(robot: Robot) -> dict[str, Any]:
         "tool_frame": robot.model.tool_frame,
         "executor": robot.config.executor,
         "ik_solver": type(robot.ik).__name__,
+        "collision_shapes": len(robot.collision_geometry.shapes),
+        "links_without_collision_shapes": robot.collision_geometry.missing,
         "joints": [
             {
                 "name": name,
@@ -100,6 +102,14 @@ def cmd_robots(args: argparse.Namespace) -> int:
                 f"  {name:<20} [{math.degrees(lim.lower[i]):8.1f}, "
                 f"{math.degrees(lim.upper[i]):7.1f}] deg"
                 f"  {math.degrees(lim.velocity[i]):6.1f} deg/s  {lim.effort[i]:6.1f} N m"
+            )
+        geometry = robot.collision_geometry
+        padding_mm = robot.config.collision.padding * 1e3
+        print(f"  collision: {len(geometry.shapes)} shapes, padding {padding_mm:g} mm")
+        if geometry.missing:
+            print(
+                f"  WARNING: links drawn but without collision shapes (never checked): "
+                f"{', '.join(geometry.missing)}"
             )
     for failure in registry.failures:
         print(f"FAILED {failure.name} ({failure.source}): {failure.reason}")
@@ -179,8 +189,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import ik as ik_bench
 
     registry = _registry(args)
-    if args.suite in ("dmp", "transfer", "vision", "sweep"):
-        if args.suite == "sweep":
+    if args.suite in ("dmp", "transfer", "vision", "sweep", "collision"):
+        if args.suite == "collision":
+            from robobasis.benchmarks import collision as collision_bench
+
+            data = collision_bench.run(registry)
+        elif args.suite == "sweep":
             from robobasis.benchmarks import sweep as sweep_bench
 
             data = sweep_bench.run()
@@ -554,7 +568,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_ik)
 
     p = add("bench", help="performance benchmarks (JSON with --json)")
-    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision", "sweep"])
+    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision", "sweep", "collision"])
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=_positive(int), default=300)
     p.add_argument("--rounds", type=_positive(int), default=3)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from ._types import PositiveFloat
@@ -23,5 +25,8 @@ class MotionInput(BaseModel):
     skill: str | None = None
     """Follow a learned skill (a name in the world's skill library, or a skill file path)
     instead of a straight line."""
+    avoid: Literal["refuse", "plan"] = "refuse"
+    """When the direct path collides: refuse (nothing moves), or plan a collision-free joint
+    path around the obstacles (RRT-Connect) to the same target."""
     skill_tau: float = Field(1.0, gt=0, le=100)
     """Temporal scaling of the skill: 2 takes twice the demonstration's time."""

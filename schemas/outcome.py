@@ -23,6 +23,7 @@ Reason = Literal[
     "invalid_input",
     "not_connected",
     "limits",
+    "collision",
     "unknown_skill",
     "invalid_skill",
     "unknown_configuration",
@@ -45,6 +46,8 @@ Reason = Literal[
 - reached / found / calibrated: the behavior did its job.
 - invalid_input: the input does not validate (the message names the field); not_connected: the
   executor was not connected; limits: the motion would leave the joint limits or the envelope;
+  collision: the motion or its target would touch the robot itself, an object, the floor or
+  another robot (closer than the padding; the message names the pair and where);
   unknown_skill / invalid_skill / unknown_configuration / unknown_object: a name in the input
   does not exist or its file is unusable.
 - tolerance: the motion ran but ended outside the tolerance; unreachable: no joints reach the

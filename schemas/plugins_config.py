@@ -42,8 +42,34 @@ class Box(BaseModel):
             raise ValueError(f"box min {self.min} must be below max {self.max} on every axis")
         return self
 
-    def contains(self, point: tuple[float, float, float] | list[float]) -> bool:
-        return all(lo <= p <= hi for lo, p, hi in zip(self.min, point, self.max, strict=True))
+    def contains(self, point: tuple[float, float, float] | list[float], grow: float = 0.0) -> bool:
+        """Whether the point lies inside the box grown by `grow` on every side (m; a negative
+        value shrinks it)."""
+        return all(
+            lo - grow <= p <= hi + grow for lo, p, hi in zip(self.min, point, self.max, strict=True)
+        )
+
+
+class CollisionConfig(BaseModel):
+    """How a robot's motions are checked for collision before they run."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    padding: float = Field(0.005, gt=0, le=0.1, allow_inf_nan=False)
+    """Safety margin around every shape (m): closer than this counts as a collision."""
+    floor: bool = True
+    """Check the robot against the floor it stands on."""
+    floor_height: FiniteFloat | None = None
+    """The floor's height in the world (m); default: the robot's support height (the lowest
+    point of its fixed shapes, such as its base or pedestal)."""
+    other_robots: bool = False
+    """Check against the other robots of this configuration where they stand (their
+    executor's joints, or home). Off by default: the built-in robots' homes all reach over
+    the shared workspace, so with it on, an idle robot at home blocks the others; turn it on
+    when idle robots park clear of each other (give them such a `home`)."""
+    allowed: list[tuple[str, str]] = []
+    """More link pairs that are never checked against each other, e.g. [["forearm_link",
+    "wrist_3_link"]] (adjacent links and pairs that always touch are found by sampling)."""
 
 
 class RobotConfig(BaseModel):
@@ -68,6 +94,8 @@ class RobotConfig(BaseModel):
     """The tool must stay inside this box (world frame); a motion leaving it is refused."""
     keep_out: list[Box] = []
     """Boxes the tool must never enter (world frame), e.g. a fixture or a person's side."""
+    collision: CollisionConfig = CollisionConfig()
+    """Collision checking of every motion: padding, floor, other robots, allowed pairs."""
 
 
 class PluginsConfig(BaseModel):

@@ -16,11 +16,13 @@ def tables(
 
 
 def test_reach_and_align_reproduces_every_taught_pose(tables: list[experiments.Table]) -> None:
-    """Section 5.1: the UR5 ends within 1 mm and 1e-3 rad of all ten taught poses (the
-    thesis: 4-67 mm)."""
+    """Section 5.1: the UR5 ends within 1 mm and 1e-3 rad of the taught poses (the thesis:
+    4-67 mm), except step 1, refused before motion: along that skill its wrist_2 passes 4-5 mm
+    from its own forearm, inside the 5 mm collision padding."""
     table = tables[0]
     assert table.student == "ur5" and len(table.rows) == 10
-    for row in table.rows:
+    assert (table.rows[0].status, table.rows[0].reason) == ("refused", "collision")
+    for row in table.rows[1:]:
         assert row.status == "succeeded", row
         assert row.error_mm is not None and row.orientation_error_rad is not None
         assert row.error_mm < 1.0 and row.orientation_error_rad < 1e-3

@@ -11,11 +11,15 @@ from robobasis.behaviors.home import Home
 
 @pytest.mark.parametrize("name", ["hp3jc", "ur5", "baxter"])
 def test_home_returns_to_the_home_configuration(connected: Any, name: str) -> None:
-    """From a configuration away from home, home ends exactly at home."""
+    """From a collision-free configuration away from home, home ends exactly at home."""
     robot = connected(name)
     robot.executor.disconnect()
     lim = robot.model.limits
-    robot.connect(robot.home + 0.2 * (lim.upper - robot.home))
+    start = robot.home + 0.2 * (lim.upper - robot.home)
+    if robot.collision_checker().contact(start) is not None:  # the UR5's forearm: the floor
+        start = robot.home + 0.2 * (lim.lower - robot.home)
+    assert robot.collision_checker().contact(start) is None
+    robot.connect(start)
     out = Home().run(robot, None, {})
     assert out.status == "succeeded" and out.configuration == "home"
     assert np.allclose(robot.state().joints, robot.home) and out.duration > 0

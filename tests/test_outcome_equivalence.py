@@ -43,9 +43,10 @@ def test_same_inputs_same_outcome_over_a_grid(connected: Any) -> None:
 def test_target_beyond_one_robot_fails_only_there_and_it_does_not_move(
     connected: Any, registry: RobotRegistry
 ) -> None:
-    """A target the UR5 and Baxter reach but the small HP3JC cannot (0.75 m out): hp3jc fails
-    with reason unreachable and stays where it was; the others succeed."""
-    target = [0.75, 0.0, 0.15]
+    """A target the UR5 and Baxter reach but the small HP3JC cannot (0.74 m out): hp3jc fails
+    with reason unreachable and stays where it was; the others succeed. (Not right beside the
+    UR5's base: a target 5 cm from it folds the wrist into the shoulder.)"""
+    target = [0.7, 0.25, 0.15]
     for name in ROBOTS:
         robot = connected(name)
         before = robot.state().joints.copy()

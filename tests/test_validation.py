@@ -136,3 +136,18 @@ def test_a_plugin_behavior_check_runs_at_validation(
     )
     assert len(problems) == 1
     assert "input.observations.0.joints: ur5 has 6 joints" in problems[0]
+
+
+def test_a_literal_target_inside_a_world_object_fails_validation(
+    tmp_path: Path, registry: RobotRegistry
+) -> None:
+    """A reach whose target lies inside the file's own cube is reported with its place."""
+    problems = _problems(
+        tmp_path,
+        registry,
+        "- behavior: reach\n"
+        "  input: {target_position: [0.35, 0.05, 0.025], orientation: [1, 0, 0, 0]}",
+    )
+    assert len(problems) == 1
+    assert "task.yaml:10:13: step #2 (reach): input.target_position:" in problems[0]
+    assert "every joint solution found collides" in problems[0] and "/ cube" in problems[0]

@@ -70,6 +70,12 @@ class RobotAdapter(ABC):
         they take precedence over the registered ones of the same name."""
         return {}
 
+    def allowed_collisions(self) -> list[tuple[str, str]]:
+        """Link pairs of this robot never checked against each other, besides those found by
+        sampling (adjacent, always touching, touching at home): e.g. a cosmetic cover over a
+        joint whose shape overlaps the links beside it."""
+        return []
+
     def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
         """Configurations besides home that `home` can go to by name (none by default)."""
         return {}
@@ -102,14 +108,20 @@ class UrdfAdapter(RobotAdapter):
         locked_values: Mapping[str, float] | None = None,
         home: Sequence[float] | None = None,
         description: str = "",
+        allowed_collisions: Sequence[tuple[str, str]] = (),
     ) -> None:
         super().__init__(name, description)
+        self._allowed_collisions = list(allowed_collisions)
         self._urdf = urdf
         self.base_frame = base_frame
         self.tool_frame = tool_frame
         self.joints = list(joints) if joints is not None else None
         self.locked_values = dict(locked_values or {})
         self._home = None if home is None else np.asarray(home, dtype=float)
+
+    def allowed_collisions(self) -> list[tuple[str, str]]:
+        """The link pairs given at construction (see RobotAdapter.allowed_collisions)."""
+        return list(self._allowed_collisions)
 
     def urdf_path(self) -> Path | str:
         """The URDF path (or text)."""

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ValidationError
 from robobasis.core.errors import RobobasisError
 from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
 from robobasis.core.fileio.messages import describe_validation_error
+from robobasis.core.planning.errors import CollisionRefused
 from robobasis.schemas.outcome import BehaviorOutcome, Reason, Status
 from robobasis.schemas.world import World
 
@@ -74,6 +75,9 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             )
         try:
             outcome = self._run(robot, world or World(), validated)
+        except CollisionRefused as exc:
+            self._stop(robot)
+            return self.outcome(robot, "refused", "collision", str(exc))
         except TrajectoryRefused as exc:
             self._stop(robot)
             return self.outcome(robot, "refused", "limits", str(exc))

@@ -84,7 +84,13 @@ class RobotRegistry:
         if failed:
             raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
         try:
-            robot = Robot(name, self.plugins.adapters[cfg.adapter], cfg, self.plugins.executors)
+            robot = Robot(
+                name,
+                self.plugins.adapters[cfg.adapter],
+                cfg,
+                self.plugins.executors,
+                neighbours=lambda: self._others(name),
+            )
         except RobobasisError as exc:
             self.failures.append(PluginFailure(name, f"{self.label} robots.{name}", str(exc)))
             raise PluginError(f"robot '{name}' is not available: {exc}") from exc
@@ -94,6 +100,18 @@ class RobotRegistry:
             raise PluginError(f"robot '{name}' is not available: {reason}") from exc
         self._robots[name] = robot
         return robot
+
+    def _others(self, name: str) -> list[Robot]:
+        """The configured robots other than name that build: they share the world."""
+        others = []
+        for other in self.names:
+            if other == name:
+                continue
+            try:
+                others.append(self.robot(other))
+            except PluginError:  # reported in failures; a robot that cannot build is absent
+                continue
+        return others
 
     def available(self) -> list[Robot]:
         """Every robot that builds; the others are added to `failures`."""

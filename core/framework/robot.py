@@ -6,7 +6,7 @@ solver, its base pose in the world and its home configuration, all checked when 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -26,7 +26,16 @@ from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.state import RobotState
+from robobasis.core.planning.collision import CollisionChecker, cached_self_pairs
+from robobasis.core.planning.geometry import RobotGeometry, geometry_of
+from robobasis.core.planning.obstacles import (
+    floor,
+    robot_obstacles,
+    support_height,
+    world_obstacles,
+)
 from robobasis.schemas.plugins_config import RobotConfig
+from robobasis.schemas.world import World
 
 
 def _kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
@@ -71,8 +80,14 @@ class Robot:
         adapter: RobotAdapter,
         config: RobotConfig,
         executors: Mapping[str, ExecutorFactory] | None = None,
+        neighbours: Callable[[], list[Robot]] | None = None,
     ) -> None:
+        """neighbours: the other robots of the shared world (the registry's), whose shapes
+        where they stand are obstacles to this robot's motions; None: it stands alone."""
         self.name = name
+        self._neighbours = neighbours
+        self._checker: tuple[object, tuple[object, ...], CollisionChecker] | None = None
+        self._worlds: dict[tuple[object, ...], tuple[World, World]] = {}
         self.adapter = adapter
         self.config = config
         base_model = adapter.model()
@@ -114,6 +129,78 @@ class Robot:
         config = RobotConfig.model_validate({**self.config.model_dump(), **changes})
         return Robot(self.name, self.adapter, config, self._executor_factories)
 
+    # collision -------------------------------------------------------------------------------
+
+    @property
+    def collision_geometry(self) -> RobotGeometry:
+        """This robot's collision shapes (from the URDF), built on first use."""
+        return geometry_of(self.model)
+
+    def neighbours(self) -> list[Robot]:
+        """The other robots standing in this robot's world (none for a reconfigured copy)."""
+        return [] if self._neighbours is None else self._neighbours()
+
+    def collision_checker(
+        self, world: World | None = None, touching: frozenset[str] = frozenset()
+    ) -> CollisionChecker:
+        """The checker of this robot's motions now: its own shapes against each other, the
+        world's objects (except those named in touching, which the motion may touch: the
+        object align goes to), the floor, and the other robots where they stand, all padded
+        as plugins.toml says. Reused while the world and the other robots stay the same."""
+        world = world or World()
+        if touching:
+            kept = {k: v for k, v in world.objects.items() if k not in touching}
+            world = self._world_without(world, kept)
+        cfg = self.config.collision
+        others = self.neighbours() if cfg.other_robots else []
+        poses = tuple((r.name, r.standing().tobytes()) for r in others)
+        if self._checker is not None and self._checker[0] is world and self._checker[1] == poses:
+            return self._checker[2]
+        geometry = self.collision_geometry
+        obstacles = world_obstacles(world)
+        if cfg.floor:
+            height = cfg.floor_height
+            if height is None:
+                height = support_height(geometry, self.world_T_base)
+            obstacles.append(floor(height))
+        for other in others:
+            obstacles += robot_obstacles(
+                other.name, other.collision_geometry, other.world_T_base, other.standing()
+            )
+        allowed = set(cached_self_pairs(geometry, cfg.padding, self.home))
+        allowed |= self._configured_pairs(geometry)
+        allowed |= {frozenset(pair) for pair in self.adapter.allowed_collisions()}
+        checker = CollisionChecker(
+            geometry, self.world_T_base, obstacles, padding=cfg.padding, allowed=allowed
+        )
+        self._checker = (world, poses, checker)
+        return checker
+
+    def _world_without(self, world: World, objects: dict[str, Any]) -> World:
+        """The world with fewer objects, the same object each time (so the checker is reused)."""
+        key = (id(world), tuple(objects))
+        cached = self._worlds.get(key)
+        if cached is None or cached[0] is not world:
+            cached = (world, world.model_copy(update={"objects": objects}))
+            self._worlds = {key: cached}
+        return cached[1]
+
+    def _configured_pairs(self, geometry: RobotGeometry) -> set[frozenset[str]]:
+        links = sorted({s.link for s in geometry.shapes})
+        pairs = set()
+        for pair in self.config.collision.allowed:
+            for link in pair:
+                if link not in links:
+                    raise UnknownNameError(
+                        f"link in robots.{self.name}.collision.allowed", link, links
+                    )
+            pairs.add(frozenset(pair))
+        return pairs
+
+    def standing(self) -> FloatArray:
+        """Where the robot's joints are now: the executor's, or home when not connected."""
+        return self.executor.state().positions if self.executor.connected else self.home
+
     def connect(self, joints: ArrayLike | None = None) -> RobotState:
         """Connect the executor with the robot at `joints` (default: home)."""
         self.executor.connect(self.home if joints is None else joints)
@@ -124,24 +211,32 @@ class Robot:
         return RobotState(self.model, self.world_T_base, self.executor.state().positions)
 
     def check_envelope(self, joints: ArrayLike) -> None:
-        """Raise TrajectoryRefused if any configuration of a joint path puts the tool outside
-        the configured workspace or inside a keep-out box (checked before any motion)."""
+        """Raise TrajectoryRefused if the tool point leaves the configured workspace or enters
+        a keep-out box anywhere along a joint path (checked before any motion): the path is
+        sampled so that the tool moves at most `spacing` between samples, and the boxes are
+        grown (the workspace shrunk) by that much, so nothing between samples is missed."""
         cfg = self.config
         if cfg.workspace is None and not cfg.keep_out:
             return
-        for k, q in enumerate(np.asarray(joints, dtype=float)):
+        checker = self.collision_checker()
+        margin = checker.spacing()
+        for k, q in enumerate(checker.densified(np.atleast_2d(np.asarray(joints, dtype=float)))):
             p = self.fk_world(q).translation.tolist()
-            if cfg.workspace is not None and not cfg.workspace.contains(p):
+            if cfg.workspace is not None and not cfg.workspace.contains(p, -margin):
                 raise TrajectoryRefused(
-                    f"waypoint {k} puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m, "
-                    f"outside {self.name}'s workspace {cfg.workspace.min}..{cfg.workspace.max}"
+                    f"sample {k} of the path puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, "
+                    f"{p[2]:+.4f}) m, outside {self.name}'s workspace {cfg.workspace.min}.."
+                    f"{cfg.workspace.max} shrunk by {margin * 1e3:.1f} mm (the most the tool "
+                    "moves between two checked samples)"
                 )
             for box in cfg.keep_out:
-                if box.contains(p):
+                if box.contains(p, margin):
                     label = f" '{box.name}'" if box.name else ""
                     raise TrajectoryRefused(
-                        f"waypoint {k} puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f}) m, "
-                        f"inside the keep-out box{label} {box.min}..{box.max}"
+                        f"sample {k} of the path puts the tool at ({p[0]:+.4f}, {p[1]:+.4f}, "
+                        f"{p[2]:+.4f}) m, inside the keep-out box{label} {box.min}..{box.max} "
+                        f"grown by {margin * 1e3:.1f} mm (the most the tool moves between two "
+                        "checked samples)"
                     )
 
     def named_configuration(self, name: str) -> FloatArray:

@@ -126,7 +126,7 @@ def _link_geometry(
             name=f"{name}_joint", origin=np.eye(4), geometry=joint_ball, material=material
         )
     ]
-    collisions: list[yourdfpy.Collision] = []
+    collisions = [yourdfpy.Collision(name=f"{name}_joint", origin=np.eye(4), geometry=joint_ball)]
     lengths = [float(np.linalg.norm(p1 - p0)) for p0, p1 in segments]
     total = sum(lengths)
     if total == 0:
@@ -163,10 +163,14 @@ def dh_to_urdf(table: DHTable, robot_name: str) -> str:
             cylinder=yourdfpy.Cylinder(radius=table.link_radius * 2, length=0.02)
         ),
     )
+    base_collision = yourdfpy.Collision(
+        name="base", origin=base_visual.origin, geometry=base_visual.geometry
+    )
     links = [
         yourdfpy.Link(
             name=table.base_frame,
             visuals=[base_visual],
+            collisions=[base_collision],
             inertial=yourdfpy.Inertial(origin=np.eye(4), mass=5.0, inertia=np.eye(3) * 0.05),
         )
     ]

@@ -106,9 +106,15 @@ def student_base(name: str, teacher: Robot, demo_goal: FloatArray) -> pin.SE3:
     return teacher.world_T_base
 
 
-def _placed(registry: RobotRegistry, name: str, base: pin.SE3) -> Robot:
-    """The student robot at the given base pose, connected at home."""
-    placed = registry.robot(name).reconfigured(base_pose=pose_from_se3(base))
+def _placed(registry: RobotRegistry, name: str, base: pin.SE3, floor: bool = False) -> Robot:
+    """The student robot at the given base pose, connected at home, in a world of its own
+    (as in the thesis's Gazebo). Self collision is checked; the floor only when asked: the
+    thesis's Table 5.1 and 5.2 goals put the UR5's wrist below its own base where it stands
+    (at the teacher's base), so the thesis's kinematics are reproduced without a floor, and a
+    test counts the goals that a floor at the UR5's base refuses."""
+    robot = registry.robot(name)
+    collision = robot.config.collision.model_copy(update={"floor": floor})
+    placed = robot.reconfigured(base_pose=pose_from_se3(base), collision=collision)
     placed.connect()
     return placed
 

@@ -1,0 +1,179 @@
+"""`robobasis bench collision`: configuration checks against pybullet's own query, guaranteed
+path checks, and planning around obstacles.
+
+Per robot (ur5, baxter): microseconds per configuration check of self + a world of 10 boxes
++ a second robot (the HP3JC where it stands), over random free-ish configurations, with
+pybullet's collision query (performCollisionDetection + getContactPoints on the same bodies,
+same configurations) timed in the same run; the time to check a 1000-waypoint joint path with
+the sampling guarantee; and planning (avoid: plan) on fixed scenes: a box between start and
+goal, a wall with a window. Targets live in the issue, not in tests.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core._pybullet import p
+from robobasis.core.execution.pybullet_world import PybulletWorld, pose_to_pybullet
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import pose_from_se3, se3_from_pose
+from robobasis.core.planning.collision import CollisionChecker
+from robobasis.core.planning.obstacles import robot_obstacles, world_obstacles
+from robobasis.core.planning.planner import plan_joint_path
+from robobasis.schemas.pose import Pose
+from robobasis.schemas.world import World, WorldObject
+
+from .ik import machine
+
+ROBOTS = ("ur5", "baxter")
+DOWN = pin.SE3(pin.Quaternion(0.0, 1.0, 0.0, 0.0).matrix(), np.zeros(3))
+
+
+def _boxes(robot: Robot, rng: np.random.Generator, n: int = 10) -> World:
+    """n 4 cm boxes scattered 0.4-0.7 m from the robot's base, above its floor."""
+    objects = {}
+    for k in range(n):
+        r, a = rng.uniform(0.4, 0.7), rng.uniform(-np.pi, np.pi)
+        local = np.array([r * np.cos(a), r * np.sin(a), rng.uniform(0.05, 0.5)])
+        centre = robot.world_T_base.act(local)
+        objects[f"box{k}"] = WorldObject(pose=Pose(position=tuple(centre)), size=(0.04,) * 3)
+    return World(objects=objects)
+
+
+def _checker(robot: Robot, world: World, other: Robot) -> CollisionChecker:
+    obstacles = world_obstacles(world) + robot_obstacles(
+        other.name, other.collision_geometry, other.world_T_base, other.home
+    )
+    return CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        obstacles,
+        allowed=robot.collision_checker().allowed,
+    )
+
+
+def _pybullet_query_us(robot: Robot, world: World, other: Robot, qs: list[Any]) -> float:
+    sim = PybulletWorld(robot.model, robot.world_T_base)
+    try:
+        c = sim.client
+        for obj in world.objects.values():
+            shape = p.createCollisionShape(
+                p.GEOM_BOX, halfExtents=[s / 2 for s in obj.size], physicsClientId=c
+            )
+            position, orientation = pose_to_pybullet(se3_from_pose(obj.pose))
+            p.createMultiBody(0, shape, -1, position, orientation, physicsClientId=c)
+        urdf = sim._folder.name + "/other.urdf"
+        with open(urdf, "w") as f:
+            f.write(other.model.urdf_xml)
+        position, orientation = pose_to_pybullet(
+            other.world_T_base * other.model.root_T_base.inverse()
+        )
+        p.loadURDF(urdf, position, orientation, useFixedBase=True, physicsClientId=c)
+        started = time.perf_counter()
+        for q in qs:
+            sim.set_joints(q)
+            p.performCollisionDetection(physicsClientId=c)
+            p.getContactPoints(bodyA=sim.body, physicsClientId=c)
+        return (time.perf_counter() - started) / len(qs) * 1e6
+    finally:
+        sim.close()
+
+
+def _check_times(robot: Robot, other: Robot, rng: np.random.Generator) -> dict[str, Any]:
+    world = _boxes(robot, rng)
+    checker = _checker(robot, world, other)
+    qs = [robot.home + rng.normal(scale=0.5, size=robot.dof) for _ in range(300)]
+    qs = [np.clip(q, robot.model.limits.lower, robot.model.limits.upper) for q in qs]
+    times = []
+    for q in qs:
+        t0 = time.perf_counter()
+        checker.contact(q)
+        times.append(time.perf_counter() - t0)
+    free = sum(checker.contact(q) is None for q in qs)
+    path = np.linspace(robot.home, robot.home + 0.3, 1000)
+    t0 = time.perf_counter()
+    checker.path_collision(path)
+    path_ms = (time.perf_counter() - t0) * 1e3
+    return {
+        "pairs": checker.pairs,
+        "configurations": len(qs),
+        "free": free,
+        "check_median_us": float(np.median(times) * 1e6),
+        "check_p95_us": float(np.percentile(times, 95) * 1e6),
+        "pybullet_query_us": _pybullet_query_us(robot, world, other, qs),
+        "path_1000_waypoints_ms": path_ms,
+        "path_samples": len(checker.densified(path)),
+    }
+
+
+def _scenes(robot: Robot) -> dict[str, tuple[World, Any, Any]]:
+    """Start and goal tool positions (base frame, tool down) with an obstacle between."""
+    a, b = np.array([0.45, -0.15, 0.15]), np.array([0.45, 0.15, 0.15])
+    mid = (a + b) / 2
+    box = {"box": WorldObject(pose=Pose(position=tuple(mid)), size=(0.08, 0.08, 0.3))}
+    wall = {
+        "wall_low": WorldObject(
+            pose=Pose(position=tuple(mid + np.array([0, 0, -0.05]))), size=(0.5, 0.02, 0.2)
+        ),
+        "wall_high": WorldObject(
+            pose=Pose(position=tuple(mid + np.array([0, 0, 0.35]))), size=(0.5, 0.02, 0.3)
+        ),
+    }
+
+    def placed(objects: dict[str, WorldObject]) -> World:
+        """The objects, given in the base frame, placed in the world."""
+        return World(
+            objects={
+                k: v.model_copy(
+                    update={"pose": pose_from_se3(robot.world_T_base * se3_from_pose(v.pose))}
+                )
+                for k, v in objects.items()
+            }
+        )
+
+    return {"box between": (placed(box), a, b), "wall with a window": (placed(wall), a, b)}
+
+
+def _planning(robot: Robot, tries: int = 5) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name, (world, a, b) in _scenes(robot).items():
+        checker = robot.collision_checker(world)
+        qa = robot.ik.solve_pose(pin.SE3(DOWN.rotation, a), robot.home, posture=robot.home)
+        qb = robot.ik.solve_pose(pin.SE3(DOWN.rotation, b), qa.joints, posture=qa.joints)
+        if not (qa.success and qb.success):
+            out[name] = {"error": "start or goal unreachable"}
+            continue
+        times, lengths, solved = [], [], 0
+        for _ in range(tries):
+            t0 = time.perf_counter()
+            path = plan_joint_path(checker, qa.joints, qb.joints)
+            times.append(time.perf_counter() - t0)
+            if path is not None:
+                solved += 1
+                lengths.append(float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
+        out[name] = {
+            "direct_path_collides": checker.path_collision(np.array([qa.joints, qb.joints]))
+            is not None,
+            "success_rate": solved / tries,
+            "median_ms": float(np.median(times) * 1e3),
+            "p95_ms": float(np.percentile(times, 95) * 1e3),
+            "path_length_rad": float(np.median(lengths)) if lengths else None,
+        }
+    return out
+
+
+def run(registry: RobotRegistry) -> dict[str, Any]:
+    """The whole benchmark as JSON-ready data."""
+    rng = np.random.default_rng(0)
+    other = registry.robot("hp3jc")
+    results = []
+    for name in ROBOTS:
+        robot = registry.robot(name)
+        results.append(
+            {"robot": name, **_check_times(robot, other, rng), "planning": _planning(robot)}
+        )
+    return {"benchmark": "collision", "machine": machine(), "results": results}

@@ -1,0 +1,353 @@
+"""Collision checks of configurations and of whole joint paths, with a guarantee between samples.
+
+A `CollisionChecker` holds one robot's shapes and the obstacles around it (world objects, the
+floor, other robots' shapes where they stand), all padded by a safety margin. A configuration
+is free when no checked pair is closer than the padding. A path is checked at configurations
+spaced so that no point of the robot moves more than half the padding from one to the next
+(the bound comes from the joint steps and each joint's reach, `RobotGeometry.reach`): between
+two free configurations the robot cannot reach an obstacle, nor itself, whatever the sampling.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Iterable, Sequence
+from typing import NamedTuple
+
+import coal
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+from robobasis.core.errors import InvalidValue
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.planning.geometry import RobotGeometry
+
+DEFAULT_PADDING = 0.005
+"""Safety margin around every shape (m)."""
+ACM_SAMPLES = 1000
+"""Random configurations that decide which self pairs always collide (MoveIt's sampling)."""
+
+
+class Obstacle(NamedTuple):
+    """A shape that does not move during a motion."""
+
+    name: str
+    """How messages name it: 'cube', 'floor', 'hp3jc.joint_u_link'."""
+    shape: coal.CollisionGeometry
+    pose: pin.SE3
+    """Its placement in the world frame."""
+
+
+class Contact(NamedTuple):
+    """Two shapes closer than the padding."""
+
+    first: str
+    """The robot's link."""
+    second: str
+    """Another of its links, or an obstacle."""
+
+    def __str__(self) -> str:
+        return f"{self.first} / {self.second}"
+
+
+class PathCollision(NamedTuple):
+    """Where a path first collides."""
+
+    contact: Contact
+    fraction: float
+    """How far along the path, 0 (start) to 1 (end), by waypoint index."""
+    joints: FloatArray
+    """The colliding configuration."""
+    segment: int
+    """It lies between waypoints segment - 1 and segment (0: the first waypoint)."""
+    within: float
+    """How far between those two waypoints, 0 to 1."""
+
+
+def allowed_self_pairs(
+    geometry: RobotGeometry,
+    padding: float,
+    home: ArrayLike | None = None,
+    samples: int = ACM_SAMPLES,
+    seed: int = 0,
+) -> set[frozenset[str]]:
+    """Link pairs never checked against each other (MoveIt's setup assistant's rules):
+    joined by a joint, moved by the same joint (their distance never changes), in contact at
+    the home configuration (the robot's design puts them there), or in contact in every
+    sampled configuration."""
+    shapes = geometry.shapes
+    allowed: set[frozenset[str]] = set(geometry.adjacent)
+    candidates = []
+    for i, j in _all_pairs(len(shapes)):
+        a, b = shapes[i], shapes[j]
+        pair = frozenset((a.link, b.link))
+        if a.link == b.link or a.joint == b.joint or pair in allowed:
+            continue
+        candidates.append((i, j))
+    if not candidates:
+        return allowed
+    model = geometry.model
+    geom = geometry.geometry.copy()
+    geom.removeAllCollisionPairs()
+    for i, j in candidates:
+        geom.addCollisionPair(pin.CollisionPair(i, j))
+    data = geom.createData()
+    data.setSecurityMargins(geom, np.full((geom.ngeoms, geom.ngeoms), padding))
+    pin_data = model.pin_model.createData()
+    if home is not None:
+        pin.computeCollisions(model.pin_model, pin_data, geom, data, np.asarray(home), False)
+        for (i, j), result in zip(candidates, data.collisionResults, strict=True):
+            if result.isCollision():
+                allowed.add(frozenset((shapes[i].link, shapes[j].link)))
+    hits = np.zeros(len(candidates), dtype=int)
+    rng = np.random.default_rng(seed)
+    for _ in range(samples):
+        q = model.random_configuration(rng)
+        pin.computeCollisions(model.pin_model, pin_data, geom, data, q, False)
+        hits += [r.isCollision() for r in data.collisionResults]
+    for (i, j), count in zip(candidates, hits, strict=True):
+        if count == samples:
+            allowed.add(frozenset((shapes[i].link, shapes[j].link)))
+    return allowed
+
+
+def mounted_links(
+    geometry: RobotGeometry,
+    obstacle: Obstacle,
+    world_T_base: pin.SE3,
+    padding: float,
+    samples: int = 200,
+    seed: int = 0,
+) -> set[str]:
+    """The links that touch an obstacle in every sampled configuration: the robot is mounted
+    on it (the first link of an arm turning on the floor), so that pair is not checked."""
+    checker = CollisionChecker(
+        geometry,
+        world_T_base,
+        [obstacle],
+        padding=padding,
+        allowed=set(),
+        mounted=set(),
+        self_collision=False,
+    )
+    rng = np.random.default_rng(seed)
+    always: set[str] | None = None
+    for _ in range(samples):
+        touching = {a for a, _ in checker.contacts(geometry.model.random_configuration(rng))}
+        always = touching if always is None else always & touching
+        if not always:
+            return set()
+    return always or set()
+
+
+def _all_pairs(n: int) -> Iterable[tuple[int, int]]:
+    return ((i, j) for i in range(n) for j in range(i + 1, n))
+
+
+_ALLOWED: weakref.WeakKeyDictionary[RobotGeometry, dict[tuple[object, ...], set[frozenset[str]]]]
+_ALLOWED = weakref.WeakKeyDictionary()
+_MOUNTED: weakref.WeakKeyDictionary[RobotGeometry, dict[tuple[object, ...], set[str]]]
+_MOUNTED = weakref.WeakKeyDictionary()
+
+
+def cached_self_pairs(
+    geometry: RobotGeometry, padding: float, home: ArrayLike
+) -> set[frozenset[str]]:
+    """allowed_self_pairs, computed once per robot model, padding and home."""
+    key = (padding, np.asarray(home, dtype=float).tobytes())
+    per_model = _ALLOWED.setdefault(geometry, {})
+    if key not in per_model:
+        per_model[key] = allowed_self_pairs(geometry, padding, home)
+    return per_model[key]
+
+
+def cached_mounted_links(
+    geometry: RobotGeometry, obstacle: Obstacle, world_T_base: pin.SE3, padding: float
+) -> set[str]:
+    """mounted_links, computed once per robot model, padding and floor seen from the base."""
+    relative = world_T_base.actInv(obstacle.pose).homogeneous
+    key = (padding, obstacle.name, np.round(relative, 9).tobytes())
+    per_model = _MOUNTED.setdefault(geometry, {})
+    if key not in per_model:
+        per_model[key] = mounted_links(geometry, obstacle, world_T_base, padding)
+    return per_model[key]
+
+
+class CollisionChecker:
+    """One robot's shapes against itself and its obstacles, padded."""
+
+    def __init__(
+        self,
+        geometry: RobotGeometry,
+        world_T_base: pin.SE3,
+        obstacles: Sequence[Obstacle] = (),
+        *,
+        padding: float = DEFAULT_PADDING,
+        allowed: set[frozenset[str]] | None = None,
+        mounted: set[str] | None = None,
+        self_collision: bool = True,
+    ) -> None:
+        """allowed: link pairs not checked (default: allowed_self_pairs); mounted: links not
+        checked against the obstacle named 'floor' (default: mounted_links)."""
+        if not (math.isfinite(padding) and padding > 0):
+            raise InvalidValue(f"collision padding must be a finite number > 0 m, got {padding}")
+        self.geometry = geometry
+        self.model = geometry.model
+        self.padding = padding
+        self.allowed = allowed if allowed is not None else allowed_self_pairs(geometry, padding)
+        floor = [o for o in obstacles if o.name == "floor"]
+        if mounted is None:
+            mounted = mounted_links(geometry, floor[0], world_T_base, padding) if floor else set()
+        self.mounted = mounted
+        geom = geometry.geometry.copy()
+        geom.removeAllCollisionPairs()
+        root_T_world = self.model.root_T_base * world_T_base.inverse()
+        first_obstacle = geom.ngeoms
+        for obstacle in obstacles:
+            obj = pin.GeometryObject(
+                obstacle.name, 0, 0, root_T_world * obstacle.pose, obstacle.shape
+            )
+            geom.addGeometryObject(obj)
+        shapes = geometry.shapes
+        self._names: list[tuple[str, str]] = []
+        for i, j in _all_pairs(first_obstacle) if self_collision else ():
+            a, b = shapes[i], shapes[j]
+            if a.joint == b.joint or (a.joint == 0 and b.joint == 0):
+                continue
+            if frozenset((a.link, b.link)) in self.allowed:
+                continue
+            self._add(geom, i, j, a.link, b.link)
+        for i in geometry.moving:
+            for k, obstacle in enumerate(obstacles):
+                if obstacle.name == "floor" and shapes[i].link in self.mounted:
+                    continue
+                self._add(geom, i, first_obstacle + k, shapes[i].link, obstacle.name)
+        self._geom = geom
+        self._data = geom.createData()
+        self._data.setSecurityMargins(geom, np.full((geom.ngeoms, geom.ngeoms), padding))
+        self._pin_data = self.model.pin_model.createData()
+
+    def _add(self, geom: pin.GeometryModel, i: int, j: int, a: str, b: str) -> None:
+        geom.addCollisionPair(pin.CollisionPair(i, j))
+        self._names.append((a, b))
+
+    def checked_pairs(self) -> list[tuple[str, str]]:
+        """The (link, link or obstacle) pairs checked, by name."""
+        return list(self._names)
+
+    def hull_contacts(self, q: ArrayLike) -> list[Contact]:
+        """Every pair whose hulls (the fast first stage) are closer than the padding at q."""
+        pin.computeCollisions(
+            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
+        )
+        return [
+            Contact(*self._names[k])
+            for k, result in enumerate(self._data.collisionResults)
+            if result.isCollision()
+        ]
+
+    @property
+    def pairs(self) -> int:
+        """Shape pairs checked per configuration."""
+        return len(self._names)
+
+    def contact(self, q: ArrayLike) -> Contact | None:
+        """The first pair closer than the padding at q, or None when q is free."""
+        if not pin.computeCollisions(
+            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), True
+        ):
+            return None
+        pin.computeCollisions(
+            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
+        )
+        for k, result in enumerate(self._data.collisionResults):
+            if result.isCollision() and self._confirmed(k):
+                return Contact(*self._names[k])
+        return None
+
+    def _confirmed(self, k: int) -> bool:
+        """Whether pair k, in contact as hulls, is in contact as exact meshes too."""
+        pair = self._geom.collisionPairs[k]
+        first, second = pair.first, pair.second
+        meshes = self.geometry.meshes
+        if first not in meshes and second not in meshes:
+            return True
+        objects = self._geom.geometryObjects
+        shape_a = meshes.get(first, objects[first].geometry)
+        shape_b = meshes.get(second, objects[second].geometry)
+        request = coal.CollisionRequest()
+        request.security_margin = self.padding
+        result = coal.CollisionResult()
+        placement_a, placement_b = self._data.oMg[first], self._data.oMg[second]
+        return bool(
+            coal.collide(
+                shape_a,
+                coal.Transform3s(placement_a.rotation, placement_a.translation),
+                shape_b,
+                coal.Transform3s(placement_b.rotation, placement_b.translation),
+                request,
+                result,
+            )
+        )
+
+    def contacts(self, q: ArrayLike) -> list[Contact]:
+        """Every pair closer than the padding at q (hull contacts confirmed on the meshes)."""
+        pin.computeCollisions(
+            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
+        )
+        return [
+            Contact(*self._names[k])
+            for k, result in enumerate(self._data.collisionResults)
+            if result.isCollision() and self._confirmed(k)
+        ]
+
+    def _steps(self, dq: FloatArray) -> int:
+        return math.ceil(self.geometry.max_displacement(dq) / self.spacing())
+
+    def densified(self, path: ArrayLike) -> FloatArray:
+        """The path with waypoints added so that no robot point moves more than spacing()
+        between two of them (what path_collision checks)."""
+        q = np.asarray(path, dtype=float)
+        out = [q[0]]
+        for k in range(1, len(q)):
+            steps = max(1, self._steps(q[k] - q[k - 1]))
+            out += [q[k - 1] + (q[k] - q[k - 1]) * s / steps for s in range(1, steps + 1)]
+        return np.array(out)
+
+    def spacing(self) -> float:
+        """The largest displacement of any robot point between two checked configurations:
+        half the padding (two links of the robot may both move toward each other)."""
+        return self.padding / 2
+
+    def path_collision(self, path: ArrayLike) -> PathCollision | None:
+        """The first colliding configuration along a joint path (straight joint steps between
+        its waypoints), checked densely enough that nothing between the checks is missed."""
+        q = np.asarray(path, dtype=float)
+        if q.ndim != 2 or q.shape[1] != self.model.dof:
+            raise InvalidValue(f"a joint path is N x {self.model.dof} values, got {q.shape}")
+        last = max(len(q) - 1, 1)
+        for k in range(len(q)):
+            steps = 0 if k == 0 else self._steps(q[k] - q[k - 1])
+            for s in range(1, steps + 1) if steps else (1,):
+                within = s / steps if steps else 1.0
+                sample = q[k] if k == 0 else q[k - 1] + (q[k] - q[k - 1]) * within
+                hit = self.contact(sample)
+                if hit is not None:
+                    fraction = (k - 1 + within) / last if k else 0.0
+                    return PathCollision(hit, fraction, np.array(sample), k, within)
+        return None
+
+
+__all__ = [
+    "ACM_SAMPLES",
+    "DEFAULT_PADDING",
+    "CollisionChecker",
+    "Contact",
+    "Obstacle",
+    "PathCollision",
+    "allowed_self_pairs",
+    "cached_mounted_links",
+    "cached_self_pairs",
+    "mounted_links",
+]

@@ -1,0 +1,153 @@
+"""A robot's collision geometry: the URDF's <collision> shapes on Pinocchio's GeometryModel.
+
+Meshes of moving links are checked as their convex hulls first: a hull contains its mesh,
+GJK on hulls is fast, and pybullet collides meshes of moving bodies as hulls too. A hull
+contact is then confirmed on the exact meshes (a hull over-approximates a bent link, such as
+a forearm with its elbow housing, by centimetres). The shapes of links the chain does not
+move (the base, a locked torso or second arm) are fixed and keep their exact meshes: a
+concave torso's hull would swallow the space in front of it that the arm works in.
+"""
+
+from __future__ import annotations
+
+import re
+import weakref
+import xml.etree.ElementTree as ET
+from typing import NamedTuple
+
+import coal
+import numpy as np
+import pinocchio as pin
+from robobasis.core.kinematics.errors import ModelError
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.model import RobotModel
+
+
+class Shape(NamedTuple):
+    """One collision shape of the robot."""
+
+    name: str
+    """Pinocchio's geometry name (LINK_k)."""
+    link: str
+    """The URDF link it belongs to."""
+    joint: int
+    """The model joint that moves it (0: fixed)."""
+
+
+class RobotGeometry:
+    """The collision shapes of one robot model, and how far each joint can move them."""
+
+    def __init__(self, model: RobotModel) -> None:
+        self.model = model
+        try:
+            geometry = pin.buildGeomFromUrdfString(
+                model.pin_model, model.urdf_xml, pin.GeometryType.COLLISION
+            )
+        except (RuntimeError, ValueError) as exc:
+            raise ModelError(f"{model.name}: cannot load the collision geometry: {exc}") from exc
+        self.meshes: dict[int, coal.CollisionGeometry] = {}
+        """The exact mesh of each shape checked as its hull, by shape index: a hull contact is
+        confirmed on the meshes before it counts."""
+        for k, obj in enumerate(geometry.geometryObjects):
+            if isinstance(obj.geometry, coal.BVHModelBase) and obj.parentJoint != 0:
+                self.meshes[k] = obj.geometry
+                obj.geometry.buildConvexHull(True, "Qt")
+                obj.geometry = obj.geometry.convex
+        self.geometry: pin.GeometryModel = geometry
+        frames = model.pin_model.frames
+        self.shapes = [
+            Shape(obj.name, str(frames[obj.parentFrame].name), int(obj.parentJoint))
+            for obj in geometry.geometryObjects
+        ]
+        shaped = {s.link for s in self.shapes}
+        self.missing = [link for link in _visible_moving_links(model) if link not in shaped]
+        """Links a joint moves that have a visual but no collision shape (reported by
+        `robobasis robots` and the contract, never treated as free space)."""
+        self.adjacent = _adjacent_links(model.urdf_xml)
+        """Pairs of links joined by one URDF joint."""
+        self.reach = self._joint_reach()
+        """Per joint: an upper bound of the distance from its axis to any point it moves (m)."""
+
+    @property
+    def moving(self) -> list[int]:
+        """Indices of the shapes a joint moves."""
+        return [k for k, s in enumerate(self.shapes) if s.joint != 0]
+
+    def _joint_reach(self) -> FloatArray:
+        """r_j such that a joint step dq moves no point of the robot farther than
+        sum_j |dq_j| r_j (every joint is revolute or prismatic; a prismatic one counts 1)."""
+        m = self.model.pin_model
+        dof = self.model.dof
+        extent = np.zeros(m.njoints)  # farthest point of any shape a joint carries directly
+        tool = m.frames[m.getFrameId(self.model.tool_frame)]  # the tool point moves too
+        extent[tool.parentJoint] = float(np.linalg.norm(tool.placement.translation))
+        for obj in self.geometry.geometryObjects:
+            if obj.parentJoint == 0:
+                continue
+            radius = _bounding_radius(obj.geometry, obj.placement)
+            extent[obj.parentJoint] = max(extent[obj.parentJoint], radius)
+        reach = np.zeros(dof)
+        for j in range(1, m.njoints):
+            # any point carried by joint k >= j lies within |chain j..k| + extent[k] of joint j
+            best = 0.0
+            for k in range(j, m.njoints):
+                if j not in m.supports[k]:
+                    continue
+                chain = sum(
+                    np.linalg.norm(m.jointPlacements[i].translation) for i in m.supports[k] if i > j
+                )
+                best = max(best, chain + extent[k])
+            prismatic = re.fullmatch(
+                r"JointModel(P[XYZ]|PrismaticUnaligned)", m.joints[j].shortname()
+            )
+            reach[m.joints[j].idx_q] = 1.0 if prismatic else best
+        return reach
+
+    def max_displacement(self, dq: FloatArray) -> float:
+        """Upper bound of how far any point of the robot moves along a straight joint step."""
+        return float(np.abs(dq) @ self.reach)
+
+
+_CACHE: weakref.WeakKeyDictionary[RobotModel, RobotGeometry] = weakref.WeakKeyDictionary()
+
+
+def geometry_of(model: RobotModel) -> RobotGeometry:
+    """The model's collision geometry, built once per model (adapters build one model each)."""
+    if model not in _CACHE:
+        _CACHE[model] = RobotGeometry(model)
+    return _CACHE[model]
+
+
+def _bounding_radius(shape: coal.CollisionGeometry, placement: pin.SE3) -> float:
+    """Distance from the joint's origin to the farthest point of the shape (an upper bound)."""
+    if isinstance(shape, coal.ConvexBase):
+        points = np.array([placement.act(np.asarray(p)) for p in shape.points()])
+        return float(np.max(np.linalg.norm(points, axis=1)))
+    shape.computeLocalAABB()
+    centre = placement.act(np.asarray(shape.aabb_center))
+    return float(np.linalg.norm(centre) + shape.aabb_radius)
+
+
+def _visible_moving_links(model: RobotModel) -> list[str]:
+    """Links a joint moves that the URDF draws (a link with only a frame has no volume)."""
+    m = model.pin_model
+    drawn = {
+        str(link.get("name"))
+        for link in ET.fromstring(model.urdf_xml).iter("link")
+        if link.find("visual") is not None
+    }
+    return [
+        str(f.name)
+        for f in m.frames
+        if f.type == pin.FrameType.BODY and f.parentJoint != 0 and str(f.name) in drawn
+    ]
+
+
+def _adjacent_links(urdf_xml: str) -> set[frozenset[str]]:
+    root = ET.fromstring(urdf_xml)
+    pairs = set()
+    for joint in root.iter("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if parent is not None and child is not None:
+            pairs.add(frozenset((str(parent.get("link")), str(child.get("link")))))
+    return pairs

@@ -1,0 +1,199 @@
+"""Collision checking: the issue's three tries refused, planning around a cube, verdicts
+against pybullet's own query, and no collision missed between the checked samples."""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any
+
+import numpy as np
+import pybullet as p
+import pytest
+from robobasis.behaviors.reach import Reach
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.planning.collision import CollisionChecker, Obstacle
+from robobasis.core.planning.obstacles import object_shape
+from robobasis.schemas.pose import Pose
+from robobasis.schemas.world import World, WorldObject
+
+DOWN = [1.0, 0.0, 0.0, 0.0]
+PYBULLET_MARGIN = 0.001
+"""Bullet's collision margin on a convex hull: its closest-point distances come out this much
+shorter per hull than the hulls' true distance."""
+
+
+def _cube_world(centre: tuple[float, float, float], side: float = 0.05) -> World:
+    return World(objects={"cube": WorldObject(pose=Pose(position=centre), size=(side,) * 3)})
+
+
+def test_a_reach_into_a_known_cube_is_refused(connected: Any) -> None:
+    """The tool inside a 5 cm cube: refused with reason collision naming the cube; nothing
+    moves."""
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    world = _cube_world((0.36, 0.05, 0.025))
+    out = Reach().run(robot, world, {"target_position": [0.36, 0.05, 0.025], "orientation": DOWN})
+    assert (out.status, out.reason) == ("refused", "collision")
+    assert "/ cube" in out.message and "target configuration itself collides" in out.message
+    assert np.array_equal(robot.state().joints, before)
+
+
+def test_a_reach_below_the_floor_is_refused(connected: Any) -> None:
+    """20 cm below the floor the UR5 stands on: refused by the default floor; nothing moves."""
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    out = Reach().run(robot, None, {"target_position": [0.36, 0.05, -0.2]})
+    assert (out.status, out.reason) == ("refused", "collision")
+    assert "/ floor" in out.message
+    assert np.array_equal(robot.state().joints, before)
+
+
+def test_a_path_through_a_cube_is_refused_or_planned_around(connected: Any) -> None:
+    """A straight line through a cube: refused (naming the pair and where on the path), and
+    with avoid: plan the target beside the cube is reached on a path that is free at 100x the
+    checker's density."""
+    robot = connected("ur5")
+    world = _cube_world((0.36, 0.05, 0.12), side=0.06)
+    start = {"target_position": [0.36, -0.08, 0.12], "orientation": DOWN, "path": "joint"}
+    assert Reach().run(robot, world, start).status == "succeeded"
+    target = {"target_position": [0.36, 0.18, 0.12], "orientation": DOWN}
+    refused = Reach().run(robot, world, target)
+    assert (refused.status, refused.reason) == ("refused", "collision")
+    assert "/ cube at" in refused.message and "% of the path (t = " in refused.message
+    planned = Reach().run(robot, world, {**target, "avoid": "plan", "record_trajectory": True})
+    assert planned.status == "succeeded", planned.message
+    assert planned.trajectory is not None
+    oracle = CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        [Obstacle("cube", object_shape(world.objects["cube"]), _se3(world, "cube"))],
+        padding=1e-6,
+        allowed=robot.collision_checker(world).allowed,
+    )
+    for q in _dense(np.array(planned.trajectory.positions), oracle, 100):
+        assert oracle.contact(q) is None
+
+
+def _se3(world: World, name: str) -> Any:
+    from robobasis.core.kinematics.frames import se3_from_pose
+
+    return se3_from_pose(world.objects[name].pose)
+
+
+def _dense(path: np.ndarray, checker: CollisionChecker, factor: int) -> list[np.ndarray]:
+    """The path at `factor` times the density the checker (at the default padding) uses."""
+    out = []
+    spacing = 0.005 / 2 / factor
+    for a, b in itertools.pairwise(path):
+        n = max(1, int(np.ceil(checker.geometry.max_displacement(b - a) / spacing)))
+        out += [a + (b - a) * s / n for s in range(n)]
+    return [*out, path[-1]]
+
+
+def test_a_thin_keep_out_box_is_never_crossed(tmp_path: Any) -> None:
+    """A 1 mm keep-out plate across straight paths is found on every try (the samples were
+    4-5 mm apart before: 7 of 9 crossed it)."""
+    config = tmp_path / "plugins.toml"
+    config.write_text(
+        '[robots.ur5]\nadapter = "ur5"\nbase_pose = { position = [0.8, 0.0, 0.0], '
+        "quaternion_xyzw = [0.0, 0.0, 1.0, 0.0] }\n"
+        'keep_out = [{ name = "plate", min = [0.3495, -0.2, 0.0], max = [0.3505, 0.2, 0.5] }]\n'
+    )
+    robot = RobotRegistry.load(config).robot("ur5")
+    refused = 0
+    for k in range(9):
+        robot.executor.disconnect()
+        robot.connect()
+        y = -0.08 + 0.02 * k
+        Reach().run(robot, None, {"target_position": [0.30, y, 0.2], "orientation": DOWN})
+        out = Reach().run(robot, None, {"target_position": [0.40, y, 0.2], "orientation": DOWN})
+        refused += out.status == "refused" and "keep-out box 'plate'" in out.message
+    assert refused == 9
+
+
+@pytest.fixture(scope="module")
+def ur5_in_pybullet(registry: RobotRegistry) -> Any:
+    robot = registry.robot("ur5")
+    world = PybulletWorld(robot.model, robot.world_T_base)
+    yield robot, world
+    world.close()
+
+
+def test_self_collision_verdicts_agree_with_pybullet(ur5_in_pybullet: Any) -> None:
+    """On 200 random UR5 configurations, each checked link pair is within the padding by our
+    hull check exactly when pybullet's closest-point query says so (pybullet collides meshes
+    as convex hulls, as our first stage does, and reports distances 1 mm short per hull: its
+    collision margin, measured here as exactly 2.0 mm on mesh pairs), up to 0.1 mm at the
+    boundary (1 mm with a box: Bullet rounds its corners). The one kind of disagreement
+    allowed: pybullet takes the fixed base as a hull
+    too, where we keep the exact mesh, so it may find base_link closer than we do, never
+    farther."""
+    robot, world = ur5_in_pybullet
+    checker = robot.collision_checker()
+    index = {
+        p.getJointInfo(world.body, i, physicsClientId=world.client)[12].decode(): i
+        for i in range(p.getNumJoints(world.body, physicsClientId=world.client))
+    }
+    pairs = [(a, b) for a, b in checker.checked_pairs() if a in index and b in index]
+    meshes = {robot.collision_geometry.shapes[k].link for k in robot.collision_geometry.meshes}
+    assert len(pairs) >= 10
+    rng = np.random.default_rng(3)
+    agreed = checked = base_hull = 0
+    for _ in range(200):
+        q = robot.model.random_configuration(rng)
+        world.set_joints(q)
+        ours = {frozenset(c) for c in checker.hull_contacts(q)}
+        for a, b in pairs:
+            points = p.getClosestPoints(
+                world.body, world.body, 0.02, index[a], index[b], physicsClientId=world.client
+            )
+            distance = min((pt[8] for pt in points), default=np.inf) + PYBULLET_MARGIN * sum(
+                link in meshes for link in (a, b)
+            )
+            theirs, mine = distance < checker.padding, frozenset((a, b)) in ours
+            checked += 1
+            if theirs == mine:
+                agreed += 1
+            elif "base_link" in (a, b) and theirs and not mine:
+                base_hull += 1
+            else:  # Bullet rounds a box's corners by its margin: 1 mm slack with a primitive
+                slack = 1e-4 if {a, b} <= meshes else 1e-3
+                assert abs(distance - checker.padding) < slack, (a, b, distance, mine)
+    assert checked >= 2000 and (agreed + base_hull) / checked > 0.99
+
+
+def test_no_collision_is_missed_between_the_checked_samples(registry: RobotRegistry) -> None:
+    """Short random joint paths past thin obstacles put right at the tool's path (a 1 mm
+    plate, a 4 mm sphere): every path the checker passes is free when checked again at 100x
+    its density with no padding at all."""
+    import coal
+    import pinocchio as pin
+
+    robot = registry.robot("ur5")
+    geometry = robot.collision_geometry
+    allowed = robot.collision_checker().allowed
+    rng = np.random.default_rng(11)
+    passed = refused = 0
+    for k in range(150):
+        a = robot.home + rng.normal(scale=0.3, size=robot.dof)
+        b = a + rng.normal(scale=0.03, size=robot.dof)
+        middle = robot.fk_world((a + b) / 2).translation + rng.normal(scale=0.01, size=3)
+        shape = coal.Box(0.2, 0.2, 0.001) if k % 2 else coal.Sphere(0.002)
+        tilt = pin.exp3(rng.normal(size=3))
+        obstacle = Obstacle("thin", shape, pin.SE3(tilt, middle))
+        checker = CollisionChecker(
+            geometry, robot.world_T_base, [obstacle], allowed=allowed, mounted=set()
+        )
+        if checker.contact(a) is not None or checker.contact(b) is not None:
+            continue
+        if checker.path_collision(np.array([a, b])) is not None:
+            refused += 1
+            continue
+        passed += 1
+        oracle = CollisionChecker(
+            geometry, robot.world_T_base, [obstacle], padding=1e-9, allowed=allowed, mounted=set()
+        )
+        for q in _dense(np.array([a, b]), checker, 100):
+            assert oracle.contact(q) is None, k
+    assert passed >= 5 and refused >= 5, (passed, refused)
