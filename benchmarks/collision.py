@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core._pybullet import p
+from robobasis.core._pybullet import p, silenced
 from robobasis.core.execution.pybullet_world import PybulletWorld, pose_to_pybullet
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
@@ -72,7 +72,8 @@ def _pybullet_query_us(robot: Robot, world: World, other: Robot, qs: list[Any]) 
         position, orientation = pose_to_pybullet(
             other.world_T_base * other.model.root_T_base.inverse()
         )
-        p.loadURDF(urdf, position, orientation, useFixedBase=True, physicsClientId=c)
+        with silenced():
+            p.loadURDF(urdf, position, orientation, useFixedBase=True, physicsClientId=c)
         started = time.perf_counter()
         for q in qs:
             sim.set_joints(q)
@@ -94,9 +95,9 @@ def _check_times(robot: Robot, other: Robot, rng: np.random.Generator) -> dict[s
         checker.contact(q)
         times.append(time.perf_counter() - t0)
     free = sum(checker.contact(q) is None for q in qs)
-    path = np.linspace(robot.home, robot.home + 0.3, 1000)
+    path = _free_path(robot, checker, rng)
     t0 = time.perf_counter()
-    checker.path_collision(path)
+    collides = checker.path_collision(path) is not None
     path_ms = (time.perf_counter() - t0) * 1e3
     return {
         "pairs": checker.pairs,
@@ -106,13 +107,44 @@ def _check_times(robot: Robot, other: Robot, rng: np.random.Generator) -> dict[s
         "check_p95_us": float(np.percentile(times, 95) * 1e6),
         "pybullet_query_us": _pybullet_query_us(robot, world, other, qs),
         "path_1000_waypoints_ms": path_ms,
+        "path_collides": collides,
+        "path_span_rad": float(np.abs(path[-1] - path[0]).max()),
         "path_samples": len(checker.densified(path)),
     }
 
 
+ENDPOINTS = {
+    "ur5": (np.array([0.45, -0.15, 0.15]), np.array([0.45, 0.15, 0.15])),
+    "baxter": (np.array([0.65, -0.55, 0.05]), np.array([0.65, -0.25, 0.05])),
+}
+"""Start and goal tool positions of the planning scenes (base frame, tool down)."""
+
+
+def _free_ik(robot: Robot, checker: CollisionChecker, position: Any, seed: Any) -> Any:
+    """A collision-free IK solution of the tool-down pose (from seed, else random seeds)."""
+    rng = np.random.default_rng(1)
+    for start in [seed, *(robot.model.random_configuration(rng) for _ in range(30))]:
+        result = robot.ik.solve_pose(pin.SE3(DOWN.rotation, position), start, posture=start)
+        if result.success and checker.contact(result.joints) is None:
+            return result.joints
+    return None
+
+
+def _free_path(robot: Robot, checker: CollisionChecker, rng: np.random.Generator) -> Any:
+    """A 1000-waypoint straight joint path from home that the checker passes whole (so the
+    time is that of checking all of it), as long as one is found."""
+    for span in (0.6, 0.4, 0.3, 0.2, 0.1):
+        for _ in range(20):
+            end = robot.home + rng.uniform(-span, span, size=robot.dof)
+            path = np.linspace(robot.home, end, 1000)
+            if checker.path_collision(path) is None:
+                return path
+    return np.linspace(robot.home, robot.home + 0.05, 1000)
+
+
 def _scenes(robot: Robot) -> dict[str, tuple[World, Any, Any]]:
     """Start and goal tool positions (base frame, tool down) with an obstacle between."""
-    a, b = np.array([0.45, -0.15, 0.15]), np.array([0.45, 0.15, 0.15])
+    a, b = ENDPOINTS[robot.name]
     mid = (a + b) / 2
     box = {"box": WorldObject(pose=Pose(position=tuple(mid)), size=(0.08, 0.08, 0.3))}
     wall = {
@@ -142,22 +174,21 @@ def _planning(robot: Robot, tries: int = 5) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for name, (world, a, b) in _scenes(robot).items():
         checker = robot.collision_checker(world)
-        qa = robot.ik.solve_pose(pin.SE3(DOWN.rotation, a), robot.home, posture=robot.home)
-        qb = robot.ik.solve_pose(pin.SE3(DOWN.rotation, b), qa.joints, posture=qa.joints)
-        if not (qa.success and qb.success):
-            out[name] = {"error": "start or goal unreachable"}
+        qa = _free_ik(robot, checker, a, robot.home)
+        qb = None if qa is None else _free_ik(robot, checker, b, qa)
+        if qa is None or qb is None:
+            out[name] = {"error": "no collision-free start or goal"}
             continue
         times, lengths, solved = [], [], 0
         for _ in range(tries):
             t0 = time.perf_counter()
-            path = plan_joint_path(checker, qa.joints, qb.joints)
+            path = plan_joint_path(checker, qa, qb)
             times.append(time.perf_counter() - t0)
             if path is not None:
                 solved += 1
                 lengths.append(float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
         out[name] = {
-            "direct_path_collides": checker.path_collision(np.array([qa.joints, qb.joints]))
-            is not None,
+            "direct_path_collides": checker.path_collision(np.array([qa, qb])) is not None,
             "success_rate": solved / tries,
             "median_ms": float(np.median(times) * 1e3),
             "p95_ms": float(np.percentile(times, 95) * 1e3),

@@ -1,16 +1,21 @@
 """pybullet, imported once with its C-level "pybullet build time" banner kept off the
 terminal (it would land in the middle of robobasis's own output, or in a script's stderr).
 
-Import it as `from robobasis.core._pybullet import p`.
+Import it as `from robobasis.core._pybullet import p`; wrap loads in `silenced()`.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+from collections.abc import Iterator
 
 
-def _import_quietly() -> object:
+@contextlib.contextmanager
+def silenced() -> Iterator[None]:
+    """Bullet's C-level prints (its build banner, b3Warning lines while it loads a URDF) go
+    to /dev/null instead of robobasis's output, for the duration."""
     sys.stderr.flush()
     sys.stdout.flush()
     saved = [os.dup(1), os.dup(2)]
@@ -18,9 +23,7 @@ def _import_quietly() -> object:
     try:
         os.dup2(devnull, 1)
         os.dup2(devnull, 2)
-        import pybullet
-
-        return pybullet
+        yield
     finally:
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
@@ -28,7 +31,7 @@ def _import_quietly() -> object:
             os.close(fd)
 
 
-_import_quietly()
-import pybullet as p  # noqa: E402 (already imported above, quietly)
+with silenced():
+    import pybullet as p
 
-__all__ = ["p"]
+__all__ = ["p", "silenced"]

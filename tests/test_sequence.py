@@ -178,11 +178,12 @@ def test_unknown_robot_skill_and_world_object(tmp_path: Path, registry: RobotReg
 def test_unreachable_literal_target_is_caught_before_motion(
     tmp_path: Path, registry: RobotRegistry
 ) -> None:
-    """A literal target beyond the chosen robot's reach is an error for that robot only."""
+    """A literal target beyond the chosen robot's reach is an error for that robot only (not
+    right beside the UR5's base, where every solution folds its wrist into its shoulder)."""
     text = """
         steps:
           - behavior: reach
-            input: {target_position: [0.75, 0.0, 0.15]}
+            input: {target_position: [0.7, 0.25, 0.15]}
     """
     errors = _errors(tmp_path, registry, text, robot="hp3jc")
     assert len(errors) == 1 and "is out of hp3jc's reach within its joint limits" in errors[0]

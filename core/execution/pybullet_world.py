@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core._pybullet import p
+from robobasis.core._pybullet import p, silenced
 from robobasis.core.execution.errors import ExecutorError
 from robobasis.core.kinematics.frames import (
     FloatArray,
@@ -59,14 +59,15 @@ class PybulletWorld:
             self.world_T_base * self.model.root_T_base.inverse()
         )
         try:
-            self.body = p.loadURDF(
-                str(urdf),
-                position,
-                orientation,
-                useFixedBase=True,
-                flags=p.URDF_USE_INERTIA_FROM_FILE,
-                physicsClientId=c,
-            )
+            with silenced():  # Bullet prints a b3Warning for each link without inertia
+                self.body = p.loadURDF(
+                    str(urdf),
+                    position,
+                    orientation,
+                    useFixedBase=True,
+                    flags=p.URDF_USE_INERTIA_FROM_FILE,
+                    physicsClientId=c,
+                )
         except p.error as exc:
             raise ExecutorError(
                 f"pybullet cannot load the URDF of {self.model.name}: {exc}"

@@ -22,11 +22,12 @@ _SEEDED = False
 
 
 def _quiet_ompl() -> None:
-    """OMPL's log off the terminal; its random seed fixed once (it can be set only once)."""
+    """OMPL's warnings off the terminal (robobasis says why a plan fails); its random seed
+    fixed once (it can be set only once)."""
     global _SEEDED
     from ompl import util
 
-    util.setLogLevel(util.LogLevel.LOG_WARN)
+    util.setLogLevel(util.LogLevel.LOG_ERROR)
     if not _SEEDED:
         util.RNG.setSeed(1)
         _SEEDED = True
@@ -45,6 +46,8 @@ def plan_joint_path(
     from ompl import base as ob
     from ompl import geometric as og
 
+    if checker.contact(start) is not None or checker.contact(goal) is not None:
+        return None  # no path leaves or reaches a configuration in collision
     _quiet_ompl()
     model = checker.model
     lower, upper = model.limits.lower, model.limits.upper
@@ -55,6 +58,12 @@ def plan_joint_path(
         bounds.setHigh(j, float(upper[j]))
     space.setBounds(bounds)
     q = np.zeros(model.dof)
+    # OMPL checks an edge every `resolution` x the space's extent: make that about four
+    # times the guaranteed spacing of robot motion, so that the final check rarely rejects
+    resolution = min(
+        0.01,
+        4 * checker.spacing() / (float(np.max(checker.geometry.reach)) * space.getMaximumExtent()),
+    )
 
     def free(state: object) -> bool:
         for j in range(model.dof):
@@ -65,7 +74,7 @@ def plan_joint_path(
         setup = og.SimpleSetup(space)
         setup.setStateValidityChecker(free)
         info = setup.getSpaceInformation()
-        info.setStateValidityCheckingResolution(0.005)
+        info.setStateValidityCheckingResolution(resolution)
         start_state, goal_state = space.allocState(), space.allocState()
         for j in range(model.dof):
             start_state[j] = float(np.asarray(start)[j])
