@@ -241,16 +241,16 @@ class CollisionChecker:
         """The (link, link or obstacle) pairs checked, by name."""
         return list(self._names)
 
-    def hull_contacts(self, q: ArrayLike) -> list[Contact]:
-        """Every pair whose hulls (the fast first stage) are closer than the padding at q."""
+    def _hull_hits(self, q: ArrayLike) -> list[int]:
+        """Indices of the pairs whose hulls are closer than the padding at q (every pair)."""
         pin.computeCollisions(
             self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
         )
-        return [
-            Contact(*self._names[k])
-            for k, result in enumerate(self._data.collisionResults)
-            if result.isCollision()
-        ]
+        return [k for k, r in enumerate(self._data.collisionResults) if r.isCollision()]
+
+    def hull_contacts(self, q: ArrayLike) -> list[Contact]:
+        """Every pair whose hulls (the fast first stage) are closer than the padding at q."""
+        return [Contact(*self._names[k]) for k in self._hull_hits(q)]
 
     @property
     def pairs(self) -> int:
@@ -263,11 +263,8 @@ class CollisionChecker:
             self.model.pin_model, self._pin_data, self._broadphase, q, True
         ):
             return None
-        pin.computeCollisions(
-            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
-        )
-        for k, result in enumerate(self._data.collisionResults):
-            if result.isCollision() and self._confirmed(k):
+        for k in self._hull_hits(q):
+            if self._confirmed(k):
                 return Contact(*self._names[k])
         return None
 
@@ -298,14 +295,7 @@ class CollisionChecker:
 
     def contacts(self, q: ArrayLike) -> list[Contact]:
         """Every pair closer than the padding at q (hull contacts confirmed on the meshes)."""
-        pin.computeCollisions(
-            self.model.pin_model, self._pin_data, self._geom, self._data, np.asarray(q), False
-        )
-        return [
-            Contact(*self._names[k])
-            for k, result in enumerate(self._data.collisionResults)
-            if result.isCollision() and self._confirmed(k)
-        ]
+        return [Contact(*self._names[k]) for k in self._hull_hits(q) if self._confirmed(k)]
 
     def _steps(self, dq: FloatArray) -> int:
         return math.ceil(self.geometry.max_displacement(dq) / self.spacing())
