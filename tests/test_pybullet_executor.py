@@ -107,3 +107,33 @@ def test_executor_is_selectable_by_name(registry: RobotRegistry) -> None:
     executor = PybulletExecutor(registry.robot("ur5").model)
     with pytest.raises(ExecutorError, match="not connected"):
         executor.state()
+
+
+def test_an_unexpected_contact_stops_the_motion_and_names_the_pair(
+    registry: RobotRegistry,
+) -> None:
+    """A box in the simulation that the behavior's world does not know (so the collision
+    check before motion cannot see it) stops the motion at the first contact with an
+    ExecutorFault naming the link; the robot stays short of the target."""
+    from robobasis.core.perception.scene import add_object
+    from robobasis.schemas.pose import Pose
+    from robobasis.schemas.world import WorldObject
+
+    robot = registry.robot("ur5").reconfigured(executor="pybullet")
+    robot.connect()
+    try:
+        down = [1.0, 0.0, 0.0, 0.0]
+        start = {"target_position": [0.36, -0.10, 0.15], "orientation": down, "path": "joint"}
+        assert Reach().run(robot, None, start).status == "succeeded"
+        executor = robot.executor
+        assert isinstance(executor, PybulletExecutor) and executor.world is not None
+        box = WorldObject(pose=Pose(position=(0.36, 0.0, 0.13)), size=(0.04, 0.04, 0.04))
+        add_object(executor.world.client, box)
+        out = Reach().run(robot, None, {"target_position": [0.36, 0.10, 0.15], "orientation": down})
+        assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
+        assert "unexpected contact:" in out.message and "motion stopped" in out.message
+        assert out.final_joints is not None
+        y = robot.fk_world(out.final_joints).translation[1]
+        assert y < 0.0  # stopped at the box, short of its far side
+    finally:
+        robot.executor.disconnect()

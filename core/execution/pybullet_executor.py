@@ -13,6 +13,7 @@ from typing import ClassVar
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core._pybullet import p
 from robobasis.core.execution.errors import ExecutorFault
 from robobasis.core.execution.executor import ExecutionReport, Executor, JointState
 from robobasis.core.execution.pybullet_world import PybulletWorld
@@ -40,6 +41,7 @@ class PybulletExecutor(Executor):
         settle_tolerance: float = 1e-5,
         tool_sample_every: int = 10,
         step_deadline: float = 0.5,
+        contact_check_every: int = 10,
     ) -> None:
         super().__init__(model)
         self.time_step = time_step
@@ -48,6 +50,8 @@ class PybulletExecutor(Executor):
         self.settle_tolerance = settle_tolerance
         """Joint error (rad) and speed (rad/s) below which the robot has settled."""
         self.tool_sample_every = tool_sample_every
+        self.contact_check_every = contact_check_every
+        """Steps between checks for an unexpected contact (10: every 10 ms at 1 kHz)."""
         self.step_deadline = step_deadline
         """Watchdog: wall-clock seconds one simulation step may take before the motion stops."""
         self.world_T_base = pin.SE3.Identity() if world_T_base is None else world_T_base
@@ -86,6 +90,10 @@ class PybulletExecutor(Executor):
         goal_tool = self.world_T_base * self.model.fk(goal)
         errors: list[float] = []
         tool_errors: list[float] = []
+        # what touches at the start (a first link turning on the table it stands on) is the
+        # robot's resting contact; any other contact of a moving link stops the motion
+        p.performCollisionDetection(physicsClientId=world.client)
+        resting = set(world.unexpected_contacts())
         lim = self.model.limits
         for k in range(n_motion):
             t = (k + 1) * dt
@@ -117,6 +125,14 @@ class PybulletExecutor(Executor):
                     f"{lim.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped",
                     q,
                 )
+            if k % self.contact_check_every == 0:
+                touching = [c for c in world.unexpected_contacts() if c not in resting]
+                if touching:
+                    link, other = touching[0]
+                    raise ExecutorFault(
+                        f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped",
+                        q,
+                    )
             errors.append(float(np.max(np.abs(q - desired))))
             if k % self.tool_sample_every == 0:
                 commanded = self.world_T_base * self.model.fk(desired)

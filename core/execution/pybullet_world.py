@@ -88,6 +88,10 @@ class PybulletWorld:
                 "(tool frames must be links for the simulator)"
             )
         self.tool_link = links[self.model.tool_frame]
+        self.link_names = {i: name for name, i in links.items()}
+        self.moving_links = self._moving_links()
+        """Links the model's joints move: a contact of one of them with another body is
+        never expected."""
         every = list(range(p.getNumJoints(self.body, physicsClientId=c)))
         # pybullet starts every joint with a velocity motor; switch them off
         p.setJointMotorControlArray(
@@ -98,6 +102,35 @@ class PybulletWorld:
         self._weights = [m * GRAVITY for i, m in masses if m > 0]
         for index, value in zip(self.locked_indices, self.locked_values, strict=True):
             p.resetJointState(self.body, index, value, physicsClientId=c)
+
+    def _moving_links(self) -> set[int]:
+        c = self.client
+        driven = set(self.joint_indices)
+        parent = {
+            i: p.getJointInfo(self.body, i, physicsClientId=c)[16]
+            for i in range(p.getNumJoints(self.body, physicsClientId=c))
+        }
+        moving = set()
+        for link in parent:
+            k = link
+            while k >= 0:
+                if k in driven:
+                    moving.add(link)
+                    break
+                k = parent[k]
+        return moving
+
+    def unexpected_contacts(self) -> list[tuple[str, str]]:
+        """(robot link, other body) of every contact of a moving link with another body in
+        this simulation (the robot's own links do not collide in pybullet by default)."""
+        out = []
+        for point in p.getContactPoints(bodyA=self.body, physicsClientId=self.client):
+            other, link = point[2], point[3]
+            if other != self.body and link in self.moving_links:
+                info = p.getBodyInfo(other, physicsClientId=self.client)
+                name = info[1].decode() or info[0].decode() or f"body {other}"
+                out.append((self.link_names.get(link, f"link {link}"), name))
+        return out
 
     def close(self) -> None:
         """Disconnect the client and remove the temporary URDF."""
