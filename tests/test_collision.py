@@ -7,20 +7,16 @@ import itertools
 from typing import Any
 
 import numpy as np
-import pybullet as p
-import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.planning.collision import CollisionChecker, Obstacle
 from robobasis.core.planning.obstacles import object_shape
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import World, WorldObject
 
+from robobasis.testing.collision_oracle import self_collision_agreement
+
 DOWN = [1.0, 0.0, 0.0, 0.0]
-PYBULLET_MARGIN = 0.001
-"""Bullet's collision margin on a convex hull: its closest-point distances come out this much
-shorter per hull than the hulls' true distance."""
 
 
 def _cube_world(centre: tuple[float, float, float], side: float = 0.05) -> World:
@@ -112,55 +108,14 @@ def test_a_thin_keep_out_box_is_never_crossed(tmp_path: Any) -> None:
     assert refused == 9
 
 
-@pytest.fixture(scope="module")
-def ur5_in_pybullet(registry: RobotRegistry) -> Any:
-    robot = registry.robot("ur5")
-    world = PybulletWorld(robot.model, robot.world_T_base)
-    yield robot, world
-    world.close()
-
-
-def test_self_collision_verdicts_agree_with_pybullet(ur5_in_pybullet: Any) -> None:
+def test_self_collision_verdicts_agree_with_pybullet(registry: RobotRegistry) -> None:
     """On 200 random UR5 configurations, each checked link pair is within the padding by our
-    hull check exactly when pybullet's closest-point query says so (pybullet collides meshes
-    as convex hulls, as our first stage does, and reports distances 1 mm short per hull: its
-    collision margin, measured here as exactly 2.0 mm on mesh pairs), up to 0.1 mm at the
-    boundary (1 mm with a box: Bullet rounds its corners). The one kind of disagreement
-    allowed: pybullet takes the fixed base as a hull
-    too, where we keep the exact mesh, so it may find base_link closer than we do, never
-    farther."""
-    robot, world = ur5_in_pybullet
-    checker = robot.collision_checker()
-    index = {
-        p.getJointInfo(world.body, i, physicsClientId=world.client)[12].decode(): i
-        for i in range(p.getNumJoints(world.body, physicsClientId=world.client))
-    }
-    pairs = [(a, b) for a, b in checker.checked_pairs() if a in index and b in index]
-    meshes = {robot.collision_geometry.shapes[k].link for k in robot.collision_geometry.meshes}
-    assert len(pairs) >= 10
-    rng = np.random.default_rng(3)
-    agreed = checked = base_hull = 0
-    for _ in range(200):
-        q = robot.model.random_configuration(rng)
-        world.set_joints(q)
-        ours = {frozenset(c) for c in checker.hull_contacts(q)}
-        for a, b in pairs:
-            points = p.getClosestPoints(
-                world.body, world.body, 0.02, index[a], index[b], physicsClientId=world.client
-            )
-            distance = min((pt[8] for pt in points), default=np.inf) + PYBULLET_MARGIN * sum(
-                link in meshes for link in (a, b)
-            )
-            theirs, mine = distance < checker.padding, frozenset((a, b)) in ours
-            checked += 1
-            if theirs == mine:
-                agreed += 1
-            elif "base_link" in (a, b) and theirs and not mine:
-                base_hull += 1
-            else:  # Bullet rounds a box's corners by its margin: 1 mm slack with a primitive
-                slack = 1e-4 if {a, b} <= meshes else 1e-3
-                assert abs(distance - checker.padding) < slack, (a, b, distance, mine)
-    assert checked >= 2000 and (agreed + base_hull) / checked > 0.99
+    hull check exactly when pybullet's closest-point query says so (Bullet's 1 mm margin per
+    hull accounted), up to 0.1 mm at the boundary (1 mm with a box); the one disagreement
+    allowed is Bullet finding a fixed link (taken as its hull) closer than our exact mesh."""
+    result = self_collision_agreement(registry.robot("ur5"))
+    assert result.worst is None, result.worst
+    assert result.checked >= 2000 and (result.agreed + result.base_hull) / result.checked > 0.99
 
 
 def test_no_collision_is_missed_between_the_checked_samples(registry: RobotRegistry) -> None:

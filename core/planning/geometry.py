@@ -61,8 +61,9 @@ class RobotGeometry:
         ]
         shaped = {s.link for s in self.shapes}
         self.missing = [link for link in _visible_moving_links(model) if link not in shaped]
-        """Links a joint moves that have a visual but no collision shape (reported by
-        `robobasis robots` and the contract, never treated as free space)."""
+        """Links a joint moves that are drawn and carry mass (10 g or more) but have no
+        collision shape: reported by `robobasis robots` and the contract. (A sensor frame of
+        0.1 g, like Baxter's hand camera link, is not a body to collide with.)"""
         self.adjacent = _adjacent_links(model.urdf_xml)
         """Pairs of links joined by one URDF joint."""
         self.reach = self._joint_reach()
@@ -134,13 +135,22 @@ def _visible_moving_links(model: RobotModel) -> list[str]:
     drawn = {
         str(link.get("name"))
         for link in ET.fromstring(model.urdf_xml).iter("link")
-        if link.find("visual") is not None
+        if link.find("visual") is not None and _mass(link) >= MIN_BODY_MASS
     }
     return [
         str(f.name)
         for f in m.frames
         if f.type == pin.FrameType.BODY and f.parentJoint != 0 and str(f.name) in drawn
     ]
+
+
+MIN_BODY_MASS = 0.01
+"""kg: a lighter drawn link is a sensor or a frame marker, not a body to collide with."""
+
+
+def _mass(link: ET.Element) -> float:
+    mass = link.find("inertial/mass")
+    return float(mass.get("value", "0")) if mass is not None else float("inf")
 
 
 def _adjacent_links(urdf_xml: str) -> set[frozenset[str]]:

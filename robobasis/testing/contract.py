@@ -25,6 +25,7 @@ from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw
 from robobasis.core.kinematics.ik import IKOptions
 from robobasis.schemas.plugins_config import RobotConfig
+from robobasis.testing.collision_oracle import self_collision_agreement
 
 IK_SAMPLES = 100
 IK_SUCCESS = 0.99
@@ -103,6 +104,42 @@ class AdapterContract:
                 "finite, ordered limits in rad and rad/s",
                 "; ".join(problems),
                 "URDF limits are radians and rad/s; convert degrees at the edge",
+            )
+
+    # collision -----------------------------------------------------------------------------
+
+    def test_collision_model_covers_the_robot_and_agrees_with_pybullet(
+        self, adapter: RobotAdapter
+    ) -> None:
+        _needs(adapter, "pybullet")
+        robot = _robot(adapter)
+        missing = robot.collision_geometry.missing
+        if missing:
+            fail(
+                "collision shapes",
+                adapter,
+                "a <collision> on every moving link that has mass",
+                f"none on {', '.join(missing)}",
+                "add collision geometry to the URDF (a primitive is enough)",
+            )
+        hit = robot.collision_checker().contact(robot.home)
+        if hit is not None:
+            fail(
+                "collision-free home",
+                adapter,
+                "home clear of the robot itself and the floor by the padding",
+                str(hit),
+                "pick another home, or list a pair the design makes touch in allowed_collisions",
+            )
+        result = self_collision_agreement(robot)
+        share = (result.agreed + result.base_hull) / max(result.checked, 1)
+        if result.worst is not None or share < 0.99:
+            fail(
+                "collision verdicts agree with pybullet",
+                adapter,
+                "the same verdict as pybullet's closest-point query on 99 % of link pairs",
+                f"{share:.1%} (first disagreement: {result.worst})",
+                "check the URDF's collision meshes and their scale",
             )
 
     # kinematics ----------------------------------------------------------------------------
