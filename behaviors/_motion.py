@@ -252,7 +252,8 @@ def plan_motion(
         goal = solve_target(robot, target_world, start.joints, free_orientation)
         if not goal.success:
             return _unreachable(robot, target_world, goal.reason), None
-        return plan_joint(start, goal.joints), None
+        free = free_solution(robot, world, target_world, free_orientation, goal)
+        return plan_joint(start, goal.joints if free is None else free), None
     return plan_cartesian(robot, start, target_world, free_orientation), None
 
 
@@ -271,20 +272,30 @@ TARGET_SEEDS = 10
 """IK restarts that look for a collision-free solution before a target counts as colliding."""
 
 
+def free_solution(
+    robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any
+) -> FloatArray | None:
+    """goal's joints when they are collision-free, else the first collision-free IK solution
+    of the target from TARGET_SEEDS random seeds (another elbow or wrist branch), else None."""
+    checker = robot.collision_checker(world)
+    if checker.contact(goal.joints) is None:
+        return np.asarray(goal.joints)
+    rng = np.random.default_rng(0)
+    for _ in range(TARGET_SEEDS):
+        other = solve_target(robot, target_world, robot.model.random_configuration(rng), free)
+        if other.success and checker.contact(other.joints) is None:
+            return np.asarray(other.joints)
+    return None
+
+
 def _collision_problems(
     robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any, field: str
 ) -> list[Problem]:
     """None when some IK solution of the target is collision-free (the home one, or one of
     TARGET_SEEDS from random seeds); else the contact of the home one."""
-    checker = robot.collision_checker(world)
-    contact = checker.contact(goal.joints)
-    if contact is None:
+    if free_solution(robot, world, target_world, free, goal) is not None:
         return []
-    rng = np.random.default_rng(0)
-    for _ in range(TARGET_SEEDS):
-        other = solve_target(robot, target_world, robot.model.random_configuration(rng), free)
-        if other.success and checker.contact(other.joints) is None:
-            return []
+    contact = robot.collision_checker(world).contact(goal.joints)
     return [
         Problem(
             (field,),

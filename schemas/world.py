@@ -10,7 +10,7 @@ from ._types import PositiveFloat
 from .colors import SceneColor
 from .pose import Pose
 
-__all__ = ["SceneColor", "World", "WorldObject"]
+__all__ = ["EMPTY_WORLD", "SceneColor", "World", "WorldObject"]
 
 
 Shape = Literal["box", "sphere", "cylinder"]
@@ -68,3 +68,7 @@ class World(BaseModel):
     """The camera frame in the world frame, from calibration; None when not calibrated."""
     skill_library: str = "skills"
     """Folder of skill files (NAME.skill.json) that `skill: NAME` refers to."""
+
+
+EMPTY_WORLD = World()
+"""The world with nothing in it (one instance: a collision checker built for it is reused)."""

@@ -152,3 +152,26 @@ def test_no_collision_is_missed_between_the_checked_samples(registry: RobotRegis
         for q in _dense(np.array([a, b]), checker, 100):
             assert oracle.contact(q) is None, k
     assert passed >= 5 and refused >= 5, (passed, refused)
+
+
+def test_a_colliding_ik_branch_gives_way_to_a_free_one(connected: Any) -> None:
+    """For a low target the UR5 has IK solutions with the forearm in the floor and others
+    clear of it; from a colliding solution, the motion's goal becomes a free one reaching
+    the same pose (1e-6 m), so a joint-space reach does not refuse what it can do."""
+    import pinocchio as pin
+    from robobasis.behaviors import _motion
+
+    robot = connected("ur5")
+    checker = robot.collision_checker()
+    target = pin.SE3(pin.Quaternion(0.0, 1.0, 0.0, 0.0).matrix(), np.array([0.45, 0.1, 0.04]))
+    rng = np.random.default_rng(5)
+    colliding = None
+    for _ in range(200):
+        goal = _motion.solve_target(robot, target, robot.model.random_configuration(rng), False)
+        if goal.success and checker.contact(goal.joints) is not None:
+            colliding = goal
+            break
+    assert colliding is not None
+    free = _motion.free_solution(robot, World(), target, False, colliding)
+    assert free is not None and checker.contact(free) is None
+    assert np.linalg.norm(robot.fk_world(free).translation - target.translation) < 1e-6

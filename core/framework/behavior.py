@@ -20,7 +20,7 @@ from robobasis.core.execution.errors import ExecutorError, ExecutorFault, Trajec
 from robobasis.core.fileio.messages import describe_validation_error
 from robobasis.core.planning.errors import CollisionRefused
 from robobasis.schemas.outcome import BehaviorOutcome, Reason, Status
-from robobasis.schemas.world import World
+from robobasis.schemas.world import EMPTY_WORLD, World
 
 if TYPE_CHECKING:
     from robobasis.core.framework.robot import Robot
@@ -74,7 +74,7 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
                 "robot.connect() first",
             )
         try:
-            outcome = self._run(robot, world or World(), validated)
+            outcome = self._run(robot, world or EMPTY_WORLD, validated)
         except CollisionRefused as exc:
             self._stop(robot)
             return self.outcome(robot, "refused", "collision", str(exc))

@@ -35,7 +35,7 @@ from robobasis.core.planning.obstacles import (
     world_obstacles,
 )
 from robobasis.schemas.plugins_config import RobotConfig
-from robobasis.schemas.world import World
+from robobasis.schemas.world import EMPTY_WORLD, World
 
 
 def _kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
@@ -147,7 +147,7 @@ class Robot:
         world's objects (except those named in touching, which the motion may touch: the
         object align goes to), the floor, and the other robots where they stand, all padded
         as plugins.toml says. Reused while the world and the other robots stay the same."""
-        world = world or World()
+        world = world or EMPTY_WORLD
         if touching:
             kept = {k: v for k, v in world.objects.items() if k not in touching}
             world = self._world_without(world, kept)
