@@ -74,8 +74,9 @@ def allowed_self_pairs(
 ) -> set[frozenset[str]]:
     """Link pairs never checked against each other (MoveIt's setup assistant's rules):
     joined by a joint, moved by the same joint (their distance never changes), in contact at
-    the home configuration (the robot's design puts them there), or in contact in every
-    sampled configuration."""
+    the home configuration (the robot's design puts them there; exact meshes), or in contact
+    in every sampled configuration (as hulls: a pair whose hulls always touch is one the
+    links' shapes hold together)."""
     shapes = geometry.shapes
     allowed: set[frozenset[str]] = set(geometry.adjacent)
     candidates = []
@@ -95,11 +96,11 @@ def allowed_self_pairs(
     data = geom.createData()
     data.setSecurityMargins(geom, np.full((geom.ngeoms, geom.ngeoms), padding))
     pin_data = model.pin_model.createData()
-    if home is not None:
-        pin.computeCollisions(model.pin_model, pin_data, geom, data, np.asarray(home), False)
-        for (i, j), result in zip(candidates, data.collisionResults, strict=True):
-            if result.isCollision():
-                allowed.add(frozenset((shapes[i].link, shapes[j].link)))
+    if home is not None:  # confirmed on the exact meshes: hulls would disable too many
+        at_home = CollisionChecker(
+            geometry, pin.SE3.Identity(), padding=padding, allowed=set(allowed), mounted=set()
+        )
+        allowed |= {frozenset(contact) for contact in at_home.contacts(home)}
     hits = np.zeros(len(candidates), dtype=int)
     rng = np.random.default_rng(seed)
     for _ in range(samples):
