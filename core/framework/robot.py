@@ -26,7 +26,12 @@ from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.state import RobotState
-from robobasis.core.planning.collision import CollisionChecker, cached_self_pairs
+from robobasis.core.planning.collision import (
+    CollisionChecker,
+    cached_self_pairs,
+    densified,
+    spacing,
+)
 from robobasis.core.planning.geometry import RobotGeometry, geometry_of
 from robobasis.core.planning.obstacles import (
     floor,
@@ -86,8 +91,7 @@ class Robot:
         where they stand are obstacles to this robot's motions; None: it stands alone."""
         self.name = name
         self._neighbours = neighbours
-        self._checker: tuple[object, tuple[object, ...], CollisionChecker] | None = None
-        self._worlds: dict[tuple[object, ...], tuple[World, World]] = {}
+        self._checker: tuple[World, tuple[object, ...], CollisionChecker] | None = None
         self.adapter = adapter
         self.config = config
         base_model = adapter.model()
@@ -148,16 +152,13 @@ class Robot:
         object align goes to), the floor, and the other robots where they stand, all padded
         as plugins.toml says. Reused while the world and the other robots stay the same."""
         world = world or EMPTY_WORLD
-        if touching:
-            kept = {k: v for k, v in world.objects.items() if k not in touching}
-            world = self._world_without(world, kept)
         cfg = self.config.collision
         others = self.neighbours() if cfg.other_robots else []
-        poses = tuple((r.name, r.standing().tobytes()) for r in others)
-        if self._checker is not None and self._checker[0] is world and self._checker[1] == poses:
+        key = (touching, tuple((r.name, r.standing().tobytes()) for r in others))
+        if self._checker is not None and self._checker[0] is world and self._checker[1] == key:
             return self._checker[2]
         geometry = self.collision_geometry
-        obstacles = world_obstacles(world)
+        obstacles = [o for o in world_obstacles(world) if o.name not in touching]
         if cfg.floor:
             height = cfg.floor_height
             if height is None:
@@ -173,17 +174,8 @@ class Robot:
         checker = CollisionChecker(
             geometry, self.world_T_base, obstacles, padding=cfg.padding, allowed=allowed
         )
-        self._checker = (world, poses, checker)
+        self._checker = (world, key, checker)
         return checker
-
-    def _world_without(self, world: World, objects: dict[str, Any]) -> World:
-        """The world with fewer objects, the same object each time (so the checker is reused)."""
-        key = (id(world), tuple(objects))
-        cached = self._worlds.get(key)
-        if cached is None or cached[0] is not world:
-            cached = (world, world.model_copy(update={"objects": objects}))
-            self._worlds = {key: cached}
-        return cached[1]
 
     def _configured_pairs(self, geometry: RobotGeometry) -> set[frozenset[str]]:
         links = sorted({s.link for s in geometry.shapes})
@@ -218,9 +210,9 @@ class Robot:
         cfg = self.config
         if cfg.workspace is None and not cfg.keep_out:
             return
-        checker = self.collision_checker()
-        margin = checker.spacing()
-        for k, q in enumerate(checker.densified(np.atleast_2d(np.asarray(joints, dtype=float)))):
+        margin = spacing(self.config.collision.padding)
+        path = np.atleast_2d(np.asarray(joints, dtype=float))
+        for k, q in enumerate(densified(path, self.collision_geometry, margin)):
             p = self.fk_world(q).translation.tolist()
             if cfg.workspace is not None and not cfg.workspace.contains(p, -margin):
                 raise TrajectoryRefused(

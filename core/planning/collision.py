@@ -77,39 +77,19 @@ def allowed_self_pairs(
     the home configuration (the robot's design puts them there; exact meshes), or in contact
     in every sampled configuration (as hulls: a pair whose hulls always touch is one the
     links' shapes hold together)."""
-    shapes = geometry.shapes
     allowed: set[frozenset[str]] = set(geometry.adjacent)
-    candidates = []
-    for i, j in _all_pairs(len(shapes)):
-        a, b = shapes[i], shapes[j]
-        pair = frozenset((a.link, b.link))
-        if a.link == b.link or a.joint == b.joint or pair in allowed:
-            continue
-        candidates.append((i, j))
-    if not candidates:
-        return allowed
-    model = geometry.model
-    geom = geometry.geometry.copy()
-    geom.removeAllCollisionPairs()
-    for i, j in candidates:
-        geom.addCollisionPair(pin.CollisionPair(i, j))
-    data = geom.createData()
-    data.setSecurityMargins(geom, np.full((geom.ngeoms, geom.ngeoms), padding))
-    pin_data = model.pin_model.createData()
+    # every pair of shapes on links moved by different joints, joined by no joint
+    candidates = CollisionChecker(
+        geometry, pin.SE3.Identity(), padding=padding, allowed=set(allowed), mounted=set()
+    )
     if home is not None:  # confirmed on the exact meshes: hulls would disable too many
-        at_home = CollisionChecker(
-            geometry, pin.SE3.Identity(), padding=padding, allowed=set(allowed), mounted=set()
-        )
-        allowed |= {frozenset(contact) for contact in at_home.contacts(home)}
-    hits = np.zeros(len(candidates), dtype=int)
+        allowed |= {frozenset(contact) for contact in candidates.contacts(home)}
+    hits = np.zeros(candidates.pairs, dtype=int)
     rng = np.random.default_rng(seed)
     for _ in range(samples):
-        q = model.random_configuration(rng)
-        pin.computeCollisions(model.pin_model, pin_data, geom, data, q, False)
-        hits += [r.isCollision() for r in data.collisionResults]
-    for (i, j), count in zip(candidates, hits, strict=True):
-        if count == samples:
-            allowed.add(frozenset((shapes[i].link, shapes[j].link)))
+        hits[candidates._hull_hits(geometry.model.random_configuration(rng))] += 1
+    names = candidates.checked_pairs()
+    allowed |= {frozenset(names[k]) for k in np.flatnonzero(hits == samples)}
     return allowed
 
 
@@ -140,6 +120,23 @@ def mounted_links(
         if not always:
             return set()
     return always or set()
+
+
+def spacing(padding: float) -> float:
+    """The largest displacement of any robot point between two checked configurations: half
+    the padding (two links of the robot may both move toward each other)."""
+    return padding / 2
+
+
+def densified(path: ArrayLike, geometry: RobotGeometry, step: float) -> FloatArray:
+    """The joint path with waypoints added so that no point of the robot moves more than
+    step (m) between two of them."""
+    q = np.asarray(path, dtype=float)
+    out = [q[0]]
+    for k in range(1, len(q)):
+        steps = max(1, math.ceil(geometry.max_displacement(q[k] - q[k - 1]) / step))
+        out += [q[k - 1] + (q[k] - q[k - 1]) * s / steps for s in range(1, steps + 1)]
+    return np.array(out)
 
 
 def _all_pairs(n: int) -> Iterable[tuple[int, int]]:
@@ -199,7 +196,9 @@ class CollisionChecker:
         self.allowed = allowed if allowed is not None else allowed_self_pairs(geometry, padding)
         floor = [o for o in obstacles if o.name == "floor"]
         if mounted is None:
-            mounted = mounted_links(geometry, floor[0], world_T_base, padding) if floor else set()
+            mounted = (
+                cached_mounted_links(geometry, floor[0], world_T_base, padding) if floor else set()
+            )
         self.mounted = mounted
         geom = geometry.geometry.copy()
         geom.removeAllCollisionPairs()
@@ -304,17 +303,11 @@ class CollisionChecker:
     def densified(self, path: ArrayLike) -> FloatArray:
         """The path with waypoints added so that no robot point moves more than spacing()
         between two of them (what path_collision checks)."""
-        q = np.asarray(path, dtype=float)
-        out = [q[0]]
-        for k in range(1, len(q)):
-            steps = max(1, self._steps(q[k] - q[k - 1]))
-            out += [q[k - 1] + (q[k] - q[k - 1]) * s / steps for s in range(1, steps + 1)]
-        return np.array(out)
+        return densified(path, self.geometry, self.spacing())
 
     def spacing(self) -> float:
-        """The largest displacement of any robot point between two checked configurations:
-        half the padding (two links of the robot may both move toward each other)."""
-        return self.padding / 2
+        """The largest displacement of any robot point between two checked configurations."""
+        return spacing(self.padding)
 
     def path_collision(self, path: ArrayLike) -> PathCollision | None:
         """The first colliding configuration along a joint path (straight joint steps between
