@@ -30,6 +30,15 @@ InputT = TypeVar("InputT", bound=BaseModel)
 OutcomeT = TypeVar("OutcomeT", bound=BehaviorOutcome)
 
 
+_DELIBERATE: tuple[tuple[type[RobobasisError], Status, Reason], ...] = (
+    (CollisionRefused, "refused", "collision"),
+    (TrajectoryRefused, "refused", "limits"),
+    (ExecutorError, "failed", "executor_error"),
+    (RobobasisError, "failed", "error"),
+)
+"""The outcome of a deliberate error out of _run, most specific kind first."""
+
+
 class Problem(NamedTuple):
     """Something in a behavior's input that rules it out on this robot and world, found
     before anything moves."""
@@ -75,23 +84,15 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             )
         try:
             outcome = self._run(robot, world or EMPTY_WORLD, validated)
-        except CollisionRefused as exc:
-            self._stop(robot)
-            return self.outcome(robot, "refused", "collision", str(exc))
-        except TrajectoryRefused as exc:
-            self._stop(robot)
-            return self.outcome(robot, "refused", "limits", str(exc))
-        except ExecutorFault as exc:
+        except ExecutorFault as exc:  # the executor has stopped the robot where it was
             last = None if exc.last_positions is None else [float(v) for v in exc.last_positions]
             return self.outcome(
                 robot, "failed", "executor_fault", str(exc), **_last_known(self, last)
             )
-        except ExecutorError as exc:
-            self._stop(robot)
-            return self.outcome(robot, "failed", "executor_error", str(exc))
         except RobobasisError as exc:
             self._stop(robot)
-            return self.outcome(robot, "failed", "error", str(exc))
+            status, reason = next((s, r) for kind, s, r in _DELIBERATE if isinstance(exc, kind))
+            return self.outcome(robot, status, reason, str(exc))
         except Exception as exc:  # a bug must still leave the robot stopped and say why
             _log.error(
                 "behavior %s on %s raised %s",
