@@ -475,31 +475,29 @@ def cmd_demo(args: argparse.Namespace) -> int:
 # parser ---------------------------------------------------------------------------------------
 
 
-def _positive(kind: type[int] | type[float]) -> Any:
-    """An argparse type: a finite number > 0 of that kind, else a one-line usage error."""
+def _number(kind: type[int] | type[float], *, positive: bool) -> Any:
+    """An argparse type: a finite number of that kind (> 0 when positive), else a one-line
+    usage error."""
+    rule = "a finite number > 0" if positive else "a finite number"
 
     def parse(text: str) -> int | float:
         try:
             value = kind(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-        if not (math.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+        if not math.isfinite(value) or (positive and value <= 0):
+            raise argparse.ArgumentTypeError(f"must be {rule}, got {text}")
         return value
 
     parse.__name__ = kind.__name__  # argparse names the type in its messages
     return parse
 
 
-def _finite(text: str) -> float:
-    """An argparse type: a finite float."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
-    return value
+def _positive(kind: type[int] | type[float]) -> Any:
+    return _number(kind, positive=True)
+
+
+_finite = _number(float, positive=False)
 
 
 def _global_options(parser: argparse.ArgumentParser, default: Any) -> None:
