@@ -154,6 +154,95 @@ def test_no_collision_is_missed_between_the_checked_samples(registry: RobotRegis
     assert passed >= 5 and refused >= 5, (passed, refused)
 
 
+def test_no_self_collision_is_missed_along_many_waypoint_paths(registry: RobotRegistry) -> None:
+    """Random walks of 10 small joint steps from random UR5 configurations, against itself
+    and the floor (the checker steps past waypoints as the clearance allows): every walk it
+    passes is free at 100x its worst-case density with no padding; some are refused."""
+    robot = registry.robot("ur5")
+    checker = robot.collision_checker()
+    oracle = CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        checker.obstacles,
+        padding=1e-9,
+        allowed=checker.allowed,
+        mounted=checker.mounted,
+    )
+    rng = np.random.default_rng(3)
+    passed = refused = 0
+    for _ in range(40):
+        start = robot.model.random_configuration(rng)
+        walk = start + np.cumsum(rng.normal(scale=0.03, size=(10, robot.dof)), axis=0)
+        walk = np.clip(walk, robot.model.limits.lower, robot.model.limits.upper)
+        if checker.contact(walk[0]) is not None:
+            continue
+        if checker.path_collision(walk) is not None:
+            refused += 1
+            continue
+        passed += 1
+        for q in _dense(walk, checker, 100):
+            assert oracle.contact(q) is None
+    assert passed >= 5 and refused >= 2, (passed, refused)
+
+
+def _hull_points(robot: Any, q: np.ndarray) -> np.ndarray:
+    """The world positions of every hull vertex of the robot's moving links at q."""
+    import pinocchio as pin
+
+    geometry = robot.collision_geometry
+    model = robot.model.pin_model
+    data, geom_data = model.createData(), geometry.geometry.createData()
+    pin.updateGeometryPlacements(model, data, geometry.geometry, geom_data, q)
+    world_T_root = robot.world_T_base * robot.model.root_T_base.inverse()
+    out = []
+    for k in geometry.meshes:
+        placed = world_T_root * geom_data.oMg[k]
+        points = np.array(geometry.geometry.geometryObjects[k].geometry.points())
+        out.append(points @ placed.rotation.T + placed.translation)
+    return np.vstack(out)
+
+
+def test_a_grain_on_the_farthest_swept_point_is_found(registry: RobotRegistry) -> None:
+    """A 1 mm sphere 0.5 mm inside the circle that the point farthest from a joint's axis
+    sweeps, met only as that point passes mid-way through a 1 rad turn of the joint: the
+    padding-free dense check finds it and so does the checker (1 mm padding), for every UR5
+    joint. (The check has slack: it still finds every grain with 6x longer steps, and
+    misses some only at 30x.)"""
+    import coal
+    import pinocchio as pin
+
+    robot = registry.robot("ur5")
+    geometry = robot.collision_geometry
+    rng = np.random.default_rng(4)
+    for t in range(3 * robot.dof):
+        joint = t % robot.dof
+        a = robot.model.random_configuration(rng)
+        b = a.copy()
+        b[joint] += 1.0
+        middle, nudge = (a + b) / 2, np.eye(robot.dof)[joint] * 1e-4
+        here = _hull_points(robot, middle)
+        ahead, behind = _hull_points(robot, middle + nudge), _hull_points(robot, middle - nudge)
+        v = int(np.argmax(np.linalg.norm(ahead - here, axis=1)))  # farthest from the axis
+        outward = -(ahead[v] - 2 * here[v] + behind[v])  # against the centripetal turn
+        outward /= np.linalg.norm(outward)
+        grain = Obstacle("grain", coal.Sphere(0.001), pin.SE3(np.eye(3), here[v] + outward * 5e-4))
+        checker, oracle = (
+            CollisionChecker(
+                geometry,
+                robot.world_T_base,
+                [grain],
+                padding=padding,
+                allowed=set(),
+                mounted=set(),
+                self_collision=False,
+            )
+            for padding in (0.001, 1e-9)
+        )
+        assert checker.contact(a) is None and checker.contact(b) is None, t
+        assert oracle.contact(middle) is not None, t
+        assert checker.path_collision(np.array([a, b])) is not None, t
+
+
 def test_a_colliding_ik_branch_gives_way_to_a_free_one(connected: Any) -> None:
     """For a low target the UR5 has IK solutions with the forearm in the floor and others
     clear of it; from a colliding solution, the motion's goal becomes a free one reaching

@@ -3,9 +3,13 @@
 A `CollisionChecker` holds one robot's shapes and the obstacles around it (world objects, the
 floor, other robots' shapes where they stand), all padded by a safety margin. A configuration
 is free when no checked pair is closer than the padding. A path is checked at configurations
-spaced so that no point of the robot moves more than half the padding from one to the next
-(the bound comes from the joint steps and each joint's reach, `RobotGeometry.reach`): between
-two free configurations the robot cannot reach an obstacle, nor itself, whatever the sampling.
+spaced so that between two checks no pair of shapes can close in by more than its distance at
+the last check (the bound comes from the joint steps and each joint's reach,
+`RobotGeometry.relative_rate`): between two free configurations the robot cannot reach an
+obstacle, nor itself, whatever the sampling. How far a check lets the path step is found on a
+ladder (`STEP_LEVELS`): a configuration where every pair is farther apart than its rate times
+h lets every joint move h before the next check (conservative advancement, with collision
+queries only); where none is, no robot point may move more than half the padding.
 """
 
 from __future__ import annotations
@@ -13,7 +17,7 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Iterable, Sequence
-from typing import NamedTuple
+from typing import Literal, NamedTuple
 
 import coal
 import numpy as np
@@ -25,6 +29,9 @@ from robobasis.core.planning.geometry import RobotGeometry
 
 DEFAULT_PADDING = 0.005
 """Safety margin around every shape (m)."""
+STEP_LEVELS = (0.04, 0.012, 0.004)
+"""Joint steps (rad, the largest joint's) a free configuration is tried for, largest first:
+the margin of each pair is its relative rate times the step (never less than the padding)."""
 ACM_SAMPLES = 1000
 """Random configurations that decide which self pairs always collide (MoveIt's sampling)."""
 
@@ -65,6 +72,20 @@ class PathCollision(NamedTuple):
     """How far between those two waypoints, 0 to 1."""
 
 
+class Step(NamedTuple):
+    """How far a path may move from a checked configuration before the next check."""
+
+    limit: Literal["joint", "point", "collision"]
+    """joint: every pair is farther apart than its relative rate times size, so no joint may
+    move more than size (rad); point: the configuration is free, no robot point may move
+    more than size (m, half the padding); collision: it is not free."""
+    size: float
+    level: int
+    """The rung of the ladder (`STEP_LEVELS`) that held; its length for point."""
+    contact: Contact | None
+    """The pair in collision, for limit collision."""
+
+
 def allowed_self_pairs(
     geometry: RobotGeometry,
     padding: float,
@@ -80,7 +101,11 @@ def allowed_self_pairs(
     allowed: set[frozenset[str]] = set(geometry.adjacent)
     # every pair of shapes on links moved by different joints, joined by no joint
     candidates = CollisionChecker(
-        geometry, pin.SE3.Identity(), padding=padding, allowed=set(allowed), mounted=set()
+        geometry,
+        pin.SE3.Identity(),
+        padding=padding,
+        allowed=set(allowed),
+        mounted=set(),
     )
     if home is not None:  # confirmed on the exact meshes: hulls would disable too many
         allowed |= {frozenset(contact) for contact in candidates.contacts(home)}
@@ -200,6 +225,7 @@ class CollisionChecker:
                 cached_mounted_links(geometry, floor[0], world_T_base, padding) if floor else set()
             )
         self.mounted = mounted
+        self.obstacles = list(obstacles)
         geom = geometry.geometry.copy()
         geom.removeAllCollisionPairs()
         root_T_world = self.model.root_T_base * world_T_base.inverse()
@@ -224,14 +250,29 @@ class CollisionChecker:
                     continue
                 self._add(geom, i, first_obstacle + k, shapes[i].link, obstacle.name)
         self._geom = geom
-        self._data = geom.createData()
-        self._data.setSecurityMargins(geom, np.full((geom.ngeoms, geom.ngeoms), padding))
         self._pin_data = self.model.pin_model.createData()
-        # an AABB tree culls the pairs whose boxes are apart: 2.4x faster than every pair
-        # on the UR5 among 10 boxes and a second robot, with the same verdicts
-        self._broadphase = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
-            self.model.pin_model, self._geom, self._data
+        rates = np.zeros((geom.ngeoms, geom.ngeoms))
+        objects = geom.geometryObjects
+        for pair in geom.collisionPairs:
+            i, j = pair.first, pair.second
+            rates[i, j] = rates[j, i] = geometry.relative_rate(
+                objects[i].parentJoint, objects[j].parentJoint
+            )
+        self._data, self._broadphase = self._margins(np.full_like(rates, padding))
+        self._levels = [(h, *self._margins(np.maximum(rates * h, padding))) for h in STEP_LEVELS]
+
+    def _margins(
+        self, margins: FloatArray
+    ) -> tuple[pin.GeometryData, pin.BroadPhaseManager_DynamicAABBTreeCollisionManager]:
+        """Geometry data whose pairs collide closer than their margins, and its broadphase:
+        an AABB tree (inflated by the margins) culls the pairs whose boxes are apart, 2.4x
+        faster than every pair on the UR5 among 10 boxes and a second robot, same verdicts."""
+        data = self._geom.createData()
+        data.setSecurityMargins(self._geom, margins)
+        manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
+            self.model.pin_model, self._geom, data
         )
+        return data, manager
 
     def _add(self, geom: pin.GeometryModel, i: int, j: int, a: str, b: str) -> None:
         geom.addCollisionPair(pin.CollisionPair(i, j))
@@ -293,16 +334,25 @@ class CollisionChecker:
             )
         )
 
+    def step(self, q: ArrayLike, first: int = 0) -> Step:
+        """How far a path may move from q before the next check. Rungs of the ladder from
+        `first` on are tried (a path starts one above the rung that held last)."""
+        for level in range(first, len(self._levels)):
+            h, _, manager = self._levels[level]
+            if not pin.computeCollisions(self.model.pin_model, self._pin_data, manager, q, True):
+                return Step("joint", h, level, None)
+        contact = self.contact(q)
+        if contact is None:
+            return Step("point", self.spacing(), len(self._levels), None)
+        return Step("collision", 0.0, 0, contact)
+
     def contacts(self, q: ArrayLike) -> list[Contact]:
         """Every pair closer than the padding at q (hull contacts confirmed on the meshes)."""
         return [Contact(*self._names[k]) for k in self._hull_hits(q) if self._confirmed(k)]
 
-    def _steps(self, dq: FloatArray) -> int:
-        return math.ceil(self.geometry.max_displacement(dq) / self.spacing())
-
     def densified(self, path: ArrayLike) -> FloatArray:
         """The path with waypoints added so that no robot point moves more than spacing()
-        between two of them (what path_collision checks)."""
+        between two of them (the checks path_collision makes where clearance is least)."""
         return densified(path, self.geometry, self.spacing())
 
     def spacing(self) -> float:
@@ -311,30 +361,54 @@ class CollisionChecker:
 
     def path_collision(self, path: ArrayLike) -> PathCollision | None:
         """The first colliding configuration along a joint path (straight joint steps between
-        its waypoints), checked densely enough that nothing between the checks is missed."""
+        its waypoints), checked densely enough that nothing between the checks is missed:
+        each check says how far the path may go before the next one (`step`), waypoints or
+        not."""
         q = np.asarray(path, dtype=float)
         if q.ndim != 2 or q.shape[1] != self.model.dof:
             raise InvalidValue(f"a joint path is N x {self.model.dof} values, got {q.shape}")
         last = max(len(q) - 1, 1)
-        for k in range(len(q)):
-            steps = 0 if k == 0 else self._steps(q[k] - q[k - 1])
-            for s in range(1, steps + 1) if steps else (1,):
-                within = s / steps if steps else 1.0
-                sample = q[k] if k == 0 else q[k - 1] + (q[k] - q[k - 1]) * within
-                hit = self.contact(sample)
-                if hit is not None:
-                    fraction = (k - 1 + within) / last if k else 0.0
-                    return PathCollision(hit, fraction, np.array(sample), k, within)
-        return None
+        dq = np.abs(np.diff(q, axis=0))
+        # the path's length so far, per segment end: in the largest joint's radians, and in
+        # metres of the farthest-moving robot point
+        moves = {"joint": dq.max(axis=1, initial=0.0), "point": dq @ self.geometry.reach}
+        travelled = {kind: np.concatenate([[0.0], np.cumsum(m)]) for kind, m in moves.items()}
+        u = 0.0  # where on the path: segment index + how far within it
+        level = 0  # the ladder's rung to try first: one above the last one that held
+        while True:
+            k = min(int(u), len(q) - 2) if len(q) > 1 else 0
+            within = u - k
+            sample = q[k] + (q[k + 1] - q[k]) * within if len(q) > 1 else q[0]
+            step = self.step(sample, max(level - 1, 0))
+            if step.contact is not None:
+                segment, inside = (0, 1.0) if u == 0.0 else (k + 1, within)
+                return PathCollision(step.contact, u / last, np.array(sample), segment, inside)
+            level = step.level
+            if u >= len(q) - 1:
+                return None
+            u = _advance(travelled[step.limit], moves[step.limit], u, step.size)
+
+
+def _advance(travelled: FloatArray, moves: FloatArray, u: float, step: float) -> float:
+    """The path position step farther than u, along a length that grows by moves[k] over
+    segment k (travelled: its running sum); the path's end where it is nearer."""
+    k = min(int(u), len(moves) - 1)
+    target = travelled[k] + (u - k) * moves[k] + step
+    if target >= travelled[-1]:
+        return float(len(moves))
+    k = int(np.searchsorted(travelled, target, side="right")) - 1  # travelled[k] <= target
+    return k + float((target - travelled[k]) / moves[k])
 
 
 __all__ = [
     "ACM_SAMPLES",
     "DEFAULT_PADDING",
+    "STEP_LEVELS",
     "CollisionChecker",
     "Contact",
     "Obstacle",
     "PathCollision",
+    "Step",
     "allowed_self_pairs",
     "cached_mounted_links",
     "cached_self_pairs",

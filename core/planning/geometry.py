@@ -77,8 +77,14 @@ class RobotGeometry:
     def _joint_reach(self) -> FloatArray:
         """r_j such that a joint step dq moves no point of the robot farther than
         sum_j |dq_j| r_j (every joint is revolute or prismatic; a prismatic one counts 1)."""
+        self._reach_to = self._reach_matrix()
+        reach: FloatArray = np.max(self._reach_to, axis=1)
+        return reach
+
+    def _reach_matrix(self) -> FloatArray:
+        """R[i, k]: an upper bound of the distance from the axis of the joint of q index i to
+        any point that model joint k carries directly (0 where that joint does not move k)."""
         m = self.model.pin_model
-        dof = self.model.dof
         extent = np.zeros(m.njoints)  # farthest point of any shape a joint carries directly
         tool = m.frames[m.getFrameId(self.model.tool_frame)]  # the tool point moves too
         extent[tool.parentJoint] = float(np.linalg.norm(tool.placement.translation))
@@ -87,22 +93,32 @@ class RobotGeometry:
                 continue
             radius = _bounding_radius(obj.geometry, obj.placement)
             extent[obj.parentJoint] = max(extent[obj.parentJoint], radius)
-        reach = np.zeros(dof)
+        reach = np.zeros((self.model.dof, m.njoints))
         for j in range(1, m.njoints):
-            # any point carried by joint k >= j lies within |chain j..k| + extent[k] of joint j
-            best = 0.0
-            for k in range(j, m.njoints):
-                if j not in m.supports[k]:
-                    continue
-                chain = sum(
-                    np.linalg.norm(m.jointPlacements[i].translation) for i in m.supports[k] if i > j
-                )
-                best = max(best, chain + extent[k])
             prismatic = re.fullmatch(
                 r"JointModel(P[XYZ]|PrismaticUnaligned)", m.joints[j].shortname()
             )
-            reach[m.joints[j].idx_q] = 1.0 if prismatic else best
+            for k in range(j, m.njoints):
+                if j not in m.supports[k]:
+                    continue
+                # a point carried by joint k lies within |chain j..k| + extent[k] of joint j
+                chain = sum(
+                    np.linalg.norm(m.jointPlacements[i].translation) for i in m.supports[k] if i > j
+                )
+                reach[m.joints[j].idx_q, k] = 1.0 if prismatic else chain + extent[k]
         return reach
+
+    def relative_rate(self, joint_a: int, joint_b: int) -> float:
+        """How far two shapes, moved by model joints joint_a and joint_b (0: fixed, or an
+        obstacle), can close in on each other per radian of the largest joint step: only the
+        joints that move one but not the other change their distance."""
+        m = self.model.pin_model
+        a, b = set(m.supports[joint_a]) - {0}, set(m.supports[joint_b]) - {0}
+        rate = 0.0
+        for shape_joint, own, other in ((joint_a, a, b), (joint_b, b, a)):
+            for j in own - other:
+                rate += float(self._reach_to[m.joints[j].idx_q, shape_joint])
+        return rate
 
     def max_displacement(self, dq: FloatArray) -> float:
         """Upper bound of how far any point of the robot moves along a straight joint step."""
