@@ -6,7 +6,8 @@ Per robot (ur5, baxter): microseconds per configuration check of self + a world 
 pybullet's collision query (performCollisionDetection + getContactPoints on the same bodies,
 same configurations) timed in the same run; the time to check a 1000-waypoint joint path with
 the sampling guarantee; and planning (avoid: plan) on fixed scenes: a box between start and
-goal, a wall with a window. Targets live in the issue, not in tests.
+goal, a wall with a window, the HP3JC's arm reaching into the space between them. Targets
+live in the issue, not in tests.
 """
 
 from __future__ import annotations
@@ -170,10 +171,43 @@ def _scenes(robot: Robot) -> dict[str, tuple[World, Any, Any]]:
     return {"box between": (placed(box), a, b), "wall with a window": (placed(wall), a, b)}
 
 
-def _planning(robot: Robot, tries: int = 5) -> dict[str, Any]:
+def _reaching_in(robot: Robot, other: Robot, a: Any, b: Any) -> CollisionChecker | None:
+    """robot's checker with the other robot's arm as the obstacle: its tool 10 cm above the
+    middle of the start and goal (the shared workspace), or None when it cannot reach there."""
+    middle = robot.world_T_base.act((a + b) / 2 + np.array([0.0, 0.0, 0.1]))
+    target = other.world_T_base.actInv(pin.SE3(DOWN.rotation, middle))
+    rng = np.random.default_rng(2)
+    for seed in [other.home, *(other.model.random_configuration(rng) for _ in range(8))]:
+        result = other.ik.solve_pose(target, seed, posture=seed)
+        if result.success:
+            break
+    else:
+        return None
+    checker = robot.collision_checker()
+    arm = robot_obstacles(other.name, other.collision_geometry, other.world_T_base, result.joints)
+    return CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        checker.obstacles + arm,
+        padding=checker.padding,
+        allowed=checker.allowed,
+        mounted=checker.mounted,
+    )
+
+
+def _planning(robot: Robot, other: Robot, tries: int = 5) -> dict[str, Any]:
     out: dict[str, Any] = {}
-    for name, (world, a, b) in _scenes(robot).items():
-        checker = robot.collision_checker(world)
+    scenes = {
+        name: (robot.collision_checker(world), a, b)
+        for name, (world, a, b) in _scenes(robot).items()
+    }
+    a, b = ENDPOINTS[robot.name]
+    shared = _reaching_in(robot, other, a, b)
+    if shared is None:
+        out[f"{other.name} reaching in"] = {"error": f"{other.name} cannot reach between"}
+    else:
+        scenes[f"{other.name} reaching in"] = (shared, a, b)
+    for name, (checker, a, b) in scenes.items():
         qa = _free_ik(robot, checker, a, robot.home)
         qb = None if qa is None else _free_ik(robot, checker, b, qa)
         if qa is None or qb is None:
@@ -205,6 +239,10 @@ def run(registry: RobotRegistry) -> dict[str, Any]:
     for name in ROBOTS:
         robot = registry.robot(name)
         results.append(
-            {"robot": name, **_check_times(robot, other, rng), "planning": _planning(robot)}
+            {
+                "robot": name,
+                **_check_times(robot, other, rng),
+                "planning": _planning(robot, other),
+            }
         )
     return {"benchmark": "collision", "machine": machine(), "results": results}
