@@ -207,7 +207,7 @@ def test_a_grain_on_the_farthest_swept_point_is_found(registry: RobotRegistry) -
     sweeps, met only as that point passes mid-way through a 1 rad turn of the joint: the
     padding-free dense check finds it and so does the checker (1 mm padding), for every UR5
     joint. (The check has slack: it still finds every grain with 6x longer steps, and
-    misses some only at 30x.)"""
+    misses some at 10x.)"""
     import coal
     import pinocchio as pin
 
