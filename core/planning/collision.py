@@ -14,6 +14,7 @@ queries only); where none is, no robot point may move more than half the padding
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 from collections.abc import Iterable, Sequence
@@ -251,15 +252,25 @@ class CollisionChecker:
                 self._add(geom, i, first_obstacle + k, shapes[i].link, obstacle.name)
         self._geom = geom
         self._pin_data = self.model.pin_model.createData()
+        self._data, self._broadphase = self._margins(np.full((geom.ngeoms,) * 2, padding))
+
+    @functools.cached_property
+    def _levels(
+        self,
+    ) -> list[
+        tuple[float, pin.GeometryData, pin.BroadPhaseManager_DynamicAABBTreeCollisionManager]
+    ]:
+        """Per rung of STEP_LEVELS: its step and the data that checks it (built at the first
+        path check: the checkers that only sample configurations never need them)."""
+        geom = self._geom
         rates = np.zeros((geom.ngeoms, geom.ngeoms))
         objects = geom.geometryObjects
         for pair in geom.collisionPairs:
             i, j = pair.first, pair.second
-            rates[i, j] = rates[j, i] = geometry.relative_rate(
+            rates[i, j] = rates[j, i] = self.geometry.relative_rate(
                 objects[i].parentJoint, objects[j].parentJoint
             )
-        self._data, self._broadphase = self._margins(np.full_like(rates, padding))
-        self._levels = [(h, *self._margins(np.maximum(rates * h, padding))) for h in STEP_LEVELS]
+        return [(h, *self._margins(np.maximum(rates * h, self.padding))) for h in STEP_LEVELS]
 
     def _margins(
         self, margins: FloatArray
