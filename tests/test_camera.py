@@ -7,21 +7,18 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 import pytest
-from robobasis.core.perception.camera import KINECT, DepthNoise, RGBDFrame, look_at, render
+from robobasis.core.perception.camera import KINECT, DepthNoise, RGBDFrame, render
 from robobasis.core.perception.scene import add_object
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
+
+from ._tabletop import CAMERA, TABLE
 
 
 @pytest.fixture(scope="module")
 def scene():  # type: ignore[no-untyped-def]
     client = p.connect(p.DIRECT)
-    add_object(
-        client,
-        WorldObject(
-            pose=Pose(position=(0.5, 0.0, -0.01)), shape="box", size=(1.2, 1.2, 0.02), color="white"
-        ),
-    )
+    add_object(client, TABLE)
     add_object(
         client,
         WorldObject(
@@ -33,9 +30,6 @@ def scene():  # type: ignore[no-untyped-def]
     )
     yield client
     p.disconnect(client)
-
-
-CAMERA = look_at(np.array([1.4, 0.0, 1.0]), np.array([0.45, 0.0, 0.0]))
 
 
 def test_kinect_intrinsics() -> None:

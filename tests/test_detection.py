@@ -8,7 +8,7 @@ import colorsys
 import numpy as np
 import pybullet as p
 import pytest
-from robobasis.core.perception.camera import DepthNoise, RGBDFrame, look_at, render
+from robobasis.core.perception.camera import DepthNoise, RGBDFrame, render
 from robobasis.core.perception.detection import (
     cluster,
     detect_in_frame,
@@ -20,7 +20,7 @@ from robobasis.schemas.colors import hue_range
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 
-CAMERA = look_at(np.array([1.4, 0.0, 1.0]), np.array([0.45, 0.0, 0.0]))
+from ._tabletop import CAMERA, TABLE
 
 
 def _cube(x: float, y: float, yaw: float, color: str = "red") -> WorldObject:
@@ -35,12 +35,7 @@ def _cube(x: float, y: float, yaw: float, color: str = "red") -> WorldObject:
 @pytest.fixture(scope="module")
 def scene():  # type: ignore[no-untyped-def]
     client = p.connect(p.DIRECT)
-    add_object(
-        client,
-        WorldObject(
-            pose=Pose(position=(0.5, 0.0, -0.01)), shape="box", size=(1.2, 1.2, 0.02), color="white"
-        ),
-    )
+    add_object(client, TABLE)
     cube = add_object(client, _cube(0.5, 0.1, 0.0))
     sphere = add_object(
         client,
