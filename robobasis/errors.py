@@ -15,7 +15,12 @@ from robobasis.core.errors import (
     RobobasisError,
     UnknownNameError,
 )
-from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
+from robobasis.core.execution.errors import (
+    ExecutorError,
+    ExecutorFault,
+    MotionStopped,
+    TrajectoryRefused,
+)
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem, UnresolvedReference
 
@@ -27,6 +32,7 @@ __all__ = [
     "InvalidValue",
     "JointCountError",
     "ModelError",
+    "MotionStopped",
     "PluginError",
     "RobobasisError",
     "SequenceInvalid",

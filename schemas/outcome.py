@@ -36,6 +36,7 @@ Reason = Literal[
     "multiple_blobs",
     "degenerate",
     "poor_fit",
+    "stopped",
     "executor_fault",
     "executor_error",
     "error",
@@ -54,6 +55,8 @@ Reason = Literal[
   target within the limits; path_unreachable: the target is reachable but the path to it is
   not; no_match / multiple_blobs: perception found no object or several; degenerate / poor_fit:
   a calibration that cannot be used.
+- stopped: stop() or Ctrl-C ended the motion; the robot is held at rest where it stopped
+  (final_joints) and the executor stays connected.
 - executor_fault: the executor failed during the motion (the robot was stopped where it was);
   executor_error: the executor was used out of order; error: another deliberate robobasis
   error (the message says which); internal_error: a bug in robobasis or a plugin.

@@ -86,7 +86,7 @@ class RobotConfig(BaseModel):
     executor: str = "kinematic"
     """Executor that runs this robot's trajectories (see `robobasis robots` for the names)."""
     executor_options: dict[str, FiniteFloat | int | str | bool] = {}
-    """Options for the executor's factory, e.g. {step_deadline = 0.2} for pybullet or a real
+    """Options for the executor's factory, e.g. {period_deadline = 0.2} for pybullet or a real
     driver's address."""
     home: list[FiniteFloat] | None = None
     """Home configuration (rad); default: the adapter's."""

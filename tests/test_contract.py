@@ -176,4 +176,4 @@ def test_contract_command_runs_the_suite_on_an_installed_adapter() -> None:
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert "contract of adapter 'ur5':" in done.stdout
-    assert done.stdout.count("PASSED") == 13
+    assert done.stdout.count("PASSED") == 14

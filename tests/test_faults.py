@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import threading
 import time
 from typing import Any
 
 import numpy as np
-import pybullet as p
 import pytest
 from robobasis.behaviors.reach import Reach
 from robobasis.core.execution.errors import ExecutorFault
 from robobasis.core.execution.executor import ExecutionReport, KinematicExecutor
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.framework.registry import RobotRegistry
+
+from ._faulty_worlds import DroppingWorld, HangingWorld, RunawayWorld, SlowWorld
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
 
@@ -47,48 +53,77 @@ def simulated(registry: RobotRegistry) -> Any:
     robot.executor.disconnect()
 
 
-def test_a_simulator_disconnect_mid_trajectory_fails_cleanly(
-    simulated: Any, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def _faulty(robot: Any, world_class: type) -> Any:
+    """The robot reconnected on a simulated world that injects one fault."""
+    robot.executor.disconnect()
+    robot.executor.world_class = world_class
+    robot.connect()
+    return robot
+
+
+def test_a_simulator_disconnect_mid_trajectory_fails_cleanly(simulated: Any) -> None:
     """pybullet's connection dropping during the motion: failed with the reason; reconnect works."""
-    world = simulated.executor.world
-    calls = {"n": 0}
-    step = world.step
-
-    def dropping() -> None:
-        calls["n"] += 1
-        if calls["n"] == 100:
-            p.disconnect(world.client)
-        step()
-
-    monkeypatch.setattr(world, "step", dropping)
+    _faulty(simulated, DroppingWorld)
     out = Reach().run(simulated, None, TARGET)
     assert out.status == "failed" and out.reason == "executor_fault"
     assert "failed during the motion" in out.message and not simulated.executor.connected
+    simulated.executor.world_class = PybulletWorld
     simulated.connect()
     assert Reach().run(simulated, None, TARGET).status == "succeeded"
 
 
-def test_the_watchdog_stops_an_overrunning_segment(
-    simulated: Any, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """A simulation step slower than its deadline stops the motion and says which segment."""
-    simulated.executor.step_deadline = 0.05
-    world = simulated.executor.world
-    step = world.step
-    calls = {"n": 0}
-
-    def slow() -> None:
-        calls["n"] += 1
-        if calls["n"] == 50:
-            time.sleep(0.2)
-        step()
-
-    monkeypatch.setattr(world, "step", slow)
+def test_the_watchdog_stops_an_overrunning_step(simulated: Any) -> None:
+    """A simulation step slower than the deadline stops the motion and says which period."""
+    _faulty(simulated, SlowWorld).executor.period_deadline = 0.05
     out = Reach().run(simulated, None, TARGET)
     assert out.status == "failed" and out.reason == "executor_fault"
-    assert "watchdog: segment 49" in out.message and "overran its deadline" in out.message
-    assert out.final_joints is not None
+    assert "watchdog: during control period 4 (t = 0.040 s)" in out.message
+    assert "did not answer track within its 0.05 s deadline; it was killed" in out.message
+    assert out.final_joints is not None and not simulated.executor.connected
+
+
+def test_the_watchdog_ends_a_hung_step_within_its_deadline(simulated: Any) -> None:
+    """A step that never returns: the simulation is killed at the deadline, the outcome is
+    executor_fault with the joints measured last, and a reconnect starts cleanly."""
+    _faulty(simulated, HangingWorld).executor.period_deadline = 0.5
+    start = simulated.state().joints.copy()
+    began = time.monotonic()
+    out = Reach().run(simulated, None, TARGET)
+    assert time.monotonic() - began < 30.0  # the step would hang for an hour
+    assert (out.status, out.reason) == ("failed", "executor_fault")
+    assert "did not answer track within its 0.5 s deadline; it was killed" in out.message
+    assert out.final_joints is not None and not np.allclose(out.final_joints, start)
+    simulated.executor.world_class = PybulletWorld
+    simulated.connect()
+    assert Reach().run(simulated, None, TARGET).status == "succeeded"
+
+
+def test_the_watchdog_ends_a_frozen_simulation_process(simulated: Any) -> None:
+    """The simulation's process frozen by the OS (SIGSTOP) mid-motion: the watchdog kills it
+    and the motion fails with executor_fault instead of waiting for it."""
+    pid = simulated.executor.simulation.pid
+    freezer = during_motion(simulated.executor, lambda: os.kill(pid, signal.SIGSTOP))
+    out = Reach().run(simulated, None, TARGET)
+    freezer.join()
+    assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
+    assert "deadline; it was killed" in out.message
+
+
+def during_motion(executor: Any, action: Any, after: float = 0.1) -> threading.Thread:
+    """A thread that calls action() once the executor has been moving for `after` seconds."""
+
+    def wait_then_act() -> None:
+        deadline = time.monotonic() + 60.0
+        while not executor.moving:
+            if time.monotonic() > deadline:
+                return
+            time.sleep(0.001)
+        time.sleep(after)
+        action()
+
+    thread = threading.Thread(target=wait_then_act, daemon=True)
+    thread.start()
+    return thread
 
 
 def test_executor_fault_carries_the_last_state() -> None:
@@ -129,24 +164,94 @@ def test_a_sequence_records_the_fault_and_a_rerun_starts_cleanly(
     assert again.status == "succeeded" and len(again.steps) == 3
 
 
-def test_a_runaway_joint_stops_the_motion(simulated: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_runaway_joint_stops_the_motion(simulated: Any) -> None:
     """A joint measured far above its velocity limit (a fault, a collision) stops the motion."""
-    world = simulated.executor.world
-    joints = world.joints
-    calls = {"n": 0}
-
-    def runaway() -> Any:
-        q, v = joints()
-        calls["n"] += 1
-        if calls["n"] > 30:
-            v = v.copy()
-            v[1] = 10 * simulated.model.limits.velocity[1]
-        return q, v
-
-    monkeypatch.setattr(world, "joints", runaway)
+    _faulty(simulated, RunawayWorld)
     out = Reach().run(simulated, None, TARGET)
     assert (
         out.status == "failed"
         and out.reason == "executor_fault"
         and "joint_l ran away" in out.message
     )
+
+
+FAR = {"target_position": [0.30, -0.25, 0.35], "orientation": [1, 0, 0, 0], "speed_scale": 0.2}
+
+
+def test_stop_from_another_thread_ends_a_simulated_motion(simulated: Any) -> None:
+    """stop() from another thread mid-motion: the behavior fails with reason stopped and the
+    joints it rests at, short of the target; the robot is held at rest, still connected,
+    within a control period and the brake of where the stop came."""
+    executor = simulated.executor
+    when: dict[str, Any] = {}
+
+    def stop() -> None:
+        when["q"] = executor.state().positions
+        executor.stop()
+        when["moving"] = executor.moving
+
+    stopper = during_motion(executor, stop, after=0.05)
+    out = Reach().run(simulated, None, FAR)
+    stopper.join()
+    assert (out.status, out.reason) == ("failed", "stopped"), out.message
+    assert "stop() was called" in out.message and when["moving"] is False
+    assert out.final_joints is not None
+    assert executor.connected
+    state = executor.state()
+    assert np.allclose(state.positions, out.final_joints) and np.abs(state.velocities).max() < 1e-3
+    # a 0.327 rad overrun was the bug; one period at full speed plus braking is far less
+    assert np.abs(state.positions - when["q"]).max() < 0.05
+    assert Reach().run(simulated, None, FAR).status == "succeeded"
+
+
+def test_stop_from_another_thread_ends_a_real_time_kinematic_motion(connected: Any) -> None:
+    """The kinematic executor playing in real time stops where it is on stop() from another
+    thread: failed/stopped with joints strictly between the start and the goal."""
+    robot = connected("ur5")
+    robot.executor.real_time = True
+    start = robot.state().joints.copy()
+    stopper = during_motion(robot.executor, robot.executor.stop, after=0.2)
+    out = Reach().run(robot, None, FAR)
+    stopper.join()
+    assert (out.status, out.reason) == ("failed", "stopped"), out.message
+    assert out.final_joints is not None
+    assert not np.allclose(out.final_joints, start) and robot.executor.connected
+    assert np.allclose(robot.state().joints, out.final_joints)
+    robot.executor.real_time = False
+    assert Reach().run(robot, None, FAR).status == "succeeded"
+
+
+def test_ctrl_c_during_a_motion_stops_it_and_restores_the_handler(simulated: Any) -> None:
+    """Ctrl-C (SIGINT to this process) mid-motion is a stop: failed/stopped naming Ctrl-C,
+    the robot held; Python's own handler is back afterwards."""
+    before = signal.getsignal(signal.SIGINT)
+    interrupter = during_motion(simulated.executor, lambda: os.kill(os.getpid(), signal.SIGINT))
+    out = Reach().run(simulated, None, FAR)
+    interrupter.join()
+    assert (out.status, out.reason) == ("failed", "stopped"), out.message
+    assert "(Ctrl-C)" in out.message and simulated.executor.connected
+    assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_the_watchdog_stops_a_real_time_kinematic_motion_that_stalls(
+    connected: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A control period of the real-time kinematic executor ending 0.3 s late (a stall) stops
+    the motion with executor_fault and the joints it had reached."""
+    robot = connected("ur5")
+    robot.executor.real_time = True
+    robot.executor.period_deadline = 0.1
+    original = JointTrajectory.sample
+    calls = {"n": 0}
+
+    def stalling(self: JointTrajectory, t: float) -> Any:
+        calls["n"] += robot.executor.moving
+        if calls["n"] == 20:
+            time.sleep(0.3)
+        return original(self, t)
+
+    monkeypatch.setattr(JointTrajectory, "sample", stalling)
+    out = Reach().run(robot, None, FAR)
+    assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
+    assert "watchdog: the control period ending at" in out.message
+    assert "late, beyond its 0.1 s deadline" in out.message

@@ -36,16 +36,16 @@ def simulated(registry: RobotRegistry) -> Any:
 def test_simulator_link_frames_match_pinocchio(simulated: Any, name: str) -> None:
     """The simulated tool frame (link frame, world pose) equals Pinocchio's FK (1e-6 m)."""
     robot = simulated(name)
-    world = robot.executor.world
+    simulation = robot.executor.simulation
     rng = np.random.default_rng(3)
     for _ in range(5):
         q = robot.model.random_configuration(rng)
-        world.set_joints(q)
+        simulation.call("set_joints", q)
         expected = robot.fk_world(q)
-        pose = world.tool_pose()
+        pose = simulation.call("tool_pose")
         assert np.linalg.norm(pose.translation - expected.translation) < 1e-6
         assert np.linalg.norm(pin.log3(pose.rotation.T @ expected.rotation)) < 1e-6
-    world.set_joints(robot.home)
+    simulation.call("set_joints", robot.home)
 
 
 @pytest.mark.parametrize("name", ["hp3jc", "ur5", "baxter"])
@@ -126,9 +126,9 @@ def test_an_unexpected_contact_stops_the_motion_and_names_the_pair(
         start = {"target_position": [0.36, -0.10, 0.15], "orientation": down, "path": "joint"}
         assert Reach().run(robot, None, start).status == "succeeded"
         executor = robot.executor
-        assert isinstance(executor, PybulletExecutor) and executor.world is not None
+        assert isinstance(executor, PybulletExecutor) and executor.simulation is not None
         box = WorldObject(pose=Pose(position=(0.36, 0.0, 0.13)), size=(0.04, 0.04, 0.04))
-        add_object(executor.world.client, box)
+        executor.simulation.run(add_object, box)
         out = Reach().run(robot, None, {"target_position": [0.36, 0.10, 0.15], "orientation": down})
         assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
         assert "unexpected contact:" in out.message and "motion stopped" in out.message

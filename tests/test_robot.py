@@ -154,12 +154,12 @@ def test_executor_options_reach_the_executor_factory(tmp_path: Path) -> None:
     path = _write(
         tmp_path,
         '[robots.ur5]\nadapter = "ur5"\nexecutor = "pybullet"\n'
-        "executor_options = { step_deadline = 0.2, time_step = 0.002 }\n"
+        "executor_options = { period_deadline = 0.2, time_step = 0.002 }\n"
         "base_pose = { position = [0.8, 0.0, 0.0] }\n",
     )
     robot = RobotRegistry.load(path).robot("ur5")
     executor = robot.executor
-    assert executor.step_deadline == 0.2  # type: ignore[attr-defined]
+    assert executor.period_deadline == 0.2  # type: ignore[attr-defined]
     assert executor.time_step == 0.002  # type: ignore[attr-defined]
     assert np.allclose(executor.world_T_base.translation, [0.8, 0.0, 0.0])  # type: ignore[attr-defined]
 

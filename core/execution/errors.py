@@ -21,3 +21,8 @@ class ExecutorFault(ExecutorError):
         super().__init__(message)
         self.last_positions = last_positions
         """The last joints the executor knew (None if it could not tell)."""
+
+
+class MotionStopped(ExecutorFault):
+    """stop() (from any thread) or Ctrl-C ended the motion; the robot is held at rest where it
+    stopped and the executor stays connected."""

@@ -4,19 +4,31 @@ The lifecycle is enforced: nothing moves before `connect`, `stop` may be called 
 times, and `execute` refuses, before any motion, a trajectory that leaves the joint position
 or velocity limits or does not start where the robot is. Nothing is ever clipped into the
 limits. Subclasses implement `_run`; the checks live in the template methods here.
+
+`stop()` may come from any thread while `execute` runs (and Ctrl-C in the main thread means
+the same): `_run` calls `_check_stop` once per control period, which ends the motion; the
+executor then holds the robot at rest where it stopped and `execute` raises MotionStopped.
 """
 
 from __future__ import annotations
 
 import contextlib
+import signal
+import threading
+import time
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Mapping
-from typing import Any, ClassVar, NamedTuple
+from collections.abc import Callable, Iterator, Mapping
+from typing import Any, ClassVar, NamedTuple, NoReturn
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
-from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
+from robobasis.core.execution.errors import (
+    ExecutorError,
+    ExecutorFault,
+    MotionStopped,
+    TrajectoryRefused,
+)
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
@@ -27,6 +39,10 @@ ACCELERATION_TOLERANCE = 1e-3
 """Relative slack on acceleration limits (the finite-difference estimate is coarser)."""
 START_TOLERANCE = 1e-6
 """A trajectory must start within this distance (rad or m) of the current joints."""
+CONTROL_PERIOD = 0.01
+"""Seconds between an executor's checks for a stop request: a stop ends a motion this soon."""
+STOP_WAIT = 5.0
+"""Seconds stop() waits for a motion running in another thread to come to rest."""
 
 
 class ExecutorContext(NamedTuple):
@@ -80,6 +96,11 @@ class Executor(ABC):
         self._connected = False
         self._positions = np.zeros(model.dof)
         self._time = 0.0
+        self._stop_requested = threading.Event()
+        self._stop_cause = ""
+        self._idle = threading.Event()
+        self._idle.set()
+        self._mover: int | None = None
 
     @property
     def connected(self) -> bool:
@@ -115,21 +136,52 @@ class Executor(ABC):
         self._require_connected("read the state")
         return self._state()
 
+    @property
+    def moving(self) -> bool:
+        """True while `execute` runs (in any thread)."""
+        return not self._idle.is_set()
+
     def stop(self) -> None:
-        """Bring the robot to rest where it is. Idempotent; a no-op when not connected."""
-        if self._connected:
-            self._stop()
+        """Bring the robot to rest where it is, from any thread. Idempotent; a no-op when not
+        connected. During a motion in another thread it ends that motion within one control
+        period and returns once the robot is held (ExecutorError after STOP_WAIT seconds)."""
+        if not self._connected:
+            return
+        if self.moving:
+            self._request_stop("stop() was called")
+            if threading.get_ident() == self._mover:
+                return  # from the moving thread itself (a callback): the loop stops next period
+            if not self._idle.wait(STOP_WAIT):
+                raise ExecutorError(
+                    f"the {self.name} executor of {self.model.name} did not stop within "
+                    f"{STOP_WAIT:g} s of stop()"
+                )
+            return
+        self._stop()
 
     def execute(self, trajectory: JointTrajectory) -> ExecutionReport:
         """Run a trajectory after checking it; TrajectoryRefused leaves the robot unmoved.
 
-        A failure during the motion stops the robot and raises ExecutorFault with the last
-        known joints; the executor is then disconnected, and a rerun starts from connect.
+        stop() from another thread, or Ctrl-C, ends the motion within one control period:
+        the robot is held at rest where it stopped, the executor stays connected, and
+        MotionStopped carries the joints it rests at. A failure during the motion stops the
+        robot and raises ExecutorFault with the last known joints; the executor is then
+        disconnected, and a rerun starts from connect.
         """
         self._require_connected("execute a trajectory")
         self.check(trajectory)
+        self._stop_requested.clear()
+        self._mover = threading.get_ident()
+        self._idle.clear()
         try:
-            return self._run(trajectory)
+            with self._ctrl_c_stops():
+                return self._run(trajectory)
+        except MotionStopped as stopped:
+            self._held(stopped)
+        except KeyboardInterrupt:  # a second Ctrl-C, or one outside the main thread's handler
+            with contextlib.suppress(Exception):
+                self._stop()
+            raise
         except ExecutorFault:
             self._fault()
             raise
@@ -140,6 +192,55 @@ class Executor(ABC):
                 f"{type(exc).__name__}: {exc}",
                 last,
             ) from exc
+        finally:
+            self._mover = None
+            self._idle.set()
+
+    def _check_stop(self, t: float, positions: FloatArray) -> None:
+        """For `_run`, once per control period: raise MotionStopped if a stop was requested
+        (t: seconds into the trajectory; positions: the joints measured last)."""
+        if self._stop_requested.is_set():
+            raise MotionStopped(
+                f"the motion was stopped at t = {t:.3f} s ({self._stop_cause}); the robot is "
+                "held at rest where it stopped",
+                positions,
+            )
+
+    def _request_stop(self, cause: str) -> None:
+        self._stop_cause = cause
+        self._stop_requested.set()
+
+    def _held(self, stopped: MotionStopped) -> NoReturn:
+        """Hold the robot after a stop, then raise the stop with the joints it rests at."""
+        try:
+            self._stop()
+            rest = self._state().positions
+        except Exception as exc:  # could not hold: that is a fault, not a stop
+            last = self._fault()
+            raise ExecutorFault(
+                f"{stopped}, but holding the robot failed: {type(exc).__name__}: {exc}", last
+            ) from exc
+        self._positions = np.asarray(rest, dtype=float)
+        raise MotionStopped(str(stopped), rest) from None
+
+    @contextlib.contextmanager
+    def _ctrl_c_stops(self) -> Iterator[None]:
+        """In the main thread, make Ctrl-C a stop request for the duration (a second Ctrl-C
+        interrupts as usual, should the stop itself hang)."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def on_ctrl_c(signum: int, frame: Any) -> None:
+            if self._stop_requested.is_set():
+                raise KeyboardInterrupt
+            self._request_stop("Ctrl-C")
+
+        previous = signal.signal(signal.SIGINT, on_ctrl_c)
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
     def _fault(self) -> FloatArray | None:
         """Stop as well as possible after a failure, keep the last known joints, disconnect."""
@@ -222,11 +323,43 @@ class Executor(ABC):
 
 
 class KinematicExecutor(Executor):
-    """Ideal executor: follows every checked trajectory exactly and instantly."""
+    """Ideal executor: follows every checked trajectory exactly, instantly or (real_time)
+    at the trajectory's own pace on the wall clock, a dry run that stop() can interrupt."""
 
     name = "kinematic"
 
+    def __init__(
+        self, model: RobotModel, *, real_time: bool = False, period_deadline: float = 0.5
+    ) -> None:
+        super().__init__(model)
+        self.real_time = real_time
+        """Play each trajectory in wall-clock time, one control period at a time."""
+        self.period_deadline = period_deadline
+        """Watchdog in real time: a control period that ends this many seconds late (the
+        process starved or stalled) stops the motion. It runs in the same process, so it acts
+        when the stall ends, not during it."""
+
     def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
+        if not self.real_time:
+            self._check_stop(0.0, self._positions)
+            self._positions = np.array(trajectory.positions[-1])
+            self._time += trajectory.duration
+            return ExecutionReport(self._positions.copy(), trajectory.duration, 0.0)
+        started, t = time.monotonic(), 0.0
+        try:
+            while t < trajectory.duration:
+                self._check_stop(t, self._positions)
+                t = min(trajectory.duration, t + CONTROL_PERIOD)
+                time.sleep(max(0.0, started + t - time.monotonic()))
+                late = time.monotonic() - (started + t)
+                if late > self.period_deadline:
+                    raise ExecutorFault(
+                        f"watchdog: the control period ending at t = {t:.3f} s ran {late:.3f} s "
+                        f"late, beyond its {self.period_deadline:g} s deadline; motion stopped",
+                        self._positions.copy(),
+                    )
+                self._positions = trajectory.sample(t)
+        finally:
+            self._time += t
         self._positions = np.array(trajectory.positions[-1])
-        self._time += trajectory.duration
         return ExecutionReport(self._positions.copy(), trajectory.duration, 0.0)

@@ -4,26 +4,31 @@ The executor interpolates the trajectory itself at the simulation's rate (pybull
 position control ignores velocity limits), feeds target velocities, commands within the URDF
 effort limits, compensates gravity as a robot controller does, and lets the robot settle at
 the end. It reports joint and tool tracking errors.
+
+The simulation runs in a supervised child process (simulation_process.py), one control period
+of steps per request: every request has a deadline, and a simulation that misses it is killed
+and the motion reported as an executor fault. Between periods the executor honours stop().
 """
 
 from __future__ import annotations
 
-import time
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core._pybullet import p
-from robobasis.core.execution.errors import ExecutorFault
-from robobasis.core.execution.executor import ExecutionReport, Executor, JointState
+from robobasis.core.execution._simulation_server import PeriodResult
+from robobasis.core.execution.errors import ExecutorError, ExecutorFault
+from robobasis.core.execution.executor import (
+    CONTROL_PERIOD,
+    ExecutionReport,
+    Executor,
+    JointState,
+)
 from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.simulation_process import SimulationLost, SimulationProcess
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
-
-RUNAWAY_SPEED = 2.0
-"""A joint measured faster than this multiple of its velocity limit stops the motion (the
-commands are within the limits; only a fault or a collision drives a joint that fast)."""
 
 
 class PybulletExecutor(Executor):
@@ -40,8 +45,9 @@ class PybulletExecutor(Executor):
         settle_time: float = 1.0,
         settle_tolerance: float = 1e-5,
         tool_sample_every: int = 10,
-        step_deadline: float = 0.5,
+        period_deadline: float = 0.5,
         contact_check_every: int = 10,
+        world_class: type[PybulletWorld] = PybulletWorld,
     ) -> None:
         super().__init__(model)
         self.time_step = time_step
@@ -52,114 +58,112 @@ class PybulletExecutor(Executor):
         self.tool_sample_every = tool_sample_every
         self.contact_check_every = contact_check_every
         """Steps between checks for an unexpected contact (10: every 10 ms at 1 kHz)."""
-        self.step_deadline = step_deadline
-        """Watchdog: wall-clock seconds one simulation step may take before the motion stops."""
+        self.period_deadline = period_deadline
+        """Watchdog: wall-clock seconds the simulation may take to answer a request during a
+        motion (one control period of steps); a simulation that misses it is killed."""
         self.world_T_base = pin.SE3.Identity() if world_T_base is None else world_T_base
         """Where the robot's base stands in the simulated world."""
-        self.world: PybulletWorld | None = None
+        self.world_class = world_class
+        """The world the child process builds (a subclass injects faults in tests)."""
+        self.simulation: SimulationProcess | None = None
+        """The supervised simulation while connected: scene objects and renders go through
+        its `run` and `pybullet` requests."""
+        self._measured = np.zeros(model.dof)
+
+    @property
+    def steps_per_period(self) -> int:
+        """Simulation steps between stop checks (one control period)."""
+        return max(1, round(CONTROL_PERIOD / self.time_step))
 
     def _connect(self, initial: FloatArray) -> None:
-        self.world = PybulletWorld(self.model, self.world_T_base, time_step=self.time_step)
-        rng = np.random.default_rng(0)
-        checks = [initial, *(self.model.random_configuration(rng) for _ in range(3))]
-        self.world.check_kinematics(checks)
-        self.world.set_joints(initial)
+        self.simulation = SimulationProcess(
+            self.model, self.world_T_base, time_step=self.time_step, world_class=self.world_class
+        )
+        try:
+            rng = np.random.default_rng(0)
+            checks = [initial, *(self.model.random_configuration(rng) for _ in range(3))]
+            self.simulation.call("check_kinematics", checks)
+            self.simulation.call("set_joints", initial)
+        except BaseException:
+            self._disconnect()
+            raise
+        self._measured = np.array(initial, dtype=float)
 
     def _disconnect(self) -> None:
-        if self.world is not None:
-            self.world.close()
-            self.world = None
+        if self.simulation is not None:
+            self.simulation.close()
+            self.simulation = None
 
     def _stop(self) -> None:
-        """Command the motors to hold the joints where they are now, at rest."""
-        assert self.world is not None
-        q, _ = self.world.joints()
-        self.world.command(q, np.zeros(self.model.dof))
+        """Hold the joints measured now and let the motors bring the arm to rest there."""
+        self._measured = self._call("brake", self.settle_tolerance, during="the stop")
 
     def _state(self) -> JointState:
-        assert self.world is not None
-        positions, velocities = self.world.joints()
+        positions, velocities = self._call("joints", during="a state read")
+        self._measured = positions
         return JointState(positions, velocities, self._time)
 
+    def _call(self, method: str, *args: Any, during: str) -> Any:
+        """A request to the simulation within the watchdog's deadline; a missed one is a
+        fault that keeps the last joints measured."""
+        if self.simulation is None:
+            raise ExecutorError(f"the pybullet simulation of {self.model.name} is not running")
+        try:
+            return self.simulation.call(method, *args, deadline=self.period_deadline)
+        except SimulationLost as exc:
+            raise ExecutorFault(
+                f"watchdog: during {during}, {exc}; motion stopped", self._measured
+            ) from exc
+
     def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
-        world = self.world
-        assert world is not None
-        dt = self.time_step
+        dt, period = self.time_step, self.steps_per_period
         n_motion = int(np.ceil(trajectory.duration / dt)) if trajectory.duration > 0 else 0
         goal = trajectory.positions[-1]
-        goal_tool = self.world_T_base * self.model.fk(goal)
         errors: list[float] = []
         tool_errors: list[float] = []
-        # what touches at the start (a first link turning on the table it stands on) is the
-        # robot's resting contact; any other contact of a moving link stops the motion
-        p.performCollisionDetection(physicsClientId=world.client)
-        resting = set(world.unexpected_contacts())
-        lim = self.model.limits
-        for k in range(n_motion):
-            t = (k + 1) * dt
-            desired = trajectory.sample(t)
-            velocity = (desired - trajectory.sample(t - dt)) / dt
-            started = time.perf_counter()
-            world.command(desired, velocity)
-            world.compensate_gravity()
-            world.step()
-            q, v = world.joints()
-            took = time.perf_counter() - started
-            if took > self.step_deadline:
-                raise ExecutorFault(
-                    f"watchdog: segment {k} (t = {t:.3f} s) overran its deadline ({took:.3f} s > "
-                    f"{self.step_deadline:.3f} s); motion stopped",
-                    q,
-                )
-            if np.any(q < lim.lower - 1e-3) or np.any(q > lim.upper + 1e-3):
-                raise ExecutorFault(
-                    f"joints left their limits during the motion at t = {t:.3f} s: "
-                    + "; ".join(self.model.limit_violations(q)),
-                    q,
-                )
-            runaway = np.abs(v) > RUNAWAY_SPEED * lim.velocity
-            if runaway.any():
-                j = int(np.argmax(runaway))
-                raise ExecutorFault(
-                    f"{self.model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
-                    f"{lim.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped",
-                    q,
-                )
-            if k % self.contact_check_every == 0:
-                touching = [c for c in world.unexpected_contacts() if c not in resting]
-                if touching:
-                    link, other = touching[0]
-                    raise ExecutorFault(
-                        f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped",
-                        q,
-                    )
-            errors.append(float(np.max(np.abs(q - desired))))
-            if k % self.tool_sample_every == 0:
-                commanded = self.world_T_base * self.model.fk(desired)
-                tool_errors.append(
-                    float(np.linalg.norm(world.tool_pose().translation - commanded.translation))
-                )
-        zero = np.zeros(self.model.dof)
-        settle_steps = 0
-        for settle_steps in range(1, int(self.settle_time / dt) + 1):  # noqa: B007 - counted below
-            world.command(goal, zero)
-            world.compensate_gravity()
-            world.step()
-            q, v = world.joints()
-            if (
-                np.max(np.abs(q - goal)) < self.settle_tolerance
-                and np.max(np.abs(v)) < self.settle_tolerance
-            ):
-                break
-        q, _ = world.joints()
+        self._call("begin_motion", during="the start of the motion")
+        for first in range(0, n_motion, period):
+            self._check_stop(first * dt, self._measured)
+            times = np.arange(first + 1, min(first + period, n_motion) + 1) * dt
+            desired = np.array([trajectory.sample(t) for t in times])
+            velocity = (desired - np.array([trajectory.sample(t - dt) for t in times])) / dt
+            result: PeriodResult = self._call(
+                "track",
+                first,
+                desired,
+                velocity,
+                self.tool_sample_every,
+                self.contact_check_every,
+                during=f"control period {first // period} (t = {times[0] - dt:.3f} s)",
+            )
+            if len(result.positions):
+                self._measured = result.positions[-1]
+                deviation = np.abs(result.positions - desired[: len(result.positions)])
+                errors.extend(np.max(deviation, axis=1).tolist())
+            tool_errors.extend(result.tool_errors)
+            if result.fault is not None:
+                raise ExecutorFault(result.fault, self._measured)
+        settle_steps, settled = 0, False
+        while not settled and settle_steps < int(self.settle_time / dt):
+            self._check_stop(n_motion * dt, self._measured)
+            steps, settled = self._call(
+                "settle",
+                goal,
+                min(period, int(self.settle_time / dt) - settle_steps),
+                self.settle_tolerance,
+                during="settling",
+            )
+            settle_steps += steps
+        state = self._state()
         elapsed = (n_motion + settle_steps) * dt
         self._time += elapsed
-        final_tool = float(np.linalg.norm(world.tool_pose().translation - goal_tool.translation))
+        tool = self._call("tool_pose", during="the final tool reading")
+        goal_tool = self.world_T_base * self.model.fk(goal)
         return ExecutionReport(
-            final_positions=q,
+            final_positions=state.positions,
             duration=elapsed,
             max_tracking_error=max(errors, default=0.0),
             rms_tracking_error=float(np.sqrt(np.mean(np.square(errors)))) if errors else 0.0,
             max_tool_tracking_error=max(tool_errors, default=0.0),
-            final_tool_error=final_tool,
+            final_tool_error=float(np.linalg.norm(tool.translation - goal_tool.translation)),
         )

@@ -14,13 +14,14 @@ from robobasis.core.kinematics.model import RobotModel
 
 
 def kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
-    """The ideal executor: instant and exact; it takes no options."""
+    """The ideal executor: exact, and instant unless the option real_time = true plays each
+    trajectory at its own pace (a dry run that stop() can interrupt)."""
     return KinematicExecutor(model, **context.options)
 
 
 def pybullet(model: RobotModel, context: ExecutorContext) -> Executor:
     """The physics executor at the robot's base pose; options: time_step, settle_time,
-    settle_tolerance, tool_sample_every, step_deadline."""
+    settle_tolerance, tool_sample_every, contact_check_every, period_deadline."""
     return PybulletExecutor(model, world_T_base=context.world_T_base, **context.options)
 
 

@@ -16,7 +16,12 @@ from typing import TYPE_CHECKING, Any, ClassVar, Generic, NamedTuple, TypeVar
 
 from pydantic import BaseModel, ValidationError
 from robobasis.core.errors import RobobasisError
-from robobasis.core.execution.errors import ExecutorError, ExecutorFault, TrajectoryRefused
+from robobasis.core.execution.errors import (
+    ExecutorError,
+    ExecutorFault,
+    MotionStopped,
+    TrajectoryRefused,
+)
 from robobasis.core.fileio.messages import describe_validation_error
 from robobasis.core.planning.errors import CollisionRefused
 from robobasis.schemas.outcome import BehaviorOutcome, Reason, Status
@@ -86,9 +91,8 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             outcome = self._run(robot, world or EMPTY_WORLD, validated)
         except ExecutorFault as exc:  # the executor has stopped the robot where it was
             last = None if exc.last_positions is None else [float(v) for v in exc.last_positions]
-            return self.outcome(
-                robot, "failed", "executor_fault", str(exc), **_last_known(self, last)
-            )
+            reason: Reason = "stopped" if isinstance(exc, MotionStopped) else "executor_fault"
+            return self.outcome(robot, "failed", reason, str(exc), **_last_known(self, last))
         except RobobasisError as exc:
             self._stop(robot)
             status, reason = next((s, r) for kind, s, r in _DELIBERATE if isinstance(exc, kind))

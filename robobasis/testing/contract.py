@@ -9,13 +9,15 @@ the adapter does not declare is skipped with the reason, never passed.
 from __future__ import annotations
 
 import functools
+import threading
+import time
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
+from robobasis.core.execution.errors import ExecutorError, MotionStopped, TrajectoryRefused
 from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.framework.adapter_checks import limits_problems
@@ -49,6 +51,35 @@ def fail(clause: str, adapter: RobotAdapter, expected: str, actual: str, hint: s
 def _behaviors() -> Behaviors:
     loaded = load_plugins()
     return Behaviors(loaded.behaviors, loaded.manager)
+
+
+def _stop_from_another_thread(robot: Robot, goal: Any) -> tuple[BaseException | None, float]:
+    """Run a slow motion to goal in a worker thread and stop() it from this one once the
+    robot has covered a tenth of the way; returns what execute raised (None: it finished)
+    and how far (rad) the robot is from goal at the end."""
+    start = robot.state().joints
+    trajectory = time_parameterize(
+        np.linspace(start, goal, 20), robot.model.limits, speed_scale=0.05
+    )
+    raised: list[BaseException | None] = [None]
+
+    def move() -> None:
+        try:
+            robot.executor.execute(trajectory)
+        except BaseException as exc:
+            raised[0] = exc
+
+    worker = threading.Thread(target=move, daemon=True)
+    worker.start()
+    way = float(np.abs(goal - start).max())
+    while worker.is_alive():
+        moved = float(np.abs(robot.executor.state().positions - start).max())
+        if moved > 0.1 * way:
+            break
+        time.sleep(0.002)
+    robot.executor.stop()
+    worker.join(30.0)
+    return raised[0], float(np.abs(robot.state().joints - goal).max())
 
 
 def _robot(adapter: RobotAdapter) -> Robot:
@@ -274,6 +305,45 @@ class AdapterContract:
                 f"{gap:.3g} rad away",
                 "follow the trajectory to its last waypoint and settle",
             )
+
+    def test_executors_honour_stop_from_another_thread(self, adapter: RobotAdapter) -> None:
+        """stop() from another thread ends a motion early and holds the robot at rest there,
+        connected, on every executor the adapter may run (the kinematic one in real time)."""
+        loaded = load_plugins()
+        names = {"kinematic": {"real_time": True}}
+        if "pybullet" in adapter.capabilities():
+            names["pybullet"] = {}
+        names.update({name: {} for name in adapter.executor_factories()})
+        for name, options in names.items():
+            config = RobotConfig(adapter=adapter.name, executor=name, executor_options=options)
+            robot = Robot(adapter.name, adapter, config, loaded.executors)
+            robot.connect()
+            try:
+                lim = robot.model.limits
+                goal = robot.home + 0.3 * (
+                    np.clip(robot.home + 1.0, lim.lower, lim.upper) - robot.home
+                )
+                raised, left = _stop_from_another_thread(robot, goal)
+                at_rest = float(np.abs(robot.executor.state().velocities).max())
+                if not isinstance(raised, MotionStopped) or left < 1e-3 or at_rest > 1e-3:
+                    fail(
+                        "executors honour stop() from another thread",
+                        adapter,
+                        f"the {name} executor raising MotionStopped short of the goal, at rest",
+                        f"{type(raised).__name__ if raised else 'the motion finishing'}, "
+                        f"{left:.3g} rad from the goal, moving at {at_rest:.3g} rad/s",
+                        "call Executor._check_stop once per control period in _run",
+                    )
+                if not robot.executor.connected or robot.executor.moving:
+                    fail(
+                        "executors honour stop() from another thread",
+                        adapter,
+                        f"the {name} executor connected and idle after the stop",
+                        f"connected={robot.executor.connected}, moving={robot.executor.moving}",
+                        "a stop is not a fault: hold the robot, keep the connection",
+                    )
+            finally:
+                robot.executor.disconnect()
 
     def test_executor_refuses_out_of_limit_trajectories(self, adapter: RobotAdapter) -> None:
         robot = _robot(adapter)

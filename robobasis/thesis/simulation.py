@@ -65,23 +65,21 @@ class Cell:
         intrinsics: Intrinsics = KINECT,
         noise: DepthNoise | None = KINECT_NOISE,
     ) -> None:
-        if not isinstance(robot.executor, PybulletExecutor) or robot.executor.world is None:
+        executor = robot.executor
+        if not isinstance(executor, PybulletExecutor) or executor.simulation is None:
             raise InvalidValue(f"{robot.name}: a cell needs a connected pybullet executor")
         self.robot = robot
-        self.client = robot.executor.world.client
+        self.simulation = executor.simulation
         self.camera_pose = camera_pose or camera_truth()
         self.intrinsics = intrinsics
         self.noise = noise
         self.objects = dict(objects)
-        self.bodies = {name: add_object(self.client, obj) for name, obj in objects.items()}
-        visual = p.createVisualShape(
-            p.GEOM_SPHERE,
-            radius=MARKER_RADIUS,
-            rgbaColor=rgba(MARKER_COLOR),
-            physicsClientId=self.client,
+        self.bodies = {name: self.simulation.run(add_object, obj) for name, obj in objects.items()}
+        visual = self.simulation.pybullet(
+            "createVisualShape", p.GEOM_SPHERE, radius=MARKER_RADIUS, rgbaColor=rgba(MARKER_COLOR)
         )
-        self.marker = p.createMultiBody(
-            baseMass=0.0, baseVisualShapeIndex=visual, physicsClientId=self.client
+        self.marker = self.simulation.pybullet(
+            "createMultiBody", baseMass=0.0, baseVisualShapeIndex=visual
         )
         self.marker_visible(False)
         self._frames = 0
@@ -93,14 +91,14 @@ class Cell:
             position = tool.act(np.array(MARKER_OFFSET))
         else:
             position = np.array([0.0, 0.0, -10.0])
-        p.resetBasePositionAndOrientation(
-            self.marker, position.tolist(), [0, 0, 0, 1], physicsClientId=self.client
+        self.simulation.pybullet(
+            "resetBasePositionAndOrientation", self.marker, position.tolist(), [0, 0, 0, 1]
         )
 
     def place(self, name: str, obj: WorldObject) -> None:
         """Move a scene object."""
         self.objects[name] = obj
-        move_object(self.client, self.bodies[name], obj)
+        self.simulation.run(move_object, self.bodies[name], obj)
 
     def capture(self) -> RGBDFrame:
         """An RGB-D frame from the camera (with the depth noise model)."""
@@ -112,7 +110,10 @@ class Cell:
                 self.noise.sigma0, self.noise.sigma2, self.noise.z0, self.noise.seed + self._frames
             )
         )
-        return render(self.client, self.camera_pose, self.intrinsics, noise=noise)
+        frame: RGBDFrame = self.simulation.run(
+            render, self.camera_pose, self.intrinsics, noise=noise
+        )
+        return frame
 
 
 def calibration_targets() -> list[FloatArray]:

@@ -1,0 +1,151 @@
+"""A pybullet simulation in a child process that the executor supervises with deadlines.
+
+pybullet's calls block in C and hold the GIL: a watchdog thread in the same process cannot
+even run while a step hangs, let alone end it. A robot controller trusts a watchdog that is
+independent of what it watches, so the simulation runs in its own process. Every request has
+a deadline; a child that misses it (hung, stopped, or just too slow) is killed, which freezes
+the simulated robot where it was, and the request raises SimulationLost. The parent keeps the
+last joints the child measured, so the fault can say where the robot stopped.
+
+Children are forked from a forkserver (started once per parent process, with robobasis
+preloaded), so a child starts in a few hundred milliseconds and never inherits the parent's
+threads or locks.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import pinocchio as pin
+from robobasis.core.execution._simulation_server import serve
+from robobasis.core.execution.errors import ExecutorError
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.kinematics.model import RobotModel
+
+START_DEADLINE = 60.0
+"""Seconds a new child may take to load the robot (the first start imports robobasis)."""
+REQUEST_DEADLINE = 30.0
+"""Seconds any request without its own deadline may take (a camera render, a scene object)."""
+
+_context = multiprocessing.get_context("forkserver")
+_context.set_forkserver_preload(["robobasis.core.execution._simulation_server"])
+
+
+class SimulationLost(ExecutorError):
+    """The simulation's process missed a deadline or died; it is gone (killed if needed)."""
+
+
+class SimulationProcess:
+    """One robot's PybulletWorld in a supervised child process.
+
+    Requests are serialised: one at a time, from any thread."""
+
+    def __init__(
+        self,
+        model: RobotModel,
+        world_T_base: pin.SE3,
+        *,
+        time_step: float,
+        world_class: type[PybulletWorld] = PybulletWorld,
+    ) -> None:
+        self.model = model
+        self._lock = threading.Lock()
+        self._sequence = 0
+        self._connection, child = _context.Pipe()
+        self._process = _context.Process(
+            target=serve,
+            args=(child, model, world_T_base, time_step, world_class),
+            name=f"robobasis-simulation-{model.name}",
+            daemon=True,
+        )
+        self._process.start()
+        child.close()
+        try:
+            self._receive(0, "start", START_DEADLINE)
+        except BaseException:
+            self.kill()
+            raise
+
+    @property
+    def alive(self) -> bool:
+        """True while the child runs."""
+        return self._process.is_alive()
+
+    @property
+    def pid(self) -> int | None:
+        """The child's process id (for an operator, or a test that freezes it)."""
+        return self._process.pid
+
+    def call(
+        self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
+    ) -> Any:
+        """The child's SimulationServer.method(*args, **kwargs), within deadline seconds."""
+        with self._lock:
+            if not self._process.is_alive():
+                raise SimulationLost(f"the simulation of {self.model.name} is not running")
+            self._sequence += 1
+            try:
+                self._connection.send((self._sequence, method, args, kwargs))
+            except (BrokenPipeError, OSError) as exc:
+                self.kill()
+                raise SimulationLost(f"the simulation of {self.model.name} is gone: {exc}") from exc
+            return self._receive(self._sequence, method, deadline)
+
+    def run(self, function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+        """function(client, *args, **kwargs) in the child, on its pybullet client: for scene
+        objects and renders (function must be importable: it travels by name)."""
+        return self.call("run", function, *args, **kwargs)
+
+    def pybullet(self, name: str, *args: Any, **kwargs: Any) -> Any:
+        """pybullet.name(*args, physicsClientId=the child's client, **kwargs) in the child."""
+        return self.call("pybullet", name, *args, **kwargs)
+
+    def close(self) -> None:
+        """Ask the child to close its world and end; kill it if it does not within a second."""
+        with self._lock:
+            if self._process.is_alive():
+                try:
+                    self._connection.send(None)
+                    self._process.join(1.0)
+                except OSError:
+                    pass
+            self.kill()
+
+    def kill(self) -> None:
+        """End the child now (a missed deadline); idempotent."""
+        if self._process.is_alive():
+            self._process.kill()
+        self._process.join(5.0)
+        self._connection.close()
+
+    def _receive(self, sequence: int, method: str, deadline: float) -> Any:
+        """The reply to request `sequence` (older replies, of a request whose caller gave up,
+        are dropped), or SimulationLost after killing the child at the deadline."""
+        ends = time.monotonic() + deadline
+        while True:
+            left = ends - time.monotonic()
+            try:
+                ready = left > 0 and self._connection.poll(left)
+                reply = self._connection.recv() if ready else None
+            except (EOFError, OSError) as exc:
+                self.kill()
+                code = self._process.exitcode
+                raise SimulationLost(
+                    f"the simulation of {self.model.name} died during {method} (exit code {code})"
+                ) from exc
+            if reply is None:
+                self.kill()
+                raise SimulationLost(
+                    f"the simulation of {self.model.name} did not answer {method} within its "
+                    f"{deadline:g} s deadline; it was killed"
+                )
+            number, ok, value = reply
+            if number != sequence:
+                continue
+            if not ok:
+                raise value
+            return value

@@ -1,0 +1,63 @@
+"""Simulated worlds with one fault each, for the pybullet executor's fault tests.
+
+They run in the executor's child process (which imports them by name), so the fault happens
+where a real one would: inside the simulation, out of the parent's reach.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pybullet as p
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.kinematics.frames import FloatArray
+
+
+class _Counting(PybulletWorld):
+    calls = 0
+
+    def step(self) -> None:
+        self.calls += 1
+        self.fault(self.calls)
+        super().step()
+
+    def fault(self, call: int) -> None:
+        """What happens before step number `call`."""
+
+
+class DroppingWorld(_Counting):
+    """pybullet's connection drops at step 100."""
+
+    def fault(self, call: int) -> None:
+        if call == 100:
+            p.disconnect(self.client)
+
+
+class SlowWorld(_Counting):
+    """Step 50 takes 0.2 s."""
+
+    def fault(self, call: int) -> None:
+        if call == 50:
+            time.sleep(0.2)
+
+
+class HangingWorld(_Counting):
+    """Step 50 never returns (an hour, longer than any test)."""
+
+    def fault(self, call: int) -> None:
+        if call == 50:
+            time.sleep(3600)
+
+
+class RunawayWorld(PybulletWorld):
+    """After 30 readings, the second joint is measured at ten times its velocity limit."""
+
+    readings = 0
+
+    def joints(self) -> tuple[FloatArray, FloatArray]:
+        q, v = super().joints()
+        self.readings += 1
+        if self.readings > 30:
+            v = v.copy()
+            v[1] = 10 * self.model.limits.velocity[1]
+        return q, v
