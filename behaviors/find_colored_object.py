@@ -7,7 +7,9 @@ from typing import NamedTuple
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
+from robobasis.core.bounds import MAX_CLOUD_POINTS
 from robobasis.core.errors import InvalidValue
+from robobasis.core.fileio.reading import check_file_size
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
@@ -31,16 +33,20 @@ def load_cloud(path: str) -> np.ndarray:
     if not file.is_file():
         what = "a folder, not a file" if file.is_dir() else "no such file"
         raise FileNotFoundError(f"cloud_file {path}: {what}")
+    check_file_size(file)
     if file.suffix == ".npz":
         with np.load(file) as data:
             if "cloud" not in data:
                 raise InvalidValue(
                     f"cloud_file {path}: no array 'cloud' (has: {', '.join(data.files)})"
                 )
-            return _CLOUD.validate_python(data["cloud"])
-    if file.suffix == ".npy":
-        return _CLOUD.validate_python(np.load(file, allow_pickle=False))
-    raise InvalidValue(f"cloud_file {path}: expected a .npy or .npz file")
+            cloud = _CLOUD.validate_python(data["cloud"])
+    elif file.suffix == ".npy":
+        cloud = _CLOUD.validate_python(np.load(file, allow_pickle=False))
+    else:
+        raise InvalidValue(f"cloud_file {path}: expected a .npy or .npz file")
+    MAX_CLOUD_POINTS.check(len(cloud), f"cloud_file {path}")
+    return cloud
 
 
 class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcome]):

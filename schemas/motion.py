@@ -18,8 +18,9 @@ class MotionInput(BaseModel):
     """Largest final position error counted as success (m)."""
     orientation_tolerance: PositiveFloat = 1e-3
     """Largest final orientation error counted as success (rad)."""
-    speed_scale: float = Field(1.0, gt=0, le=1)
-    """Fraction of the joint velocity and acceleration limits to use."""
+    speed_scale: float = Field(1.0, ge=0.01, le=1)
+    """Fraction of the joint velocity and acceleration limits to use, 0.01 to 1 (the robot's
+    max_trajectory_duration bounds how long the slowed motion may last)."""
     record_trajectory: bool = False
     """Include the executed joint trajectory in the outcome."""
     skill: str | None = None

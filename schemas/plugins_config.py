@@ -90,6 +90,9 @@ class RobotConfig(BaseModel):
     driver's address."""
     home: list[FiniteFloat] | None = None
     """Home configuration (rad); default: the adapter's."""
+    max_trajectory_duration: float = Field(300.0, gt=0, le=86400)
+    """Longest motion (s) the executor accepts; a longer trajectory (a tiny speed_scale, a
+    skill replayed over days) is refused before it starts."""
     workspace: Box | None = None
     """The tool must stay inside this box (world frame); a motion leaving it is refused."""
     keep_out: list[Box] = []

@@ -2,17 +2,46 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+import numpy as np
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 from ._types import FiniteFloat, PositiveFloat
 
-Matrix3 = tuple[
-    tuple[FiniteFloat, FiniteFloat, FiniteFloat],
-    tuple[FiniteFloat, FiniteFloat, FiniteFloat],
-    tuple[FiniteFloat, FiniteFloat, FiniteFloat],
+MAX_KERNELS = 1000
+"""More kernels than samples of any demonstration; 10^5 would need tens of GiB to fit."""
+MAX_WEIGHT = 1e6
+"""Largest forcing-term weight. Hoffmann weights are metres and radians, so a real one is a few
+units; the thesis's form divides by the displacement, so a millionfold margin stays."""
+MAX_DEMONSTRATION = 3600.0
+"""Longest demonstration (s): an hour, far beyond any taught motion."""
+ROTATION_TOLERANCE = 1e-6
+"""How far R^T R may be from the identity, and det R from 1, for a rotation matrix."""
+
+
+def _is_rotation(rows: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
+    R = np.array(rows, dtype=float)
+    gap = float(np.abs(R.T @ R - np.eye(3)).max())
+    det = float(np.linalg.det(R))
+    if gap > ROTATION_TOLERANCE or abs(det - 1.0) > ROTATION_TOLERANCE:
+        raise ValueError(
+            f"not a rotation matrix: R^T R is {gap:.3g} from the identity and det R = "
+            f"{det:.6g} (a rotation has 0 and 1, within {ROTATION_TOLERANCE:g})"
+        )
+    return rows
+
+
+Matrix3 = Annotated[
+    tuple[
+        tuple[FiniteFloat, FiniteFloat, FiniteFloat],
+        tuple[FiniteFloat, FiniteFloat, FiniteFloat],
+        tuple[FiniteFloat, FiniteFloat, FiniteFloat],
+    ],
+    AfterValidator(_is_rotation),
 ]
+"""A rotation matrix, row by row (orthonormal, det 1)."""
+Weight = Annotated[FiniteFloat, Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT)]
 
 
 Formulation = Literal["hoffmann", "ijspeert"]
@@ -26,7 +55,7 @@ class DMPParameters(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     formulation: Formulation = "hoffmann"
-    n_kernels: int = Field(50, ge=2)
+    n_kernels: int = Field(50, ge=2, le=MAX_KERNELS)
     """Gaussian kernels of the forcing term."""
     stiffness: PositiveFloat = 150.0
     """K; the damping is 2 sqrt(K) (critical)."""
@@ -43,7 +72,7 @@ class PositionPrimitive(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    weights: list[tuple[FiniteFloat, FiniteFloat, FiniteFloat]]
+    weights: list[tuple[Weight, Weight, Weight]]
     start: tuple[FiniteFloat, FiniteFloat, FiniteFloat]
     goal: tuple[FiniteFloat, FiniteFloat, FiniteFloat]
     amplitude: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = (1.0, 1.0, 1.0)
@@ -54,7 +83,7 @@ class OrientationPrimitive(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    weights: list[tuple[FiniteFloat, FiniteFloat, FiniteFloat]]
+    weights: list[tuple[Weight, Weight, Weight]]
     start_rotation: Matrix3
     goal_rotation: Matrix3
 
@@ -68,7 +97,7 @@ class Demonstration(BaseModel):
     """Robot that demonstrated it."""
     frame: Literal["world"] = "world"
     """Frame of the positions and rotations."""
-    duration: PositiveFloat
+    duration: float = Field(gt=0, le=MAX_DEMONSTRATION)
     """Seconds the demonstration took (tau = 1 reproduces it)."""
     samples: int = Field(ge=3)
     source: str = ""

@@ -149,6 +149,8 @@ BAD_COMMANDS = [
     ["sweep", "{tmp}/missing.yaml"],
     ["sweep", "{tmp}/teleport.yaml", "--workers", "1"],
     ["sweep", "{tmp}/teleport.yaml", "--workers", "0"],
+    ["sweep", "{tmp}/teleport.yaml", "--workers", "1000"],
+    ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x", "--kernels", "100000"],
     ["contract", "nosuch"],
     ["validate", "{tmp}/missing.yaml"],
     ["validate", "{tmp}/fly.yaml"],
@@ -223,3 +225,42 @@ def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
     assert "Traceback" in log and "deliberately broken" in log
     code = main(["robots", "--debug"])
     assert code == 3 and "Traceback" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (
+            ["sweep", "{tmp}/one.yaml", "--workers", "1000"],
+            "the sweep's workers (--workers): 1000 workers, above the bound of 64 workers; set "
+            "ROBOBASIS_MAX_WORKERS to allow more",
+        ),
+        (
+            [
+                "teach",
+                "ur5",
+                "--joints",
+                "{tmp}/six.csv",
+                "--name",
+                "x",
+                "--duration",
+                "1",
+                "--kernels",
+                "100000",
+            ],
+            "n_kernels",
+        ),
+    ],
+)
+def test_oversized_requests_are_refused_naming_the_bound(
+    argv: list[str], expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--workers 1000 on a one-point sweep and --kernels 100000 are refused at once (they hung
+    or tried to allocate 74.5 GiB), saying the value and the bound."""
+    np.savetxt(tmp_path / "six.csv", np.zeros((5, 6)), delimiter=",")
+    (tmp_path / "one.yaml").write_text("behavior: home\nrobots: [ur5]\ngrid: {x: [1]}\n")
+    code = main([a.replace("{tmp}", str(tmp_path)) for a in argv])
+    err = capsys.readouterr().err
+    assert code == 2 and expected in err, err
+    if "kernels" in expected:
+        assert "less than or equal to 1000" in err, err

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
@@ -93,3 +95,36 @@ def test_connect_outside_the_limits_is_refused(hp3jc_model: RobotModel) -> None:
         ExecutorError, match="initial configuration outside the limits: joint_l = 3"
     ):
         KinematicExecutor(hp3jc_model).connect([0, 3, 0, 0, 0, 0])
+
+
+def test_a_trajectory_longer_than_the_robot_bound_is_refused(registry: Any) -> None:
+    """A 1 % speed motion longer than robots.ur5.max_trajectory_duration is refused before
+    any motion, naming the duration, the bound and where to raise it."""
+    robot = registry.robot("ur5").reconfigured(max_trajectory_duration=5.0)
+    robot.connect()
+    start = robot.state().joints.copy()
+    slow = time_parameterize(
+        np.linspace(start, start + 0.5, 20), robot.model.limits, speed_scale=0.01
+    )
+    with pytest.raises(TrajectoryRefused) as info:
+        robot.executor.execute(slow)
+    assert f"the trajectory lasts {slow.duration:.6g} s, longer than ur5's bound of 5 s" in str(
+        info.value
+    )
+    assert "raise robots.ur5.max_trajectory_duration in plugins.toml" in str(info.value)
+    assert np.array_equal(robot.state().joints, start)
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-6, 0.0099])
+def test_speed_scales_below_one_percent_are_refused(connected: Any, scale: float) -> None:
+    """speed_scale 1e-300 (a 1e299 s motion) or 1e-6 (40 h) is invalid input naming the field."""
+    from robobasis.behaviors.reach import Reach
+
+    robot = connected("ur5")
+    out = Reach().run(
+        robot,
+        None,
+        {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0], "speed_scale": scale},
+    )
+    assert (out.status, out.reason) == ("refused", "invalid_input")
+    assert "speed_scale" in out.message and "greater than or equal to 0.01" in out.message

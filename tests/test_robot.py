@@ -70,7 +70,7 @@ def test_unknown_key_names_the_key_and_the_valid_keys(tmp_path: Path) -> None:
         load_config(path)
     assert str(info.value) == (
         f"{path}: robots.ur5.executer: unknown key; valid keys: adapter, base_pose, tool_frame, "
-        "executor, executor_options, home, workspace, keep_out, collision"
+        "executor, executor_options, home, max_trajectory_duration, workspace, keep_out, collision"
     )
 
 

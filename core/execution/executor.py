@@ -43,6 +43,8 @@ CONTROL_PERIOD = 0.01
 """Seconds between an executor's checks for a stop request: a stop ends a motion this soon."""
 STOP_WAIT = 5.0
 """Seconds stop() waits for a motion running in another thread to come to rest."""
+MAX_DURATION = 300.0
+"""Longest trajectory (s) an executor accepts unless told otherwise (`max_duration`)."""
 
 
 class ExecutorContext(NamedTuple):
@@ -101,6 +103,10 @@ class Executor(ABC):
         self._idle = threading.Event()
         self._idle.set()
         self._mover: int | None = None
+        self.max_duration = MAX_DURATION
+        """Longest trajectory (s) this executor accepts; the robot sets it from its config."""
+        self.max_duration_setting = "the executor's max_duration"
+        """Where a user changes max_duration, for the refusal's message."""
 
     @property
     def connected(self) -> bool:
@@ -267,6 +273,12 @@ class Executor(ABC):
             raise TrajectoryRefused(
                 f"trajectory starts {start_gap:.3g} rad away from the current joints; "
                 "plan it from the current state"
+            )
+        if trajectory.duration > self.max_duration:
+            raise TrajectoryRefused(
+                f"the trajectory lasts {trajectory.duration:.6g} s, longer than {m.name}'s "
+                f"bound of {self.max_duration:g} s; check the speed_scale or the skill's "
+                f"duration, or raise {self.max_duration_setting}"
             )
         lim = m.limits
         low = trajectory.positions < lim.lower

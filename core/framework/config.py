@@ -9,6 +9,7 @@ from pathlib import Path
 from pydantic import ValidationError
 from robobasis.core.errors import ConfigError
 from robobasis.core.fileio.messages import format_validation_error
+from robobasis.core.fileio.reading import read_text
 from robobasis.schemas.plugins_config import PluginsConfig
 
 DEFAULT_CONFIG_NAME = "plugins.toml"
@@ -42,4 +43,4 @@ def load_config(path: Path | None) -> tuple[PluginsConfig, str, Path]:
         return load_embedded_config(), "embedded default plugins.toml", Path.cwd()
     if not path.is_file():
         raise ConfigError(f"{path}: no such file (pass an existing plugins.toml)")
-    return _parse_config(path.read_text(), str(path)), str(path), path.resolve().parent
+    return _parse_config(read_text(path), str(path)), str(path), path.resolve().parent

@@ -113,6 +113,10 @@ class Robot:
             name, config, factories[config.executor], self.model, self.world_T_base
         )
         """Runs this robot's trajectories; connect it with `connect`."""
+        self.executor.max_duration = config.max_trajectory_duration
+        self.executor.max_duration_setting = (
+            f"robots.{name}.max_trajectory_duration in plugins.toml"
+        )
         home = adapter.home_configuration(self.model) if config.home is None else config.home
         self.home: FloatArray = np.array(self.model.joint_vector(home))
         self.home.flags.writeable = False  # shared by every behavior that sends it home

@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 from pydantic import ValidationError
 from robobasis.core.errors import ConfigError, InvalidValue, UnknownNameError
 from robobasis.core.fileio.atomic import write_atomically
+from robobasis.core.fileio.reading import read_text
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
 from robobasis.schemas.skill import (
@@ -178,17 +179,24 @@ def save_skill(skill: Skill, path: Path) -> Path:
 def load_skill(path: Path) -> Skill:
     """Read and validate a skill file; ConfigError names the file and the field."""
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(read_text(path))
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read the skill file: {exc}") from exc
     except json.JSONDecodeError as exc:
         raise ConfigError(f"{path}: not valid JSON: {exc}") from exc
     try:
-        return Skill.from_file(SkillFile.model_validate(data))
+        skill_file = SkillFile.model_validate(data)
     except ValidationError as exc:
         from robobasis.core.fileio.messages import format_validation_error
 
         raise ConfigError(format_validation_error(exc, str(path), SkillFile)) from exc
+    expected = f"{skill_file.name}{SKILL_SUFFIX}"
+    if path.name != expected:
+        raise ConfigError(
+            f"{path}: the skill inside is named '{skill_file.name}', so its file must be named "
+            f"{expected} (rename the file, or the skill's name field)"
+        )
+    return Skill.from_file(skill_file)
 
 
 class SkillLibrary:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from robobasis.core.errors import ConfigError
 from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.fileio.reading import check_file_size
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters
@@ -29,6 +30,7 @@ def read_joint_file(
     """(times or None, joints N x dof) from a CSV or NPY file; angles converted to radians."""
     if not path.is_file():
         raise ConfigError(f"{path}: no such joint file")
+    check_file_size(path)
     if path.suffix == ".npy":
         data = np.load(path, allow_pickle=False).astype(float)
     else:

@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 from robobasis.core._pybullet import p
 from robobasis.core.errors import InvalidValue
+from robobasis.core.fileio.reading import check_file_size
 from robobasis.core.kinematics.frames import FloatArray
 
 
@@ -83,6 +84,7 @@ class RGBDFrame:
     @classmethod
     def load(cls, path: Path) -> RGBDFrame:
         """Read a frame written by save; ValueError names what is missing or malformed."""
+        check_file_size(path)
         with np.load(path) as data:
             missing = {"rgb", "depth", "intrinsics", "camera_pose"} - set(data.files)
             if missing:

@@ -14,6 +14,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 from robobasis.core.fileio.messages import describe_error
+from robobasis.core.fileio.reading import read_text
 from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem
 from robobasis.core.tasks.references import REFERENCE, Location
 from robobasis.schemas.sequence import SequenceFile, Step
@@ -102,7 +103,7 @@ def load(path: Path) -> LoadedSequence:
     label = str(path)
     if not path.is_file():
         raise SequenceInvalid([SequenceProblem(label, 1, 1, None, "", "no such file")])
-    text = path.read_text()
+    text = read_text(path)
     try:
         node, data = _parse(text)
     except yaml.YAMLError as exc:

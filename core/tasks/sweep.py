@@ -19,6 +19,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+from robobasis.core.bounds import MAX_WORKERS
 from robobasis.core.tasks.sweep_points import (
     Point,
     Worker,
@@ -80,6 +81,8 @@ def run_sweep(
     progress: Callable[[], None] | None = None,
 ) -> list[dict[str, Any]]:
     """Run every point not yet in results (all of them unless resume), appending as they finish."""
+    if workers is not None:
+        MAX_WORKERS.check(workers, "the sweep's workers (--workers)")
     spec = load_spec(spec_path)
     todo = points(spec)
     if resume:
@@ -93,7 +96,9 @@ def run_sweep(
     args = (config, spec.executor, spec, spec_path.resolve().parent)
     out = []
     with results.open("a") as sink:
-        for record in _execute(todo, args, workers or os.cpu_count() or 1, ray_address):
+        # a worker per point at most: more would only start processes that wait for nothing
+        size = min(workers or os.cpu_count() or 1, max(len(todo), 1))
+        for record in _execute(todo, args, size, ray_address):
             sink.write(json.dumps(record, sort_keys=True) + "\n")
             sink.flush()
             out.append(record)

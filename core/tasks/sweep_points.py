@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
 import time
 from pathlib import Path
@@ -15,8 +16,10 @@ from typing import Any, NamedTuple
 
 import yaml
 from pydantic import ValidationError
+from robobasis.core.bounds import MAX_SWEEP_POINTS
 from robobasis.core.errors import ConfigError
 from robobasis.core.fileio.messages import format_validation_error
+from robobasis.core.fileio.reading import read_text
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.tasks.references import resolve
@@ -35,13 +38,20 @@ class Point(NamedTuple):
 def load_spec(path: Path) -> SweepSpec:
     """The sweep spec in a YAML file; ConfigError names the file and the fields."""
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(read_text(path))
     except (OSError, yaml.YAMLError) as exc:
         raise ConfigError(f"{path}: cannot read the sweep spec: {exc}") from exc
     try:
-        return SweepSpec.model_validate(data)
+        spec = SweepSpec.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(format_validation_error(exc, str(path), SweepSpec)) from exc
+    MAX_SWEEP_POINTS.check(point_count(spec), f"{path}: robots x grid")
+    return spec
+
+
+def point_count(spec: SweepSpec) -> int:
+    """How many points the spec has (robots times every grid axis), without listing them."""
+    return len(spec.robots) * math.prod(len(values) for values in spec.grid.values())
 
 
 def points(spec: SweepSpec) -> list[Point]:
