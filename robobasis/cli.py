@@ -87,6 +87,7 @@ def _robot_summary(robot: Robot) -> dict[str, Any]:
 def cmd_robots(args: argparse.Namespace) -> int:
     registry = _registry(args)
     robots = registry.available()
+    registry.check_executors()
     failures = [f._asdict() for f in registry.failures]
     if args.json:
         _print_json({"robots": [_robot_summary(r) for r in robots], "failed": failures})

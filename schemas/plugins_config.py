@@ -25,6 +25,9 @@ class PluginSources(BaseModel):
     """Python files, relative to plugins.toml's folder."""
     disable: list[str] = []
     """Entry point names not to load."""
+    import_deadline: float = Field(5.0, gt=0, le=600)
+    """Seconds one plugin's import may take; a slower one is reported as failed and the rest
+    load (an import waiting on a network or a lock must not hang every command)."""
 
 
 class Box(BaseModel):

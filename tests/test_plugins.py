@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -62,9 +63,12 @@ def test_broken_plugins_are_reported_by_name_and_the_others_load(tmp_path: Path)
     )
     assert any("raised RuntimeError: calibration file missing" in r for r in reasons.values())
     assert any("must return a list of RobotAdapter, got str" in r for r in reasons.values())
-    assert "already provided by entry point" in reasons["ur5"]
+    duplicate = reasons[f"file:{tmp_path / 'duplicate.py'}"]
+    assert "adapter name 'ur5' is built into robobasis" in duplicate
+    assert "stays the built-in; rename yours" in duplicate
     assert {"hp3jc", "ur5", "baxter", "arm1"} <= set(loaded.adapters)
-    assert type(loaded.adapters["ur5"]).__name__ == "UR5Adapter"  # the first registration wins
+    assert type(loaded.adapters["ur5"]).__name__ == "UR5Adapter"
+    assert "ur5" not in reasons  # the built-in robot itself did not fail
 
 
 def test_missing_plugin_file_is_reported(tmp_path: Path) -> None:
@@ -107,3 +111,77 @@ def test_module_plugins_are_imported_by_name(
     loaded = load_plugins(PluginSources(modules=["my_robots", "not_a_module_xyz"]))
     assert "arm1" in loaded.adapters
     assert [f.name for f in loaded.failures] == ["not_a_module_xyz"]
+
+
+HANGS = "import time\ntime.sleep(1000)\n"
+EXITS = "import sys\nsys.exit(3)\n"
+INTERRUPTS = "raise KeyboardInterrupt\n"
+TAKES_KINEMATIC = """
+from robobasis.core.framework.hookspecs import hookimpl
+
+@hookimpl(tryfirst=True)
+def robobasis_executors():
+    return {"kinematic": lambda model, context: None}
+"""
+
+
+def test_a_plugin_that_hangs_at_import_is_reported_and_the_rest_load(tmp_path: Path) -> None:
+    """A plugin file sleeping for 1000 s at import fails after the import deadline with that
+    reason; the built-ins and the good plugin load."""
+    files = _write(tmp_path, {"hangs.py": HANGS, "good.py": GOOD})
+    began = time.monotonic()
+    loaded = load_plugins(PluginSources(files=files, import_deadline=0.5), base_dir=tmp_path)
+    assert time.monotonic() - began < 30.0
+    reasons = {f.name: f.reason for f in loaded.failures}
+    assert "the import did not finish within 0.5 s" in reasons["hangs.py"]
+    assert "import_deadline in plugins.toml" in reasons["hangs.py"]
+    assert {"hp3jc", "ur5", "baxter", "arm1"} <= set(loaded.adapters)
+
+
+def test_sys_exit_or_ctrl_c_at_import_is_reported_not_obeyed(tmp_path: Path) -> None:
+    """sys.exit(3) and KeyboardInterrupt in a plugin's import are failures with the reason;
+    loading goes on (this test would end otherwise)."""
+    files = _write(tmp_path, {"exits.py": EXITS, "interrupts.py": INTERRUPTS, "good.py": GOOD})
+    loaded = load_plugins(PluginSources(files=files), base_dir=tmp_path)
+    reasons = {f.name: f.reason for f in loaded.failures}
+    assert "called sys.exit(3) at import" in reasons["exits.py"]
+    assert "robobasis did not exit" in reasons["exits.py"]
+    assert "KeyboardInterrupt" in reasons["interrupts.py"]
+    assert "arm1" in loaded.adapters
+
+
+def test_a_plugin_cannot_replace_a_builtin_executor(tmp_path: Path) -> None:
+    """An executor registered as 'kinematic' (even tryfirst) is rejected; the built-in stays."""
+    from robobasis.core.framework import _builtin_executors
+
+    files = _write(tmp_path, {"takes.py": TAKES_KINEMATIC})
+    loaded = load_plugins(PluginSources(files=files), base_dir=tmp_path)
+    assert loaded.executors["kinematic"] is _builtin_executors.kinematic
+    (failure,) = [f for f in loaded.failures if "kinematic" in f.reason]
+    assert "executor name 'kinematic' is built into robobasis" in failure.reason
+
+
+WRONG_EXECUTOR = """
+from robobasis.core.framework.hookspecs import hookimpl
+
+@hookimpl
+def robobasis_executors():
+    return {"realtime_box": lambda model, context: "not an executor"}
+"""
+
+
+def test_robots_reports_an_executor_factory_of_the_wrong_type(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A factory returning a str, used by no robot yet, is listed by `robots` as a failed
+    plugin naming what it returned; the robots are still listed."""
+    from robobasis.cli import main
+
+    _write(tmp_path, {"box.py": WRONG_EXECUTOR})
+    config = tmp_path / "plugins.toml"
+    config.write_text('[plugins]\nfiles = ["box.py"]\n\n[robots.ur5]\nadapter = "ur5"\n')
+    assert main(["robots", "--plugins", str(config)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("ur5: ")
+    assert "FAILED realtime_box (executor factory " in out
+    assert "returned str, not an Executor (derive from robobasis.Executor)" in out

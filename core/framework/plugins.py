@@ -6,6 +6,11 @@ in plugins.toml. pluggy's own
 `load_setuptools_entrypoints` stops at the first plugin that fails to import; here every
 plugin is imported, registered and asked for its adapters separately, and a failure is
 recorded by name with the reason while the others load.
+
+A plugin cannot take the tool down: its import runs under a deadline (a hung import is
+reported and left behind in a daemon thread), `sys.exit` or KeyboardInterrupt at import is
+reported instead of obeyed, and a name that robobasis itself provides (`ur5`, `kinematic`,
+`reach`) stays the built-in one while the plugin's is rejected.
 """
 
 from __future__ import annotations
@@ -14,11 +19,13 @@ import importlib
 import importlib.metadata
 import importlib.util
 import sys
+import threading
 import traceback
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from types import ModuleType
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TypeVar
 
 import pluggy
 from robobasis.core.execution.executor import ExecutorFactory
@@ -31,6 +38,10 @@ from robobasis.schemas.plugins_config import PluginSources
 ENTRY_POINT_GROUP = "robobasis.adapters"
 BEHAVIOR_ENTRY_POINT_GROUP = "robobasis.behaviors"
 ENTRY_POINT_GROUPS = (ENTRY_POINT_GROUP, BEHAVIOR_ENTRY_POINT_GROUP)
+BUILTIN_EXECUTORS = "robobasis.core.executors"
+BUILTIN_DISTRIBUTION = "robobasis"
+"""Entry points of this distribution are robobasis's own plugins."""
+_T = TypeVar("_T")
 
 
 class PluginFailure(NamedTuple):
@@ -57,7 +68,42 @@ class LoadedPlugins(NamedTuple):
 def _describe(exc: BaseException) -> str:
     frame = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
     where = f" ({Path(frame.filename).name}:{frame.lineno})" if frame else ""
+    if isinstance(exc, SystemExit):
+        return f"called sys.exit({exc.code!r}) at import{where}; robobasis did not exit"
     return f"{type(exc).__name__}: {exc}{where}"
+
+
+class ImportDeadlineMissed(Exception):
+    """A plugin's import did not finish within the deadline."""
+
+
+def _within(deadline: float, load: Callable[[], _T]) -> _T:
+    """load() in a daemon thread, waited for at most deadline seconds. A plugin that hangs
+    at import stays behind, blocked where it is, and is never registered; anything it raises,
+    SystemExit and KeyboardInterrupt included, is raised here as an ordinary error."""
+    result: list[_T] = []
+    error: list[BaseException] = []
+
+    def run() -> None:
+        try:
+            result.append(load())
+        except BaseException as exc:
+            error.append(exc)
+
+    thread = threading.Thread(target=run, name="robobasis-plugin-import", daemon=True)
+    thread.start()
+    thread.join(deadline)
+    if thread.is_alive():
+        raise ImportDeadlineMissed(
+            f"the import did not finish within {deadline:g} s (is it waiting on a network, a "
+            "device or a lock?); raise [plugins] import_deadline in plugins.toml if it is "
+            "only slow"
+        )
+    if error:
+        if isinstance(error[0], Exception):
+            raise error[0]
+        raise RuntimeError(_describe(error[0])) from error[0]
+    return result[0]
 
 
 def _import_file(path: Path) -> ModuleType:
@@ -141,16 +187,20 @@ def _collect(
     kind: str,
     sources: dict[str, str],
     failures: list[PluginFailure],
+    builtin: set[str],
 ) -> dict[str, Any]:
-    """Call each implementation of a hook on its own; keep what validates, record the rest."""
+    """Call each implementation of a hook on its own; keep what validates, record the rest.
+    The built-in plugins are asked first, so their names are never taken by another."""
     found: dict[str, Any] = {}
     origin: dict[str, str] = {}
-    for impl in hook.get_hookimpls():  # in registration order
+    owner: dict[str, str] = {}
+    impls = sorted(hook.get_hookimpls(), key=lambda impl: impl.plugin_name not in builtin)
+    for impl in impls:  # built-ins first, then in registration order
         plugin = impl.plugin_name
         source = sources.get(plugin, plugin)
         try:
             provided = impl.function()
-        except Exception as exc:  # a plugin's bug must not take down the others
+        except (Exception, SystemExit) as exc:  # a plugin's bug must not take down the others
             failures.append(PluginFailure(plugin, source, f"{hook.name}() raised {_describe(exc)}"))
             continue
         items, problems = validate(provided)
@@ -158,15 +208,16 @@ def _collect(
         for item in items:
             name = key(item)
             if name in found:
-                failures.append(
-                    PluginFailure(
-                        name,
-                        source,
-                        f"{kind} name '{name}' is already provided by {origin[name]}; rename one",
-                    )
+                taken = (
+                    f"is built into robobasis ({origin[name]}) and stays the built-in; rename yours"
+                    if owner[name] in builtin
+                    else f"is already provided by {origin[name]}; rename one"
                 )
+                # against a built-in, only the plugin failed: the name stays usable
+                who = plugin if owner[name] in builtin else name
+                failures.append(PluginFailure(who, source, f"{kind} name '{name}' {taken}"))
                 continue
-            found[name], origin[name] = item, source
+            found[name], origin[name], owner[name] = item, source, plugin
     return found
 
 
@@ -193,6 +244,9 @@ class _Loader:
         self.failures: list[PluginFailure] = []
         self.sources: dict[str, str] = {}
         """Plugin name -> where it came from, for messages."""
+        self.builtin: set[str] = set()
+        """Names of robobasis's own plugins."""
+        self.deadline = PluginSources().import_deadline
 
     def register(self, plugin: object, name: str, source: str) -> None:
         try:
@@ -211,17 +265,19 @@ class _Loader:
                     continue
                 source = f"entry point {group}:{ep.name} = {ep.value}"
                 try:
-                    plugin = ep.load()
+                    plugin = _within(self.deadline, ep.load)
                 except Exception as exc:
                     self.fail(ep.name, source, f"import failed: {_describe(exc)}")
                     continue
+                if ep.dist is not None and ep.dist.name == BUILTIN_DISTRIBUTION:
+                    self.builtin.add(ep.name)
                 self.register(plugin, ep.name, source)
 
     def modules(self, names: list[str]) -> None:
         for module_name in names:
             source = f"plugins.toml module {module_name}"
             try:
-                module = importlib.import_module(module_name)
+                module = _within(self.deadline, partial(importlib.import_module, module_name))
             except Exception as exc:
                 self.fail(module_name, source, f"import failed: {_describe(exc)}")
                 continue
@@ -235,7 +291,7 @@ class _Loader:
                 self.fail(file, source, f"file not found: {path}")
                 continue
             try:
-                module = _import_file(path)
+                module = _within(self.deadline, partial(_import_file, path))
             except Exception as exc:
                 self.fail(file, source, f"import failed: {_describe(exc)}")
                 continue
@@ -251,6 +307,7 @@ class _Loader:
             "adapter",
             self.sources,
             self.failures,
+            self.builtin,
         )
         adapters = _checked(found, self.failures)
         behaviors = _collect(
@@ -260,6 +317,7 @@ class _Loader:
             "behavior",
             self.sources,
             self.failures,
+            self.builtin,
         )
         executors = _collect(
             hook.robobasis_executors,
@@ -268,6 +326,7 @@ class _Loader:
             "executor",
             self.sources,
             self.failures,
+            self.builtin,
         )
         return LoadedPlugins(
             self.manager, adapters, behaviors, dict(executors.values()), self.failures
@@ -288,7 +347,9 @@ def load_plugins(
     """
     sources = sources or PluginSources()
     loader = _Loader()
-    loader.register(_builtin_executors, "robobasis.core.executors", "robobasis (built in)")
+    loader.deadline = sources.import_deadline
+    loader.register(_builtin_executors, BUILTIN_EXECUTORS, "robobasis (built in)")
+    loader.builtin.add(BUILTIN_EXECUTORS)
     if entry_points:
         loader.entry_points(sources.disable)
     loader.modules(sources.modules)

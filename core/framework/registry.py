@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from robobasis.core.errors import PluginError, RobobasisError, UnknownNameError
+from robobasis.core.execution.executor import Executor, ExecutorContext
 from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.config import load_config
 from robobasis.core.framework.plugins import LoadedPlugins, PluginFailure, load_plugins
@@ -112,6 +113,31 @@ class RobotRegistry:
             except PluginError:  # reported in failures; a robot that cannot build is absent
                 continue
         return others
+
+    def check_executors(self) -> None:
+        """Build each registered executor once, for the first robot that builds, and add a
+        failure for a factory that returns something else than an Executor (found now, not
+        when a robot first uses it). A factory that needs options it is not given here is
+        not judged."""
+        robots = self.available()
+        if not robots:
+            return
+        robot = robots[0]
+        context = ExecutorContext(robot.world_T_base, {})
+        for name, factory in self.plugins.executors.items():
+            try:
+                built = factory(robot.model, context)
+            except Exception:
+                continue
+            if not isinstance(built, Executor):
+                self.failures.append(
+                    PluginFailure(
+                        name,
+                        f"executor factory {getattr(factory, '__qualname__', repr(factory))}",
+                        f"returned {type(built).__name__}, not an Executor (derive from "
+                        "robobasis.Executor)",
+                    )
+                )
 
     def available(self) -> list[Robot]:
         """Every robot that builds; the others are added to `failures`."""
