@@ -163,3 +163,45 @@ def test_cli_validate_and_run_exit_codes(
     assert main(["run", str(failing), "--json", str(out)]) == 1
     assert json.loads(out.read_text())["stopped_at"] == "far"
     assert main(["validate", str(EXAMPLES / "reach_and_align.yaml"), "--robot", "baxter"]) == 0
+
+
+def test_a_stopped_motion_ends_the_sequence_despite_continue_and_retry(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """stop() from another thread during the first item of a for_each step with
+    on_failure {retry: 2} ends the run there: interrupted, one record, no retry, no next item."""
+    import threading
+    import time
+
+    robot = connected("ur5")
+    robot.executor.real_time = True
+    path = _file(
+        tmp_path,
+        """
+        robot: ur5
+        steps:
+          - id: grid
+            behavior: reach
+            for_each: {grid: {x: [0.30, 0.36]}}
+            input:
+              target_position: ["${item.x}", -0.25, 0.35]
+              orientation: [1, 0, 0, 0]
+              speed_scale: 0.2
+            on_failure: {retry: 2}
+          - behavior: home
+        """,
+    )
+
+    def stop_when_moving() -> None:
+        while not robot.executor.moving:
+            time.sleep(0.001)
+        time.sleep(0.1)
+        robot.executor.stop()
+
+    stopper = threading.Thread(target=stop_when_moving, daemon=True)
+    stopper.start()
+    result = run_sequence(path, registry, progress=lambda _: None)
+    stopper.join(10)
+    assert result.status == "interrupted" and result.stopped_at == "grid"
+    assert [(s.reason, s.attempt) for s in result.steps] == [("stopped", 1)]
+    assert "stop() was called" in result.reason

@@ -1,7 +1,9 @@
 """Running a validated sequence on a robot, recording every step's outcome.
 
 Nothing runs unless the whole file validates. A failing step (on_failure: stop), or Ctrl-C,
-stops the robot and the sequence there, and the results say where and why. Results are
+stops the robot and the sequence there, and the results say where and why. A motion ended by
+stop() or Ctrl-C (reason `stopped`) ends the sequence whatever its on_failure says: retries
+and `continue` are for the task's failures, not for an operator's stop. Results are
 written atomically as JSON.
 """
 
@@ -81,6 +83,8 @@ class _Run:
         self.total = sum(len(items_of(s)) for s in loaded.sequence.steps)
         self.done = 0
         self.failed = False
+        self.stopped = False
+        """An operator stopped a motion (stop() or Ctrl-C)."""
 
     def step(self, index: int, step: Step) -> str | None:
         """Every item of one step, with its retries; why the sequence stops here, or None."""
@@ -92,7 +96,8 @@ class _Run:
                 self.context[step.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
             if outcome.status != "succeeded":
                 self.failed = True
-                if step.on_failure != "continue":
+                self.stopped = outcome.reason == "stopped"
+                if step.on_failure != "continue" or self.stopped:
                     return f"{outcome.reason}: {outcome.message}"
         return None
 
@@ -126,7 +131,7 @@ class _Run:
                 f"[{self.done}/{self.total}] {self.loaded.step_label(index)}: {outcome.status} "
                 f"({outcome.reason}){tail}"
             )
-            if outcome.status == "succeeded":
+            if outcome.status == "succeeded" or outcome.reason == "stopped":
                 break
         return outcome
 
@@ -161,7 +166,7 @@ def run_sequence(
                 stopped_at, why = loaded.step_label(index), reason
                 break
         if run.failed:
-            status = "failed"
+            status = "interrupted" if run.stopped else "failed"
     except KeyboardInterrupt:
         robot.executor.stop()
         status, stopped_at = "interrupted", loaded.step_label(index)
