@@ -9,10 +9,24 @@ callers' `except ValueError` keeps working. Each sub-package keeps its own error
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 
 class RobobasisError(Exception):
     """Root of every error robobasis raises on purpose."""
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # subclasses take other constructor arguments than the message (UnknownNameError takes
+        # kind, name, available): rebuild from the message and the attributes instead, so an
+        # error raised in a sweep worker reaches the user as it would with one worker
+        return _rebuilt, (type(self), self.args, self.__dict__)
+
+
+def _rebuilt(kind: type[RobobasisError], args: tuple[Any, ...], state: dict[str, Any]) -> Any:
+    error = kind.__new__(kind)
+    error.args = args
+    error.__dict__.update(state)
+    return error
 
 
 class InvalidValue(RobobasisError, ValueError):

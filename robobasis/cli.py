@@ -254,7 +254,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
     skill, rms = teach(
         teacher, times, joints, args.name, parameters=params, source=str(args.joints)
     )
-    path = SkillLibrary(args.library).save(skill)
+    path = SkillLibrary(args.library).save(skill, replace=args.force)
     result = {
         "skill": skill.name,
         "file": str(path),
@@ -309,17 +309,27 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from robobasis.core.tasks import sweep_report
     from robobasis.core.tasks.sweep import read_results, run_sweep
+    from robobasis.core.tasks.sweep_points import load_spec, points
 
     out = args.out or args.spec.with_suffix(".results.jsonl")
-    run_sweep(
-        args.spec,
-        out,
-        config=args.plugins,
-        workers=args.workers,
-        resume=args.resume,
-        ray_address=args.ray,
-    )
-    records = read_results(out)
+    try:
+        run_sweep(
+            args.spec,
+            out,
+            config=args.plugins,
+            workers=args.workers,
+            resume=args.resume,
+            overwrite=args.overwrite,
+            on_crash=args.on_crash,
+            ray_address=args.ray,
+        )
+    except KeyboardInterrupt:
+        kept = len(read_results(out)) if out.is_file() else 0
+        sys.stderr.write(
+            f"robobasis sweep: interrupted; {kept} results kept in {out}; --resume runs the rest\n"
+        )
+        return EXIT_INTERRUPTED
+    records = read_results(out, {p.key for p in points(load_spec(args.spec))})
     print(sweep_report.format_summary(records))
     plots = sweep_report.write_plots(records, out.parent)
     print(f"results: {out} ({len(records)} points); plots: {', '.join(str(p) for p in plots)}")
@@ -589,6 +599,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--rate", type=_positive(float), default=500.0, help="samples per second to learn from"
     )
     p.add_argument("--kernels", type=_positive(int), default=50)
+    p.add_argument("--force", action="store_true", help="replace a skill of the same name")
     p.add_argument("--formulation", choices=["hoffmann", "ijspeert"], default="hoffmann")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_teach)
@@ -604,7 +615,15 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="worker processes (default: all cores)",
     )
-    p.add_argument("--resume", action="store_true", help="skip the points already in --out")
+    p.add_argument("--resume", action="store_true", help="run only the points not yet in --out")
+    p.add_argument("--overwrite", action="store_true", help="replace the results already in --out")
+    p.add_argument(
+        "--on-crash",
+        choices=["continue", "stop"],
+        default="continue",
+        help="when a worker process dies: record its point as failed and go on (default), "
+        "or stop with the results kept",
+    )
     p.add_argument(
         "--ray",
         default=None,

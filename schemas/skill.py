@@ -111,7 +111,7 @@ class SkillFile(BaseModel):
 
     format: Literal["robobasis-skill"] = "robobasis-skill"
     version: Literal[1] = 1
-    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$")
     parameters: DMPParameters
     position: PositionPrimitive
     orientation: OrientationPrimitive | None = None

@@ -11,6 +11,7 @@ from robobasis.behaviors.find_colored_object import load_cloud
 from robobasis.core.bounds import MAX_WORKERS, BoundExceeded
 from robobasis.core.errors import ConfigError
 from robobasis.core.fileio.reading import check_file_size, read_text
+from robobasis.core.tasks.errors import SequenceInvalid
 from robobasis.core.tasks.sequence import load
 from robobasis.core.tasks.sweep_points import load_spec
 
@@ -49,7 +50,7 @@ def test_an_oversized_input_file_is_refused_before_it_is_read(
         match=rf"{path}: 398 bytes, above the bound of 100 bytes; set ROBOBASIS_MAX_FILE_BYTES",
     ):
         read_text(path)
-    with pytest.raises(BoundExceeded):
+    with pytest.raises(SequenceInvalid, match=r"task\.yaml:1:1: 398 bytes, above the bound"):
         load(path)
 
 

@@ -264,3 +264,21 @@ def test_oversized_requests_are_refused_naming_the_bound(
     assert code == 2 and expected in err, err
     if "kernels" in expected:
         assert "less than or equal to 1000" in err, err
+
+
+def test_teach_refuses_to_replace_a_skill_without_force(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Teaching 'wave' twice: the second run fails in one line naming --force and keeps the
+    first file; with --force it replaces it."""
+    np.savetxt(tmp_path / "six.csv", np.linspace(0.0, 0.3, 30)[:, None] * np.ones(6), delimiter=",")
+    argv = ["teach", "ur5", "--joints", str(tmp_path / "six.csv"), "--name", "wave"]
+    argv += ["--duration", "2", "--library", str(tmp_path / "skills")]
+    assert main(argv) == 0
+    first = (tmp_path / "skills" / "wave.skill.json").read_bytes()
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "skill 'wave' already exists" in err and "--force" in err
+    assert (tmp_path / "skills" / "wave.skill.json").read_bytes() == first
+    assert main([*argv, "--force"]) == 0

@@ -108,7 +108,7 @@ def test_reach_with_a_learned_skill(connected: Any, tmp_path) -> None:  # type: 
     from robobasis.schemas.world import World
 
     t, x = demonstration()
-    SkillLibrary(tmp_path).save(Skill.fit("wave", t, x, None, teacher="hp3jc"))
+    SkillLibrary(tmp_path).save(Skill.fit("wave", t, x, None, teacher="hp3jc"), replace=False)
     robot = connected("ur5")
     world = World(skill_library=str(tmp_path))
     out = Reach().run(

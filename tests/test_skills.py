@@ -12,7 +12,13 @@ import pinocchio as pin
 import pytest
 from robobasis.benchmarks.dmp import demonstration
 from robobasis.core.errors import ConfigError, UnknownNameError
-from robobasis.core.learning.skills import Skill, SkillLibrary, load_skill, save_skill
+from robobasis.core.learning.skills import (
+    Skill,
+    SkillExists,
+    SkillLibrary,
+    load_skill,
+    save_skill,
+)
 
 T, X = demonstration()
 
@@ -54,7 +60,7 @@ def test_file_is_versioned_and_validated(tmp_path: Path) -> None:
 def test_library_lookup_by_name_or_path(tmp_path: Path) -> None:
     """Skills are found by name or by path; an unknown name lists the library's skills."""
     library = SkillLibrary(tmp_path)
-    path = library.save(_skill())
+    path = library.save(_skill(), replace=False)
     assert library.names() == ["wave"]
     assert library.load("wave").name == "wave" and library.load(str(path)).name == "wave"
     with pytest.raises(UnknownNameError, match=r"unknown skill .* 'wav'; available: wave"):
@@ -64,9 +70,9 @@ def test_library_lookup_by_name_or_path(tmp_path: Path) -> None:
 def test_writes_are_atomic_and_leave_no_temporary_files(tmp_path: Path) -> None:
     """Saving twice replaces the file whole; no temporary file remains; mode follows umask."""
     library = SkillLibrary(tmp_path)
-    library.save(_skill())
-    library.save(_skill())
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["wave.skill.json"]
+    library.save(_skill(), replace=False)
+    library.save(_skill(), replace=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".library.lock", "wave.skill.json"]
     umask = os.umask(0)
     os.umask(umask)
     assert (tmp_path / "wave.skill.json").stat().st_mode & 0o777 == 0o666 & ~umask
@@ -129,3 +135,57 @@ def test_the_file_name_must_match_the_skill_name(tmp_path: Path) -> None:
         f"{path}: the skill inside is named 'wave', so its file must be named wave.skill.json "
         "(rename the file, or the skill's name field)"
     )
+
+
+def test_an_existing_skill_is_replaced_only_when_asked(tmp_path: Path) -> None:
+    """A second save of 'wave' without replace is refused naming the file and the fix, and
+    the first skill is kept byte for byte."""
+    library = SkillLibrary(tmp_path)
+    path = library.save(_skill(), replace=False)
+    before = path.read_bytes()
+    with pytest.raises(SkillExists) as info:
+        library.save(Skill.fit("wave", T, X, None, teacher="ur5"), replace=False)
+    assert str(info.value) == (
+        f"skill 'wave' already exists ({path}); pass --force to replace it, or teach it under "
+        "another --name"
+    )
+    assert path.read_bytes() == before
+
+
+def test_concurrent_writers_take_turns_and_one_is_refused(tmp_path: Path) -> None:
+    """Two threads saving 'wave' at once: one writes it, the other is told it exists."""
+    import threading
+
+    library, barrier = SkillLibrary(tmp_path), threading.Barrier(2)
+    outcomes: list[str] = []
+
+    def teach() -> None:
+        barrier.wait()
+        try:
+            library.save(_skill(), replace=False)
+            outcomes.append("saved")
+        except SkillExists:
+            outcomes.append("exists")
+
+    threads = [threading.Thread(target=teach) for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert sorted(outcomes) == ["exists", "saved"]
+    assert load_skill(tmp_path / "wave.skill.json").name == "wave"
+
+
+def test_leftovers_of_killed_writes_are_removed(tmp_path: Path) -> None:
+    """A .NAME.skill.json.*.tmp left by a killed write is gone after the next save."""
+    stale = tmp_path / ".wave.skill.json.k3j2.tmp"
+    stale.write_text("{half")
+    SkillLibrary(tmp_path).save(_skill(), replace=False)
+    assert not stale.exists()
+
+
+@pytest.mark.parametrize("name", ["a/b", "..", ".hidden", "", "x" * 101, "wävé", "a b"])
+def test_skill_names_are_portable_file_names(name: str) -> None:
+    """'/', '..', a leading dot, empty, 101 characters, non-ASCII and spaces are refused."""
+    with pytest.raises(ValueError, match="use 1 to 100 ASCII letters, digits"):
+        Skill.fit(name, T, X, None, teacher="hp3jc")

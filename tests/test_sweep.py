@@ -14,6 +14,7 @@ from robobasis.core.tasks.sweep import (
     summarise,
 )
 from robobasis.core.tasks.sweep_points import load_spec, points
+from robobasis.core.tasks.sweep_results import ResultsBusy, ResultsExist, exclusive, json_line
 
 SPEC = """
 behavior: reach
@@ -65,11 +66,79 @@ def test_results_stream_and_resume_loses_nothing(tmp_path: Path) -> None:
     assert all(r["status"] == "succeeded" for r in records)
 
 
-def test_a_torn_last_line_is_ignored_on_resume(tmp_path: Path) -> None:
-    """A half-written last line (a crash mid-write) does not count as done."""
-    out = tmp_path / "results.jsonl"
-    out.write_text(json.dumps({"key": "a"}) + "\n" + '{"key": "b", "sta')
-    assert done_keys(out) == {"a"}
+def test_a_torn_last_line_is_cut_off_and_its_point_runs_again(tmp_path: Path) -> None:
+    """A crash mid-write leaves half a line: --resume cuts it off (and says so), runs exactly
+    that point again, and the file ends with all 16 points once, every line valid JSON."""
+    spec, out = _spec(tmp_path), tmp_path / "results.jsonl"
+    run_sweep(spec, out, workers=1, progress=lambda: None)
+    whole = out.read_bytes()
+    out.write_bytes(whole[:-40])
+    notes: list[str] = []
+    rerun = run_sweep(spec, out, workers=1, resume=True, progress=lambda: None, notes=notes.append)
+    assert len(rerun) == 1 and "cut off a torn last line" in notes[0]
+    lines = out.read_text().splitlines()
+    assert len(lines) == 16 and len({json.loads(line)["key"] for line in lines}) == 16
+
+
+def test_existing_results_need_resume_or_overwrite(tmp_path: Path) -> None:
+    """A second run on the same file without a flag is refused and changes nothing; with
+    --overwrite it starts again."""
+    spec, out = _spec(tmp_path), tmp_path / "results.jsonl"
+    run_sweep(spec, out, workers=1, progress=lambda: None)
+    before = out.read_bytes()
+    with pytest.raises(ResultsExist) as info:
+        run_sweep(spec, out, workers=1, progress=lambda: None)
+    assert str(info.value) == (
+        f"{out} already holds 16 result lines; pass --resume to run only the missing points, "
+        "or --overwrite to replace them"
+    )
+    assert out.read_bytes() == before
+    again = run_sweep(spec, out, workers=1, overwrite=True, progress=lambda: None)
+    assert len(again) == 16 and len(out.read_text().splitlines()) == 16
+
+
+def test_a_second_sweep_on_a_locked_file_fails_at_once(tmp_path: Path) -> None:
+    """While one sweep holds the file's lock, another (even with --resume) fails at once with
+    the reason and writes nothing."""
+    spec, out = _spec(tmp_path), tmp_path / "results.jsonl"
+    busy = r"another sweep is writing it .* another --out"
+    with exclusive(out), pytest.raises(ResultsBusy, match=busy):
+        run_sweep(spec, out, workers=1, resume=True, progress=lambda: None)
+    assert not out.exists()
+
+
+def test_foreign_duplicate_and_broken_records_are_reported_never_counted(
+    tmp_path: Path,
+) -> None:
+    """A line '42', a record without status, a record of another sweep and a duplicate are
+    each reported with their line and left out; --resume runs the points they do not cover."""
+    spec, out = _spec(tmp_path), tmp_path / "results.jsonl"
+    run_sweep(spec, out, workers=1, progress=lambda: None)
+    lines = out.read_text().splitlines()
+    foreign = {**json.loads(lines[0]), "key": '["kr6", {"x": 9}]', "robot": "kr6"}
+    no_status = {k: v for k, v in json.loads(lines[1]).items() if k != "status"}
+    kept = [lines[0], "42", json.dumps(no_status), json.dumps(foreign), lines[0], *lines[2:]]
+    out.write_text("\n".join(kept) + "\n")
+    notes: list[str] = []
+    rerun = run_sweep(spec, out, workers=1, resume=True, progress=lambda: None, notes=notes.append)
+    assert [r["key"] for r in rerun] == [json.loads(lines[1])["key"]]
+    assert notes[0].startswith(f"{out}:2: not a sweep record")
+    assert f"{out}:3: not a sweep record (status: required field is missing); left out" in notes[1]
+    assert f"{out}:4: not a point of this sweep" in notes[2]
+    assert f"{out}:5: point " in notes[3] and "again (first on line 1); counted once" in notes[3]
+    records = read_results(out, {p.key for p in points(load_spec(spec))})
+    assert len(records) == 16 and summarise(records)["ur5"]["points"] == 8
+
+
+def test_non_finite_numbers_are_written_as_null_with_where(tmp_path: Path) -> None:
+    """A NaN in a record becomes null (strict JSON) and the record lists where it was."""
+    line = json_line({"key": "k", "outcome": {"errors": [1.0, float("nan")]}, "e": float("inf")})
+    assert json.loads(line) == {
+        "key": "k",
+        "outcome": {"errors": [1.0, None]},
+        "e": None,
+        "non_finite": ["outcome.errors[1]", "e"],
+    }
 
 
 def test_workers_build_each_robot_once(tmp_path: Path) -> None:

@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from filelock import FileLock
 from numpy.typing import ArrayLike
 from pydantic import ValidationError
 from robobasis.core.errors import ConfigError, InvalidValue, UnknownNameError
@@ -30,8 +31,16 @@ from robobasis.schemas.skill import (
 
 SKILL_SUFFIX = ".skill.json"
 DEFAULT_LIBRARY = Path("skills")
-SKILL_NAME = re.compile(r"[A-Za-z0-9_.-]+")
-"""What a skill name may hold (the skill file schema's pattern)."""
+SKILL_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
+"""What a skill name may hold (the skill file schema's pattern): ASCII letters, digits, '_',
+'-' and '.', not first (no hidden files, no '.' or '..'), at most 100 characters. Non-ASCII
+letters are refused: the name is a file name on every file system the library may sit on."""
+LOCK_NAME = ".library.lock"
+"""The lock file that serialises writers of one motion library folder."""
+
+
+class SkillExists(ConfigError):
+    """A skill of that name is in the library and replacing it was not asked for."""
 
 
 class CartesianRollout(NamedTuple):
@@ -57,8 +66,9 @@ class Skill:
     ) -> None:
         if not SKILL_NAME.fullmatch(name):
             raise InvalidValue(
-                f"skill name {name!r}: use letters, digits, '_', '.' and '-' only (it names the "
-                f"file NAME{SKILL_SUFFIX} in the motion library)"
+                f"skill name {name[:120]!r}: use 1 to 100 ASCII letters, digits, '_', '-' and "
+                f"'.', not starting with '.' (it names the file NAME{SKILL_SUFFIX} in the "
+                "motion library)"
             )
         self.name = name
         self.position = position
@@ -214,8 +224,21 @@ class SkillLibrary:
             return []
         return sorted(p.name[: -len(SKILL_SUFFIX)] for p in self.folder.glob(f"*{SKILL_SUFFIX}"))
 
-    def save(self, skill: Skill) -> Path:
-        return save_skill(skill, self.path_for(skill.name))
+    def save(self, skill: Skill, *, replace: bool) -> Path:
+        """Write the skill as NAME.skill.json. Writers of the folder take turns (a lock file
+        in it), leftovers of killed writes are removed, and an existing skill of that name is
+        replaced only if replace (else SkillExists, naming it and the fix)."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        path = self.path_for(skill.name)
+        with FileLock(self.folder / LOCK_NAME):
+            for stale in self.folder.glob(f".*{SKILL_SUFFIX}.*.tmp"):  # no writer holds them
+                stale.unlink(missing_ok=True)
+            if path.exists() and not replace:
+                raise SkillExists(
+                    f"skill '{skill.name}' already exists ({path}); pass --force to replace "
+                    "it, or teach it under another --name"
+                )
+            return save_skill(skill, path)
 
     def load(self, name_or_path: str) -> Skill:
         """A skill by name (in the library) or by path; UnknownNameError lists the names."""

@@ -13,6 +13,8 @@ from typing import Any, NamedTuple
 import yaml
 from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
+from robobasis.core.errors import RobobasisError
+from robobasis.core.fileio import yaml_safe
 from robobasis.core.fileio.messages import describe_error
 from robobasis.core.fileio.reading import read_text
 from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem
@@ -77,13 +79,9 @@ def file_inputs_relative_to(folder: Path, value: Any) -> Any:
 
 
 def _parse(text: str) -> tuple[yaml.Node | None, Any]:
-    """The node tree (for line numbers) and the data it holds, from one safe parse."""
-    loader = yaml.SafeLoader(text)
-    try:
-        node = loader.get_single_node()
-        return node, None if node is None else loader.construct_document(node)
-    finally:
-        loader.dispose()
+    """The node tree (for line numbers) and the data it holds, from one safe, bounded parse
+    that refuses duplicate keys."""
+    return yaml_safe.parse(text)
 
 
 def _marks(node: yaml.Node, location: Location = ()) -> dict[Location, tuple[int, int]]:
@@ -101,16 +99,19 @@ def _marks(node: yaml.Node, location: Location = ()) -> dict[Location, tuple[int
 def load(path: Path) -> LoadedSequence:
     """Parse and validate the file's structure; SequenceInvalid lists every error."""
     label = str(path)
-    if not path.is_file():
-        raise SequenceInvalid([SequenceProblem(label, 1, 1, None, "", "no such file")])
-    text = read_text(path)
+    try:
+        text = read_text(path)
+    except RobobasisError as exc:  # missing, a folder, unreadable, not UTF-8, too large
+        why = str(exc).removeprefix(f"{path}: ")
+        raise SequenceInvalid([SequenceProblem(label, 1, 1, None, "", why)]) from None
     try:
         node, data = _parse(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        problem = getattr(exc, "problem", None) or str(exc)
         raise SequenceInvalid(
-            [SequenceProblem(label, line, column, None, "", f"not valid YAML: {exc}")]
+            [SequenceProblem(label, line, column, None, "", f"not valid YAML: {problem}")]
         ) from exc
     if not isinstance(data, dict):
         raise SequenceInvalid(

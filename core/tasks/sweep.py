@@ -4,43 +4,39 @@ Points run in worker processes (a local pool by default, or Ray tasks on a clust
 worker builds its robots and executors once and reuses them across points: loading a robot
 into pybullet takes 0.2-1.4 s, which would dominate if done per point. Results are appended
 to a JSON Lines file as points finish, so an interrupted sweep loses nothing and `resume`
-skips the points already there.
+skips the points already there. The file is locked while a sweep writes it and never replaced
+unless asked (sweep_results.py); a crashed worker costs only its point (sweep_pool.py).
 """
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
 from robobasis.core.bounds import MAX_WORKERS
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.tasks.sweep_points import (
     Point,
     Worker,
-    init_worker,
     load_spec,
     points,
-    run_point,
 )
+from robobasis.core.tasks.sweep_pool import OnCrash, run_in_pool
+from robobasis.core.tasks.sweep_results import check_results, exclusive, json_line, prepare
+from robobasis.schemas.sweep import SweepSpec
 
 
-def done_keys(results: Path) -> set[str]:
-    """Keys of the points a results file already holds (a torn last line is ignored)."""
+def done_keys(results: Path, keys: set[str] | None = None) -> set[str]:
+    """Keys of the points a results file already holds (valid records only; with keys, only
+    the points of this sweep)."""
     if not results.is_file():
         return set()
-    keys = set()
-    for line in results.read_text().splitlines():
-        try:
-            keys.add(json.loads(line)["key"])
-        except (json.JSONDecodeError, KeyError, TypeError):
-            continue
-    return keys
+    return {r["key"] for r in check_results(results, keys).records}
 
 
 class Progress:
@@ -77,37 +73,66 @@ def run_sweep(
     config: Path | None = None,
     workers: int | None = None,
     resume: bool = False,
+    overwrite: bool = False,
+    on_crash: OnCrash = "continue",
     ray_address: str | None = None,
     progress: Callable[[], None] | None = None,
+    notes: Callable[[str], None] | None = None,
 ) -> list[dict[str, Any]]:
-    """Run every point not yet in results (all of them unless resume), appending as they finish."""
+    """Run every point not yet in results, appending each record as its point finishes.
+
+    An existing results file needs resume (run only the missing points) or overwrite (start
+    again); a second sweep on the same file fails at once (ResultsBusy). Errors a worker would
+    raise (an unknown robot or behavior) are raised here, before any worker starts. notes:
+    where to say what was repaired or left out (stderr by default)."""
     if workers is not None:
         MAX_WORKERS.check(workers, "the sweep's workers (--workers)")
+    say = notes or (lambda text: print(text, file=sys.stderr))
     spec = load_spec(spec_path)
-    todo = points(spec)
-    if resume:
-        finished = done_keys(results)
-        todo = [p for p in todo if p.key not in finished]
-    elif results.exists():
-        results.unlink()
+    every = points(spec)
+    _check_spec(spec, config)
     results.parent.mkdir(parents=True, exist_ok=True)
-    bar = Progress(len(todo))
-    tick = progress or bar.advance
-    args = (config, spec.executor, spec, spec_path.resolve().parent)
-    out = []
-    with results.open("a") as sink:
-        # a worker per point at most: more would only start processes that wait for nothing
-        size = min(workers or os.cpu_count() or 1, max(len(todo), 1))
-        for record in _execute(todo, args, size, ray_address):
-            sink.write(json.dumps(record, sort_keys=True) + "\n")
-            sink.flush()
-            out.append(record)
-            tick()
+    with exclusive(results):
+        note = prepare(results, resume=resume, overwrite=overwrite)
+        if note:
+            say(note)
+        keys = {p.key for p in every}
+        read = check_results(results, keys)
+        for problem in read.problems:
+            say(problem)
+        finished = {r["key"] for r in read.records}
+        todo = [p for p in every if p.key not in finished]
+        bar = Progress(len(todo))
+        tick = progress or bar.advance
+        args = (config, spec.executor, spec, spec_path.resolve().parent)
+        out = []
+        with results.open("a") as sink:
+            # a worker per point at most: more would only start processes that wait for nothing
+            size = min(workers or os.cpu_count() or 1, max(len(todo), 1))
+            for record in _execute(todo, args, size, on_crash, ray_address):
+                sink.write(json_line(record) + "\n")
+                sink.flush()
+                out.append(record)
+                tick()
     return out
 
 
+def _check_spec(spec: SweepSpec, config: Path | None) -> None:
+    """What every worker would find wrong, found once here: unknown robots and behaviors."""
+    registry = RobotRegistry.load(config, executor=spec.executor)
+    names = [b for b in (spec.behavior, spec.before_each and spec.before_each.behavior) if b]
+    for robot in spec.robots:
+        built = registry.robot(robot)
+        for name in names:
+            registry.behaviors.for_robot(name, built)
+
+
 def _execute(
-    todo: list[Point], args: tuple[Any, ...], workers: int, ray_address: str | None
+    todo: list[Point],
+    args: tuple[Any, ...],
+    workers: int,
+    on_crash: OnCrash,
+    ray_address: str | None,
 ) -> Iterator[dict[str, Any]]:
     if not todo:
         return
@@ -121,21 +146,12 @@ def _execute(
         for point in todo:
             yield worker.run(point)
         return
-    with ProcessPoolExecutor(max_workers=workers, initializer=init_worker, initargs=args) as pool:
-        futures = [pool.submit(run_point, point) for point in todo]
-        for future in as_completed(futures):
-            yield future.result()
+    yield from run_in_pool(todo, args, workers, on_crash)
 
 
-def read_results(path: Path) -> list[dict[str, Any]]:
-    """The records of a results file, in file order (torn lines skipped)."""
-    records = []
-    for line in path.read_text().splitlines():
-        try:
-            records.append(json.loads(line))
-        except json.JSONDecodeError:
-            continue
-    return records
+def read_results(path: Path, keys: set[str] | None = None) -> list[dict[str, Any]]:
+    """The valid records of a results file, each point once, in file order."""
+    return check_results(path, keys).records
 
 
 def summarise(records: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]]:

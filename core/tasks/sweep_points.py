@@ -18,6 +18,7 @@ import yaml
 from pydantic import ValidationError
 from robobasis.core.bounds import MAX_SWEEP_POINTS
 from robobasis.core.errors import ConfigError
+from robobasis.core.fileio import yaml_safe
 from robobasis.core.fileio.messages import format_validation_error
 from robobasis.core.fileio.reading import read_text
 from robobasis.core.framework.registry import RobotRegistry
@@ -38,7 +39,7 @@ class Point(NamedTuple):
 def load_spec(path: Path) -> SweepSpec:
     """The sweep spec in a YAML file; ConfigError names the file and the fields."""
     try:
-        data = yaml.safe_load(read_text(path))
+        data = yaml_safe.load(read_text(path))
     except (OSError, yaml.YAMLError) as exc:
         raise ConfigError(f"{path}: cannot read the sweep spec: {exc}") from exc
     try:

@@ -175,7 +175,7 @@ def reach_and_align(
         skill, _ = teach(
             teacher, times, joints, f"reach_align_step{k + 1}", source="thesis Table 5.1"
         )
-        library.save(skill)
+        library.save(skill, replace=True)
     robot = _placed(registry, student, student_base(student, teacher, taught[-1].translation))
     world = World(skill_library=str(library.folder))
     rows = []
@@ -209,7 +209,7 @@ def find_colored_object(
     goal_q = _taught_joints(teacher, demo_goal, start_q)
     times, joints = densify_waypoints(teacher, np.array([start_q, goal_q]))
     skill, _ = teach(teacher, times, joints, "reach_colored_object", source="thesis Table 5.2 demo")
-    library.save(skill)
+    library.save(skill, replace=True)
     reach_length = float(np.linalg.norm(demo_goal - teacher.fk_world(start_q).translation))
     offsets = (-GRID_FRACTION * reach_length, 0.0, GRID_FRACTION * reach_length)
     grid = [demo_goal + np.array(o) for o in itertools.product(offsets, repeat=3)]

@@ -199,7 +199,7 @@ def _teach(
             np.array(demo.trajectory.times), np.array(demo.trajectory.positions)
         )
         skill, rms = teach(teacher, times, joints, SKILL, source="main job demonstration")
-        library.save(skill)
+        library.save(skill, replace=True)
         progress(
             f"[{name}] learned '{SKILL}' ({len(times)} samples, {times[-1]:.2f} s, "
             f"reproduction RMS {rms * 1e3:.3f} mm)"
