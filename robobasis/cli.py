@@ -14,25 +14,35 @@ import json
 import logging
 import math
 import os
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
 import numpy as np
+from pydantic import TypeAdapter, ValidationError
 
 from robobasis.core.errors import RobobasisError
+from robobasis.core.fileio.strict_json import strict_json
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
 from robobasis.core.tasks.errors import SequenceInvalid
+from robobasis.schemas._types import UnitQuaternionXYZW
 
 log = logging.getLogger("robobasis")
 EXIT_FAILED, EXIT_BAD_INPUT, EXIT_BUG, EXIT_INTERRUPTED = 1, 2, 3, 130
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (argparse prints the usage block as well)."""
+    """argparse with one-line errors (argparse prints the usage block as well), and negative
+    numbers in any notation taken as values: argparse's own rule knows -90 and -0.5 but
+    reads -1e-3 as an unknown option."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message: str) -> NoReturn:
         sys.stderr.write(f"{self.prog}: error: {message}\n")
@@ -44,7 +54,8 @@ class CommandError(RobobasisError, ValueError):
 
 
 def _print_json(data: Any) -> None:
-    print(json.dumps(data, indent=2))
+    """Strict JSON: a NaN or infinity is printed as null and listed under non_finite."""
+    print(json.dumps(strict_json(data), indent=2, allow_nan=False))
 
 
 def _registry(args: argparse.Namespace) -> RobotRegistry:
@@ -58,7 +69,7 @@ def _robot(args: argparse.Namespace) -> Robot:
 # robots ---------------------------------------------------------------------------------------
 
 
-def _robot_summary(robot: Robot) -> dict[str, Any]:
+def _robot_summary(robot: Robot, origins: dict[str, str]) -> dict[str, Any]:
     lim = robot.model.limits
     return {
         "name": robot.name,
@@ -68,6 +79,7 @@ def _robot_summary(robot: Robot) -> dict[str, Any]:
         "base_frame": robot.model.base_frame,
         "tool_frame": robot.model.tool_frame,
         "executor": robot.config.executor,
+        "plugin": origins.get(f"adapter:{robot.adapter.name}", "registered directly"),
         "ik_solver": type(robot.ik).__name__,
         "collision_shapes": len(robot.collision_geometry.shapes),
         "links_without_collision_shapes": robot.collision_geometry.missing,
@@ -90,7 +102,8 @@ def cmd_robots(args: argparse.Namespace) -> int:
     registry.check_executors()
     failures = [f._asdict() for f in registry.failures]
     if args.json:
-        _print_json({"robots": [_robot_summary(r) for r in robots], "failed": failures})
+        origins = registry.plugins.origins
+        _print_json({"robots": [_robot_summary(r, origins) for r in robots], "failed": failures})
         return 0
     for robot in robots:
         lim = robot.model.limits
@@ -104,6 +117,10 @@ def cmd_robots(args: argparse.Namespace) -> int:
                 f"{math.degrees(lim.upper[i]):7.1f}] deg"
                 f"  {math.degrees(lim.velocity[i]):6.1f} deg/s  {lim.effort[i]:6.1f} N m"
             )
+        source = registry.plugins.origins.get(
+            f"adapter:{robot.adapter.name}", "registered directly"
+        )
+        print(f"  plugin: {source}")
         geometry = robot.collision_geometry
         padding_mm = robot.config.collision.padding * 1e3
         print(f"  collision: {len(geometry.shapes)} shapes, padding {padding_mm:g} mm")
@@ -155,7 +172,11 @@ def cmd_ik(args: argparse.Namespace) -> int:
         result = robot.ik.solve_position(args.position, seed)
     else:
         try:
+            TypeAdapter(UnitQuaternionXYZW).validate_python(args.quaternion_xyzw)
             target = se3(args.position, args.quaternion_xyzw)
+        except ValidationError as exc:  # the rule task files follow: refused, not normalised
+            detail = exc.errors(include_url=False)[0]["msg"].removeprefix("Value error, ")
+            raise CommandError(f"--quaternion-xyzw: {detail}") from exc
         except ValueError as exc:
             raise CommandError(f"--quaternion-xyzw: {exc}") from exc
         result = robot.ik.solve_pose(target, seed)

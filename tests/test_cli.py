@@ -100,8 +100,8 @@ def test_ik_unreachable_exits_non_zero(capsys: pytest.CaptureFixture[str]) -> No
         ),
         (
             ["ik", "ur5", "--position", "0", "0", "0", "--quaternion-xyzw", "0", "0", "0", "0"],
-            "robobasis ik: error: --quaternion-xyzw: quaternion [0.0, 0.0, 0.0, 0.0] has no "
-            "direction",
+            "robobasis ik: error: --quaternion-xyzw: quaternion_xyzw must be a unit quaternion "
+            "(norm 1 ± 1e-6), got norm 0",
         ),
         (["walk"], "robobasis: error: argument command: invalid choice: 'walk'"),
     ],
@@ -282,3 +282,50 @@ def test_teach_refuses_to_replace_a_skill_without_force(
     assert err.count("\n") == 1 and "skill 'wave' already exists" in err and "--force" in err
     assert (tmp_path / "skills" / "wave.skill.json").read_bytes() == first
     assert main([*argv, "--force"]) == 0
+
+
+def test_negative_numbers_in_any_notation_are_values(capsys: pytest.CaptureFixture[str]) -> None:
+    """fk ur5 -1e-3 ... (argparse took -1e-3 for an option) gives the same pose as -0.001."""
+    assert main(["fk", "ur5", "-1e-3", "0", "0", "0", "0", "0", "--json"]) == 0
+    scientific = json.loads(capsys.readouterr().out)
+    assert main(["fk", "ur5", "-0.001", "0", "0", "0", "0", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == scientific
+
+
+def test_ik_refuses_a_non_unit_quaternion_as_task_files_do(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """--quaternion-xyzw 1 0 0 0.1 (norm 1.005) is refused with the task files' rule, not
+    normalised."""
+    argv = ["ik", "ur5", "--position", "0.4", "0.1", "0.3", "--quaternion-xyzw", "1", "0", "0"]
+    assert main([*argv, "0.1"]) == 2
+    assert capsys.readouterr().err == (
+        "robobasis ik: error: --quaternion-xyzw: quaternion_xyzw must be a unit quaternion "
+        "(norm 1 ± 1e-6), got norm 1.00498756\n"
+    )
+
+
+def test_robots_says_which_plugin_each_robot_came_from(capsys: pytest.CaptureFixture[str]) -> None:
+    """robots (text and --json) names the entry point each built-in robot came from."""
+    assert main(["robots"]) == 0
+    assert "  plugin: entry point robobasis.adapters:ur5 = robobasis.adapters.ur5\n" in (
+        capsys.readouterr().out
+    )
+    assert main(["robots", "--json"]) == 0
+    by_name = {r["name"]: r for r in json.loads(capsys.readouterr().out)["robots"]}
+    assert (
+        by_name["hp3jc"]["plugin"]
+        == "entry point robobasis.adapters:hp3jc = robobasis.adapters.hp3jc"
+    )
+
+
+def test_ray_without_a_cluster_says_how_to_start_one(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--ray auto with no Ray running: one line naming `ray start --head` and --ray local."""
+    pytest.importorskip("ray")
+    spec = tmp_path / "one.yaml"
+    spec.write_text("behavior: home\nrobots: [ur5]\ngrid: {x: [1]}\n")
+    assert main(["sweep", str(spec), "--ray", "auto"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "`ray start --head`" in err and "--ray local" in err

@@ -63,6 +63,10 @@ class LoadedPlugins(NamedTuple):
     behaviors: dict[str, Behavior[Any, Any]]
     executors: dict[str, ExecutorFactory]
     failures: list[PluginFailure]
+    origins: dict[str, str] = {}  # noqa: RUF012 - a NamedTuple field's default, never mutated
+    """Where each item came from, by "adapter:NAME", "behavior:NAME" or "executor:NAME"
+    (e.g. 'plugins.toml file /work/cell/kr6.py'): plugins are Python code that robobasis
+    imports, so `robobasis robots` says whose code each robot runs."""
 
 
 def _describe(exc: BaseException) -> str:
@@ -188,6 +192,7 @@ def _collect(
     sources: dict[str, str],
     failures: list[PluginFailure],
     builtin: set[str],
+    origins: dict[str, str],
 ) -> dict[str, Any]:
     """Call each implementation of a hook on its own; keep what validates, record the rest.
     The built-in plugins are asked first, so their names are never taken by another."""
@@ -218,6 +223,7 @@ def _collect(
                 failures.append(PluginFailure(who, source, f"{kind} name '{name}' {taken}"))
                 continue
             found[name], origin[name], owner[name] = item, source, plugin
+            origins[f"{kind}:{name}"] = source
     return found
 
 
@@ -246,6 +252,7 @@ class _Loader:
         """Plugin name -> where it came from, for messages."""
         self.builtin: set[str] = set()
         """Names of robobasis's own plugins."""
+        self.origins: dict[str, str] = {}
         self.deadline = PluginSources().import_deadline
 
     def register(self, plugin: object, name: str, source: str) -> None:
@@ -308,6 +315,7 @@ class _Loader:
             self.sources,
             self.failures,
             self.builtin,
+            self.origins,
         )
         adapters = _checked(found, self.failures)
         behaviors = _collect(
@@ -318,6 +326,7 @@ class _Loader:
             self.sources,
             self.failures,
             self.builtin,
+            self.origins,
         )
         executors = _collect(
             hook.robobasis_executors,
@@ -327,9 +336,15 @@ class _Loader:
             self.sources,
             self.failures,
             self.builtin,
+            self.origins,
         )
         return LoadedPlugins(
-            self.manager, adapters, behaviors, dict(executors.values()), self.failures
+            self.manager,
+            adapters,
+            behaviors,
+            dict(executors.values()),
+            self.failures,
+            self.origins,
         )
 
 

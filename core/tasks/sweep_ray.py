@@ -23,12 +23,18 @@ def execute(
         raise ConfigError("--ray needs Ray: pip install 'robobasis[ray]'") from exc
     started_here = not ray.is_initialized()
     if started_here:
-        ray.init(
-            address=None if address == "local" else address,
-            include_dashboard=False,
-            log_to_driver=False,
-            ignore_reinit_error=True,
-        )
+        try:
+            ray.init(
+                address=None if address == "local" else address,
+                include_dashboard=False,
+                log_to_driver=False,
+                ignore_reinit_error=True,
+            )
+        except ConnectionError as exc:
+            raise ConfigError(
+                f"--ray {address}: no Ray cluster to connect to ({exc}); start one with "
+                "`ray start --head`, or give --ray local to start Ray for this sweep alone"
+            ) from None
     try:
         actor = ray.remote(Worker)
         pool = ActorPool([actor.remote(*args) for _ in range(max(1, workers))])
