@@ -205,3 +205,54 @@ def test_a_stopped_motion_ends_the_sequence_despite_continue_and_retry(
     assert result.status == "interrupted" and result.stopped_at == "grid"
     assert [(s.reason, s.attempt) for s in result.steps] == [("stopped", 1)]
     assert "stop() was called" in result.reason
+
+
+GRID = """
+robot: ur5
+steps:
+  - behavior: reach
+    for_each: {grid: {x: [0.30, 0.33, 0.36, 0.39], y: [-0.1, 0.0, 0.1], z: [0.1, 0.15, 0.2]}}
+    input: {target_position: ["${item.x}", "${item.y}", "${item.z}"], orientation: [1, 0, 0, 0]}
+"""
+
+
+def test_results_stream_as_steps_finish_and_a_killed_run_keeps_them(tmp_path: Path) -> None:
+    """kill -9 of `run --json FILE` mid-run: FILE.partial.jsonl holds every finished step as a
+    valid JSON line; a run that ends writes FILE and removes the partial file."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = _file(tmp_path, GRID)
+    results = tmp_path / "results.json"
+    partial = tmp_path / "results.json.partial.jsonl"
+    argv = [sys.executable, "-m", "robobasis.cli", "run", str(path), "--json", str(results)]
+    run = subprocess.Popen([*argv, "--executor", "pybullet"], stdout=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not (partial.is_file() and partial.read_text().count("\n") >= 3):
+        assert time.monotonic() < deadline and run.poll() is None
+        time.sleep(0.02)
+    run.send_signal(signal.SIGKILL)
+    run.wait()
+    lines = partial.read_text().splitlines()
+    steps = [json.loads(line) for line in lines if line.endswith("}")]
+    assert len(steps) >= 3 and all(s["status"] == "succeeded" for s in steps)
+    assert not results.exists()
+    assert subprocess.run(argv, stdout=subprocess.DEVNULL).returncode == 0
+    assert json.loads(results.read_text())["status"] == "succeeded" and not partial.exists()
+
+
+def test_a_folder_as_results_file_is_refused_before_any_motion(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """--json pointing at a folder is refused before the first motion (it was found after all
+    motions ran, and the results were lost)."""
+    from robobasis.core.errors import ConfigError
+
+    robot = connected("ur5")
+    before = robot.state().joints.copy()
+    (tmp_path / "out").mkdir()
+    with pytest.raises(ConfigError, match=r"out: a folder; give --json a file name"):
+        run_sequence(_file(tmp_path, GRID), registry, results=tmp_path / "out")
+    assert np.array_equal(robot.state().joints, before)

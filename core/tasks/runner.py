@@ -1,7 +1,10 @@
 """Running a validated sequence on a robot, recording every step's outcome.
 
 Nothing runs unless the whole file validates. A failing step (on_failure: stop), or Ctrl-C,
-stops the robot and the sequence there, and the results say where and why. A motion ended by
+stops the robot and the sequence there, and the results say where and why. The results file
+is checked before the first motion; every finished step is appended to RESULTS.partial.jsonl
+as it happens (a killed run keeps them all), and the whole result replaces RESULTS atomically
+at the end, when the partial file is removed. A motion ended by
 stop() or Ctrl-C (reason `stopped`) ends the sequence whatever its on_failure says: retries
 and `continue` are for the task's failures, not for an operator's stop. Results are
 written atomically as JSON.
@@ -14,10 +17,12 @@ import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, TextIO
 
 from pydantic import BaseModel, ConfigDict
+from robobasis.core.errors import ConfigError
 from robobasis.core.fileio.atomic import write_atomically
+from robobasis.core.fileio.strict_json import strict_json
 from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
@@ -72,8 +77,11 @@ class _Run:
         robot: Robot,
         progress: Callable[[str], None],
         extra_context: dict[str, Any] | None,
+        journal: TextIO | None = None,
     ) -> None:
         self.loaded, self.registry, self.robot, self.progress = loaded, registry, robot, progress
+        self.journal = journal
+        """Where each step's record goes as soon as it exists (one JSON line, flushed)."""
         self.world = loaded.world()
         self.context: dict[str, Any] = {
             "world": self.world.model_dump(mode="json"),
@@ -112,19 +120,22 @@ class _Run:
         for attempt in range(1, attempts + 1):
             inputs = resolve(file_inputs_relative_to(folder, step.input), context, var)
             outcome: BehaviorOutcome = behavior.run(self.robot, self.world, inputs)
-            self.records.append(
-                StepRecord(
-                    index=index + 1,
-                    id=step.id,
-                    behavior=step.behavior,
-                    item=item,
-                    attempt=attempt,
-                    status=outcome.status,
-                    reason=outcome.reason,
-                    message=outcome.message,
-                    outcome=outcome.model_dump(mode="json", exclude={"trajectory"}),
-                )
+            record = StepRecord(
+                index=index + 1,
+                id=step.id,
+                behavior=step.behavior,
+                item=item,
+                attempt=attempt,
+                status=outcome.status,
+                reason=outcome.reason,
+                message=outcome.message,
+                outcome=outcome.model_dump(mode="json", exclude={"trajectory"}),
             )
+            self.records.append(record)
+            if self.journal is not None:
+                line = json.dumps(strict_json(record.model_dump(mode="json")), allow_nan=False)
+                self.journal.write(line + "\n")
+                self.journal.flush()
             failed = outcome.status != "succeeded" and outcome.message
             tail = f" ({outcome.message})" if failed else ""
             self.progress(
@@ -149,11 +160,12 @@ def run_sequence(
 
     extra_context: more values references may use, e.g. a sweep's {"point": {...}}."""
     loaded = load_and_validate(path, registry, robot_name, extra_context)
+    journal = None if results is None else _open_journal(results)
     name = str(robot_name or loaded.sequence.robot)
     robot = registry.robot(name)
     if not robot.executor.connected:
         robot.connect()
-    run = _Run(loaded, registry, robot, progress, extra_context)
+    run = _Run(loaded, registry, robot, progress, extra_context, journal)
     started, t0 = datetime.now(UTC).isoformat(timespec="seconds"), time.perf_counter()
     status: Literal["succeeded", "failed", "interrupted"] = "succeeded"
     stopped_at, why = None, ""
@@ -182,9 +194,29 @@ def run_sequence(
         reason=why,
         steps=run.records,
     )
-    if results is not None:
-        write_atomically(results, json.dumps(result.model_dump(mode="json"), indent=1) + "\n")
+    if results is not None and journal is not None:
+        text = json.dumps(strict_json(result.model_dump(mode="json")), indent=1, allow_nan=False)
+        write_atomically(results, text + "\n")
+        journal.close()
+        Path(journal.name).unlink(missing_ok=True)
     return result
+
+
+def partial_path(results: Path) -> Path:
+    """Where a run streams its finished steps while it writes `results`."""
+    return results.with_name(results.name + ".partial.jsonl")
+
+
+def _open_journal(results: Path) -> TextIO:
+    """Check the results path before anything moves, and open the step journal beside it."""
+    if results.is_dir():
+        raise ConfigError(f"{results}: a folder; give --json a file name")
+    if not results.parent.is_dir():
+        raise ConfigError(f"{results}: its folder {results.parent} does not exist")
+    try:
+        return partial_path(results).open("w", encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{results}: cannot write next to it ({exc.strerror})") from None
 
 
 __all__ = ["RunResult", "StepRecord", "run_sequence"]
