@@ -60,6 +60,24 @@ SECOND_STEPS = {
         '- behavior: reach\n  input: {target_position: "${start.final_joints}"}',
         "${start.final_joints} cannot go here: it gives a list where 3 values goes",
     ),
+    "a word where a quaternion goes": (
+        "- behavior: reach\n  input: {target_position: [0.3, 0, 0.2], orientation: sideways}",
+        "task.yaml:10:45: step #2 (reach): input.orientation: expected a unit quaternion "
+        "[x, y, z, w] or one of: keep, free (got 'sideways')",
+    ),
+    "a quaternion of norm 3": (
+        "- behavior: reach\n  input: {target_position: [0.3, 0, 0.2], orientation: [1, 0, 0, 3]}",
+        "input.orientation: expected a unit quaternion [x, y, z, w] or one of: keep, free: "
+        "quaternion_xyzw must be a unit quaternion (norm 1 ± 1e-6), got norm 3.16227766",
+    ),
+    "an unknown step in a reference": (
+        '- behavior: reach\n  input: {target_position: "${nosuch.position}"}',
+        "input.target_position: ${nosuch.position}: no earlier step 'nosuch'",
+    ),
+    "a 300-digit number": (
+        "- behavior: reach\n  input: {target_position: [0.3, 0, 1" + "0" * 299 + "]}",
+        "input.target_position.2: Input should be less than or equal to 10000 (got 1e+299)",
+    ),
     "a number where a name goes": (
         '- behavior: home\n  input: {configuration: "${start.position_error}"}',
         "${start.position_error} cannot go here: it gives a number where a string goes",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import Any, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
@@ -42,6 +43,76 @@ def _inner_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
+_WORDS = {
+    "_unit_quaternion": "a unit quaternion [x, y, z, w]",
+    "_unit_vector": "a unit vector [x, y, z]",
+    "_finite": "a finite number",
+}
+_TYPE_WORDS = {
+    "str": "a text",
+    "int": "a whole number",
+    "float": "a number",
+    "bool": "true or false",
+    "none": "null",
+    "list": "a list",
+    "tuple": "a list",
+    "dict": "a mapping",
+}
+_TAG = re.compile(r"^(literal|function-\w+|tuple|list|dict|set|str|int|float|bool|none)(\[.*\])?$")
+
+
+def _tag_words(tag: str) -> str:
+    """A union member's tag (pydantic's 'literal[...]', 'function-after[_unit_quaternion(),
+    ...]') in words."""
+    if tag.startswith("literal["):
+        return "one of: " + ", ".join(re.findall(r"'([^']*)'", tag))
+    for function, words in _WORDS.items():
+        if tag.startswith("function-") and f"[{function}(" in tag:
+            return words
+    return _TYPE_WORDS.get(tag.split("[", 1)[0], tag)
+
+
+def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
+    """exc's errors with each union's per-member errors merged into one, in words: 'expected
+    a unit quaternion [x, y, z, w] or one of: keep, free', and the most telling member's
+    reason (a validator's, rather than a type mismatch). Other errors are unchanged."""
+    merged: list[ErrorDetails] = []
+    unions: dict[tuple[Any, ...], list[tuple[str, ErrorDetails]]] = {}
+    for err in exc.errors(include_url=False):
+        loc = tuple(err["loc"])
+        at = next((i for i, p in enumerate(loc) if isinstance(p, str) and _TAG.match(p)), None)
+        if at is None:
+            merged.append(err)
+            continue
+        prefix = loc[:at]
+        if prefix not in unions:
+            unions[prefix] = []
+            merged.append({**err, "loc": prefix, "type": "union"})  # filled in below
+        unions[prefix].append((str(loc[at]), err))
+    for i, err in enumerate(merged):
+        if err["type"] != "union" or tuple(err["loc"]) not in unions:
+            continue
+        members = unions.pop(tuple(err["loc"]))
+        words = list(dict.fromkeys(_tag_words(tag) for tag, _ in members))
+        words.sort(key=lambda w: w.startswith("one of"))  # the named choices read best last
+        reasons = [e for _, e in members if e["type"] == "value_error"]
+        reason = reasons[0]["msg"].removeprefix("Value error, ") if reasons else ""
+        message = "expected " + " or ".join(words) + (f": {reason}" if reason else "")
+        merged[i] = {**err, "msg": message, "input": None if reasons else err.get("input")}
+    return merged
+
+
+def _shown(value: Any) -> str:
+    """A value for a message: long numbers to 9 significant digits."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, int) and abs(value) >= 10**12:
+        return f"{value:.9g}"
+    if isinstance(value, str) and len(value) > 80:
+        return repr(value[:77] + "...")
+    return repr(value)
+
+
 def describe_error(
     err: ErrorDetails, model: type[BaseModel], noun: str = "key", echo_lists: bool = True
 ) -> str:
@@ -57,7 +128,7 @@ def describe_error(
         return f"required {noun} is missing"
     value = err.get("input")
     hidden = (dict,) if echo_lists else (dict, list)
-    shown = f" (got {value!r})" if value is not None and not isinstance(value, hidden) else ""
+    shown = f" (got {_shown(value)})" if value is not None and not isinstance(value, hidden) else ""
     return f"{err['msg']}{shown}"
 
 
@@ -66,14 +137,14 @@ def describe_validation_error(exc: ValidationError, model: type[BaseModel]) -> s
     return "; ".join(
         f"{'.'.join(str(p) for p in err['loc']) or '(input)'}: "
         + describe_error(err, model, noun="field", echo_lists=False)
-        for err in exc.errors(include_url=False)
+        for err in readable_errors(exc)
     )
 
 
 def format_validation_error(exc: ValidationError, source: str, model: type[BaseModel]) -> str:
     """One line per error: `source: dotted.key: what is wrong (got VALUE); fix`."""
     lines = []
-    for err in exc.errors(include_url=False):
+    for err in readable_errors(exc):
         key = ".".join(str(p) for p in err["loc"]) or "(top level)"
         lines.append(f"{source}: {key}: {describe_error(err, model)}")
     return "\n".join(lines)

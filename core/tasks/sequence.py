@@ -15,7 +15,7 @@ from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 from robobasis.core.errors import RobobasisError
 from robobasis.core.fileio import yaml_safe
-from robobasis.core.fileio.messages import describe_error
+from robobasis.core.fileio.messages import describe_error, readable_errors
 from robobasis.core.fileio.reading import read_text
 from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem
 from robobasis.core.tasks.references import REFERENCE, Location
@@ -125,7 +125,7 @@ def load(path: Path) -> LoadedSequence:
         raise SequenceInvalid(
             [
                 pydantic_problem(partial, tuple(err["loc"]), err, data)
-                for err in exc.errors(include_url=False)
+                for err in readable_errors(exc)
             ]
         ) from exc
     return LoadedSequence(path, sequence, marks)

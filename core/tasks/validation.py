@@ -14,6 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 from robobasis.core.errors import PluginError, UnknownNameError
+from robobasis.core.fileio.messages import readable_errors
 from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
@@ -205,12 +206,14 @@ class _Validator:
                 data = resolve(data, {"world": self.world_dict, **self.extra, var: item}, var)
                 inputs = model.model_validate(data)
             except UnresolvedReference as exc:
-                self.problems.append(
-                    self.loaded.problem(("steps", index, "input"), str(exc), label)
-                )
+                # the static reference check has said it already, with the reference's place
+                if not any(p.step == label and "${" in p.message for p in self.problems):
+                    self.problems.append(
+                        self.loaded.problem(("steps", index, "input"), str(exc), label)
+                    )
                 return
             except ValidationError as exc:
-                for err in exc.errors(include_url=False):
+                for err in readable_errors(exc):
                     loc = tuple(err["loc"])
                     if err["type"] == "missing" and loc and str(loc[0]) in runtime_fields:
                         continue
