@@ -15,9 +15,15 @@ fingerprint=$( { cat pyproject.toml; find robobasis core behaviors adapters sche
     -name '*.py' -o -name '*.toml' -o -name '*.json' -o -name 'py.typed' | LC_ALL=C sort; } | sha256sum | cut -c1-16)
 stamp="$VENV/.robobasis-install-$fingerprint"
 if [ ! -f "$stamp" ]; then
-    echo "bootstrap: installing robobasis into $VENV" >&2
-    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
-        -e ".[dev]" --config-settings editable_mode=strict 2>&1 | grep -v "^WARNING: Location" >&2 || true
+    log="$VENV/bootstrap.log"
+    echo "bootstrap: installing robobasis into $VENV (pip's output: $log)" >&2
+    # setuptools' notices about strict editable installs would land in the middle of the
+    # commands' own output: they go to the log, which is shown only if the install fails
+    if ! "$VENV/bin/python" -m pip install --disable-pip-version-check \
+        -e ".[dev]" --config-settings editable_mode=strict > "$log" 2>&1; then
+        tail -n 40 "$log" >&2
+        exit 1
+    fi
     "$VENV/bin/python" -c "import robobasis" 
     rm -f "$VENV"/.robobasis-install-*
     touch "$stamp"
