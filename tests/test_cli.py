@@ -119,6 +119,10 @@ def test_bad_arguments_give_one_line_and_a_non_zero_status(
     assert err.count("\n") == 1 and err.startswith(expected), err
 
 
+TEACH_X = ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x"]
+"""teach a skill x from six.csv (the tests add the timing and the bad value)."""
+
+
 BAD_COMMANDS = [
     ["robots", "--plugins", "{tmp}/missing.toml"],
     ["fk", "ur5", "nan", "0", "0", "0", "0", "0"],
@@ -133,18 +137,7 @@ BAD_COMMANDS = [
     ["teach", "ur5", "--joints", "{tmp}/missing.csv", "--name", "x"],
     ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x", "--duration", "nan"],
     ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "x", "--rate", "0"],
-    [
-        "teach",
-        "ur5",
-        "--joints",
-        "{tmp}/six.csv",
-        "--name",
-        "x",
-        "--duration",
-        "1",
-        "--kernels",
-        "1",
-    ],
+    [*TEACH_X, "--duration", "1", "--kernels", "1"],
     ["teach", "ur5", "--joints", "{tmp}/six.csv", "--name", "a/b", "--duration", "1"],
     ["sweep", "{tmp}/missing.yaml"],
     ["sweep", "{tmp}/teleport.yaml", "--workers", "1"],
@@ -236,18 +229,7 @@ def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
             "ROBOBASIS_MAX_WORKERS to allow more",
         ),
         (
-            [
-                "teach",
-                "ur5",
-                "--joints",
-                "{tmp}/six.csv",
-                "--name",
-                "x",
-                "--duration",
-                "1",
-                "--kernels",
-                "100000",
-            ],
+            [*TEACH_X, "--duration", "1", "--kernels", "100000"],
             "n_kernels",
         ),
     ],

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 from robobasis.core.errors import ConfigError
 from robobasis.core.execution.trajectory import time_parameterize
-from robobasis.core.fileio.reading import check_file_size
+from robobasis.core.fileio.reading import check_file_size, read_text
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters
@@ -35,7 +35,7 @@ def read_joint_file(
         data = np.load(path, allow_pickle=False).astype(float)
     else:
         rows = []
-        for number, line in enumerate(path.read_text().splitlines(), start=1):
+        for number, line in enumerate(read_text(path).splitlines(), start=1):
             text = line.split("#", 1)[0].strip()
             if not text:
                 continue
