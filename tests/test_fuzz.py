@@ -265,3 +265,82 @@ def test_near_valid_calibration_inputs(
     assert out.reason != "internal_error", out.message
     if out.status == "succeeded":
         assert out.usable and out.rms is not None and math.isfinite(out.rms)
+
+
+@SETTINGS
+@given(data=st.data())
+def test_sweep_spec_mutations(tmp_path_factory: Any, data: st.DataObject) -> None:
+    """A damaged sweep spec (bytes too: non-UTF-8) loads or raises a RobobasisError naming
+    the file."""
+    from robobasis.core.errors import RobobasisError
+    from robobasis.core.tasks.sweep_points import load_spec
+
+    source = data.draw(st.sampled_from(sorted((REPO / "sweeps").glob("*.yaml"))))
+    path = tmp_path_factory.mktemp("spec") / "sweep.yaml"
+    raw = _mutated(source.read_text(), data).encode()
+    if data.draw(st.booleans()):
+        at = data.draw(st.integers(0, len(raw) - 1))
+        raw = raw[:at] + bytes([data.draw(st.integers(0x80, 0xFF))]) + raw[at + 1 :]
+    path.write_bytes(raw)
+    try:
+        load_spec(path)
+    except RobobasisError as exc:
+        assert str(path) in str(exc)
+
+
+@SETTINGS
+@given(data=st.data())
+def test_results_file_mutations(tmp_path_factory: Any, data: st.DataObject) -> None:
+    """A damaged results file is read without an exception: every record kept is valid and
+    unique, and every line left out is reported with its number."""
+    from robobasis.core.tasks.sweep_results import check_results
+
+    record = {"key": "k", "robot": "ur5", "values": {"x": 1}, "status": "succeeded"}
+    text = "\n".join(json.dumps({**record, "key": f"k{i}"}) for i in range(4)) + "\n"
+    path = tmp_path_factory.mktemp("res") / "r.jsonl"
+    path.write_text(_mutated(text, data))
+    read = check_results(path)
+    keys = [r["key"] for r in read.records]
+    assert len(keys) == len(set(keys)) and len(keys) + len(read.problems) >= 1
+    assert all(p.startswith(f"{path}:") for p in read.problems)
+
+
+FAST_COMMANDS = {
+    "fk": ["ur5", "0", "0", "0", "0", "0", "0"],
+    "ik": ["ur5", "--position", "0.4", "0.1", "0.3"],
+    "robots": ["--json"],
+    "validate": [str(REPO / "sequences" / "reach_and_align.yaml")],
+    "schema": ["--check"],
+}
+TOKENS = ["-1e-3", "nan", "inf", "1e309", "--json", "--deg", "--robot", "x", "", "-", "--", "é"]
+
+
+@SETTINGS
+@given(data=st.data())
+def test_cli_argument_mutations(
+    tmp_path: Path, monkeypatch: Any, capsys: Any, data: st.DataObject
+) -> None:
+    """Damaged arguments of the fast subcommands: a documented exit code (0 ok, 1 failed,
+    2 bad input), never a traceback, and no file written where the command runs."""
+    from robobasis.cli import main
+
+    command = data.draw(st.sampled_from(sorted(FAST_COMMANDS)))
+    argv = list(FAST_COMMANDS[command])
+    for _ in range(data.draw(st.integers(1, 3))):
+        at = data.draw(st.integers(0, len(argv)))
+        token = data.draw(st.sampled_from(TOKENS))
+        if argv and data.draw(st.booleans()):
+            argv[min(at, len(argv) - 1)] = token
+        else:
+            argv.insert(at, token)
+    folder = tmp_path / "cwd"
+    folder.mkdir(exist_ok=True)
+    monkeypatch.chdir(folder)
+    try:
+        code = main([command, *argv])
+    except SystemExit as exc:  # argparse's usage errors
+        code = int(exc.code or 0)
+    err = capsys.readouterr().err
+    assert code in (0, 1, 2), (argv, err)
+    assert "Traceback" not in err and "internal error" not in err, (argv, err)
+    assert list(folder.iterdir()) == []
