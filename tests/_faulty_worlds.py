@@ -34,11 +34,11 @@ class DroppingWorld(_Counting):
 
 
 class SlowWorld(_Counting):
-    """Step 50 takes 0.2 s."""
+    """Step 50 takes 0.6 s."""
 
     def fault(self, call: int) -> None:
         if call == 50:
-            time.sleep(0.2)
+            time.sleep(0.6)
 
 
 class HangingWorld(_Counting):

@@ -74,11 +74,11 @@ def test_a_simulator_disconnect_mid_trajectory_fails_cleanly(simulated: Any) -> 
 
 def test_the_watchdog_stops_an_overrunning_step(simulated: Any) -> None:
     """A simulation step slower than the deadline stops the motion and says which period."""
-    _faulty(simulated, SlowWorld).executor.period_deadline = 0.05
+    _faulty(simulated, SlowWorld).executor.period_deadline = 0.2
     out = Reach().run(simulated, None, TARGET)
     assert out.status == "failed" and out.reason == "executor_fault"
     assert "watchdog: during control period 4 (t = 0.040 s)" in out.message
-    assert "did not answer track within its 0.05 s deadline; it was killed" in out.message
+    assert "did not answer track within its 0.2 s deadline; it was killed" in out.message
     assert out.final_joints is not None and not simulated.executor.connected
 
 
@@ -236,22 +236,22 @@ def test_ctrl_c_during_a_motion_stops_it_and_restores_the_handler(simulated: Any
 def test_the_watchdog_stops_a_real_time_kinematic_motion_that_stalls(
     connected: Any, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A control period of the real-time kinematic executor ending 0.3 s late (a stall) stops
+    """A control period of the real-time kinematic executor ending 0.8 s late (a stall) stops
     the motion with executor_fault and the joints it had reached."""
     robot = connected("ur5")
     robot.executor.real_time = True
-    robot.executor.period_deadline = 0.1
+    robot.executor.period_deadline = 0.25
     original = JointTrajectory.sample
     calls = {"n": 0}
 
     def stalling(self: JointTrajectory, t: float) -> Any:
         calls["n"] += robot.executor.moving
         if calls["n"] == 20:
-            time.sleep(0.3)
+            time.sleep(0.8)
         return original(self, t)
 
     monkeypatch.setattr(JointTrajectory, "sample", stalling)
     out = Reach().run(robot, None, FAR)
     assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
     assert "watchdog: the control period ending at" in out.message
-    assert "late, beyond its 0.1 s deadline" in out.message
+    assert "late, beyond its 0.25 s deadline" in out.message
