@@ -329,7 +329,8 @@ def test_cli_argument_mutations(
     for _ in range(data.draw(st.integers(1, 3))):
         at = data.draw(st.integers(0, len(argv)))
         token = data.draw(st.sampled_from(TOKENS))
-        if argv and data.draw(st.booleans()):
+        replace: bool = data.draw(st.booleans())
+        if argv and replace:
             argv[min(at, len(argv) - 1)] = token
         else:
             argv.insert(at, token)
