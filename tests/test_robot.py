@@ -180,3 +180,19 @@ def test_a_robots_home_is_read_only(registry: RobotRegistry) -> None:
     robot = registry.robot("ur5")
     with pytest.raises(ValueError, match="read-only"):
         robot.home[0] = 1.0
+
+
+def test_an_unknown_link_in_allowed_collisions_is_reported_at_load(tmp_path: Path) -> None:
+    """A misspelt link in [robots.ur5.collision] allowed makes the robot unavailable when the
+    registry builds it, naming the link and the valid ones (it was found at the first motion)."""
+    path = _write(
+        tmp_path,
+        '[robots.ur5]\nadapter = "ur5"\n\n[robots.ur5.collision]\n'
+        'allowed = [["forearm_link", "wrist_9_link"]]\n',
+    )
+    registry = RobotRegistry.load(path)
+    with pytest.raises(PluginError) as info:
+        registry.robot("ur5")
+    message = str(info.value)
+    assert "unknown link in robots.ur5.collision.allowed 'wrist_9_link'; available:" in message
+    assert "wrist_3_link" in message

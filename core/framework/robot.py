@@ -125,6 +125,8 @@ class Robot:
                 f"robot '{name}': home configuration is outside the joint limits: "
                 + "; ".join(self.model.limit_violations(self.home))
             )
+        if config.collision.allowed:  # a misspelt link is a configuration error, found now
+            self._configured_pairs(self.collision_geometry)
 
     @property
     def dof(self) -> int:
