@@ -145,3 +145,30 @@ def _running(pid: int) -> bool:
         return False
     with open(f"/proc/{pid}/stat") as stat:  # a zombie is dead, only not yet reaped
         return stat.read().split()[2] != "Z"
+
+
+def test_ctrl_c_ends_the_sweep_with_the_finished_results_kept(tmp_path: Path) -> None:
+    """SIGINT to a one-worker sweep mid-motion: the motion stops, the sweep ends with status
+    130 and one line saying how many results were kept; the stopped point is not recorded
+    (--resume runs it again)."""
+    _, spec = _setup(tmp_path, "reach")
+    spec.write_text(SPEC.replace("BEHAVIOR", "reach") + "executor: pybullet\n")
+    out = tmp_path / "r.jsonl"
+    argv = ["sweep", str(spec), "--out", str(out), "--workers", "1"]
+    sweep = subprocess.Popen(
+        [sys.executable, "-m", "robobasis.cli", *argv],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while not (out.is_file() and out.read_text().count("\n") >= 2):
+        assert time.monotonic() < deadline and sweep.poll() is None
+        time.sleep(0.02)
+    sweep.send_signal(signal.SIGINT)
+    _, err = sweep.communicate(timeout=60)
+    lines = out.read_text().splitlines()
+    assert sweep.returncode == 130, err
+    assert f"robobasis sweep: interrupted; {len(lines)} results kept in {out}; --resume" in err
+    assert 2 <= len(lines) < 16
+    assert all(json.loads(line)["reason"] != "stopped" for line in lines)

@@ -129,6 +129,10 @@ class Worker:
                 message=last.message if last else "",
                 position_error=max((e for e in errors if e is not None), default=None),
             )
+        if record["reason"] == "stopped" or record["status"] == "interrupted":
+            # an operator's stop (Ctrl-C reaches every process of the sweep): end the sweep
+            # here; the point is not recorded, so --resume runs it again
+            raise KeyboardInterrupt(f"point {point.key} was stopped")
         record.update(
             seconds=time.perf_counter() - started, worker=os.getpid(), worker_builds=self.builds
         )
