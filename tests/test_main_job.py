@@ -73,3 +73,31 @@ def test_the_main_job_uses_an_adapters_home_override(tmp_path: Path) -> None:
     registry = RobotRegistry(config, load_plugins(config.plugins, extra=[_HomeOverride()]))
     with pytest.raises(ThesisRunFailed, match="hp3jc could not go home: error: native homing"):
         main_job.run(registry, tmp_path, progress=lambda _: None)
+
+
+def test_ctrl_c_during_the_main_job_ends_it(tmp_path: Path) -> None:
+    """SIGINT while the main job moves (calibrating the camera, many motions): the motion
+    stops and the whole job ends with status 130 (a stop that only skipped one station would
+    have the operator press Ctrl-C again and again)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    job = subprocess.Popen(
+        [sys.executable, "-m", "robobasis", "demo", "--out", str(tmp_path / "run")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert job.stdout is not None
+    began = time.monotonic()
+    for line in job.stdout:  # wait until the first robot is moving through its stations
+        if "calibrating the camera" in line:
+            break
+        assert time.monotonic() - began < 120
+    time.sleep(1.0)
+    job.send_signal(signal.SIGINT)
+    _, err = job.communicate(timeout=60)
+    assert job.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err

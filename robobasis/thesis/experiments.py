@@ -42,6 +42,7 @@ from robobasis import (
     teach,
 )
 from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis._operator import end_if_stopped
 from robobasis.thesis.errors import ThesisRunFailed
 
 DECIMETRE = 0.1
@@ -190,6 +191,7 @@ def reach_and_align(
                 "skill": f"reach_align_step{k + 1}",
             },
         )
+        end_if_stopped(outcome)
         rows.append(_row(f"step{k + 1}", pose.translation.copy(), pose.rotation, robot, outcome))
     return Table("Reach and Align (thesis Table 5.1)", student, rows)
 
@@ -221,7 +223,7 @@ def find_colored_object(
         home = registry.behaviors.for_robot("home", robot)
         reach = registry.behaviors.for_robot("reach", robot)
         for k, goal in enumerate(grid):
-            home.run(robot, world, {})
+            end_if_stopped(home.run(robot, world, {}))
             R = facing_forward(goal)
             outcome = reach.run(
                 robot,
@@ -232,6 +234,7 @@ def find_colored_object(
                     "skill": "reach_colored_object",
                 },
             )
+            end_if_stopped(outcome)
             rows.append(_row(f"Test{k + 1}", goal, R, robot, outcome))
         tables.append(
             Table(

@@ -33,6 +33,7 @@ from robobasis import (
     teach,
 )
 from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis._operator import end_if_stopped
 from robobasis.thesis.errors import ThesisRunFailed
 from robobasis.thesis.simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
 
@@ -127,7 +128,7 @@ def _do(
     what: str,
 ) -> Any:
     """Run a behavior as it runs on this robot; ThesisRunFailed says what could not be done."""
-    out = registry.behaviors.for_robot(behavior, robot).run(robot, world, inputs)
+    out = end_if_stopped(registry.behaviors.for_robot(behavior, robot).run(robot, world, inputs))
     if out.status != "succeeded":
         raise ThesisRunFailed(f"{robot.name} could not {what}: {out.reason}: {out.message}")
     return out
@@ -228,7 +229,7 @@ def _goal(
         "skill": SKILL,
         "record_trajectory": True,
     }
-    out = registry.behaviors.for_robot("reach", robot).run(robot, world, inputs)
+    out = end_if_stopped(registry.behaviors.for_robot("reach", robot).run(robot, world, inputs))
     if out.status != "succeeded" or out.final_pose is None:
         return Goal(
             label, true_target, target, None, None, perception_mm, out.status, out.reason, None

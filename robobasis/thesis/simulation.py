@@ -35,6 +35,7 @@ from robobasis import (
     se3_from_pose,
 )
 from robobasis.schemas.calibrate import CalibrateOutcome
+from robobasis.thesis._operator import end_if_stopped
 
 KINECT_NOISE = DepthNoise()
 TOOL_DOWN = (1.0, 0.0, 0.0, 0.0)
@@ -154,7 +155,7 @@ def calibrate_camera(
                 "speed_scale": speed_scale,
             },
         )
-        if out.status != "succeeded":
+        if end_if_stopped(out).status != "succeeded":
             continue
         cell.marker_visible(True)
         frame = cell.capture()
