@@ -9,6 +9,11 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validat
 
 from ._types import FiniteFloat, PositiveFloat
 
+NAME_PATTERN = r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$"
+"""A skill's name, which names its file NAME.skill.json: ASCII letters, digits, '_', '-' and
+'.', not first (no hidden files, no '.' or '..'). Non-ASCII letters are refused: the name is
+a file name on every file system the library may sit on."""
+MAX_NAME_LENGTH = 100
 MAX_KERNELS = 1000
 """More kernels than samples of any demonstration; 10^5 would need tens of GiB to fit."""
 MAX_WEIGHT = 1e6
@@ -111,7 +116,7 @@ class SkillFile(BaseModel):
 
     format: Literal["robobasis-skill"] = "robobasis-skill"
     version: Literal[1] = 1
-    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$")
+    name: str = Field(min_length=1, max_length=MAX_NAME_LENGTH, pattern=NAME_PATTERN)
     parameters: DMPParameters
     position: PositionPrimitive
     orientation: OrientationPrimitive | None = None

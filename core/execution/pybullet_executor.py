@@ -124,9 +124,10 @@ class PybulletExecutor(Executor):
         self._call("begin_motion", during="the start of the motion")
         for first in range(0, n_motion, period):
             self._check_stop(first * dt, self._measured)
-            times = np.arange(first + 1, min(first + period, n_motion) + 1) * dt
-            desired = np.array([trajectory.sample(t) for t in times])
-            velocity = (desired - np.array([trajectory.sample(t - dt) for t in times])) / dt
+            # the period's steps end at times[1:]; times[0] is where it starts (for the velocity)
+            times = np.arange(first, min(first + period, n_motion) + 1) * dt
+            samples = np.array([trajectory.sample(t) for t in times])
+            desired, velocity = samples[1:], np.diff(samples, axis=0) / dt
             result: PeriodResult = self._call(
                 "track",
                 first,
@@ -134,7 +135,7 @@ class PybulletExecutor(Executor):
                 velocity,
                 self.tool_sample_every,
                 self.contact_check_every,
-                during=f"control period {first // period} (t = {times[0] - dt:.3f} s)",
+                during=f"control period {first // period} (t = {times[0]:.3f} s)",
             )
             if len(result.positions):
                 self._measured = result.positions[-1]

@@ -23,6 +23,8 @@ from robobasis.core.fileio.reading import read_text
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
 from robobasis.schemas.skill import (
+    MAX_NAME_LENGTH,
+    NAME_PATTERN,
     Demonstration,
     OrientationPrimitive,
     PositionPrimitive,
@@ -31,10 +33,8 @@ from robobasis.schemas.skill import (
 
 SKILL_SUFFIX = ".skill.json"
 DEFAULT_LIBRARY = Path("skills")
-SKILL_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
-"""What a skill name may hold (the skill file schema's pattern): ASCII letters, digits, '_',
-'-' and '.', not first (no hidden files, no '.' or '..'), at most 100 characters. Non-ASCII
-letters are refused: the name is a file name on every file system the library may sit on."""
+SKILL_NAME = re.compile(NAME_PATTERN)
+"""What a skill name may hold: the skill file schema's rule (schemas/skill.py)."""
 LOCK_NAME = ".library.lock"
 """The lock file that serialises writers of one motion library folder."""
 
@@ -64,7 +64,7 @@ class Skill:
         orientation: OrientationDMP | None,
         demonstration: Demonstration,
     ) -> None:
-        if not SKILL_NAME.fullmatch(name):
+        if len(name) > MAX_NAME_LENGTH or not SKILL_NAME.fullmatch(name):
             raise InvalidValue(
                 f"skill name {name[:120]!r}: use 1 to 100 ASCII letters, digits, '_', '-' and "
                 f"'.', not starting with '.' (it names the file NAME{SKILL_SUFFIX} in the "
