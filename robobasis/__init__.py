@@ -39,6 +39,7 @@ from robobasis.core.execution.executor import (
 )
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.execution.trajectory import JointTrajectory, time_parameterize
+from robobasis.core.fileio.folders import check_output_folder
 from robobasis.core.framework.adapter import (
     ADAPTER_API_VERSION,
     DHAdapter,
@@ -181,6 +182,7 @@ __all__ = [
     "WorldObject",
     "__version__",
     "add_object",
+    "check_output_folder",
     "densify_waypoints",
     "detect",
     "detect_in_frame",

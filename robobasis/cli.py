@@ -258,6 +258,8 @@ def cmd_teach(args: argparse.Namespace) -> int:
     from robobasis.core.learning.teach import densify_waypoints, read_joint_file, resample, teach
 
     teacher = _robot(args)
+    library = SkillLibrary(args.library)
+    library.check_writable()
     times, joints = read_joint_file(args.joints, teacher.dof, degrees=args.deg)
     if args.waypoints:
         times, joints = densify_waypoints(teacher, joints, args.rate)
@@ -275,7 +277,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
     skill, rms = teach(
         teacher, times, joints, args.name, parameters=params, source=str(args.joints)
     )
-    path = SkillLibrary(args.library).save(skill, replace=args.force)
+    path = library.save(skill, replace=args.force)
     result = {
         "skill": skill.name,
         "file": str(path),
@@ -490,10 +492,6 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     registry = _registry(args)
     run_dir = args.out or main_job.default_run_dir()
-    print(
-        f"robobasis main job: {args.teacher} teaches, {', '.join(args.students)} learn "
-        "(pybullet, headless)\n"
-    )
     job = main_job.run(registry, run_dir, teacher=args.teacher, students=tuple(args.students))
     print()
     for student in job.students:
@@ -510,13 +508,14 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def _number(kind: type[int] | type[float], *, positive: bool) -> Any:
     """An argparse type: a finite number of that kind (> 0 when positive), else a one-line
     usage error."""
-    rule = "a finite number > 0" if positive else "a finite number"
+    noun = "a whole number" if kind is int else "a finite number"
+    rule = f"{noun} > 0" if positive else noun
 
     def parse(text: str) -> int | float:
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+            raise argparse.ArgumentTypeError(f"{text!r} is not {noun}") from None
         if not math.isfinite(value) or (positive and value <= 0):
             raise argparse.ArgumentTypeError(f"must be {rule}, got {text}")
         return value

@@ -179,6 +179,44 @@ def test_every_subcommand_answers_bad_values_in_one_line(
 
 
 @pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (["demo", "--students", "nosuch"], "error: unknown robot 'nosuch'; available: baxter,"),
+        (["demo", "--out", "{tmp}/afile"], "error: run folder {tmp}/afile: a file, not a folder"),
+        (["experiments", "--library", "{tmp}/afile"], "error: motion library {tmp}/afile: a file"),
+        (
+            ["experiments", "--library", "{tmp}/afile/sub"],
+            "error: motion library {tmp}/afile/sub: {tmp}/afile is a file, so the folder cannot",
+        ),
+        ([*TEACH_X, "--duration", "1", "--library", "{tmp}/afile"], "error: motion library"),
+        (["sweep", "{tmp}/grid.yaml", "--out", "{tmp}"], "a folder, not a results file"),
+        (["sweep", "{tmp}/grid.yaml", "--out", "{tmp}/afile"], "already holds 1 result lines"),
+        (["bench", "ik", "--samples", "0.5"], "--samples: '0.5' is not a whole number"),
+        (["bench", "ik", "--rounds", "0"], "--rounds: must be a whole number > 0, got 0"),
+    ],
+)
+def test_jobs_check_their_robots_and_folders_before_any_work(
+    argv: list[str], expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A job given an unknown robot or an output folder it cannot write says so in one line
+    before it starts: nothing printed on stdout, no file made or changed (not a lock file)."""
+    np.savetxt(tmp_path / "six.csv", np.zeros((5, 6)), delimiter=",")
+    (tmp_path / "afile").write_text("a line\n")
+    (tmp_path / "grid.yaml").write_text("behavior: home\nrobots: [ur5]\ngrid: {x: [1]}\n")
+    before = sorted(tmp_path.rglob("*"))
+    args = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    try:
+        code = main(args)
+    except SystemExit as exc:  # argparse's usage errors
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "", (out, err)
+    assert err.count("\n") == 1 and expected.replace("{tmp}", str(tmp_path)) in err, err
+    assert sorted(tmp_path.rglob("*")) == before
+    assert (tmp_path / "afile").read_text() == "a line\n"
+
+
+@pytest.mark.parametrize(
     "argv",
     [
         ["fk", "ur5", "nan", "0", "0", "0", "0", "0"],

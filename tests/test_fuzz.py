@@ -345,3 +345,97 @@ def test_cli_argument_mutations(
     assert code in (0, 1, 2), (argv, err)
     assert "Traceback" not in err and "internal error" not in err, (argv, err)
     assert list(folder.iterdir()) == []
+
+
+TASK = """robot: ur5
+steps:
+  - behavior: reach
+    input: {target_position: [0.4, 0.1, 0.3], orientation: keep}
+  - behavior: home
+"""
+SWEEP = """behavior: reach
+robots: [ur5]
+input: {target_position: "${point}", orientation: keep}
+grid: {x: [0.3, 0.4], y: [0.1], z: [0.3]}
+"""
+SLOW_COMMANDS = {
+    "run": ["task.yaml", "--json", "out.json"],
+    "sweep": ["sweep.yaml", "--workers", "1", "--out", "res.jsonl"],
+    "teach": ["ur5", "--joints", "q.csv", "--name", "wave", "--library", "lib"],
+    "bench": ["ik", "--robots", "ur5", "--samples", "2", "--rounds", "1"],
+    "experiments": ["--students", "ur5", "--library", "lib"],
+    "demo": ["--students", "baxter", "--out", "runs/one"],
+}
+"""Each slow subcommand with arguments that run it in seconds (bench, run, sweep, teach) or
+that, once damaged, are refused before the work starts (experiments, demo: a damaged
+argument list that would still run the whole job is left out)."""
+SLOW_TOKENS = [
+    *("--force", "--resume", "--overwrite", "--waypoints", "--duration", "--rate", "--kernels"),
+    *("1", "-1", "0", "0.5", "lib", "q.csv", "task.yaml", "sweep.yaml", "out.json", "res.jsonl"),
+]
+"""Values and options a user might type in the wrong place."""
+
+
+def _tree(folder: Path) -> dict[str, bytes | None]:
+    return {
+        str(p.relative_to(folder)): p.read_bytes() if p.is_file() else None
+        for p in sorted(folder.rglob("*"))
+    }
+
+
+def _runs_whole_job(command: str, argv: list[str]) -> bool:
+    """The argument list parses, and every robot it names is a built-in."""
+    from robobasis.cli import build_parser
+
+    if command not in ("experiments", "demo"):
+        return False
+    try:
+        args = build_parser().parse_args([command, *argv])
+    except SystemExit:
+        return False
+    return {args.teacher, *args.students} <= {"hp3jc", "ur5", "baxter"}
+
+
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(data=st.data())
+def test_slow_cli_argument_mutations(
+    tmp_path_factory: Any, monkeypatch: Any, capsys: Any, data: st.DataObject
+) -> None:
+    """Damaged arguments of run, sweep, teach, bench, experiments and demo: a documented exit
+    code, never a traceback, and no file changed unless the command ran (exit 0, or 1 for
+    work that ran and failed: its results are its outputs)."""
+    from hypothesis import assume
+
+    from robobasis.cli import main
+
+    command = data.draw(st.sampled_from(sorted(SLOW_COMMANDS)))
+    argv = list(SLOW_COMMANDS[command])
+    for _ in range(data.draw(st.integers(0, 2))):
+        at = data.draw(st.integers(0, len(argv)))
+        token = data.draw(st.sampled_from([*TOKENS, *SLOW_TOKENS]))
+        if data.draw(st.booleans()):
+            argv[min(at, len(argv) - 1)] = token
+        else:
+            argv.insert(at, token)
+    assume(not _runs_whole_job(command, argv))
+    capsys.readouterr()  # the parser's own complaints while checking
+    folder = tmp_path_factory.mktemp("cwd")
+    (folder / "task.yaml").write_text(TASK)
+    (folder / "sweep.yaml").write_text(SWEEP)
+    times = np.linspace(0.0, 1.0, 11)
+    joints = np.tile([0.0, -1.2, 1.2, -1.57, -1.57, 0.0], (11, 1))
+    joints[:, 0] = np.linspace(0.0, 0.5, 11)
+    np.savetxt(folder / "q.csv", np.column_stack([times, joints]), delimiter=",")
+    before = _tree(folder)
+    monkeypatch.chdir(folder)
+    try:
+        code = main([command, *argv])
+    except SystemExit as exc:  # argparse's usage errors
+        code = int(exc.code or 0)
+    err = capsys.readouterr().err
+    assert code in (0, 1, 2), (command, argv, err)
+    assert "Traceback" not in err and "internal error" not in err, (command, argv, err)
+    if code == 2:
+        assert _tree(folder) == before, (command, argv, err)

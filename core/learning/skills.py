@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike
 from pydantic import ValidationError
 from robobasis.core.errors import ConfigError, InvalidValue, UnknownNameError
 from robobasis.core.fileio.atomic import write_atomically
+from robobasis.core.fileio.folders import check_output_folder
 from robobasis.core.fileio.reading import read_text
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.learning.dmp import DMPParameters, OrientationDMP, PositionDMP
@@ -223,6 +224,11 @@ class SkillLibrary:
         if not self.folder.is_dir():
             return []
         return sorted(p.name[: -len(SKILL_SUFFIX)] for p in self.folder.glob(f"*{SKILL_SUFFIX}"))
+
+    def check_writable(self) -> None:
+        """ConfigError now, before the work whose skills it will hold, if the folder cannot
+        be written (a file, under a file, or read-only)."""
+        check_output_folder(self.folder, "motion library")
 
     def save(self, skill: Skill, *, replace: bool) -> Path:
         """Write the skill as NAME.skill.json. Writers of the folder take turns (a lock file

@@ -27,7 +27,13 @@ from robobasis.core.tasks.sweep_points import (
     points,
 )
 from robobasis.core.tasks.sweep_pool import OnCrash, run_in_pool
-from robobasis.core.tasks.sweep_results import check_results, exclusive, json_line, prepare
+from robobasis.core.tasks.sweep_results import (
+    check_output,
+    check_results,
+    exclusive,
+    json_line,
+    prepare,
+)
 from robobasis.schemas.sweep import SweepSpec
 
 
@@ -91,6 +97,7 @@ def run_sweep(
     spec = load_spec(spec_path)
     every = points(spec)
     _check_spec(spec, config)
+    check_output(results, resume=resume, overwrite=overwrite)
     results.parent.mkdir(parents=True, exist_ok=True)
     with exclusive(results):
         note = prepare(results, resume=resume, overwrite=overwrite)

@@ -76,14 +76,27 @@ def exclusive(path: Path) -> Iterator[None]:
         lock.release()
 
 
-def prepare(path: Path, *, resume: bool, overwrite: bool) -> str | None:
-    """Make the file ready to append to, under the lock: refuse to touch existing results
-    unless resume or overwrite says so; before a resume, cut off a torn last line. Returns a
-    note for the user about what was repaired, or None."""
+def check_output(path: Path, *, resume: bool, overwrite: bool) -> None:
+    """Refuse, before the lock file is made, an output that is a folder, or that holds
+    results when neither resume nor overwrite says what to do with them."""
     if resume and overwrite:
         raise ConfigError("--resume and --overwrite exclude each other: choose one")
     if path.is_dir():
         raise ConfigError(f"{path}: a folder, not a results file; give --out a file name")
+    if resume or overwrite or not path.exists() or path.stat().st_size == 0:
+        return
+    lines = sum(1 for line in read_text(path).splitlines() if line.strip())
+    raise ResultsExist(
+        f"{path} already holds {lines} result lines; pass --resume to run only the "
+        "missing points, or --overwrite to replace them"
+    )
+
+
+def prepare(path: Path, *, resume: bool, overwrite: bool) -> str | None:
+    """Make the file ready to append to, under the lock: check_output again (another sweep
+    may have written it meanwhile); before a resume, cut off a torn last line. Returns a
+    note for the user about what was repaired, or None."""
+    check_output(path, resume=resume, overwrite=overwrite)
     if not path.exists() or path.stat().st_size == 0:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.touch()
@@ -91,12 +104,6 @@ def prepare(path: Path, *, resume: bool, overwrite: bool) -> str | None:
     if overwrite:
         path.write_text("")
         return None
-    if not resume:
-        lines = sum(1 for line in read_text(path).splitlines() if line.strip())
-        raise ResultsExist(
-            f"{path} already holds {lines} result lines; pass --resume to run only the "
-            "missing points, or --overwrite to replace them"
-        )
     data = path.read_bytes()
     if data.endswith(b"\n"):
         return None

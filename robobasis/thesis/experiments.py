@@ -284,8 +284,12 @@ def run_all(
     teacher: str = TEACHER,
     students: tuple[str, ...] = STUDENTS,
 ) -> list[Table]:
-    """Both experiments; the skills they learn go to library_folder."""
+    """Both experiments; the skills they learn go to library_folder. The robots and the
+    folder are checked before anything runs."""
+    for name in (teacher, *students):
+        registry.robot(name)
     library = SkillLibrary(library_folder)
+    library.check_writable()
     return [
         reach_and_align(registry, library, students[0], teacher),
         *find_colored_object(registry, library, students, teacher),

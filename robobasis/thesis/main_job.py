@@ -26,6 +26,7 @@ from robobasis import (
     SkillLibrary,
     World,
     WorldObject,
+    check_output_folder,
     detect_in_frame,
     hue_range,
     resample,
@@ -272,8 +273,15 @@ def run(
     teacher: str = TEACHER,
     students: tuple[str, ...] = STUDENTS,
 ) -> MainJob:
-    """The whole job; skills go to run_dir/skills."""
+    """The whole job; skills go to run_dir/skills. The robots and the run folder are checked
+    before anything runs or is written."""
     started = time.perf_counter()
+    for name in (teacher, *students):
+        registry.robot(name)
+    check_output_folder(run_dir, "run folder")
+    progress(
+        f"robobasis main job: {teacher} teaches, {', '.join(students)} learn (pybullet, headless)\n"
+    )
     library = SkillLibrary(run_dir / "skills")
     world = World(skill_library=str(library.folder))
     taught = _teach(registry, teacher, library, world, progress)
