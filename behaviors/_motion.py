@@ -206,6 +206,19 @@ def _where_on(hit: PathCollision, trajectory: JointTrajectory) -> str:
     return f"{hit.contact} at {hit.fraction:.0%} of the path (t = {time:.2f} s)"
 
 
+def _off_target(
+    position_error: float, orientation_error: float, inputs: MotionInput, free_orientation: bool
+) -> str:
+    """Where the tool ended against the tolerances, to three significant digits: a tolerance
+    of a micrometre must not read as 'ended 0.000 mm'."""
+    where = f"{position_error * 1e3:.3g} mm (tolerance {inputs.position_tolerance * 1e3:.3g} mm)"
+    if not free_orientation:
+        where += (
+            f" and {orientation_error:.3g} rad (tolerance {inputs.orientation_tolerance:.3g} rad)"
+        )
+    return f"ended {where} from the target"
+
+
 def measured(
     state: RobotState, target_world: pin.SE3, inputs: MotionInput, free_orientation: bool
 ) -> dict[str, Any]:
@@ -219,10 +232,7 @@ def measured(
         "reason": "reached" if ok else "tolerance",
         "message": ""
         if ok
-        else (
-            f"ended {position_error * 1e3:.3f} mm and {orientation_error:.2e} rad from the target, "
-            f"outside the tolerances"
-        ),
+        else _off_target(position_error, orientation_error, inputs, free_orientation),
         "position_error": position_error,
         "orientation_error": None if free_orientation else orientation_error,
     }

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Annotated
 
-from pydantic import AfterValidator, Field
+from pydantic import AfterValidator, BeforeValidator, Field
 
 
 def _finite(value: float) -> float:
@@ -14,10 +14,29 @@ def _finite(value: float) -> float:
     return value
 
 
-FiniteFloat = Annotated[float, AfterValidator(_finite)]
-PositiveFloat = Annotated[float, AfterValidator(_finite), Field(gt=0)]
+def _not_bool(value: object) -> object:
+    # pydantic's lax mode reads true as 1.0: a typo (`z: yes` in YAML) would move the robot
+    if isinstance(value, bool):
+        raise ValueError(f"must be a number, got {str(value).lower()}")
+    return value
+
+
+# Range checks go before the validators: after one, pydantic writes its own 'ge' / 'gt' into
+# the JSON Schema instead of the standard minimum / exclusiveMinimum.
+FiniteFloat = Annotated[float, BeforeValidator(_not_bool), AfterValidator(_finite)]
+PositiveFloat = Annotated[
+    float, Field(gt=0, allow_inf_nan=False), BeforeValidator(_not_bool), AfterValidator(_finite)
+]
+NonNegativeFloat = Annotated[
+    float, Field(ge=0, allow_inf_nan=False), BeforeValidator(_not_bool), AfterValidator(_finite)
+]
 Vector3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
-Coordinate = Annotated[float, AfterValidator(_finite), Field(ge=-1e4, le=1e4)]
+Coordinate = Annotated[
+    float,
+    Field(ge=-1e4, le=1e4, allow_inf_nan=False),
+    BeforeValidator(_not_bool),
+    AfterValidator(_finite),
+]
 """A position coordinate in metres: finite and within 10 km (beyond, arithmetic overflows)."""
 Position3 = tuple[Coordinate, Coordinate, Coordinate]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from ._types import UnitVector3, Vector3
+from ._types import FiniteFloat, UnitVector3, Vector3
 from .motion import MotionInput
 from .outcome import MotionOutcome
 from .pose import Pose
@@ -21,7 +21,7 @@ class AlignInput(MotionInput):
     """Grasp or manipulation point in the object frame (m)."""
     approach_direction: UnitVector3 = (0.0, 0.0, -1.0)
     """Direction the tool moves in to grasp, object frame; the tool's z axis aligns with it."""
-    standoff: float = Field(0.0, ge=0)
+    standoff: FiniteFloat = Field(0.0, ge=0)
     """Stop this far before the grasp point, backed off along the approach direction (m)."""
 
 

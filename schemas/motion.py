@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from ._types import PositiveFloat
+from ._types import FiniteFloat, PositiveFloat
 
 
 class MotionInput(BaseModel):
@@ -18,7 +18,7 @@ class MotionInput(BaseModel):
     """Largest final position error counted as success (m)."""
     orientation_tolerance: PositiveFloat = 1e-3
     """Largest final orientation error counted as success (rad)."""
-    speed_scale: float = Field(1.0, ge=0.01, le=1)
+    speed_scale: FiniteFloat = Field(1.0, ge=0.01, le=1)
     """Fraction of the joint velocity and acceleration limits to use, 0.01 to 1 (the robot's
     max_trajectory_duration bounds how long the slowed motion may last)."""
     record_trajectory: bool = False
@@ -29,5 +29,5 @@ class MotionInput(BaseModel):
     avoid: Literal["refuse", "plan"] = "refuse"
     """When the direct path collides: refuse (nothing moves), or plan a collision-free joint
     path around the obstacles (RRT-Connect) to the same target."""
-    skill_tau: float = Field(1.0, gt=0, le=100)
+    skill_tau: FiniteFloat = Field(1.0, gt=0, le=100)
     """Temporal scaling of the skill: 2 takes twice the demonstration's time."""

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from ._types import FiniteFloat
+from ._types import FiniteFloat, NonNegativeFloat
 from .pose import Pose
 
 Status = Literal["succeeded", "failed", "refused"]
@@ -96,15 +96,15 @@ class MotionOutcome(BehaviorOutcome):
 
     final_pose: Pose | None = None
     """Tool pose in the world frame after the motion (or where the robot stayed)."""
-    position_error: FiniteFloat | None = Field(None, ge=0)
+    position_error: NonNegativeFloat | None = None
     """Distance from the final tool position to the target (m)."""
-    orientation_error: FiniteFloat | None = Field(None, ge=0)
+    orientation_error: NonNegativeFloat | None = None
     """Angle from the final tool orientation to the target (rad); None when it was free."""
     final_joints: list[FiniteFloat] | None = None
     """Joints after the motion (rad)."""
     trajectory: TrajectoryRecord | None = None
     """The executed trajectory, when the input asked for it."""
-    max_tracking_error: FiniteFloat | None = Field(None, ge=0)
+    max_tracking_error: NonNegativeFloat | None = None
     """Largest joint deviation from the commanded trajectory during the motion (rad)."""
-    max_tool_tracking_error: FiniteFloat | None = Field(None, ge=0)
+    max_tool_tracking_error: NonNegativeFloat | None = None
     """Largest tool deviation from its commanded position during the motion (m)."""

@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, PositiveFloat
+from ._types import FiniteFloat, PositiveFloat, _finite, _not_bool
 
 NAME_PATTERN = r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$"
 """A skill's name, which names its file NAME.skill.json: ASCII letters, digits, '_', '-' and
@@ -46,7 +46,12 @@ Matrix3 = Annotated[
     AfterValidator(_is_rotation),
 ]
 """A rotation matrix, row by row (orthonormal, det 1)."""
-Weight = Annotated[FiniteFloat, Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT)]
+Weight = Annotated[
+    float,
+    Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT, allow_inf_nan=False),
+    BeforeValidator(_not_bool),
+    AfterValidator(_finite),
+]
 
 
 Formulation = Literal["hoffmann", "ijspeert"]

@@ -142,3 +142,18 @@ def test_unknown_skill_is_refused_with_the_library(connected: Any, tmp_path) -> 
         out.status == "refused" and out.reason == "unknown_skill" and "unknown skill" in out.message
     )
     assert np.array_equal(robot.state().joints, before)
+
+
+def test_a_missed_tolerance_is_reported_with_significant_digits(connected: Any) -> None:
+    """A micrometre-scale miss against a tighter tolerance reads in significant digits with
+    both tolerances, never as 'ended 0.000 mm'."""
+    out = Reach().run(
+        connected("ur5"),
+        None,
+        {"target_position": [0.4, 0.1, 0.3], "orientation": DOWN, "position_tolerance": 1e-12},
+    )
+    assert out.status == "failed" and out.reason == "tolerance"
+    assert "0.000 mm" not in out.message and "(tolerance 1e-09 mm)" in out.message
+    assert "rad (tolerance 0.001 rad) from the target" in out.message
+    assert out.position_error is not None
+    assert f"{out.position_error * 1e3:.3g} mm" in out.message

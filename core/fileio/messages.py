@@ -58,6 +58,8 @@ _TYPE_WORDS = {
     "tuple": "a list",
     "dict": "a mapping",
 }
+_PYDANTIC_PREFIX = re.compile(r"^(Value error|Assertion failed), ")
+"""What pydantic puts before a validator's own message."""
 _TAG = re.compile(r"^(literal|function-\w+|tuple|list|dict|set|str|int|float|bool|none)(\[.*\])?$")
 
 
@@ -96,7 +98,7 @@ def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
         words = list(dict.fromkeys(_tag_words(tag) for tag, _ in members))
         words.sort(key=lambda w: w.startswith("one of"))  # the named choices read best last
         reasons = [e for _, e in members if e["type"] == "value_error"]
-        reason = reasons[0]["msg"].removeprefix("Value error, ") if reasons else ""
+        reason = _PYDANTIC_PREFIX.sub("", reasons[0]["msg"]) if reasons else ""
         message = "expected " + " or ".join(words) + (f": {reason}" if reason else "")
         merged[i] = {**err, "msg": message, "input": None if reasons else err.get("input")}
     return merged
@@ -128,8 +130,15 @@ def describe_error(
         return f"required {noun} is missing"
     value = err.get("input")
     hidden = (dict,) if echo_lists else (dict, list)
-    shown = f" (got {_shown(value)})" if value is not None and not isinstance(value, hidden) else ""
-    return f"{err['msg']}{shown}"
+    message = _PYDANTIC_PREFIX.sub("", err["msg"])
+    if value is None or "got " in message:  # a validator's message that says it already
+        shown = ""
+    elif isinstance(value, hidden):  # too long to echo: say what it was
+        shown = f" (got a mapping of {len(value)})" if isinstance(value, dict) else ""
+        shown = shown or f" (got a list of {len(value)})"
+    else:
+        shown = f" (got {_shown(value)})"
+    return f"{message}{shown}"
 
 
 def describe_validation_error(exc: ValidationError, model: type[BaseModel]) -> str:
