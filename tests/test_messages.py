@@ -22,7 +22,7 @@ def _message(model: type[BaseModel], data: dict[str, Any]) -> str:
 def test_a_validator_message_has_no_pydantic_prefix() -> None:
     """A validator's own words come without pydantic's 'Value error, ' in front."""
     message = _message(AlignInput, {"object_id": "cube", "approach_direction": [0, 0, 0]})
-    assert message == "approach_direction: must be a non-zero direction vector (got a list of 3)"
+    assert message == "approach_direction: must be a non-zero direction vector"
 
 
 def test_a_message_that_names_the_value_does_not_repeat_it() -> None:
@@ -52,3 +52,33 @@ def test_a_non_finite_coordinate_says_finite() -> None:
     """NaN in a bounded coordinate is 'a finite number', not 'less than 10000 (got nan)'."""
     message = _message(ReachInput, {"target_position": [0.3, 0.0, float("nan")]})
     assert message == "target_position.2: Input should be a finite number (got nan)"
+
+
+@pytest.mark.parametrize(
+    ("on_failure", "expected"),
+    [
+        (
+            {"retry": 0},
+            "on_failure: expected a Retry mapping or one of: stop, continue: retry: Input "
+            "should be greater than or equal to 1 (got 0)",
+        ),
+        ({"retry": 2, "x": 1}, "one of: stop, continue: x: unknown field"),
+        ("again", "on_failure: expected a Retry mapping or one of: stop, continue (got 'again')"),
+    ],
+)
+def test_a_union_with_a_model_member_is_one_line(on_failure: Any, expected: str) -> None:
+    """stop | continue | {retry: N}: one line saying both forms and what was wrong inside
+    the mapping, not a second line about pydantic's 'on_failure.Retry.retry'."""
+    from robobasis.schemas.sequence import Step
+
+    message = _message(Step, {"behavior": "home", "on_failure": on_failure})
+    assert expected in message and "Retry.retry" not in message and ";" not in message
+
+
+def test_a_capitalised_key_is_not_taken_for_a_union_member() -> None:
+    """A world object named Cube keeps its name in the error's place."""
+    from robobasis.schemas.sequence import SequenceFile
+
+    data = {"steps": [{"behavior": "home"}], "world": {"objects": {"Cube": {"size": -1}}}}
+    message = _message(SequenceFile, data)
+    assert "world.objects.Cube.pose: required field is missing" in message

@@ -60,6 +60,9 @@ _TYPE_WORDS = {
 }
 _PYDANTIC_PREFIX = re.compile(r"^(Value error|Assertion failed), ")
 """What pydantic puts before a validator's own message."""
+_MODEL = re.compile(r"^[A-Z][A-Za-z0-9]*$")
+"""A union member that is a model: pydantic tags it with the class name ('Retry'); taken
+as a tag only next to another member's tag, so a key like 'Cube' stays a key."""
 _TAG = re.compile(r"^(literal|function-\w+|tuple|list|dict|set|str|int|float|bool|none)(\[.*\])?$")
 
 
@@ -71,7 +74,28 @@ def _tag_words(tag: str) -> str:
     for function, words in _WORDS.items():
         if tag.startswith("function-") and f"[{function}(" in tag:
             return words
+    if _MODEL.match(tag):
+        return f"a {tag} mapping"
     return _TYPE_WORDS.get(tag.split("[", 1)[0], tag)
+
+
+def _is_tag(part: Any) -> bool:
+    return isinstance(part, str) and _TAG.match(part) is not None
+
+
+def _inner_reason(err: ErrorDetails, depth: int) -> str:
+    """A member's error in words: 'retry: Input should be ... (got 0)' for one inside a
+    model member, the validator's own message for a value error."""
+    message = _PYDANTIC_PREFIX.sub("", err["msg"])
+    if err["type"] in ("extra_forbidden", "missing"):
+        message = "unknown field" if err["type"] == "extra_forbidden" else "required, missing"
+        return f"{'.'.join(str(p) for p in err['loc'][depth:])}: {message}"
+    inside = ".".join(str(p) for p in err["loc"][depth:])
+    if not inside:
+        return message
+    value = err.get("input")
+    shown = f" (got {_shown(value)})" if value is not None and "got " not in message else ""
+    return f"{inside}: {message}{shown}"
 
 
 def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
@@ -80,9 +104,18 @@ def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
     reason (a validator's, rather than a type mismatch). Other errors are unchanged."""
     merged: list[ErrorDetails] = []
     unions: dict[tuple[Any, ...], list[tuple[str, ErrorDetails]]] = {}
-    for err in exc.errors(include_url=False):
+    errors = exc.errors(include_url=False)
+    tagged = {tuple(e["loc"][:i]) for e in errors for i, p in enumerate(e["loc"]) if _is_tag(p)}
+    for err in errors:
         loc = tuple(err["loc"])
-        at = next((i for i, p in enumerate(loc) if isinstance(p, str) and _TAG.match(p)), None)
+        at = next(
+            (
+                i
+                for i, p in enumerate(loc)
+                if _is_tag(p) or (isinstance(p, str) and _MODEL.match(p) and loc[:i] in tagged)
+            ),
+            None,
+        )
         if at is None:
             merged.append(err)
             continue
@@ -97,8 +130,11 @@ def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
         members = unions.pop(tuple(err["loc"]))
         words = list(dict.fromkeys(_tag_words(tag) for tag, _ in members))
         words.sort(key=lambda w: w.startswith("one of"))  # the named choices read best last
-        reasons = [e for _, e in members if e["type"] == "value_error"]
-        reason = _PYDANTIC_PREFIX.sub("", reasons[0]["msg"]) if reasons else ""
+        depth = len(err["loc"]) + 1  # an error inside a member (a model's field) tells most
+        reasons = [e for _, e in members if e["type"] == "value_error"] or [
+            e for _, e in members if len(e["loc"]) > depth
+        ]
+        reason = _inner_reason(reasons[0], depth) if reasons else ""
         message = "expected " + " or ".join(words) + (f": {reason}" if reason else "")
         merged[i] = {**err, "msg": message, "input": None if reasons else err.get("input")}
     return merged
@@ -133,6 +169,8 @@ def describe_error(
     message = _PYDANTIC_PREFIX.sub("", err["msg"])
     if value is None or "got " in message:  # a validator's message that says it already
         shown = ""
+    elif isinstance(value, hidden) and err["type"] == "value_error":
+        shown = ""  # a validator of the whole value said what is wrong with it
     elif isinstance(value, hidden):  # too long to echo: say what it was
         shown = f" (got a mapping of {len(value)})" if isinstance(value, dict) else ""
         shown = shown or f" (got a list of {len(value)})"
