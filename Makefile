@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` and `make test`. Both bootstrap .venv first.
 PY := .venv/bin/python
 
-.PHONY: bootstrap demo test example-plugin lint typecheck schema bench clean
+.PHONY: bootstrap editor-tools demo test example-plugin lint typecheck schema bench clean
 
 bootstrap:
 	@bash scripts/bootstrap.sh
@@ -15,12 +15,21 @@ MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.t
 # import-linter, for the same reason from .venv/: the layer contracts in pyproject.toml
 LINT_IMPORTS := cd .venv && bin/lint-imports ../pyproject.toml --no-logo --no-cache
 
-test: bootstrap
+test: bootstrap editor-tools
 	$(PY) -m ruff check .
 	$(LINT_IMPORTS)
 	$(MYPY)
 	$(PY) -m pytest
 	@$(MAKE) --no-print-directory example-plugin
+
+# The real editor clients the schema tests drive (yaml-language-server, Ajv), pinned in
+# tests/editor/package-lock.json; npm's output goes to the bootstrap log
+editor-tools:
+	@command -v npm >/dev/null || { echo "make: the editor tests need node and npm (Debian: apt install nodejs npm)" >&2; exit 1; }
+	@if [ ! tests/editor/node_modules/.package-lock.json -nt tests/editor/package-lock.json ]; then \
+		echo "bootstrap: npm ci in tests/editor (npm's output: .venv/bootstrap.log)" >&2; \
+		npm ci --prefix tests/editor --no-audit --no-fund >> .venv/bootstrap.log 2>&1 || { tail -n 20 .venv/bootstrap.log >&2; exit 1; }; \
+	fi
 
 # docs/adding-a-robot.md, step 3, verbatim: the example plugin installs and passes the contract
 example-plugin: bootstrap

@@ -427,6 +427,11 @@ def cmd_schema(args: argparse.Namespace) -> int:
     from robobasis.core.tasks import schema_export
 
     registry = _registry(args)
+    for failure in registry.plugins.failures:  # its behaviors would be missing without a word
+        sys.stderr.write(
+            f"robobasis schema: warning: {failure.name} ({failure.source}) did not load, so "
+            f"its behaviors are not in the schemas: {failure.reason}\n"
+        )
     behaviors = [registry.behaviors.get(name) for name in registry.behaviors.names]
     docs = schema_export.documents(behaviors)
     folder = args.out or schema_export.DEFAULT_FOLDER

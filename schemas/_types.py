@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated
+import sys
+from typing import Annotated, Any
 
 from pydantic import AfterValidator, BeforeValidator, Field
 
@@ -14,6 +15,24 @@ def _finite(value: float) -> float:
     return value
 
 
+NOT_FINITE: dict[str, Any] = {
+    "anyOf": [
+        {"type": "number", "minimum": sys.float_info.max},
+        {"type": "number", "maximum": -sys.float_info.max},
+    ]
+}
+"""NaN and the infinities, in standard keywords: NaN passes every bound (each comparison
+is false), so it matches minimum MAX; an editor flags a YAML .nan or .inf under `not`."""
+
+
+def _finite_schema(
+    *, ge: float | None = None, gt: float | None = None, le: float | None = None
+) -> Any:
+    """A finite float's Field: its bounds, and the JSON Schema rule that excludes NaN and the
+    infinities (placed before the validators, or pydantic writes non-standard 'ge' / 'gt')."""
+    return Field(ge=ge, gt=gt, le=le, allow_inf_nan=False, json_schema_extra={"not": NOT_FINITE})
+
+
 def _not_bool(value: object) -> object:
     # pydantic's lax mode reads true as 1.0: a typo (`z: yes` in YAML) would move the robot
     if isinstance(value, bool):
@@ -21,21 +40,18 @@ def _not_bool(value: object) -> object:
     return value
 
 
-# Range checks go before the validators: after one, pydantic writes its own 'ge' / 'gt' into
-# the JSON Schema instead of the standard minimum / exclusiveMinimum.
-FiniteFloat = Annotated[float, BeforeValidator(_not_bool), AfterValidator(_finite)]
+FiniteFloat = Annotated[
+    float, _finite_schema(), BeforeValidator(_not_bool), AfterValidator(_finite)
+]
 PositiveFloat = Annotated[
-    float, Field(gt=0, allow_inf_nan=False), BeforeValidator(_not_bool), AfterValidator(_finite)
+    float, _finite_schema(gt=0), BeforeValidator(_not_bool), AfterValidator(_finite)
 ]
 NonNegativeFloat = Annotated[
-    float, Field(ge=0, allow_inf_nan=False), BeforeValidator(_not_bool), AfterValidator(_finite)
+    float, _finite_schema(ge=0), BeforeValidator(_not_bool), AfterValidator(_finite)
 ]
 Vector3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
 Coordinate = Annotated[
-    float,
-    Field(ge=-1e4, le=1e4, allow_inf_nan=False),
-    BeforeValidator(_not_bool),
-    AfterValidator(_finite),
+    float, _finite_schema(ge=-1e4, le=1e4), BeforeValidator(_not_bool), AfterValidator(_finite)
 ]
 """A position coordinate in metres: finite and within 10 km (beyond, arithmetic overflows)."""
 Position3 = tuple[Coordinate, Coordinate, Coordinate]

@@ -19,10 +19,38 @@ class Retry(BaseModel):
     retry: int = Field(ge=1, le=10)
 
 
+def exactly_one_of(schema: dict[str, Any], first: str, second: str, kinds: tuple[str, str]) -> None:
+    """The JSON Schema form of a validator's 'give exactly one of first or second' rule: one
+    of them present with a value of its kind (an explicit null is as good as absent)."""
+    schema["oneOf"] = [
+        {"required": [name], "properties": {name: {"type": kind}}}
+        for name, kind in zip((first, second), kinds, strict=True)
+    ]
+
+
+def strict_grid(grid: dict[str, Any]) -> None:
+    """A grid's axis rules in JSON Schema: names like step ids, each with a value or more."""
+    grid["additionalProperties"] = False
+    grid["minProperties"] = 1
+    for axis in grid["patternProperties"].values():
+        axis["minItems"] = 1
+
+
+def _for_each_rules(schema: dict[str, Any]) -> None:
+    exactly_one_of(schema, "values", "grid", ("array", "object"))
+    schema["properties"]["values"]["anyOf"][0]["minItems"] = 1
+    strict_grid(schema["properties"]["grid"]["anyOf"][0])
+
+
 class ForEach(BaseModel):
     """Repeat a step over values: a list, or the grid of every combination of named axes."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+    model_config = ConfigDict(
+        frozen=True,
+        extra="forbid",
+        use_attribute_docstrings=True,
+        json_schema_extra=_for_each_rules,
+    )
 
     var: StepId = "item"
     """Name the step's input refers to as ${item} (or ${item.x} for a grid's axis x)."""

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, PositiveFloat, _finite, _not_bool
+from ._types import FiniteFloat, PositiveFloat, _finite, _finite_schema, _not_bool
 
 NAME_PATTERN = r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$"
 """A skill's name, which names its file NAME.skill.json: ASCII letters, digits, '_', '-' and
@@ -48,7 +48,7 @@ Matrix3 = Annotated[
 """A rotation matrix, row by row (orthonormal, det 1)."""
 Weight = Annotated[
     float,
-    Field(ge=-MAX_WEIGHT, le=MAX_WEIGHT, allow_inf_nan=False),
+    _finite_schema(ge=-MAX_WEIGHT, le=MAX_WEIGHT),
     BeforeValidator(_not_bool),
     AfterValidator(_finite),
 ]

@@ -6,7 +6,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from .sequence import StepId
+from .sequence import StepId, exactly_one_of, strict_grid
 
 
 class BehaviorCall(BaseModel):
@@ -18,10 +18,17 @@ class BehaviorCall(BaseModel):
     input: dict[str, Any] = {}
 
 
+def _sweep_rules(schema: dict[str, Any]) -> None:
+    exactly_one_of(schema, "behavior", "sequence", ("string", "string"))
+    strict_grid(schema["properties"]["grid"])
+
+
 class SweepSpec(BaseModel):
     """Every combination of robot and grid point is one independent run."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", use_attribute_docstrings=True, json_schema_extra=_sweep_rules
+    )
 
     version: int = 1
     behavior: str | None = None

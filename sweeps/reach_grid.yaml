@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/json/sweep.schema.json
 # A sweep: reach every point of a 5 x 5 x 4 grid in the shared workspace, tool down, on the
 # three built-in robots (300 runs).
 #   robobasis sweep sweeps/reach_grid.yaml --workers 2

@@ -13,6 +13,7 @@ from typing import Any
 
 from pydantic import BaseModel
 from robobasis.core.framework.behavior import Behavior
+from robobasis.core.tasks.typed_schema import typed, without_null_defaults
 from robobasis.schemas.dh import DHTable
 from robobasis.schemas.plugins_config import PluginsConfig
 from robobasis.schemas.sequence import SequenceFile
@@ -26,7 +27,9 @@ repository root, the committed schemas), never into the installed package."""
 
 
 def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, Any]]:
-    """File name -> JSON Schema, for the file formats and each behavior's input and outcome."""
+    """File name -> JSON Schema, for the file formats and each behavior's input and outcome;
+    the sequence and sweep files' steps typed per behavior (typed_schema)."""
+    behaviors = list(behaviors)
     models: dict[str, tuple[type[BaseModel], str]] = {
         "plugins.schema.json": (PluginsConfig, "validation"),
         "dh_table.schema.json": (DHTable, "validation"),
@@ -35,12 +38,23 @@ def documents(behaviors: Iterable[Behavior[Any, Any]]) -> dict[str, dict[str, An
         "sequence.schema.json": (SequenceFile, "validation"),
         "sweep.schema.json": (SweepSpec, "validation"),
     }
+    resolved = (
+        " This is the input as the behavior receives it, references resolved: task files and "
+        "sweeps are checked with sequence.schema.json and sweep.schema.json, whose steps take "
+        "this input with references allowed."
+    )
     for behavior in behaviors:
         models[f"{behavior.name}.input.schema.json"] = (behavior.input_model, "validation")
         models[f"{behavior.name}.outcome.schema.json"] = (behavior.outcome_model, "serialization")
+    typed_calls = {"sequence.schema.json": ["Step"], "sweep.schema.json": ["", "BehaviorCall"]}
     out = {}
     for name, (model, mode) in sorted(models.items()):
         schema = model.model_json_schema(mode=mode)  # type: ignore[arg-type]
+        if name in typed_calls:
+            schema = typed(schema, behaviors, typed_calls[name])
+        schema = without_null_defaults(schema)
+        if name.endswith(".input.schema.json"):
+            schema["description"] = schema.get("description", "") + resolved
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
         schema["$id"] = f"https://robobasis.dev/schemas/{name}"
         out[name] = schema
