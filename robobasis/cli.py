@@ -10,6 +10,7 @@ other exception: one line, its traceback logged to the log file, or on stderr wi
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import logging
 import math
@@ -101,9 +102,20 @@ def cmd_robots(args: argparse.Namespace) -> int:
     robots = registry.available()
     registry.check_executors()
     failures = [f._asdict() for f in registry.failures]
+    executors = {
+        name: (inspect.getdoc(factory) or "").split("\n\n")[0].replace("\n", " ")
+        for name, factory in sorted(registry.plugins.executors.items())
+    }
     if args.json:
         origins = registry.plugins.origins
-        _print_json({"robots": [_robot_summary(r, origins) for r in robots], "failed": failures})
+        _print_json(
+            {
+                "robots": [_robot_summary(r, origins) for r in robots],
+                "unconfigured_adapters": registry.unconfigured,
+                "executors": executors,
+                "failed": failures,
+            }
+        )
         return 0
     for robot in robots:
         lim = robot.model.limits
@@ -129,6 +141,17 @@ def cmd_robots(args: argparse.Namespace) -> int:
                 f"  WARNING: links drawn but without collision shapes (never checked): "
                 f"{', '.join(geometry.missing)}"
             )
+    for name in registry.unconfigured:
+        source = registry.plugins.origins.get(f"adapter:{name}", "registered directly")
+        print(
+            f"NOT CONFIGURED {name} (from {source}): loaded, but no [robots] table in "
+            f"{registry.label} uses it; to use it, add:\n"
+            f'  [robots.{name}]\n  adapter = "{name}"\n'
+            "  base_pose = { position = [0.0, 0.0, 0.0] }   # where it stands in the world"
+        )
+    print("executors (executor = NAME in a [robots] table; options in executor_options):")
+    for name, summary in executors.items():
+        print(f"  {name}: {summary}")
     for failure in registry.failures:
         print(f"FAILED {failure.name} ({failure.source}): {failure.reason}")
     return 0
@@ -386,13 +409,20 @@ class _ClauseResults:
 def cmd_contract(args: argparse.Namespace) -> int:
     import pytest
 
-    from robobasis.core.errors import UnknownNameError
-    from robobasis.core.framework.plugins import load_plugins
+    from robobasis.core.errors import PluginError, UnknownNameError
+    from robobasis.core.framework.config import config_path
 
-    installed = load_plugins().adapters
-    if args.adapter not in installed:
-        raise UnknownNameError("adapter", args.adapter, installed)
-
+    registry = _registry(args)  # the same plugin sources as every other command
+    if args.adapter not in registry.plugins.adapters:
+        failed = [f for f in registry.failures if f.name == args.adapter]
+        if failed:
+            raise PluginError(f"adapter '{args.adapter}' did not load: {failed[0].reason}")
+        unknown = str(UnknownNameError("adapter", args.adapter, registry.plugins.adapters))
+        plugins = [f"{f.name} ({f.reason})" for f in registry.failures if f.name != f.source]
+        raise CommandError(
+            unknown + (f"; plugins that did not load: {'; '.join(plugins)}" if plugins else "")
+        )
+    path = config_path(args.plugins)
     results = _ClauseResults()
     code = pytest.main(
         [
@@ -400,6 +430,7 @@ def cmd_contract(args: argparse.Namespace) -> int:
             "robobasis.testing.pytest_plugin",
             "--robobasis-adapter",
             args.adapter,
+            *(["--robobasis-plugins", str(path.resolve())] if path is not None else []),
             "--pyargs",
             "robobasis.testing.suite",
             "-o",

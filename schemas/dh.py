@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ._types import FiniteFloat, PositiveFloat
 from .pose import Pose
+
+
+def looks_like_degrees(lower: float, upper: float) -> bool:
+    """Revolute limits that read as degrees: beyond two turns, or both whole numbers with the
+    larger between 10 and 360 (a range of +-10 to +-360 rad is no arm's)."""
+    largest = max(abs(lower), abs(upper))
+    if largest > 4 * math.pi:
+        return True
+    return float(lower).is_integer() and float(upper).is_integer() and 10 <= largest <= 360
 
 
 class DHJoint(BaseModel):
@@ -40,6 +50,19 @@ class DHJoint(BaseModel):
         if not self.lower < self.upper:
             raise ValueError(
                 f"joint '{self.name}': lower limit {self.lower} must be below upper {self.upper}"
+            )
+        for field in ("alpha", "theta_offset"):
+            value = getattr(self, field)
+            if abs(value) > 2 * math.pi + 1e-9:
+                raise ValueError(
+                    f"joint '{self.name}': {field} {value:g} is more than a turn; it looks like "
+                    f"degrees: give radians ({math.radians(value):.6g})"
+                )
+        if looks_like_degrees(self.lower, self.upper):
+            raise ValueError(
+                f"joint '{self.name}': limits [{self.lower:g}, {self.upper:g}] look like "
+                f"degrees: give radians ([{math.radians(self.lower):.4f}, "
+                f"{math.radians(self.upper):.4f}])"
             )
         return self
 

@@ -30,6 +30,58 @@ class PluginSources(BaseModel):
     load (an import waiting on a network or a lock must not hang every command)."""
 
 
+ROBOT_DATA_PREFIX = "example-robot-data:"
+"""How an adapter table names a URDF of the example-robot-data package."""
+
+
+class AdapterTable(BaseModel):
+    """A robot adapter declared in plugins.toml, without Python: from a URDF, or a DH table."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    urdf: str | None = None
+    """The URDF file, relative to plugins.toml, or one of example-robot-data's as
+    "example-robot-data:z1_description/urdf/z1.urdf" (or give dh_table)."""
+    dh_table: str | None = None
+    """Or a DH table file (TOML, YAML or JSON; see dh_table.schema.json), relative to
+    plugins.toml."""
+    base_frame: str | None = None
+    """The link the robot stands on (URDF; a DH table names its own)."""
+    tool_frame: str | None = None
+    """The link at the tool (URDF; a DH table names its own)."""
+    tool_offset: Pose | None = None
+    """The controlled tool point in tool_frame, fixed (e.g. a gripper's length along z, or a
+    turn that makes the approach axis z); the tool frame is then TOOL_FRAME_offset."""
+    joints: list[str] | None = None
+    """The joints to keep, in chain order; every other joint is locked (default: all)."""
+    locked_values: dict[str, FiniteFloat] = {}
+    """Values (rad or m) of locked joints; default 0, or the nearest limit."""
+    home: list[FiniteFloat] | None = None
+    """Home configuration (rad); default: 0, or mid-range near a limit."""
+    package_dirs: list[str] = []
+    """Folders (relative to plugins.toml) holding the packages the URDF's package:// URIs
+    name; default: found from the URDF's place, and example-robot-data."""
+    allowed_collisions: list[tuple[str, str]] = []
+    """Link pairs never checked against each other (see CollisionConfig.allowed)."""
+    description: str = ""
+
+    @model_validator(mode="after")
+    def _one_source(self) -> AdapterTable:
+        if (self.urdf is None) == (self.dh_table is None):
+            raise ValueError("give exactly one of urdf or dh_table")
+        if self.urdf is not None and (self.base_frame is None or self.tool_frame is None):
+            raise ValueError("a URDF adapter needs base_frame and tool_frame (link names)")
+        if self.dh_table is not None:
+            urdf_only = ["base_frame", "tool_frame", "joints", "locked_values", "package_dirs"]
+            given = [f for f in urdf_only if f in self.model_fields_set]
+            if given:
+                raise ValueError(
+                    f"{', '.join(given)}: for a URDF adapter only; a DH table names its frames "
+                    "and joints itself"
+                )
+        return self
+
+
 class Box(BaseModel):
     """An axis-aligned box in the world frame (m)."""
 
@@ -110,5 +162,7 @@ class PluginsConfig(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     plugins: PluginSources = PluginSources()
+    adapters: dict[RobotName, AdapterTable] = {}
+    """Adapters declared here, without code (a URDF or a DH table file), by name."""
     robots: dict[RobotName, RobotConfig] = {}
     """Robots by name. When empty, every adapter is a robot of its own name, at the origin."""

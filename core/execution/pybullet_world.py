@@ -22,6 +22,7 @@ from robobasis.core.kinematics.frames import (
     quaternion_xyzw_to_matrix,
 )
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.urdf_text import with_negligible_inertials
 
 GRAVITY = 9.81
 FK_TOLERANCE = 1e-6
@@ -53,7 +54,7 @@ class PybulletWorld:
     def _load(self) -> None:
         c = self.client
         urdf = Path(self._folder.name) / f"{self.model.name}.urdf"
-        urdf.write_text(self.model.urdf_xml)
+        urdf.write_text(with_negligible_inertials(self.model.urdf_xml))
         # the body's base is the URDF root; the model's base frame sits root_T_base from it
         position, orientation = pose_to_pybullet(
             self.world_T_base * self.model.root_T_base.inverse()

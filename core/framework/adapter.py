@@ -14,18 +14,22 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.kinematics.dh import dh_to_urdf
 from robobasis.core.kinematics.errors import ModelError
-from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
 from robobasis.core.kinematics.ik import IKOptions, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHTable
+from robobasis.schemas.pose import Pose
 
 ADAPTER_API_VERSION = 1
 """Version of the adapter interface; an adapter declares the version it was written for."""
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+HOME_MARGIN = 0.1
+"""The default home keeps each joint at least this fraction of its range from its limits."""
 
 
 class RobotAdapter(ABC):
@@ -81,9 +85,11 @@ class RobotAdapter(ABC):
         return {}
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
-        """Default home: all zeros, or mid-range for a joint whose limits exclude zero."""
+        """Default home: 0 for a joint whose limits leave zero well inside (a tenth of the
+        range from either), else the middle of its range: never on or next to a limit."""
         lim = model.limits
-        zero_inside = (lim.lower <= 0) & (lim.upper >= 0)
+        margin = HOME_MARGIN * (lim.upper - lim.lower)
+        zero_inside = (lim.lower + margin <= 0) & (lim.upper - margin >= 0)
         return np.where(zero_inside, 0.0, (lim.lower + lim.upper) / 2)
 
     def __repr__(self) -> str:
@@ -95,6 +101,10 @@ class UrdfAdapter(RobotAdapter):
 
     urdf may be a callable returning the path, so that locating it (in an installed data
     package, say) happens when the model is first needed and a failure is reported then.
+    tool_offset: a fixed pose of the controlled tool point in tool_frame (a gripper's length,
+    or a flange whose approach axis is x), so no hand-made URDF copy is needed; the model's
+    tool frame is then TOOL_FRAME_offset. package_dirs: where `package://NAME/` resolves
+    (folders holding NAME/), needed for URDF text and for a file outside its ROS package.
     """
 
     def __init__(
@@ -109,9 +119,15 @@ class UrdfAdapter(RobotAdapter):
         home: Sequence[float] | None = None,
         description: str = "",
         allowed_collisions: Sequence[tuple[str, str]] = (),
+        tool_offset: pin.SE3 | Pose | None = None,
+        package_dirs: Sequence[Path | str] | None = None,
     ) -> None:
         super().__init__(name, description)
         self._allowed_collisions = list(allowed_collisions)
+        self.tool_offset = (
+            se3_from_pose(tool_offset) if isinstance(tool_offset, Pose) else tool_offset
+        )
+        self.package_dirs = None if package_dirs is None else [Path(d) for d in package_dirs]
         self._urdf = urdf
         self.base_frame = base_frame
         self.tool_frame = tool_frame
@@ -135,6 +151,8 @@ class UrdfAdapter(RobotAdapter):
             joints=self.joints,
             locked_values=self.locked_values,
             name=self.name,
+            package_dirs=self.package_dirs,
+            tool_offset=self.tool_offset,
         )
 
     def home_configuration(self, model: RobotModel) -> FloatArray:

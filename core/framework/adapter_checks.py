@@ -10,12 +10,12 @@ import math
 import re
 
 import numpy as np
+from numpy.typing import ArrayLike
 from robobasis.core.framework.adapter import ADAPTER_API_VERSION, RobotAdapter
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.schemas.dh import looks_like_degrees
 from robobasis.schemas.plugins_config import NAME_PATTERN
 
-MAX_REVOLUTE_RANGE = 4 * math.pi
-"""A joint range beyond two turns each way is almost surely in degrees."""
 MAX_SPEED = 50.0
 """rad/s; more is almost surely deg/s."""
 _NAME = re.compile(NAME_PATTERN)
@@ -31,11 +31,10 @@ def limits_problems(model: RobotModel) -> list[str]:
             problems.append(
                 f"joint '{joint}': position limits [{lo}, {hi}] must be finite with lower < upper"
             )
-        elif max(abs(lo), abs(hi)) > MAX_REVOLUTE_RANGE:
+        elif model.is_revolute(i) and looks_like_degrees(lo, hi):
             problems.append(
-                f"joint '{joint}': position limits [{lo:g}, {hi:g}] exceed 4 pi rad; they look "
-                "like "
-                f"degrees: give radians (e.g. {math.radians(lo):.4f}, {math.radians(hi):.4f})"
+                f"joint '{joint}': position limits [{lo:g}, {hi:g}] look like degrees: give "
+                f"radians (e.g. {math.radians(lo):.4f}, {math.radians(hi):.4f})"
             )
         if not (np.isfinite(v) and v > 0):
             problems.append(
@@ -64,10 +63,42 @@ def registration_problems(adapter: RobotAdapter) -> list[str]:
     except Exception as exc:  # a plugin's model may fail in any way; say how
         return [*problems, f"its model does not build: {type(exc).__name__}: {exc}"]
     problems.extend(limits_problems(model))
-    home = adapter.home_configuration(model)
-    if np.shape(home) != (model.dof,) or not model.within_limits(home):
-        problems.append(
-            f"home configuration {np.round(home, 4).tolist()} is not {model.dof} values inside "
-            "the joint limits; fix home_configuration"
-        )
+    problems.extend(home_problems(model, adapter.home_configuration(model), "home"))
     return problems
+
+
+def home_problems(model: RobotModel, home: ArrayLike, label: str) -> list[str]:
+    """A home that is not dof values strictly inside the limits, in words: which joint, by
+    how much, and a degrees hint when the values read as degrees."""
+    values = np.asarray(home, dtype=float).reshape(-1) if np.size(home) else np.zeros(0)
+    if values.shape != (model.dof,) or not np.all(np.isfinite(values)):
+        return [
+            f"{label} {np.round(values, 4).tolist()} must be {model.dof} finite joint values "
+            f"(rad), one per joint: {', '.join(model.joint_names)}"
+        ]
+    lim = model.limits
+    outside = [i for i in range(model.dof) if not lim.lower[i] <= values[i] <= lim.upper[i]]
+    if outside:
+        radians = np.radians(values)
+        hint = (
+            f"; it looks like degrees: in radians {np.round(radians, 4).tolist()}"
+            if model.within_limits(radians)
+            else ""
+        )
+        where = ", ".join(
+            f"{model.joint_names[i]} = {values[i]:g} outside [{lim.lower[i]:.4g}, "
+            f"{lim.upper[i]:.4g}]"
+            for i in outside
+        )
+        return [f"{label} {np.round(values, 4).tolist()} puts {where}{hint}"]
+    on_limit = [
+        model.joint_names[i]
+        for i in range(model.dof)
+        if np.isclose(values[i], lim.lower[i]) or np.isclose(values[i], lim.upper[i])
+    ]
+    if on_limit:
+        return [
+            f"{label} {np.round(values, 4).tolist()} puts {', '.join(on_limit)} on a limit, "
+            "where no motion away is certain to be allowed; give a home inside the limits"
+        ]
+    return []

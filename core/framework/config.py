@@ -32,13 +32,20 @@ def load_embedded_config() -> PluginsConfig:
     return _parse_config(text, "embedded default plugins.toml")
 
 
+def config_path(path: Path | None) -> Path | None:
+    """The plugins.toml a command reads: path, else ./plugins.toml if present, else None
+    (the embedded defaults)."""
+    if path is None and Path(DEFAULT_CONFIG_NAME).is_file():
+        return Path(DEFAULT_CONFIG_NAME)
+    return path
+
+
 def load_config(path: Path | None) -> tuple[PluginsConfig, str, Path]:
     """plugins.toml at path; None means ./plugins.toml if present, else the embedded defaults.
 
     Returns the config, a label for messages, and the folder plugin files are relative to.
     """
-    if path is None and Path(DEFAULT_CONFIG_NAME).is_file():
-        path = Path(DEFAULT_CONFIG_NAME)
+    path = config_path(path)
     if path is None:
         return load_embedded_config(), "embedded default plugins.toml", Path.cwd()
     if not path.is_file():

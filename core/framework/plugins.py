@@ -15,6 +15,7 @@ reported instead of obeyed, and a name that robobasis itself provides (`ur5`, `k
 
 from __future__ import annotations
 
+import difflib
 import importlib
 import importlib.metadata
 import importlib.util
@@ -28,12 +29,14 @@ from types import ModuleType
 from typing import Any, NamedTuple, TypeVar
 
 import pluggy
+from robobasis.core.errors import RobobasisError
 from robobasis.core.execution.executor import ExecutorFactory
 from robobasis.core.framework import _builtin_executors, hookspecs
 from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.adapter_checks import registration_problems
+from robobasis.core.framework.adapter_tables import TableAdapters, adapter_from_table
 from robobasis.core.framework.behavior import Behavior
-from robobasis.schemas.plugins_config import PluginSources
+from robobasis.schemas.plugins_config import AdapterTable, PluginSources
 
 ENTRY_POINT_GROUP = "robobasis.adapters"
 BEHAVIOR_ENTRY_POINT_GROUP = "robobasis.behaviors"
@@ -216,11 +219,10 @@ def _collect(
                 taken = (
                     f"is built into robobasis ({origin[name]}) and stays the built-in; rename yours"
                     if owner[name] in builtin
-                    else f"is already provided by {origin[name]}; rename one"
+                    else f"is already provided by {origin[name]}, which loaded first and keeps "
+                    f"it (order: {LOAD_ORDER}); this one is ignored: rename it"
                 )
-                # against a built-in, only the plugin failed: the name stays usable
-                who = plugin if owner[name] in builtin else name
-                failures.append(PluginFailure(who, source, f"{kind} name '{name}' {taken}"))
+                failures.append(PluginFailure(plugin, source, f"{kind} name '{name}' {taken}"))
                 continue
             found[name], origin[name], owner[name] = item, source, plugin
             origins[f"{kind}:{name}"] = source
@@ -241,6 +243,36 @@ def _checked(
     return kept
 
 
+LOAD_ORDER = "entry points, then plugins.toml modules, files and [adapters] tables"
+"""Which plugin keeps a name two of them provide: the one loaded first, in this order."""
+
+
+def _hook_name_problems(plugin: object) -> list[str]:
+    """Functions that look like robobasis hooks but will never be called: a name with the
+    hooks' prefix that is no hook (a misspelling), or a hook without @hookimpl."""
+    hooks = sorted(n for n in dir(hookspecs) if n.startswith(f"{hookspecs.PROJECT}_"))
+    problems = []
+    for attribute in sorted(dir(plugin)):
+        if not attribute.startswith(f"{hookspecs.PROJECT}_"):
+            continue
+        function = getattr(plugin, attribute, None)
+        if not callable(function):
+            continue
+        if attribute not in hooks:
+            close = difflib.get_close_matches(attribute, hooks, n=1)
+            hint = f"did you mean {close[0]}? " if close else ""
+            problems.append(
+                f"{attribute} is not a robobasis hook, so it is never called ({hint}hooks: "
+                f"{', '.join(hooks)})"
+            )
+        elif not hasattr(function, f"{hookspecs.PROJECT}_impl"):
+            problems.append(
+                f"{attribute} is not marked @hookimpl (from robobasis import hookimpl), so it "
+                "is never called"
+            )
+    return problems
+
+
 class _Loader:
     """Registers plugins from each kind of source, each on its own: a failure is recorded by
     name with the reason, and the others still load."""
@@ -256,6 +288,9 @@ class _Loader:
         self.deadline = PluginSources().import_deadline
 
     def register(self, plugin: object, name: str, source: str) -> None:
+        if name not in self.builtin:
+            for problem in _hook_name_problems(plugin):
+                self.fail(name, source, problem)
         try:
             self.manager.register(plugin, name=name)
             self.sources[name] = source
@@ -280,7 +315,11 @@ class _Loader:
                     self.builtin.add(ep.name)
                 self.register(plugin, ep.name, source)
 
-    def modules(self, names: list[str]) -> None:
+    def modules(self, names: list[str], base_dir: Path | None) -> None:
+        """Import each module; a module next to plugins.toml is found first (its folder goes
+        to the front of sys.path, as pytest does with a test's rootdir)."""
+        if names and base_dir is not None and str(base_dir) not in sys.path:
+            sys.path.insert(0, str(base_dir))
         for module_name in names:
             source = f"plugins.toml module {module_name}"
             try:
@@ -303,6 +342,17 @@ class _Loader:
                 self.fail(file, source, f"import failed: {_describe(exc)}")
                 continue
             self.register(module, f"file:{path}", source)
+
+    def tables(self, tables: dict[str, AdapterTable], base_dir: Path, label: str) -> None:
+        """The [adapters] tables, as one plugin; a table that cannot build fails by name."""
+        adapters = []
+        for name, table in tables.items():
+            try:
+                adapters.append(adapter_from_table(name, table, base_dir))
+            except RobobasisError as exc:
+                self.fail(name, f"{label} [adapters.{name}]", str(exc))
+        if adapters:
+            self.register(TableAdapters(adapters), "adapters", f"{label} [adapters]")
 
     def provided(self) -> LoadedPlugins:
         """What the registered plugins provide, each hook implementation called on its own."""
@@ -354,11 +404,15 @@ def load_plugins(
     base_dir: Path | None = None,
     entry_points: bool = True,
     extra: list[object] | None = None,
+    adapter_tables: dict[str, AdapterTable] | None = None,
+    label: str = "plugins.toml",
 ) -> LoadedPlugins:
     """Load every plugin; failures are collected, never raised.
 
-    sources: the [plugins] table of plugins.toml; files are relative to base_dir.
-    extra: plugin objects (modules, instances) to register directly, e.g. in tests.
+    sources: the [plugins] table of plugins.toml; files (and modules first) are found
+    relative to base_dir. adapter_tables: its [adapters] tables. extra: plugin objects
+    (modules, instances) to register directly, e.g. in tests. When two plugins provide one
+    name, the first loaded keeps it (LOAD_ORDER).
     """
     sources = sources or PluginSources()
     loader = _Loader()
@@ -367,8 +421,9 @@ def load_plugins(
     loader.builtin.add(BUILTIN_EXECUTORS)
     if entry_points:
         loader.entry_points(sources.disable)
-    loader.modules(sources.modules)
+    loader.modules(sources.modules, base_dir)
     loader.files(sources.files, base_dir or Path.cwd())
+    loader.tables(adapter_tables or {}, base_dir or Path.cwd(), label)
     for i, plugin in enumerate(extra or []):
         loader.register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
     return loader.provided()

@@ -66,8 +66,20 @@ class RobotRegistry:
                     }
                 }
             )
-        plugins = load_plugins(config.plugins, base_dir=base_dir, entry_points=entry_points)
+        plugins = load_plugins(
+            config.plugins,
+            base_dir=base_dir,
+            entry_points=entry_points,
+            adapter_tables=config.adapters,
+            label=label,
+        )
         return cls(config, plugins, label)
+
+    @property
+    def unconfigured(self) -> list[str]:
+        """Adapters that loaded but no [robots] table uses: invisible until one is added."""
+        used = {cfg.adapter for cfg in self._robot_configs.values()}
+        return sorted(name for name in self.plugins.adapters if name not in used)
 
     @property
     def names(self) -> list[str]:

@@ -17,6 +17,7 @@ from robobasis.core.errors import InvalidValue, UnknownNameError
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.robot_data import package_dirs_for, resolve_package_uris
+from robobasis.core.kinematics.urdf_text import with_tool_link
 
 
 class JointLimits(NamedTuple):
@@ -44,6 +45,26 @@ def _read_only(values: ArrayLike) -> FloatArray:
 
 DEFAULT_ACCELERATION_PER_VELOCITY = 2.0
 """Assumed acceleration limit per unit of velocity limit (full speed in 0.5 s)."""
+
+
+_FRAME_PREFERENCE = (
+    pin.FrameType.BODY,
+    pin.FrameType.FIXED_JOINT,
+    pin.FrameType.OP_FRAME,
+    pin.FrameType.JOINT,
+)
+"""When a link and a joint share a name (a URDF may name both 'tool0'), the link is meant."""
+
+
+def frame_id(model: pin.Model, frame: str) -> int:
+    """The id of the frame called frame: the link of that name if a joint or another frame
+    shares it (Pinocchio's own lookup refuses: 'Several frames match the filter');
+    FrameNotFound listing the links if there is none."""
+    matches = [i for i, f in enumerate(model.frames) if f.name == frame]
+    if not matches:
+        links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+        raise FrameNotFound(frame, links)
+    return min(matches, key=lambda i: _FRAME_PREFERENCE.index(model.frames[i].type))
 
 
 class RobotModel:
@@ -107,11 +128,16 @@ class RobotModel:
         locked_values: Mapping[str, float] | None = None,
         name: str | None = None,
         package_dirs: Sequence[Path] | None = None,
+        tool_offset: pin.SE3 | None = None,
     ) -> RobotModel:
         """Model of a URDF file (a Path) or URDF text (a str starting with '<').
 
         joints: the joints to keep, in order; every other movable joint is locked at its
         value in locked_values (default 0, or the nearest limit when 0 is outside them).
+        package_dirs: the folders `package://NAME/...` resolves in (NAME/ inside one of
+        them); default, for a file: found from the file's place (and example-robot-data).
+        tool_offset: a fixed transform from link tool_frame to the point robobasis controls,
+        added to the URDF as a link TOOL_FRAME_offset that becomes the model's tool frame.
         """
         if isinstance(urdf, Path) or not urdf.lstrip().startswith("<"):
             path = Path(urdf)
@@ -123,6 +149,9 @@ class RobotModel:
         else:
             xml = resolve_package_uris(urdf, list(package_dirs or []))
             label = name or "robot"
+        if tool_offset is not None:
+            xml = with_tool_link(xml, tool_frame, f"{tool_frame}_offset", tool_offset)
+            tool_frame = f"{tool_frame}_offset"
         try:
             full = pin.buildModelFromXML(xml)
         except (RuntimeError, ValueError) as exc:
@@ -135,6 +164,14 @@ class RobotModel:
         if len(set(keep)) != len(keep):
             raise ModelError(f"joints to keep are listed twice: {keep}")
         values = dict(locked_values or {})
+        for jname in values:
+            if jname not in names:
+                raise UnknownNameError("joint in locked_values", jname, names)
+            if jname in keep:
+                raise ModelError(
+                    f"locked_values names joint '{jname}', which is kept (in joints); lock it "
+                    "by leaving it out of joints, or drop it from locked_values"
+                )
         q_ref = pin.neutral(full)
         locked: dict[str, float] = {}
         lock_ids = []
@@ -160,10 +197,7 @@ class RobotModel:
     # checks ---------------------------------------------------------------------------------
 
     def _frame_id(self, frame: str) -> int:
-        if not self.pin_model.existFrame(frame):
-            links = [f.name for f in self.pin_model.frames if f.type == pin.FrameType.BODY]
-            raise FrameNotFound(frame, links)
-        return int(self.pin_model.getFrameId(frame))
+        return frame_id(self.pin_model, frame)
 
     def _check_joint_types(self) -> None:
         m = self.pin_model
@@ -219,6 +253,11 @@ class RobotModel:
     def dof(self) -> int:
         """Number of joints."""
         return len(self.joint_names)
+
+    def is_revolute(self, index: int) -> bool:
+        """Whether joint index (0-based) turns (its values are angles) rather than slides."""
+        shortname = str(self.pin_model.joints[index + 1].shortname())
+        return shortname.startswith("JointModelR")
 
     def joint_vector(self, q: ArrayLike) -> FloatArray:
         """q as a float array, after checking its length and that every value is finite."""

@@ -76,6 +76,10 @@ def resolve_package_uris(urdf_text: str, package_dirs: list[Path]) -> str:
             if candidate.is_file():
                 return f'filename="{candidate}"'
         searched = ", ".join(str(d) for d in package_dirs) or "(no package folders)"
-        raise ModelError(f"cannot resolve package://{package}/{rest}; searched {searched}")
+        raise ModelError(
+            f"cannot resolve package://{package}/{rest}; searched {searched}: pass "
+            f"package_dirs, the folders that hold {package}/ (a URDF given as text, or a "
+            "file outside its ROS package, has no place to search from)"
+        )
 
     return _PACKAGE_URI.sub(replace, urdf_text)

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray
-from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.model import RobotModel, frame_id
 
 
 class Shape(NamedTuple):
@@ -86,7 +86,7 @@ class RobotGeometry:
         any point that model joint k carries directly (0 where that joint does not move k)."""
         m = self.model.pin_model
         extent = np.zeros(m.njoints)  # farthest point of any shape a joint carries directly
-        tool = m.frames[m.getFrameId(self.model.tool_frame)]  # the tool point moves too
+        tool = m.frames[frame_id(m, self.model.tool_frame)]  # the tool point moves too
         extent[tool.parentJoint] = float(np.linalg.norm(tool.placement.translation))
         for obj in self.geometry.geometryObjects:
             if obj.parentJoint == 0:

@@ -1,13 +1,17 @@
 """pytest plugin: `-p robobasis.testing.pytest_plugin --robobasis-adapter NAME` provides the
-`adapter` fixture from the installed plugins, for `--pyargs robobasis.testing.suite`."""
+`adapter` fixture for `--pyargs robobasis.testing.suite`, from the plugins every robobasis
+command loads: entry points, and the plugins.toml given with --robobasis-plugins (default
+./plugins.toml, else the embedded defaults), its modules, files and [adapters] tables."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
 from robobasis.core.errors import UnknownNameError
 from robobasis.core.framework.adapter import RobotAdapter
-from robobasis.core.framework.plugins import load_plugins
+from robobasis.core.framework.registry import RobotRegistry
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -18,6 +22,13 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         metavar="NAME",
         help="the robobasis adapter the contract suite checks",
     )
+    parser.addoption(
+        "--robobasis-plugins",
+        action="store",
+        default=None,
+        metavar="PLUGINS_TOML",
+        help="the plugins.toml to load the adapter from (default ./plugins.toml)",
+    )
 
 
 @pytest.fixture
@@ -25,7 +36,8 @@ def adapter(request: pytest.FixtureRequest) -> RobotAdapter:
     name = request.config.getoption("--robobasis-adapter")
     if name is None:
         pytest.fail("pass --robobasis-adapter NAME")
-    loaded = load_plugins()
+    config = request.config.getoption("--robobasis-plugins")
+    loaded = RobotRegistry.load(None if config is None else Path(config)).plugins
     if name not in loaded.adapters:
         failed = [f"{f.name}: {f.reason}" for f in loaded.failures if f.name == name]
         raise (
