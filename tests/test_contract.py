@@ -177,3 +177,48 @@ def test_contract_command_runs_the_suite_on_an_installed_adapter() -> None:
     assert done.returncode == 0, done.stdout + done.stderr
     assert "contract of adapter 'ur5':" in done.stdout
     assert done.stdout.count("PASSED") == 14
+
+
+def _with_override(monkeypatch: pytest.MonkeyPatch, name: str, broken: Any) -> None:
+    """The contract's behaviors, with a plugin overriding behavior name by broken for ur5."""
+    from robobasis.core.framework.behaviors_registry import Behaviors
+
+    from robobasis.testing import contract
+
+    class Plugin:
+        @hookimpl
+        def robobasis_behavior_override(self, adapter: RobotAdapter, behavior: Any) -> Any:
+            return broken if adapter.name == "ur5" and behavior.name == name else None
+
+    loaded = load_plugins(extra=[Plugin()])
+    monkeypatch.setattr(contract, "_behaviors", lambda: Behaviors(loaded.behaviors, loaded.manager))
+
+
+def test_an_align_that_misses_fails_the_behavior_clause(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An align override that stops 2 cm short fails 'align matches the reference'."""
+    from robobasis.behaviors import Align
+
+    class ShortAlign(Align):
+        def _run(self, robot: Any, world: Any, inputs: Any) -> Any:
+            return super()._run(robot, world, inputs.model_copy(update={"standoff": 0.07}))
+
+    _with_override(monkeypatch, "align", ShortAlign())
+    with pytest.raises(
+        ContractFailure, match=r"clause 'align matches the reference' .* 20\.0\d+ mm off"
+    ):
+        CONTRACT.test_each_basis_behavior_runs_and_matches_the_reference(ur5.UR5Adapter())
+
+
+def test_a_find_that_answers_wrong_fails_the_behavior_clause(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A find_colored_object override that looks for green finds nothing: the clause fails."""
+    from robobasis.behaviors import FindColoredObject
+
+    class GreenFind(FindColoredObject):
+        def _run(self, robot: Any, world: Any, inputs: Any) -> Any:
+            return super()._run(robot, world, inputs.model_copy(update={"color": "green"}))
+
+    _with_override(monkeypatch, "find_colored_object", GreenFind())
+    with pytest.raises(ContractFailure, match="clause 'find_colored_object matches the reference'"):
+        CONTRACT.test_each_basis_behavior_runs_and_matches_the_reference(ur5.UR5Adapter())

@@ -33,6 +33,13 @@ IK_SAMPLES = 100
 IK_SUCCESS = 0.99
 TOLERANCE_M = 1e-4
 """Behavior outcomes must end within this of the reference (m)."""
+ALIGN_STANDOFF = 0.05
+"""How far before the part align stops in the clause (m)."""
+CUBE_HALF = 0.02
+"""Half the side of the red cube whose cloud find_colored_object gets (m)."""
+FIND_TOLERANCE_M = 3e-3
+"""find_colored_object's centre of 400 points spread over a 4 cm cube: its sampling error
+is about 0.6 mm per axis, so 3 mm is five standard deviations."""
 
 
 class ContractFailure(AssertionError):
@@ -416,6 +423,7 @@ class AdapterContract:
                 f"{home.status} ({home.message})",
                 "home_configuration must lie inside the limits",
             )
+        self._align_and_find(robot, behaviors, pose, rng)
         points = rng.uniform(-0.3, 0.3, size=(6, 3))
         calibrate = behaviors.for_robot("calibrate", robot).run(
             robot,
@@ -433,6 +441,66 @@ class AdapterContract:
                 "an exact identity fit",
                 f"{calibrate.status}",
                 "calibrate must not depend on the robot's kinematics",
+            )
+
+    @staticmethod
+    def _align_and_find(
+        robot: Robot, behaviors: Behaviors, pose: pin.SE3, rng: np.random.Generator
+    ) -> None:
+        """align and find_colored_object on a scene placed in the robot's own workspace: a
+        part 5 cm ahead of the reference tool pose, approached along the tool's z axis (so
+        the reference pose is the aligned one), and a red cube's cloud at that pose."""
+        z, p = pose.rotation[:, 2], pose.translation
+        if "orientation" in robot.adapter.capabilities():
+            align = behaviors.for_robot("align", robot).run(
+                robot,
+                None,
+                {
+                    "object_id": "contract_part",
+                    "object_pose": {"position": (p + ALIGN_STANDOFF * z).tolist()},
+                    "approach_direction": z.tolist(),
+                    "standoff": ALIGN_STANDOFF,
+                },
+            )
+            reached = robot.state().tool_in_world
+            off = float(np.linalg.norm(reached.translation - p))
+            if (
+                align.status != "succeeded"
+                or off > TOLERANCE_M
+                or reached.rotation[:, 2] @ z < 0.999
+            ):
+                fail(
+                    "align matches the reference",
+                    adapter=robot.adapter,
+                    expected=f"the tool {ALIGN_STANDOFF * 1e3:.0f} mm before the part, z along "
+                    "the approach",
+                    actual=f"{align.status} ({align.reason}: {align.message}), "
+                    f"{off * 1e3:.3f} mm off",
+                    hint="check the IK and the tool frame's z axis (the approach axis)",
+                )
+        cube = p + rng.uniform(-CUBE_HALF, CUBE_HALF, size=(400, 3))
+        clutter = p + rng.uniform(-0.3, 0.3, size=(600, 3))
+        cloud = np.vstack(
+            [
+                np.hstack([cube, np.tile([220.0, 20.0, 20.0], (len(cube), 1))]),
+                np.hstack([clutter, rng.uniform(90.0, 140.0, size=(len(clutter), 3))]),
+            ]
+        )
+        found = behaviors.for_robot("find_colored_object", robot).run(
+            robot, None, {"cloud": cloud.tolist(), "color": "red", "camera_pose": {}}
+        )
+        error = (
+            np.inf
+            if found.position_world is None
+            else float(np.linalg.norm(np.asarray(found.position_world) - p))
+        )
+        if found.status != "succeeded" or error > FIND_TOLERANCE_M:
+            fail(
+                "find_colored_object matches the reference",
+                adapter=robot.adapter,
+                expected=f"the red cube within {FIND_TOLERANCE_M * 1e3:.0f} mm",
+                actual=f"{found.status} ({found.reason}: {found.message}), {error * 1e3:.2f} mm",
+                hint="a find_colored_object override must keep the reference's answer",
             )
 
     def test_a_behavior_override_keeps_the_input_and_outcome_types(
