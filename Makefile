@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` and `make test`. Both bootstrap .venv first.
 PY := .venv/bin/python
 
-.PHONY: bootstrap editor-tools demo test example-plugin lint typecheck schema bench clean
+.PHONY: bootstrap editor-tools demo test example-install example-plugin lint typecheck schema bench clean
 
 bootstrap:
 	@bash scripts/bootstrap.sh
@@ -15,7 +15,7 @@ MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.t
 # import-linter, for the same reason from .venv/: the layer contracts in pyproject.toml
 LINT_IMPORTS := cd .venv && bin/lint-imports ../pyproject.toml --no-logo --no-cache
 
-test: bootstrap editor-tools
+test: bootstrap editor-tools example-install
 	$(PY) -m ruff check .
 	$(LINT_IMPORTS)
 	$(MYPY)
@@ -31,9 +31,13 @@ editor-tools:
 		npm ci --prefix tests/editor --no-audit --no-fund >> .venv/bootstrap.log 2>&1 || { tail -n 20 .venv/bootstrap.log >&2; exit 1; }; \
 	fi
 
-# docs/adding-a-robot.md, step 3, verbatim: the example plugin installs and passes the contract
-example-plugin: bootstrap
-	.venv/bin/pip install --quiet --disable-pip-version-check -e examples/robobasis-panda 2>&1 | grep -v "^WARNING: Location" || true
+# docs/adding-a-robot.md, route 3, as written (tests/test_docs.py checks): the example plugin
+# installs (before the suite, whose docs test imports it; pip's output to a log) and passes
+# the contract
+example-install: bootstrap
+	@.venv/bin/pip install --quiet --disable-pip-version-check -e examples/robobasis-panda > .venv/example-install.log 2>&1 || { cat .venv/example-install.log >&2; exit 1; }
+
+example-plugin: example-install
 	.venv/bin/robobasis contract panda
 	.venv/bin/python -m pytest examples/robobasis-panda/tests
 
