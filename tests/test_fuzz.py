@@ -305,6 +305,32 @@ def test_results_file_mutations(tmp_path_factory: Any, data: st.DataObject) -> N
     assert all(p.startswith(f"{path}:") for p in read.problems)
 
 
+def _damaged(
+    argv: list[str], data: st.DataObject, tokens: list[str], edits: tuple[int, int]
+) -> list[str]:
+    """argv with a few tokens replaced or inserted where hypothesis chooses."""
+    argv = list(argv)
+    for _ in range(data.draw(st.integers(*edits))):
+        at = data.draw(st.integers(0, len(argv)))
+        token = data.draw(st.sampled_from(tokens))
+        replace: bool = data.draw(st.booleans())
+        if argv and replace:
+            argv[min(at, len(argv) - 1)] = token
+        else:
+            argv.insert(at, token)
+    return argv
+
+
+def _exit_code(argv: list[str]) -> int:
+    """The CLI's exit status for argv, argparse's usage errors (SystemExit) included."""
+    from robobasis.cli import main
+
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+
+
 FAST_COMMANDS = {
     "fk": ["ur5", "0", "0", "0", "0", "0", "0"],
     "ik": ["ur5", "--position", "0.4", "0.1", "0.3"],
@@ -322,25 +348,13 @@ def test_cli_argument_mutations(
 ) -> None:
     """Damaged arguments of the fast subcommands: a documented exit code (0 ok, 1 failed,
     2 bad input), never a traceback, and no file written where the command runs."""
-    from robobasis.cli import main
 
     command = data.draw(st.sampled_from(sorted(FAST_COMMANDS)))
-    argv = list(FAST_COMMANDS[command])
-    for _ in range(data.draw(st.integers(1, 3))):
-        at = data.draw(st.integers(0, len(argv)))
-        token = data.draw(st.sampled_from(TOKENS))
-        replace: bool = data.draw(st.booleans())
-        if argv and replace:
-            argv[min(at, len(argv) - 1)] = token
-        else:
-            argv.insert(at, token)
+    argv = _damaged(FAST_COMMANDS[command], data, TOKENS, edits=(1, 3))
     folder = tmp_path / "cwd"
     folder.mkdir(exist_ok=True)
     monkeypatch.chdir(folder)
-    try:
-        code = main([command, *argv])
-    except SystemExit as exc:  # argparse's usage errors
-        code = int(exc.code or 0)
+    code = _exit_code([command, *argv])
     err = capsys.readouterr().err
     assert code in (0, 1, 2), (argv, err)
     assert "Traceback" not in err and "internal error" not in err, (argv, err)
@@ -408,17 +422,8 @@ def test_slow_cli_argument_mutations(
     work that ran and failed: its results are its outputs)."""
     from hypothesis import assume
 
-    from robobasis.cli import main
-
     command = data.draw(st.sampled_from(sorted(SLOW_COMMANDS)))
-    argv = list(SLOW_COMMANDS[command])
-    for _ in range(data.draw(st.integers(0, 2))):
-        at = data.draw(st.integers(0, len(argv)))
-        token = data.draw(st.sampled_from([*TOKENS, *SLOW_TOKENS]))
-        if data.draw(st.booleans()):
-            argv[min(at, len(argv) - 1)] = token
-        else:
-            argv.insert(at, token)
+    argv = _damaged(SLOW_COMMANDS[command], data, [*TOKENS, *SLOW_TOKENS], edits=(0, 2))
     assume(not _runs_whole_job(command, argv))
     capsys.readouterr()  # the parser's own complaints while checking
     folder = tmp_path_factory.mktemp("cwd")
@@ -430,10 +435,7 @@ def test_slow_cli_argument_mutations(
     np.savetxt(folder / "q.csv", np.column_stack([times, joints]), delimiter=",")
     before = _tree(folder)
     monkeypatch.chdir(folder)
-    try:
-        code = main([command, *argv])
-    except SystemExit as exc:  # argparse's usage errors
-        code = int(exc.code or 0)
+    code = _exit_code([command, *argv])
     err = capsys.readouterr().err
     assert code in (0, 1, 2), (command, argv, err)
     assert "Traceback" not in err and "internal error" not in err, (command, argv, err)
