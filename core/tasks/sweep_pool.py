@@ -18,7 +18,7 @@ import signal
 import sys
 from collections import deque
 from collections.abc import Generator, Iterator
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import ALL_COMPLETED, FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Literal
 
@@ -74,10 +74,16 @@ def _parallel(
     suspects: list[Point] = []
     try:
         while queue or in_flight:
+            broken = False
             while queue and len(in_flight) < workers:
                 point = queue.popleft()
-                in_flight[pool.submit(run_point, point)] = point
-            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+                try:
+                    in_flight[pool.submit(run_point, point)] = point
+                except BrokenProcessPool:  # a worker died since the last wait: no more work
+                    queue.appendleft(point)
+                    broken = True
+                    break
+            done, _ = wait(in_flight, return_when=ALL_COMPLETED if broken else FIRST_COMPLETED)
             for future in done:
                 point = in_flight.pop(future)
                 try:
@@ -86,7 +92,7 @@ def _parallel(
                     suspects.append(point)
                     continue
                 yield record
-            if suspects:
+            if suspects or broken:  # (broken with no suspect: an idle worker died)
                 suspects.extend(in_flight.values())
                 return suspects
         return suspects
