@@ -98,7 +98,7 @@ def home_problems(model: RobotModel, home: ArrayLike, label: str) -> list[str]:
     ]
     if on_limit:
         return [
-            f"{label} {np.round(values, 4).tolist()} puts {', '.join(on_limit)} on a limit, "
-            "where no motion away is certain to be allowed; give a home inside the limits"
+            f"{label} {np.round(values, 4).tolist()} puts {', '.join(on_limit)} on a limit; "
+            "give a home inside the limits, away from them"
         ]
     return []
