@@ -116,3 +116,52 @@ def test_orientation_dmp_reproduces_and_generalises() -> None:
     r = dmp.rollout(goal=goal, dt=DT)
     assert r.converged and np.linalg.norm(pin.log3(r.rotations[-1] @ goal.T)) < 1e-4
     assert all(abs(np.linalg.det(R) - 1) < 1e-9 for R in r.rotations[::50])
+
+
+def _loop(scale: float) -> np.ndarray:
+    """A closed loop (ends where it starts) in the x-y plane, 5 cm across, in metres times
+    scale; z moves 20 cm."""
+    s = T / 2
+    mj = 10 * s**3 - 15 * s**4 + 6 * s**5
+    return scale * np.column_stack(
+        [0.05 * np.sin(2 * np.pi * mj), 0.025 * (1 - np.cos(2 * np.pi * mj)), 0.2 * mj]
+    )
+
+
+def test_ijspeert_goal_at_the_start_makes_no_motion() -> None:
+    """Thesis form: a new goal equal to the start in a displacement dimension moves nothing
+    there (it was a 216 mm excursion), and the motion changes continuously with the goal:
+    goals 0.9 and 1.1 um away give paths within a micrometre of each other."""
+    params = DMPParameters(formulation="ijspeert")
+    dmp = PositionDMP.fit(T, _loop(1.0), params)
+    start = dmp.start
+    still = dmp.rollout(goal=start, dt=DT)
+    assert np.max(np.abs(still.positions[:, 2] - start[2])) < 1e-12
+    near = [dmp.rollout(goal=start + np.array([0.0, 0.0, d]), dt=DT) for d in (0.9e-6, 1.1e-6)]
+    n = min(len(r.times) for r in near)
+    assert np.max(np.abs(near[0].positions[:n, 2] - near[1].positions[:n, 2])) < 1e-6
+
+
+def test_ijspeert_loop_fits_the_same_in_metres_and_millimetres() -> None:
+    """A loop (goal = start in x and y) fitted in mm generalises to the mm image of what it
+    does fitted in m (it was 54 mm against 5049 mm): the fit does not depend on the unit."""
+    params = DMPParameters(formulation="ijspeert")
+    metres = PositionDMP.fit(T, _loop(1.0), params)
+    millimetres = PositionDMP.fit(T, _loop(1000.0), params)
+    goal = metres.goal + np.array([0.02, 0.0, 0.1])  # the loop's end moved too
+    a = metres.rollout(goal=goal, dt=DT)
+    b = millimetres.rollout(goal=goal * 1000.0, dt=DT)
+    n = min(len(a.times), len(b.times))
+    assert np.max(np.abs(a.positions[:n] * 1000.0 - b.positions[:n])) < 1e-6
+    assert np.ptp(a.positions[:, 1]) == pytest.approx(0.05, abs=5e-3)  # the loop keeps its size
+
+
+@pytest.mark.parametrize("formulation", ["hoffmann", "ijspeert"])
+def test_a_converged_rollout_has_come_to_rest(formulation: str) -> None:
+    """converged means at the goal and at rest: the last sample's speed would not cover the
+    goal threshold in another duration."""
+    dmp = PositionDMP.fit(T, X, DMPParameters(formulation=formulation))
+    r = dmp.rollout(goal=dmp.goal + 0.05, dt=DT, goal_threshold=1e-5)
+    assert r.converged
+    assert np.linalg.norm(r.positions[-1] - (dmp.goal + 0.05)) < 1e-5
+    assert np.linalg.norm(r.velocities[-1]) * dmp.duration < 1e-5

@@ -9,9 +9,12 @@ thesis's form (Ijspeert et al., thesis Eq. 4.3) is offered as `formulation="ijsp
 
     tau v' = K (g - x) - D v + (g - x0) f(s)
 
-where a dimension with |g - x0| below AMPLITUDE_EPS takes the demonstration's amplitude
-instead (the literal form divides zero by zero there). The weights of all dimensions come
-from one regularized least-squares solve over all samples.
+A dimension whose demonstration ends where it starts (|g - x0| below AMPLITUDE_EPS of its
+extent: a loop) is fitted with its extent (max - min) as the amplitude, so that the fit does
+not depend on the unit (the literal form divides zero by zero there) and the loop keeps its
+size toward any goal. Every other dimension is rolled out with the literal g - x0: a new goal
+at the start makes no motion, and the motion changes continuously with the goal. The weights
+of all dimensions come from one regularized least-squares solve over all samples.
 
 Both forms are a critically damped filter x'' + 2 w x' + w^2 x = w^2 r(t), w = sqrt(K) /
 tau, driven by a known r(t) (the phase is s = exp(-alpha t / tau)). A rollout therefore
@@ -37,7 +40,8 @@ from robobasis.schemas.skill import DMPParameters
 from scipy.signal import lfilter
 
 AMPLITUDE_EPS = 1e-6
-"""|g - x0| below this (m) counts as no displacement (ijspeert form)."""
+"""|g - x0| below this fraction of a dimension's extent counts as no displacement (ijspeert
+form): a loop. Relative, so that metres and millimetres fit the same DMP."""
 
 
 def damping(params: DMPParameters) -> float:
@@ -169,7 +173,9 @@ class PositionDMP(_Primitive):
             target = (tv_dot + D * v) / K - (g - x) + (g - x0) * s[:, None]
             amplitude = np.ones(x.shape[1])
         else:
-            amplitude = np.where(np.abs(g - x0) > AMPLITUDE_EPS, g - x0, 1.0)
+            extent = np.ptp(x, axis=0)
+            loop = np.abs(g - x0) <= AMPLITUDE_EPS * extent
+            amplitude = np.where(loop, np.where(extent > 0, extent, 1.0), g - x0)
             target = (tv_dot + D * v - K * (g - x)) / amplitude
         weights = _fit_weights(params, s, target)
         return cls(params, weights, x0, g, tau, amplitude)
@@ -183,7 +189,10 @@ class PositionDMP(_Primitive):
         forcing = basis(params, s) @ self.weights
         if params.formulation == "hoffmann":
             return np.asarray(goal - (goal - start) * s[:, None] + forcing)
-        amplitude = np.where(np.abs(goal - start) > AMPLITUDE_EPS, goal - start, self.amplitude)
+        # a displacement dimension was fitted with exactly g - x0 of the demonstration; a
+        # loop with its extent, which it keeps
+        displaced = self.amplitude == self.goal - self.start
+        amplitude = np.where(displaced, goal - start, self.amplitude)
         return np.asarray(goal + amplitude * forcing / params.stiffness)
 
     def rollout(
@@ -198,8 +207,10 @@ class PositionDMP(_Primitive):
     ) -> Rollout:
         """The movement from start to goal (defaults: the demonstration's), tau x slower.
 
-        Runs past the demonstration's (scaled) duration until |x - g| < goal_threshold, up
-        to max_duration times the scaled duration.
+        Runs past the demonstration's (scaled) duration until it has converged, up to
+        max_duration times the scaled duration: |x - g| < goal_threshold, and the speed so
+        low that the motion would not cover goal_threshold in another scaled duration (a
+        path crossing the goal at speed has not arrived).
         """
         x0 = self.start if start is None else np.asarray(start, dtype=float).reshape(-1)
         g = self.goal if goal is None else np.asarray(goal, dtype=float).reshape(-1)
@@ -221,7 +232,10 @@ class PositionDMP(_Primitive):
             # Output k depends on inputs before k; the filter starts at rest at x0.
             y = lfilter(b_x, a, r, axis=0)
             v = lfilter(b_v, a, r, axis=0)
-            done = np.linalg.norm(y[-1] + x0 - g) < goal_threshold
+            done = bool(
+                np.linalg.norm(y[-1] + x0 - g) < goal_threshold
+                and np.linalg.norm(v[-1]) * T < goal_threshold
+            )
             if done or n >= limit:
                 break
             n = min(limit, 2 * n)
@@ -229,7 +243,9 @@ class PositionDMP(_Primitive):
         r_now = self._reference(t, T, x0, g)
         accelerations = omega * omega * (r_now - positions) - 2 * omega * v
         if done:  # trim the tail once the threshold holds from there on
-            inside = np.linalg.norm(positions - g, axis=1) < goal_threshold
+            inside = (np.linalg.norm(positions - g, axis=1) < goal_threshold) & (
+                np.linalg.norm(v, axis=1) * T < goal_threshold
+            )
             last_out = np.flatnonzero(~inside)
             end = int(last_out[-1]) + 2 if last_out.size else 1
             end = max(end, math.ceil(T / step) + 1)
