@@ -505,6 +505,7 @@ def cmd_experiments(args: argparse.Namespace) -> int:
                             "orientation_error_rad": r.orientation_error_rad,
                             "status": r.status,
                             "reason": r.reason,
+                            "thesis": None if r.thesis is None else r.thesis.model_dump(),
                         }
                         for r in t.rows
                     ],

@@ -16,7 +16,7 @@ from robobasis.core.framework.robot import Robot
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.world import World
 
-from robobasis.thesis import main_job
+from robobasis.thesis import li2016, main_job
 from robobasis.thesis.errors import ThesisRunFailed
 
 
@@ -30,7 +30,8 @@ def job(
 
 def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Path]) -> None:
     """UR5 and Baxter reach all 9 new cube places within 5 mm of the true target, perception
-    and calibration included (the thesis: 15-88 mm); every calibration within 2 mm."""
+    and calibration included (the thesis's 40-49 and 15-88 mm measured the assigned goal, not
+    like for like); every calibration within 2 mm."""
     result, _ = job
     assert result.teacher_calibration.position_error_mm < 2.0
     for student in result.students:
@@ -48,6 +49,9 @@ def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> Non
     report = main_job.write_report(result, run_dir)
     text = report.read_text()
     assert "thesis Table 5.2" in text and "thesis Table 5.3" in text
+    for table in (li2016.tables().table_5_2, li2016.tables().table_5_3):  # quoted from the data
+        quoted = li2016.quoted_range_mm(table)
+        assert f"(the thesis: {quoted} mm against its assigned goals, without perception)" in text
     for name in ("paths.png", "errors.png"):
         assert (run_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (run_dir / "skills" / "reach_colored_object.skill.json").is_file()

@@ -5,8 +5,11 @@ its tool facing forward; each move is learned as a skill, and the UR5 reproduces
 poses with those skills.
 
 Section 5.2, Find Colored Object: the HP3JC demonstrates one reach (Table 5.2's demo goal);
-the UR5 and Baxter replay the skill toward a 3 x 3 x 3 grid of new goals, +-20 % of the
-reach length around the demonstrated goal.
+the UR5 and Baxter replay the skill toward the thesis's own 27 goals each: Table 5.2's for the
+UR5 (the demonstrated goal scaled by 0.6, 1.0 and 1.4 per coordinate, teacher's frame), Table
+5.3's for Baxter ((10.243, 0, 6.326) dm +- 0.5 dm, Baxter's base frame). Errors are measured
+against the assigned goal, as the thesis measured them (its Eq. 5.3), and printed beside the
+thesis's own figure for the same row (robobasis.thesis.li2016).
 
 Placements follow the thesis's tables (each robot there had a world of its own: the lab for
 the teacher, Gazebo for the students): the UR5 stands where the HP3JC stands (Tables 5.1
@@ -21,7 +24,6 @@ along the way, which the students would have to copy through their wrist singula
 
 from __future__ import annotations
 
-import itertools
 import math
 from pathlib import Path
 from typing import NamedTuple
@@ -41,35 +43,22 @@ from robobasis import (
     rotation_angle,
     teach,
 )
-from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis import STUDENTS, TEACHER, li2016
 from robobasis.thesis._operator import end_if_stopped
 from robobasis.thesis.errors import ThesisRunFailed
+from robobasis.thesis.li2016 import DECIMETRE
 
-DECIMETRE = 0.1
-# Table 5.1: the goals the HP3JC was taught (x_g, y_g, z_g in dm).
-TABLE_5_1_GOALS_DM = (
-    (0.568, 5.249, 1.4115),
-    (4.301, 4.371, 1.331),
-    (6.652, 0.164, 1.304),
-    (5.170, -3.739, 1.334),
-    (1.397, -5.264, 1.435),
-    (1.384, -3.804, 5.216),
-    (3.773, -2.953, 5.24),
-    (5.190, 0.036, 5.255),
-    (3.521, 3.183, 5.206),
-    (1.519, 3.788, 5.162),
-)
-# Table 5.2: the demonstrated colored-object reach's goal (dm).
-TABLE_5_2_DEMO_GOAL_DM = (6.437, -0.187, 1.709)
+# Table 5.2's demonstration row: the colored-object reach's goal (dm).
+TABLE_5_2_DEMO_GOAL_DM = tuple(li2016.tables().table_5_2.rows[0].goal)
 DEMO_START = (0.40, 0.0, 0.30)
 """Where the colored-object demonstration starts (m, facing forward)."""
 GOAL_IN_BASE = {"baxter": (1.0243, 0.0, 0.6326)}
 """Where a student stands: the demonstrated goal at this point of its base frame (m; Baxter:
 the centre of Table 5.3's grid). A student not listed stands where the teacher stands."""
-THESIS_TABLE = {"ur5": "5.2", "baxter": "5.3"}
-"""The thesis's table for each of its students."""
-GRID_FRACTION = 0.2
-"""New goals lie +- this fraction of the demonstrated reach length from its goal."""
+GOALS_IN_BASE_TABLE = {"baxter": "table_5_3"}
+"""A student whose thesis table gives its goals in its own base frame (Table 5.3: Baxter's,
+(10.243, 0, 6.326) +- 0.5 dm); the others get Table 5.2's, in the teacher's frame (the demo
+goal scaled by 0.6, 1.0 and 1.4 per coordinate)."""
 
 
 class Row(NamedTuple):
@@ -84,6 +73,8 @@ class Row(NamedTuple):
     """The thesis's Eq. 5.1: sum over the entries of |R_g - R|."""
     status: str
     reason: str
+    thesis: li2016.Row | None = None
+    """The thesis's row for the same goal (its reached position and errors, dm)."""
 
 
 class Table(NamedTuple):
@@ -140,13 +131,17 @@ def _taught_joints(robot: Robot, position: FloatArray, seed: FloatArray) -> Floa
     raise ThesisRunFailed(f"{robot.name} cannot take a forward-facing pose at {position}")
 
 
-def _row(label: str, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome: object) -> Row:
+def _row(
+    thesis: li2016.Row, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome: object
+) -> Row:
+    """Our result for the thesis's row: errors against the assigned goal, as the thesis
+    measured them (Eq. 5.1 and 5.3)."""
     status, reason = outcome.status, outcome.reason  # type: ignore[attr-defined]
     if status != "succeeded":
-        return Row(label, goal, None, None, None, None, status, reason)
+        return Row(thesis.label, goal, None, None, None, None, status, reason, thesis)
     reached = robot.state().tool_in_world
     return Row(
-        label,
+        thesis.label,
         goal,
         reached.translation.copy(),
         float(np.linalg.norm(reached.translation - goal) * 1e3),
@@ -154,6 +149,7 @@ def _row(label: str, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome
         float(np.abs(goal_R - reached.rotation).sum()),
         status,
         reason,
+        thesis,
     )
 
 
@@ -168,8 +164,9 @@ def reach_and_align(
     teacher.executor.disconnect()
     teacher.connect()
     waypoints = [teacher.home]
-    for goal in TABLE_5_1_GOALS_DM:
-        waypoints.append(_taught_joints(teacher, np.array(goal) * DECIMETRE, waypoints[-1]))
+    thesis_rows = li2016.tables().table_5_1.rows
+    for row in thesis_rows:
+        waypoints.append(_taught_joints(teacher, np.array(row.goal) * DECIMETRE, waypoints[-1]))
     taught = [teacher.fk_world(q) for q in waypoints[1:]]
     for k in range(len(taught)):  # each pendant move is one movement primitive
         times, joints = densify_waypoints(teacher, np.array([waypoints[k], waypoints[k + 1]]))
@@ -192,7 +189,7 @@ def reach_and_align(
             },
         )
         end_if_stopped(outcome)
-        rows.append(_row(f"step{k + 1}", pose.translation.copy(), pose.rotation, robot, outcome))
+        rows.append(_row(thesis_rows[k], pose.translation.copy(), pose.rotation, robot, outcome))
     return Table("Reach and Align (thesis Table 5.1)", student, rows)
 
 
@@ -202,7 +199,8 @@ def find_colored_object(
     students: tuple[str, ...] = STUDENTS,
     teacher_name: str = TEACHER,
 ) -> list[Table]:
-    """Section 5.2: one demonstrated reach, replayed to a 3 x 3 x 3 grid of goals."""
+    """Section 5.2: one demonstrated reach, replayed to the thesis's 27 goals of each
+    student (Table 5.2 for the UR5, 5.3 for Baxter)."""
     teacher = registry.robot(teacher_name)
     teacher.executor.disconnect()
     teacher.connect()
@@ -212,17 +210,20 @@ def find_colored_object(
     times, joints = densify_waypoints(teacher, np.array([start_q, goal_q]))
     skill, _ = teach(teacher, times, joints, "reach_colored_object", source="thesis Table 5.2 demo")
     library.save(skill, replace=True)
-    reach_length = float(np.linalg.norm(demo_goal - teacher.fk_world(start_q).translation))
-    offsets = (-GRID_FRACTION * reach_length, 0.0, GRID_FRACTION * reach_length)
-    grid = [demo_goal + np.array(o) for o in itertools.product(offsets, repeat=3)]
     world = World(skill_library=str(library.folder))
     tables = []
     for name in students:
-        robot = _placed(registry, name, student_base(name, teacher, demo_goal))
+        base = student_base(name, teacher, demo_goal)
+        robot = _placed(registry, name, base)
+        number = "5.3" if name in GOALS_IN_BASE_TABLE else "5.2"
+        thesis = getattr(li2016.tables(), GOALS_IN_BASE_TABLE.get(name, "table_5_2"))
+        in_base = name in GOALS_IN_BASE_TABLE
         rows = []
         home = registry.behaviors.for_robot("home", robot)
         reach = registry.behaviors.for_robot("reach", robot)
-        for k, goal in enumerate(grid):
+        for thesis_row in thesis.tests:
+            given = np.array(thesis_row.goal) * DECIMETRE
+            goal = base.act(given) if in_base else given
             end_if_stopped(home.run(robot, world, {}))
             R = facing_forward(goal)
             outcome = reach.run(
@@ -235,10 +236,11 @@ def find_colored_object(
                 },
             )
             end_if_stopped(outcome)
-            rows.append(_row(f"Test{k + 1}", goal, R, robot, outcome))
+            rows.append(_row(thesis_row, goal, R, robot, outcome))
+        frame = f"{name}'s base frame" if in_base else "the teacher's frame"
         tables.append(
             Table(
-                f"Find Colored Object, {name} (thesis Table {THESIS_TABLE.get(name, '5.2')})",
+                f"Find Colored Object, {name} (thesis Table {number}; its goals, in {frame})",
                 name,
                 rows,
             )
@@ -247,32 +249,41 @@ def find_colored_object(
 
 
 def format_table(table: Table) -> str:
-    """Markdown in the thesis's layout (goal and reached coordinates side by side), in m."""
+    """Markdown in the thesis's layout (goal and reached coordinates side by side, m), our
+    error against the assigned goal (what the thesis measured) beside the thesis's own
+    figure for the same row, in its unit (dm) and in mm."""
     lines = [
         f"### {table.title}",
         "",
-        "| | x_g | x | y_g | y | z_g | z | error (mm) | ori error (rad) | sum abs(R_g - R) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| | x_g | x | y_g | y | z_g | z | error (mm) | thesis (dm) | thesis (mm) "
+        "| ori error (rad) | sum abs(R_g - R) | thesis sum |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in table.rows:
+        t = r.thesis
+        quoted = "| | |" if t is None else f"| {t.error:.4f} | {t.error_mm:.1f} |"
+        thesis_sum = "" if t is None or t.orientation_error is None else f"{t.orientation_error:g}"
         if r.reached is None:
             lines.append(
                 f"| {r.label} | {r.goal[0]:.4f} | - | {r.goal[1]:.4f} | - | {r.goal[2]:.4f} | - "
-                f"| {r.status}: {r.reason} | | |"
+                f"| {r.status}: {r.reason} {quoted} | | | {thesis_sum} |"
             )
             continue
         lines.append(
             f"| {r.label} | {r.goal[0]:.4f} | {r.reached[0]:.4f} | {r.goal[1]:.4f} "
             f"| {r.reached[1]:.4f} | {r.goal[2]:.4f} | {r.reached[2]:.4f} | {r.error_mm:.2e} "
-            f"| {r.orientation_error_rad:.1e} | {r.orientation_error_sum:.1e} |"
+            f"{quoted} {r.orientation_error_rad:.1e} | {r.orientation_error_sum:.1e} "
+            f"| {thesis_sum} |"
         )
     errors = [r.error_mm for r in table.rows if r.error_mm is not None]
     angles = [r.orientation_error_rad for r in table.rows if r.orientation_error_rad is not None]
+    theirs = [r.thesis.error_mm for r in table.rows if r.thesis is not None]
     if errors:
         lines += [
             "",
             f"{len(errors)}/{len(table.rows)} goals reached; largest error {max(errors):.2e} mm, "
-            f"{max(angles):.1e} rad.",
+            f"{max(angles):.1e} rad"
+            + (f" (the thesis: {min(theirs):.0f}-{max(theirs):.0f} mm)." if theirs else "."),
         ]
     return "\n".join(lines)
 

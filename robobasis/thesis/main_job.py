@@ -4,7 +4,10 @@ The HP3JC calibrates the Kinect from a marker on its tool, finds the cube in the
 images and demonstrates reaching it; the motion is learned as a skill. The UR5 and Baxter,
 each in its own simulation at its place in the world, calibrate the camera themselves, find
 the cube at new places, and reach it with the learned skill. Errors are measured against the
-cube's true position, so they include perception and calibration, as the thesis's did.
+cube's true position, so they include perception and calibration; the thesis's Tables 5.2
+and 5.3 measured the assigned goal against the reached position (its Eq. 5.3), which is what
+`robobasis experiments` reproduces. The thesis's ranges are quoted for scale only: the two
+are not like for like.
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from robobasis import (
     se3_from_pose,
     teach,
 )
-from robobasis.thesis import STUDENTS, TEACHER
+from robobasis.thesis import STUDENTS, TEACHER, li2016
 from robobasis.thesis._operator import end_if_stopped
 from robobasis.thesis.errors import ThesisRunFailed
 from robobasis.thesis.simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
@@ -319,12 +322,20 @@ def format_student_table(run: StudentRun) -> str:
             f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
-    thesis = {"ur5": "40-49", "baxter": "15-88"}.get(run.robot)  # Tables 5.2, 5.3: dm
+    thesis_table = {"ur5": li2016.tables().table_5_2, "baxter": li2016.tables().table_5_3}
+    quoted = thesis_table.get(run.robot)
+    thesis = None if quoted is None else li2016.quoted_range_mm(quoted)
     if errors:
         lines += [
             "",
             f"{len(errors)}/{len(run.goals)} reached; error median {np.median(errors):.2f} mm, "
-            f"largest {max(errors):.2f} mm" + (f" (the thesis: {thesis} mm)." if thesis else "."),
+            f"largest {max(errors):.2f} mm, against the true cube, perception and calibration "
+            "included"
+            + (
+                f" (the thesis: {thesis} mm against its assigned goals, without perception)."
+                if thesis
+                else "."
+            ),
         ]
     return "\n".join(lines)
 
