@@ -418,7 +418,7 @@ def cmd_contract(args: argparse.Namespace) -> int:
         if failed:
             raise PluginError(f"adapter '{args.adapter}' did not load: {failed[0].reason}")
         unknown = str(UnknownNameError("adapter", args.adapter, registry.plugins.adapters))
-        plugins = [f"{f.name} ({f.reason})" for f in registry.failures if f.name != f.source]
+        plugins = [f"{f.name} ({f.reason})" for f in registry.failures]
         raise CommandError(
             unknown + (f"; plugins that did not load: {'; '.join(plugins)}" if plugins else "")
         )

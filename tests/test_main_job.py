@@ -33,6 +33,11 @@ def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Pa
     and calibration included (the thesis's 40-49 and 15-88 mm measured the assigned goal, not
     like for like); every calibration within 2 mm."""
     result, _ = job
+    for goal in (g for student in result.students for g in student.goals):
+        # the thesis's measure, against the goal given, and the triangle with perception
+        assert goal.goal_error_mm is not None and goal.goal_error_mm < 1.0, goal.label
+        assert goal.error_mm is not None and goal.perception_mm is not None
+        assert goal.error_mm <= goal.goal_error_mm + goal.perception_mm + 1e-9
     assert result.teacher_calibration.position_error_mm < 2.0
     for student in result.students:
         assert student.calibration.position_error_mm < 2.0, student.robot
@@ -49,6 +54,7 @@ def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> Non
     report = main_job.write_report(result, run_dir)
     text = report.read_text()
     assert "thesis Table 5.2" in text and "thesis Table 5.3" in text
+    assert "| error (mm) | vs given goal (mm) | perception (mm) |" in text
     for table in (li2016.tables().table_5_2, li2016.tables().table_5_3):  # quoted from the data
         quoted = li2016.quoted_range_mm(table)
         assert f"(the thesis: {quoted} mm against its assigned goals, without perception)" in text

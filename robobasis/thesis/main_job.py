@@ -97,6 +97,14 @@ class Goal(NamedTuple):
     path: FloatArray | None
     """Executed tool positions (world), for the plots."""
 
+    @property
+    def goal_error_mm(self) -> float | None:
+        """Reached against the goal the robot was given (the found target): what the
+        thesis's Tables 5.2 and 5.3 measured (its Eq. 5.3), perception left out."""
+        if self.reached is None or self.found_target is None:
+            return None
+        return float(np.linalg.norm(self.reached - self.found_target) * 1e3)
+
 
 class StudentRun(NamedTuple):
     robot: str
@@ -305,21 +313,21 @@ def format_student_table(run: StudentRun) -> str:
     lines = [
         f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number})",
         "",
-        "| | x_g | x | y_g | y | z_g | z | error (mm) | perception (mm) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| | x_g | x | y_g | y | z_g | z | error (mm) | vs given goal (mm) | perception (mm) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for g in run.goals:
         t = g.true_target
         if g.reached is None:
             lines.append(
                 f"| {g.label} | {t[0]:.4f} | - | {t[1]:.4f} | - | {t[2]:.4f} | - "
-                f"| {g.status}: {g.reason} | |"
+                f"| {g.status}: {g.reason} | | |"
             )
             continue
         r = g.reached
         lines.append(
             f"| {g.label} | {t[0]:.4f} | {r[0]:.4f} | {t[1]:.4f} | {r[1]:.4f} | {t[2]:.4f} "
-            f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.perception_mm:.2f} |"
+            f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.goal_error_mm:.3f} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
     thesis_table = {"ur5": li2016.tables().table_5_2, "baxter": li2016.tables().table_5_3}
@@ -330,7 +338,8 @@ def format_student_table(run: StudentRun) -> str:
             "",
             f"{len(errors)}/{len(run.goals)} reached; error median {np.median(errors):.2f} mm, "
             f"largest {max(errors):.2f} mm, against the true cube, perception and calibration "
-            "included"
+            f"included; against the given goal (the thesis's measure) largest "
+            f"{max(g.goal_error_mm or 0.0 for g in run.goals):.3f} mm"
             + (
                 f" (the thesis: {thesis} mm against its assigned goals, without perception)."
                 if thesis
