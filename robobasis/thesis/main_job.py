@@ -327,7 +327,7 @@ def format_student_table(run: StudentRun) -> str:
         r = g.reached
         lines.append(
             f"| {g.label} | {t[0]:.4f} | {r[0]:.4f} | {t[1]:.4f} | {r[1]:.4f} | {t[2]:.4f} "
-            f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.goal_error_mm:.3f} | {g.perception_mm:.2f} |"
+            f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.goal_error_mm:.2g} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
     thesis_table = {"ur5": li2016.tables().table_5_2, "baxter": li2016.tables().table_5_3}
@@ -339,7 +339,7 @@ def format_student_table(run: StudentRun) -> str:
             f"{len(errors)}/{len(run.goals)} reached; error median {np.median(errors):.2f} mm, "
             f"largest {max(errors):.2f} mm, against the true cube, perception and calibration "
             f"included; against the given goal (the thesis's measure) largest "
-            f"{max(g.goal_error_mm or 0.0 for g in run.goals):.3f} mm"
+            f"{max(g.goal_error_mm or 0.0 for g in run.goals):.2g} mm"
             + (
                 f" (the thesis: {thesis} mm against its assigned goals, without perception)."
                 if thesis
