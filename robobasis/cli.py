@@ -328,8 +328,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     registry = _registry(args)
     loaded = load_and_validate(args.file, registry, args.robot)
-    robot = args.robot or loaded.sequence.robot
-    print(f"{args.file}: valid for {robot} ({len(loaded.sequence.steps)} steps)")
+    default = args.robot or loaded.sequence.robot
+    robots = dict.fromkeys(str(step.robot or default) for step in loaded.sequence.steps)
+    print(f"{args.file}: valid for {', '.join(robots)} ({len(loaded.sequence.steps)} steps)")
     return 0
 
 

@@ -9,6 +9,8 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_vali
 from .world import World
 
 StepId = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+ROBOT_NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
+"""plugins.toml's rule for robot names (schemas.plugins_config.NAME_PATTERN)."""
 
 
 class Retry(BaseModel):
@@ -77,6 +79,9 @@ class Step(BaseModel):
 
     id: StepId | None = None
     """Name later steps refer to: ${ID.field} is a field of this step's outcome."""
+    robot: Annotated[str, StringConstraints(pattern=ROBOT_NAME_PATTERN)] | None = None
+    """The robot this step runs on (a plugins.toml name); default: the file's robot:, or
+    `robobasis run --robot`. Several robots in one file share the world frame."""
     behavior: str = Field(min_length=1)
     """reach, align, home, calibrate, find_colored_object, or a plugin's behavior."""
     input: dict[str, Any] = {}
@@ -94,7 +99,8 @@ class SequenceFile(BaseModel):
 
     version: Literal[1] = 1
     robot: str | None = None
-    """Robot to run on (plugins.toml name); `robobasis run --robot` overrides it."""
+    """Robot to run on (plugins.toml name), for every step that names none; `robobasis run
+    --robot` overrides it."""
     world: World = World()
     """Objects, camera and skill library (relative paths are relative to this file)."""
     steps: list[Step] = Field(min_length=1)

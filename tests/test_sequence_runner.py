@@ -256,3 +256,82 @@ def test_a_folder_as_results_file_is_refused_before_any_motion(
     with pytest.raises(ConfigError, match=r"out: a folder; give --json a file name"):
         run_sequence(_file(tmp_path, GRID), registry, results=tmp_path / "out")
     assert np.array_equal(robot.state().joints, before)
+
+
+TWO_ROBOTS = """
+robot: ur5
+steps:
+  - id: ur5_reach
+    behavior: reach
+    input: {target_position: [0.35, 0.05, 0.15], orientation: [1.0, 0.0, 0.0, 0.0]}
+  - id: baxter_reach
+    robot: baxter
+    behavior: reach
+    input:
+      target_position: "${ur5_reach.final_pose.position}"
+      target_offset: [0.0, 0.0, 0.05]
+      orientation: [1.0, 0.0, 0.0, 0.0]
+  - behavior: home
+"""
+
+
+def test_steps_name_their_robot_in_one_shared_world(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """A step with robot: runs on that robot; the others on the file's. Baxter reaches 5 cm
+    above where the UR5's tool ended (world frame), the UR5 goes home, each record says
+    which robot ran it."""
+    ur5, baxter = connected("ur5"), connected("baxter")
+    result = run_sequence(_file(tmp_path, TWO_ROBOTS), registry, progress=lambda _: None)
+    assert result.status == "succeeded", result.steps
+    assert [s.robot for s in result.steps] == ["ur5", "baxter", "ur5"]
+    ur5_end = result.steps[0].outcome["final_pose"]["position"]  # type: ignore[index]
+    assert np.allclose(
+        baxter.state().tool_in_world.translation, np.add(ur5_end, [0, 0, 0.05]), atol=1e-4
+    )
+    assert np.allclose(ur5.state().joints, ur5.home, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            TWO_ROBOTS.replace("robot: baxter", "robot: baxtor"),
+            "task.yaml:7:5: step baxter_reach: robot: unknown robot 'baxtor'; available: baxter,",
+        ),
+        (
+            "steps:\n  - {robot: ur5, behavior: home}\n  - behavior: home\n",
+            "no robot: give robot: in the file (or in this step) or --robot NAME",
+        ),
+        (
+            "steps:\n"
+            "  - {robot: baxter, behavior: reach, input: {target_position: [0.7, 0, 0.3]}}\n"
+            "  - {robot: hp3jc, behavior: reach, input: {target_position: [0.7, 0, 0.3]}}\n",
+            "task.yaml:3:45: step #2 (reach): input.target_position: target (+0.7000, +0.0000, "
+            "+0.3000) m (world) is out of hp3jc's reach",
+        ),
+    ],
+)
+def test_a_step_s_robot_is_validated_with_its_checks(
+    tmp_path: Path, registry: RobotRegistry, text: str, expected: str
+) -> None:
+    """An unknown step robot is reported at its key; a step without robot needs the file's;
+    a step's behavior is checked on its own robot (one target, within Baxter's reach, not
+    the HP3JC's: one problem, on the HP3JC's step)."""
+    with pytest.raises(SequenceInvalid) as caught:
+        run_sequence(_file(tmp_path, text), registry, progress=lambda _: None)
+    messages = [str(e) for e in caught.value.errors]
+    assert len(messages) == 1 and expected in messages[0], messages
+
+
+def test_a_file_whose_steps_all_name_their_robot_needs_no_default(
+    tmp_path: Path, registry: RobotRegistry, connected: Any
+) -> None:
+    """No robot: at the top, but every step names one: valid, and it runs."""
+    connected("ur5")
+    connected("hp3jc")
+    path = _file(
+        tmp_path, "steps:\n  - {robot: ur5, behavior: home}\n  - {robot: hp3jc, behavior: home}\n"
+    )
+    result = run_sequence(path, registry, progress=lambda _: None)
+    assert result.status == "succeeded" and [s.robot for s in result.steps] == ["ur5", "hp3jc"]

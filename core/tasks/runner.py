@@ -41,6 +41,8 @@ class StepRecord(BaseModel):
     index: int
     """Position of the step in the file (1-based)."""
     id: str | None
+    robot: str
+    """The robot the step ran on."""
     behavior: str
     item: Any = None
     attempt: int = 1
@@ -57,6 +59,7 @@ class RunResult(BaseModel):
 
     file: str
     robot: str
+    """The robot of the steps that name none (each step's record names its own)."""
     executor: str
     started: str
     seconds: float
@@ -74,12 +77,15 @@ class _Run:
         self,
         loaded: LoadedSequence,
         registry: RobotRegistry,
-        robot: Robot,
+        robots: dict[str, Robot],
+        default: str,
         progress: Callable[[str], None],
         extra_context: dict[str, Any] | None,
         journal: TextIO | None = None,
     ) -> None:
-        self.loaded, self.registry, self.robot, self.progress = loaded, registry, robot, progress
+        self.loaded, self.registry, self.progress = loaded, registry, progress
+        self.robots, self.default = robots, default
+        """The connected robots by name; the one of steps that name none."""
         self.journal = journal
         """Where each step's record goes as soon as it exists (one JSON line, flushed)."""
         self.world = loaded.world()
@@ -96,10 +102,11 @@ class _Run:
 
     def step(self, index: int, step: Step) -> str | None:
         """Every item of one step, with its retries; why the sequence stops here, or None."""
-        behavior = self.registry.behaviors.for_robot(step.behavior, self.robot)
+        robot = self.robots[step.robot or self.default]
+        behavior = self.registry.behaviors.for_robot(step.behavior, robot)
         for item in items_of(step):
             self.done += 1
-            outcome = self._attempts(index, step, behavior, item)
+            outcome = self._attempts(index, step, robot, behavior, item)
             if step.id:  # a for_each step's reference is its last item's outcome
                 self.context[step.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
             if outcome.status != "succeeded":
@@ -110,7 +117,7 @@ class _Run:
         return None
 
     def _attempts(
-        self, index: int, step: Step, behavior: Behavior[Any, Any], item: Any
+        self, index: int, step: Step, robot: Robot, behavior: Behavior[Any, Any], item: Any
     ) -> BehaviorOutcome:
         """One item of a step, tried again as on_failure allows; the last outcome."""
         var = step.for_each.var if step.for_each else "item"
@@ -119,10 +126,11 @@ class _Run:
         folder = self.loaded.path.parent
         for attempt in range(1, attempts + 1):
             inputs = resolve(file_inputs_relative_to(folder, step.input), context, var)
-            outcome: BehaviorOutcome = behavior.run(self.robot, self.world, inputs)
+            outcome: BehaviorOutcome = behavior.run(robot, self.world, inputs)
             record = StepRecord(
                 index=index + 1,
                 id=step.id,
+                robot=robot.name,
                 behavior=step.behavior,
                 item=item,
                 attempt=attempt,
@@ -138,9 +146,10 @@ class _Run:
                 self.journal.flush()
             failed = outcome.status != "succeeded" and outcome.message
             tail = f" ({outcome.message})" if failed else ""
+            on = f" on {robot.name}" if len(self.robots) > 1 else ""
             self.progress(
-                f"[{self.done}/{self.total}] {self.loaded.step_label(index)}: {outcome.status} "
-                f"({outcome.reason}){tail}"
+                f"[{self.done}/{self.total}] {self.loaded.step_label(index)}{on}: "
+                f"{outcome.status} ({outcome.reason}){tail}"
             )
             if outcome.status == "succeeded" or outcome.reason == "stopped":
                 break
@@ -161,11 +170,14 @@ def run_sequence(
     extra_context: more values references may use, e.g. a sweep's {"point": {...}}."""
     loaded = load_and_validate(path, registry, robot_name, extra_context)
     journal = None if results is None else _open_journal(results)
-    name = str(robot_name or loaded.sequence.robot)
-    robot = registry.robot(name)
-    if not robot.executor.connected:
-        robot.connect()
-    run = _Run(loaded, registry, robot, progress, extra_context, journal)
+    default = robot_name or loaded.sequence.robot
+    names = [step.robot or default for step in loaded.sequence.steps]
+    robots = {name: registry.robot(name) for name in dict.fromkeys(names) if name is not None}
+    for robot in robots.values():
+        if not robot.executor.connected:
+            robot.connect()
+    name = str(default or names[0])
+    run = _Run(loaded, registry, robots, name, progress, extra_context, journal)
     started, t0 = datetime.now(UTC).isoformat(timespec="seconds"), time.perf_counter()
     status: Literal["succeeded", "failed", "interrupted"] = "succeeded"
     stopped_at, why = None, ""
@@ -174,19 +186,21 @@ def run_sequence(
         for index, step in enumerate(loaded.sequence.steps):
             reason = run.step(index, step)
             if reason is not None:
-                robot.executor.stop()
+                for robot in robots.values():
+                    robot.executor.stop()
                 stopped_at, why = loaded.step_label(index), reason
                 break
         if run.failed:
             status = "interrupted" if run.stopped else "failed"
     except KeyboardInterrupt:
-        robot.executor.stop()
+        for robot in robots.values():
+            robot.executor.stop()
         status, stopped_at = "interrupted", loaded.step_label(index)
-        why = "interrupted (Ctrl-C); robot stopped"
+        why = "interrupted (Ctrl-C); every robot stopped"
     result = RunResult(
         file=str(path),
         robot=name,
-        executor=robot.executor.name,
+        executor=robots[name].executor.name,
         started=started,
         seconds=time.perf_counter() - t0,
         status=status,

@@ -57,23 +57,38 @@ class _Validator:
         self.extra = dict(extra or {})
         self.earlier: dict[str, int] = {}
         self.later = {s.id: i for i, s in enumerate(loaded.sequence.steps) if s.id}
-        self.robot = self._robot(robot_name or loaded.sequence.robot)
+        self.default_robot = robot_name or loaded.sequence.robot
+        self._robots: dict[tuple[str | None, Location], Robot | None] = {}
 
-    def _robot(self, name: str | None) -> Robot | None:
+    def _robot(self, name: str | None, at: Location, label: str | None = None) -> Robot | None:
+        """The robot called name (None: the file's default), each problem reported once, at
+        the step's robot: key or the file's."""
+        key = (name, at)
+        if key in self._robots:
+            return self._robots[key]
+        robot = None
         if name is None:
             self.problems.append(
                 self.loaded.problem(
-                    ("robot",),
-                    "no robot: give robot: in the file or --robot NAME; "
+                    at,
+                    "no robot: give robot: in the file (or in this step) or --robot NAME; "
                     f"available: {', '.join(self.registry.names)}",
+                    label,
                 )
             )
-            return None
-        try:
-            return self.registry.robot(name)
-        except (UnknownNameError, PluginError) as exc:
-            self.problems.append(self.loaded.problem(("robot",), str(exc)))
-            return None
+        else:
+            try:
+                robot = self.registry.robot(name)
+            except (UnknownNameError, PluginError) as exc:
+                self.problems.append(self.loaded.problem(at, str(exc), label))
+        self._robots[key] = robot
+        return robot
+
+    def step_robot(self, index: int, step: Step, label: str) -> Robot | None:
+        """The step's own robot, or the file's default."""
+        if step.robot is not None:
+            return self._robot(step.robot, ("steps", index, "robot"), label)
+        return self._robot(self.default_robot, ("robot",))
 
     def step(self, index: int, step: Step) -> None:
         label = self.loaded.step_label(index)
@@ -92,11 +107,12 @@ class _Validator:
         except UnknownNameError as exc:
             self.problems.append(self.loaded.problem((*at, "behavior"), str(exc), label))
             behavior = None
+        robot = self.step_robot(index, step, label)
         runtime_fields = self._references(index, step, label, behavior)
         if step.id:
             self.earlier[step.id] = index
         if behavior is not None:
-            self._inputs(index, step, label, behavior, runtime_fields)
+            self._inputs(index, step, label, behavior, runtime_fields, robot)
 
     # references -------------------------------------------------------------------------------
 
@@ -193,8 +209,10 @@ class _Validator:
         label: str,
         behavior: Behavior[Any, Any],
         runtime_fields: set[str],
+        robot: Robot | None,
     ) -> None:
-        """The input of every for_each item validated, and checked by the behavior."""
+        """The input of every for_each item validated, and checked by the behavior on the
+        step's robot."""
         seen: set[str] = set()
         var = step.for_each.var if step.for_each else "item"
         model: type[BaseModel] = behavior.input_model
@@ -224,7 +242,7 @@ class _Validator:
                         seen.add(f"{p.field}:{p.message}")
                         self.problems.append(p._replace(message=p.message + suffix))
                 continue
-            for problem in behavior.check(self.robot, self.world, inputs):
+            for problem in behavior.check(robot, self.world, inputs):
                 if problem.field and str(problem.field[0]) in runtime_fields:
                     continue  # the value checked is the literal one validate saw, not the run's
                 p = self.loaded.problem(
