@@ -15,12 +15,22 @@ from .align import Align
 from .calibrate import Calibrate
 from .find_colored_object import FindColoredObject
 from .home import Home
+from .learn_skill import LearnSkill
 from .reach import Reach
 
-__all__ = ["Align", "Calibrate", "FindColoredObject", "Home", "Reach", "robobasis_behaviors"]
+__all__ = [
+    "Align",
+    "Calibrate",
+    "FindColoredObject",
+    "Home",
+    "LearnSkill",
+    "Reach",
+    "robobasis_behaviors",
+]
 
 
 @hookimpl
 def robobasis_behaviors() -> list[Behavior[Any, Any]]:
-    """reach, align, home, calibrate, find_colored_object."""
-    return [Reach(), Align(), Home(), Calibrate(), FindColoredObject()]
+    """reach, align, home, calibrate, find_colored_object; and learn_skill, which learns a
+    skill from an earlier step's motion in a task file."""
+    return [Reach(), Align(), Home(), Calibrate(), FindColoredObject(), LearnSkill()]

@@ -28,11 +28,15 @@ def _file(tmp_path: Path, text: str) -> Path:
 @pytest.mark.parametrize("robot", ["hp3jc", "ur5", "baxter"])
 @pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.yaml")))
 def test_examples_run_on_every_robot(
-    registry: RobotRegistry, connected: Any, robot: str, example: str
+    registry: RobotRegistry, connected: Any, robot: str, example: str, tmp_path: Path
 ) -> None:
-    """Each example sequence succeeds on each built-in robot."""
+    """Each example sequence succeeds on each built-in robot (run from a copy, so that
+    what a file writes, a learned skill, stays out of the repository)."""
     connected(robot)
-    result = run_sequence(EXAMPLES / example, registry, robot, progress=lambda _: None)
+    copy = tmp_path / example
+    copy.write_text((EXAMPLES / example).read_text())
+    (tmp_path / "data").symlink_to(EXAMPLES / "data")
+    result = run_sequence(copy, registry, robot, progress=lambda _: None)
     assert result.status == "succeeded", [s for s in result.steps if s.status != "succeeded"]
 
 

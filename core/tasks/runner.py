@@ -107,8 +107,9 @@ class _Run:
         for item in items_of(step):
             self.done += 1
             outcome = self._attempts(index, step, robot, behavior, item)
-            if step.id:  # a for_each step's reference is its last item's outcome
-                self.context[step.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
+            if step.id:  # a for_each step's reference is its last item's outcome (with a
+                # recorded trajectory, which learn_skill takes; the records leave it out)
+                self.context[step.id] = outcome.model_dump(mode="json")
             if outcome.status != "succeeded":
                 self.failed = True
                 self.stopped = outcome.reason == "stopped"
