@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import inspect
-import json
 import logging
 import math
 import os
@@ -25,7 +24,7 @@ import numpy as np
 from pydantic import TypeAdapter, ValidationError
 
 from robobasis.core.errors import RobobasisError
-from robobasis.core.fileio.strict_json import strict_json
+from robobasis.core.fileio import strict_json
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
@@ -56,7 +55,7 @@ class CommandError(RobobasisError, ValueError):
 
 def _print_json(data: Any) -> None:
     """Strict JSON: a NaN or infinity is printed as null and listed under non_finite."""
-    print(json.dumps(strict_json(data), indent=2, allow_nan=False))
+    print(strict_json.dumps(data, indent=2))
 
 
 def _registry(args: argparse.Namespace) -> RobotRegistry:

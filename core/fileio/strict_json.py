@@ -4,6 +4,7 @@ where it was."""
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
@@ -16,6 +17,12 @@ def strict_json(data: Any) -> Any:
     if found and isinstance(clean, dict):
         clean["non_finite"] = found
     return clean
+
+
+def dumps(data: Any, **options: Any) -> str:
+    """json.dumps of strict_json(data): never a NaN or Infinity token (options: indent,
+    sort_keys, ...)."""
+    return json.dumps(strict_json(data), allow_nan=False, **options)
 
 
 def _finite(value: Any, where: str, found: list[str]) -> Any:

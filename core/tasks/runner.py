@@ -12,7 +12,6 @@ written atomically as JSON.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
@@ -21,8 +20,8 @@ from typing import Any, Literal, TextIO
 
 from pydantic import BaseModel, ConfigDict
 from robobasis.core.errors import ConfigError
+from robobasis.core.fileio import strict_json
 from robobasis.core.fileio.atomic import write_atomically
-from robobasis.core.fileio.strict_json import strict_json
 from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
@@ -142,7 +141,7 @@ class _Run:
             )
             self.records.append(record)
             if self.journal is not None:
-                line = json.dumps(strict_json(record.model_dump(mode="json")), allow_nan=False)
+                line = strict_json.dumps(record.model_dump(mode="json"))
                 self.journal.write(line + "\n")
                 self.journal.flush()
             failed = outcome.status != "succeeded" and outcome.message
@@ -210,7 +209,7 @@ def run_sequence(
         steps=run.records,
     )
     if results is not None and journal is not None:
-        text = json.dumps(strict_json(result.model_dump(mode="json")), indent=1, allow_nan=False)
+        text = strict_json.dumps(result.model_dump(mode="json"), indent=1)
         write_atomically(results, text + "\n")
         journal.close()
         Path(journal.name).unlink(missing_ok=True)

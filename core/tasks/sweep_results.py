@@ -20,9 +20,9 @@ from typing import Any, NamedTuple
 from filelock import FileLock, Timeout
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from robobasis.core.errors import ConfigError
+from robobasis.core.fileio import strict_json
 from robobasis.core.fileio.messages import describe_validation_error
 from robobasis.core.fileio.reading import read_text
-from robobasis.core.fileio.strict_json import strict_json
 
 
 class ResultsBusy(ConfigError):
@@ -152,4 +152,4 @@ def check_results(path: Path, keys: set[str] | None = None) -> ResultsRead:
 def json_line(record: dict[str, Any]) -> str:
     """The record as one line of strict JSON (a NaN or infinity becomes null, listed under
     `non_finite`)."""
-    return json.dumps(strict_json(record), sort_keys=True, allow_nan=False)
+    return strict_json.dumps(record, sort_keys=True)
