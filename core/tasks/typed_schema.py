@@ -18,9 +18,10 @@ from typing import Any
 
 from pydantic import BaseModel
 from robobasis.core.framework.behavior import Behavior
+from robobasis.core.tasks import references
 
-REFERENCE_PATTERN = r"^\$\{\s*[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*\s*\}$"
-"""core/tasks/references.py's REFERENCE, in ECMA-262 syntax."""
+REFERENCE_PATTERN = references.REFERENCE.pattern
+"""The runner's own rule (its regex is valid ECMA-262 too), so the editor and validate agree."""
 REFERENCE_DEFS = {
     "Reference": {
         "type": "string",
