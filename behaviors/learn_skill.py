@@ -8,7 +8,6 @@ robots, use it by reference (`skill: ${learn.skill}`). Nothing moves.
 from __future__ import annotations
 
 import numpy as np
-from robobasis.core.fileio.folders import check_output_folder
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.learning.dmp import DMPParameters
@@ -32,7 +31,7 @@ class LearnSkill(Behavior[LearnSkillInput, LearnSkillOutcome]):
         problems = []
         library = SkillLibrary(world.skill_library)
         try:
-            check_output_folder(library.folder, "motion library")
+            library.check_writable()
         except ValueError as exc:
             problems.append(Problem(("name",), str(exc)))
         if not inputs.replace and library.path_for(inputs.name).exists():
