@@ -84,18 +84,12 @@ def _is_tag(part: Any) -> bool:
 
 
 def _inner_reason(err: ErrorDetails, depth: int) -> str:
-    """A member's error in words: 'retry: Input should be ... (got 0)' for one inside a
-    model member, the validator's own message for a value error."""
-    message = _PYDANTIC_PREFIX.sub("", err["msg"])
-    if err["type"] in ("extra_forbidden", "missing"):
-        message = "unknown field" if err["type"] == "extra_forbidden" else "required, missing"
-        return f"{'.'.join(str(p) for p in err['loc'][depth:])}: {message}"
+    """A member's error in words, as describe_error says any error: 'retry: Input should be
+    ... (got 0)' for one inside a model member, the validator's own message for a value
+    error."""
     inside = ".".join(str(p) for p in err["loc"][depth:])
-    if not inside:
-        return message
-    value = err.get("input")
-    shown = f" (got {_shown(value)})" if value is not None and "got " not in message else ""
-    return f"{inside}: {message}{shown}"
+    words = describe_error(err, BaseModel, noun="field", echo_lists=False)
+    return f"{inside}: {words}" if inside else words
 
 
 def readable_errors(exc: ValidationError) -> list[ErrorDetails]:
