@@ -93,7 +93,7 @@ def test_every_row_quotes_the_thesis_s_figure(tables: list[experiments.Table], i
     dm (as printed) and mm; the summary quotes the table's range."""
     table = tables[index]
     text = experiments.format_table(table)
-    printed = [li2016.tables().table_5_1, li2016.tables().table_5_2, li2016.tables().table_5_3]
+    printed = [li2016.result_table(number) for number in ("5.1", "5.2", "5.3")]
     for row, thesis in zip(table.rows, printed[index].tests, strict=True):
         line = next(line for line in text.splitlines() if line.startswith(f"| {row.label} |"))
         assert f"| {thesis.error:.4f} | {thesis.error_mm:.1f} |" in line

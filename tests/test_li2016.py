@@ -13,7 +13,7 @@ from robobasis.thesis import li2016
 from .test_hp3jc_adapter import TABLE_3_2_DEG, TABLE_3_3_DM
 
 TABLES = li2016.tables()
-RESULTS = {"5.1": TABLES.table_5_1, "5.2": TABLES.table_5_2, "5.3": TABLES.table_5_3}
+RESULTS = {number: li2016.result_table(number) for number in ("5.1", "5.2", "5.3")}
 
 
 def test_tables_3_2_and_3_3_match_the_independent_typing() -> None:

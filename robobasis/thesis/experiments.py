@@ -55,10 +55,6 @@ DEMO_START = (0.40, 0.0, 0.30)
 GOAL_IN_BASE = {"baxter": (1.0243, 0.0, 0.6326)}
 """Where a student stands: the demonstrated goal at this point of its base frame (m; Baxter:
 the centre of Table 5.3's grid). A student not listed stands where the teacher stands."""
-GOALS_IN_BASE_TABLE = {"baxter": "table_5_3"}
-"""A student whose thesis table gives its goals in its own base frame (Table 5.3: Baxter's,
-(10.243, 0, 6.326) +- 0.5 dm); the others get Table 5.2's, in the teacher's frame (the demo
-goal scaled by 0.6, 1.0 and 1.4 per coordinate)."""
 
 
 class Row(NamedTuple):
@@ -215,9 +211,10 @@ def find_colored_object(
     for name in students:
         base = student_base(name, teacher, demo_goal)
         robot = _placed(registry, name, base)
-        number = "5.3" if name in GOALS_IN_BASE_TABLE else "5.2"
-        thesis = getattr(li2016.tables(), GOALS_IN_BASE_TABLE.get(name, "table_5_2"))
-        in_base = name in GOALS_IN_BASE_TABLE
+        # another student than the thesis's gets Table 5.2's goals, in the teacher's frame
+        number = li2016.STUDENT_TABLES.get(name, "5.2")
+        thesis = li2016.result_table(number)
+        in_base = number == "5.3"  # Table 5.3's goals are in Baxter's base frame
         rows = []
         home = registry.behaviors.for_robot("home", robot)
         reach = registry.behaviors.for_robot("reach", robot)

@@ -77,6 +77,17 @@ def tables() -> Li2016:
     return Li2016.model_validate(json.loads(text))
 
 
+STUDENT_TABLES = {"ur5": "5.2", "baxter": "5.3"}
+"""The thesis's results table of each of its students (Table 5.3 gives Baxter's goals in its
+base frame; Table 5.2 the UR5's in the teacher's)."""
+
+
+def result_table(number: str) -> ResultTable:
+    """Table 5.1, 5.2 or 5.3 by its number."""
+    every = tables()
+    return {"5.1": every.table_5_1, "5.2": every.table_5_2, "5.3": every.table_5_3}[number]
+
+
 def quoted_range_mm(table: ResultTable) -> str:
     """The table's error range as the reports quote it: '40-49' (mm, whole numbers)."""
     low, high = table.error_range_mm()

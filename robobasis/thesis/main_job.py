@@ -309,9 +309,9 @@ def run(
 
 def format_student_table(run: StudentRun) -> str:
     """The thesis's Table 5.2 / 5.3 layout: goal and reached side by side (m), error (mm)."""
-    number = {"ur5": "5.2", "baxter": "5.3"}.get(run.robot, "5.2/5.3")
+    number = li2016.STUDENT_TABLES.get(run.robot)
     lines = [
-        f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number})",
+        f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number or '5.2/5.3'})",
         "",
         "| | x_g | x | y_g | y | z_g | z | error (mm) | vs given goal (mm) | perception (mm) |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -330,9 +330,7 @@ def format_student_table(run: StudentRun) -> str:
             f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.goal_error_mm:.2g} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
-    thesis_table = {"ur5": li2016.tables().table_5_2, "baxter": li2016.tables().table_5_3}
-    quoted = thesis_table.get(run.robot)
-    thesis = None if quoted is None else li2016.quoted_range_mm(quoted)
+    thesis = None if number is None else li2016.quoted_range_mm(li2016.result_table(number))
     if errors:
         lines += [
             "",
