@@ -16,6 +16,7 @@ from .calibrate import Calibrate
 from .find_colored_object import FindColoredObject
 from .home import Home
 from .learn_skill import LearnSkill
+from .place_object import PlaceObject
 from .reach import Reach
 
 __all__ = [
@@ -24,6 +25,7 @@ __all__ = [
     "FindColoredObject",
     "Home",
     "LearnSkill",
+    "PlaceObject",
     "Reach",
     "robobasis_behaviors",
 ]
@@ -31,6 +33,15 @@ __all__ = [
 
 @hookimpl
 def robobasis_behaviors() -> list[Behavior[Any, Any]]:
-    """reach, align, home, calibrate, find_colored_object; and learn_skill, which learns a
-    skill from an earlier step's motion in a task file."""
-    return [Reach(), Align(), Home(), Calibrate(), FindColoredObject(), LearnSkill()]
+    """reach, align, home, calibrate, find_colored_object; learn_skill, which learns a skill
+    from an earlier step's motion in a task file; and place_object, which moves an object
+    of a simulated scene (the operator's part of the thesis's tests)."""
+    return [
+        Reach(),
+        Align(),
+        Home(),
+        Calibrate(),
+        FindColoredObject(),
+        LearnSkill(),
+        PlaceObject(),
+    ]

@@ -8,7 +8,7 @@ from typing import NamedTuple
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
 from robobasis.core.bounds import MAX_CLOUD_POINTS
-from robobasis.core.errors import InvalidValue
+from robobasis.core.errors import ConfigError, InvalidValue
 from robobasis.core.fileio.reading import check_file_size
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
@@ -60,7 +60,12 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
     def check(
         self, robot: Robot | None, world: World, inputs: FindColoredObjectInput
     ) -> list[Problem]:
-        """The cloud or frame file exists and holds what it should."""
+        """The cloud or frame file exists and holds what it should; a capture's robot has a
+        camera."""
+        if inputs.capture:
+            if robot is not None and (robot.scene is None or robot.scene.camera is None):
+                return [Problem(("capture",), _no_camera(robot))]
+            return []
         try:
             if inputs.frame_file is not None:
                 RGBDFrame.load(Path(inputs.frame_file))
@@ -80,9 +85,12 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
         else:
             hsv = (hue_range(str(inputs.color)), (0.4, 1.0), (0.2, 1.0))
         try:
-            result = (
-                self._in_frame(inputs, hsv) if inputs.frame_file else self._in_cloud(inputs, hsv)
-            )
+            if inputs.capture:
+                result = self._in_frame(inputs, hsv, self._captured(robot))
+            elif inputs.frame_file:
+                result = self._in_frame(inputs, hsv, self._loaded(str(inputs.frame_file)))
+            else:
+                result = self._in_cloud(inputs, hsv)
         except (OSError, ValueError, ValidationError) as exc:
             return self.outcome(robot, "refused", "invalid_input", str(exc), object_id=object_id)
         return self._decide(robot, world, inputs, object_id, result)
@@ -105,12 +113,22 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             blobs, found.centroid, found.kept, found.spread, detail, f"{len(cloud)} points"
         )
 
-    def _in_frame(self, inputs: FindColoredObjectInput, hsv: _HSV) -> _Found:
-        """The same detection as on a live render, on a recorded RGB-D frame."""
+    @staticmethod
+    def _loaded(path: str) -> RGBDFrame:
         try:
-            frame = RGBDFrame.load(Path(str(inputs.frame_file)))
+            return RGBDFrame.load(Path(path))
         except (OSError, ValueError) as exc:
             raise InvalidValue(f"frame_file: {exc}") from exc
+
+    @staticmethod
+    def _captured(robot: Robot) -> RGBDFrame:
+        cell = robot.cell
+        if cell is None:
+            raise ConfigError(_no_camera(robot))
+        return cell.capture()
+
+    def _in_frame(self, inputs: FindColoredObjectInput, hsv: _HSV, frame: RGBDFrame) -> _Found:
+        """The object in an RGB-D frame, recorded or taken now."""
         found = detect_in_frame(
             frame,
             *hsv,
@@ -125,7 +143,8 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             if found.residual is None
             else f"{inputs.shape} fit RMS {found.residual * 1e3:.2f} mm"
         )
-        return _Found(blobs, found.centre, found.n_points, None, detail, "the frame")
+        source = "the camera's frame" if inputs.capture else "the frame"
+        return _Found(blobs, found.centre, found.n_points, None, detail, source)
 
     def _decide(
         self,
@@ -176,6 +195,14 @@ class FindColoredObject(Behavior[FindColoredObjectInput, FindColoredObjectOutcom
             spread=found.spread,
             blobs=found.blobs,
         )
+
+
+def _no_camera(robot: Robot) -> str:
+    return (
+        f"{robot.name} has no camera to capture with: capture: true needs the robot on the "
+        "pybullet executor in a task file whose simulation: has a camera (or give frame_file "
+        "or cloud_file)"
+    )
 
 
 _HSV = tuple[tuple[float, float], tuple[float, float], tuple[float, float]]

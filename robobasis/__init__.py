@@ -3,8 +3,8 @@
 The public API, by who uses it:
 
 - everyone: `RobotRegistry` (robots from plugins.toml) and `Robot`, `World` / `WorldObject` /
-  `Pose`, the behaviors through `registry.behaviors.for_robot(name, robot)`, `run_sequence`,
-  `Skill` / `SkillLibrary` / `teach`;
+  `Pose`, the behaviors through `registry.behaviors.for_robot(name, robot)`, `run_sequence` /
+  `load_sequence`, `Skill` / `SkillLibrary` / `teach`;
 - adapter authors: `RobotAdapter`, `UrdfAdapter`, `DHAdapter`, `DHTable`, `RobotModel`,
   `JointLimits`, `IKSolver`, `hookimpl`;
 - behavior authors: `Behavior`, `Problem`, the input and outcome models in `robobasis.schemas`;
@@ -56,6 +56,7 @@ from robobasis.core.kinematics.frames import (
     FloatArray,
     matrix_to_quaternion_xyzw,
     pose_from_se3,
+    quaternion_xyzw_to_matrix,
     rotation_angle,
     se3,
     se3_from_pose,
@@ -80,7 +81,9 @@ from robobasis.core.perception.detection import (
     detect_in_frame,
 )
 from robobasis.core.perception.scene import add_object, move_object, rgba
-from robobasis.core.tasks.runner import RunResult, run_sequence
+from robobasis.core.tasks.runner import RunResult, StepRecord, run_sequence
+from robobasis.core.tasks.sequence import LoadedSequence
+from robobasis.core.tasks.sequence import load as load_sequence
 from robobasis.errors import (
     ConfigError,
     ExecutorError,
@@ -152,6 +155,7 @@ __all__ = [
     "JointTrajectory",
     "KinematicExecutor",
     "LevenbergMarquardtIK",
+    "LoadedSequence",
     "ModelError",
     "MotionInput",
     "MotionOutcome",
@@ -175,6 +179,7 @@ __all__ = [
     "SequenceInvalid",
     "Skill",
     "SkillLibrary",
+    "StepRecord",
     "TrajectoryRefused",
     "UnknownNameError",
     "UrdfAdapter",
@@ -189,10 +194,12 @@ __all__ = [
     "hookimpl",
     "hue_range",
     "load_plugins",
+    "load_sequence",
     "look_at",
     "matrix_to_quaternion_xyzw",
     "move_object",
     "pose_from_se3",
+    "quaternion_xyzw_to_matrix",
     "render",
     "resample",
     "rgba",

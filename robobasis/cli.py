@@ -487,9 +487,7 @@ def cmd_experiments(args: argparse.Namespace) -> int:
     from robobasis.thesis import experiments
 
     registry = _registry(args)
-    tables = experiments.run_all(
-        registry, args.library, teacher=args.teacher, students=tuple(args.students)
-    )
+    tables = experiments.run_all(registry, args.library, tables=tuple(args.tables))
     if args.json:
         _print_json(
             [
@@ -529,7 +527,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     registry = _registry(args)
     run_dir = args.out or main_job.default_run_dir()
-    job = main_job.run(registry, run_dir, teacher=args.teacher, students=tuple(args.students))
+    job = main_job.run(registry, run_dir, task=args.task or main_job.TASK_FILE)
     print()
     for student in job.students:
         print(main_job.format_student_table(student) + "\n")
@@ -588,19 +586,6 @@ def _global_options(parser: argparse.ArgumentParser, default: Any) -> None:
         action="store_true",
         default=default(False),
         help="show the traceback of an internal error on stderr",
-    )
-
-
-def _thesis_robots(parser: argparse.ArgumentParser) -> None:
-    from robobasis.thesis import STUDENTS, TEACHER
-
-    parser.add_argument("--teacher", default=TEACHER, help=f"teacher robot (default {TEACHER})")
-    parser.add_argument(
-        "--students",
-        nargs="+",
-        default=list(STUDENTS),
-        metavar="ROBOT",
-        help=f"student robots (default {' '.join(STUDENTS)})",
     )
 
 
@@ -711,15 +696,31 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--check", action="store_true", help="fail if the files are out of date")
     p.set_defaults(func=cmd_schema)
 
-    p = add("experiments", help="the thesis's experiments (sections 5.1, 5.2)")
+    p = add("experiments", help="the thesis's experiments (sections 5.1, 5.2), from task files")
     p.add_argument("--library", type=Path, default=Path("skills"), help="where taught skills go")
-    _thesis_robots(p)
+    p.add_argument(
+        "--tables",
+        nargs="+",
+        choices=("5.1", "5.2", "5.3"),
+        default=["5.1", "5.2", "5.3"],
+        metavar="N",
+        help="the thesis's tables to reproduce: 5.1, 5.2, 5.3 (default: all), each from its "
+        "task file in sequences/thesis/",
+    )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_experiments)
 
     p = add("demo", help="the main job: the thesis's system in pybullet, with a report")
+    p.add_argument(
+        "task",
+        type=Path,
+        nargs="?",
+        default=None,
+        metavar="FILE",
+        help="the main job's task file (default: the shipped sequences/thesis/main_job.yaml; "
+        "another teacher or students: a copy with the same step ids)",
+    )
     p.add_argument("--out", type=Path, default=None, help="run folder (default: runs/DATE-TIME)")
-    _thesis_robots(p)
     p.set_defaults(func=cmd_demo)
     return parser
 

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ._types import FiniteFloat, Position3, PositiveFloat, Vector3
+from ._types import FiniteFloat, Position3, PositiveFloat, UnitQuaternionXYZW, Vector3
+from .colors import SceneColor
 from .outcome import BehaviorOutcome
 from .pose import Pose
+from .sequence import exactly_one_of
 
 
 class CalibrationObservation(BaseModel):
@@ -30,13 +32,40 @@ class CalibrationObservation(BaseModel):
         return self
 
 
-class CalibrateInput(BaseModel):
-    """Paired observations and the quality bar."""
+class MarkerSweep(BaseModel):
+    """The robot takes the marker on its tool to each station; the camera (the robot's
+    simulated cell's) looks at it there, and each sighting is an observation."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
-    observations: list[CalibrationObservation] = Field(min_length=3)
+    stations: list[Position3] = Field(min_length=3)
+    """Where the marker goes (world frame, m): at least three, spread in 3-D."""
+    orientation: UnitQuaternionXYZW = (1.0, 0.0, 0.0, 0.0)
+    """The tool's orientation at every station (world, xyzw; default: pointing down)."""
+    marker_color: SceneColor = "green"
+    marker_radius: PositiveFloat = 0.02
+    """The marker is a sphere of this radius (m), centred at marker_offset."""
+    speed_scale: FiniteFloat = Field(1.0, ge=0.01, le=1)
+    """Fraction of the joint velocity and acceleration limits for the moves."""
+
+
+def _one_source(schema: dict[str, Any]) -> None:
+    exactly_one_of(schema, "observations", "sweep", ("array", "object"))
+
+
+class CalibrateInput(BaseModel):
+    """Paired observations (or a marker sweep that makes them) and the quality bar."""
+
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", use_attribute_docstrings=True, json_schema_extra=_one_source
+    )
+
+    observations: list[CalibrationObservation] | None = Field(None, min_length=3)
     """At least three, not all on one line."""
+    sweep: MarkerSweep | None = None
+    """Or make the observations: the marker taken to stations and seen by the camera; a
+    station the robot cannot reach, or where the camera does not see the marker exactly
+    once, is left out (the outcome counts them)."""
     points_in: Literal["base", "world"] = "base"
     """Frame of the tool_position values: the robot's base frame, or the world frame."""
     marker_offset: Vector3 = (0.0, 0.0, 0.0)
@@ -45,6 +74,12 @@ class CalibrateInput(BaseModel):
     """RMS residual (m) at or below which the calibration is 'good'."""
     usable_rms: PositiveFloat = 0.01
     """RMS residual (m) above which the calibration is 'poor' and not usable."""
+
+    @model_validator(mode="after")
+    def _observed_or_swept(self) -> CalibrateInput:
+        if (self.observations is None) == (self.sweep is None):
+            raise ValueError("give exactly one of observations or sweep")
+        return self
 
 
 Quality = Literal["good", "marginal", "poor", "degenerate"]
@@ -71,3 +106,7 @@ class CalibrateOutcome(BehaviorOutcome):
     do not span 3-D space well enough to fix a rotation)."""
     usable: bool = False
     """Whether the transform is fit for use (good or marginal)."""
+    observations: list[CalibrationObservation] = Field(default_factory=list)
+    """The observations fitted (a sweep's as it made them)."""
+    skipped: list[str] = Field(default_factory=list)
+    """Stations a sweep left out, each with why."""

@@ -48,6 +48,10 @@ class FindColoredObjectInput(BaseModel):
     """Or a file: .npy (N x 6) or .npz with an array 'cloud'."""
     frame_file: str | None = None
     """Or a recorded RGB-D frame (.npz, as the simulated camera saves them)."""
+    capture: bool = False
+    """Or true: a frame taken now by the robot's camera (its simulated cell's, in a task file
+    whose simulation: has a camera); its pose there is the truth, not known to the robot:
+    give camera_pose (a calibration's) for a position in the world."""
     shape: Literal["cube", "sphere"] | None = None
     """The object's shape, to fit its centre instead of the visible surface's centroid."""
     size: PositiveFloat | None = None
@@ -68,8 +72,9 @@ class FindColoredObjectInput(BaseModel):
 
     @model_validator(mode="after")
     def _sources(self) -> FindColoredObjectInput:
-        if sum(x is not None for x in (self.cloud, self.cloud_file, self.frame_file)) != 1:
-            raise ValueError("give exactly one of cloud, cloud_file or frame_file")
+        given = [x is not None for x in (self.cloud, self.cloud_file, self.frame_file)]
+        if sum(given) + self.capture != 1:
+            raise ValueError("give exactly one of cloud, cloud_file, frame_file or capture: true")
         if (self.shape is None) != (self.size is None):
             raise ValueError("give shape and size together")
         if self.color is None and self.hsv is None:

@@ -20,6 +20,7 @@ Reason = Literal[
     "found",
     "calibrated",
     "learned",
+    "placed",
     # refused: nothing moved
     "invalid_input",
     "not_connected",
@@ -45,7 +46,7 @@ Reason = Literal[
 ]
 """Why an outcome has its status, as a short code:
 
-- reached / found / calibrated / learned: the behavior did its job.
+- reached / found / calibrated / learned / placed: the behavior did its job.
 - invalid_input: the input does not validate (the message names the field); not_connected: the
   executor was not connected; limits: the motion would leave the joint limits or the envelope;
   collision: the motion or its target would touch the robot itself, an object, the floor or

@@ -6,11 +6,27 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
 
+from .pose import Pose
+from .scene import Scene
 from .world import World
 
 StepId = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 ROBOT_NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
 """plugins.toml's rule for robot names (schemas.plugins_config.NAME_PATTERN)."""
+RobotName = Annotated[str, StringConstraints(pattern=ROBOT_NAME_PATTERN)]
+
+
+class RobotSetup(BaseModel):
+    """How a robot stands and runs for this file, over its plugins.toml configuration."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    executor: str | None = None
+    """kinematic, pybullet or a plugin's executor (`robobasis robots` lists them)."""
+    base_pose: Pose | None = None
+    """Where its base stands in the world frame."""
+    floor: bool | None = None
+    """Whether its motions are checked against the floor (plugins.toml collision.floor)."""
 
 
 class Retry(BaseModel):
@@ -79,7 +95,7 @@ class Step(BaseModel):
 
     id: StepId | None = None
     """Name later steps refer to: ${ID.field} is a field of this step's outcome."""
-    robot: Annotated[str, StringConstraints(pattern=ROBOT_NAME_PATTERN)] | None = None
+    robot: RobotName | None = None
     """The robot this step runs on (a plugins.toml name); default: the file's robot:, or
     `robobasis run --robot`. Several robots in one file share the world frame."""
     behavior: str = Field(min_length=1)
@@ -92,15 +108,45 @@ class Step(BaseModel):
     """stop (the default): stop the robot and the sequence; continue; or retry: N."""
 
 
+EXTENSION_PREFIX = "x-"
+"""Top-level keys that start so are the file's own (YAML anchors for what steps share,
+notes) and are ignored, as in Docker Compose files."""
+
+
+def _extension_keys(schema: dict[str, Any]) -> None:
+    schema["patternProperties"] = {f"^{EXTENSION_PREFIX}": {}}
+
+
 class SequenceFile(BaseModel):
     """The whole file."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+    model_config = ConfigDict(
+        frozen=True,
+        extra="forbid",
+        use_attribute_docstrings=True,
+        json_schema_extra=_extension_keys,
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _without_extensions(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            return {
+                k: v
+                for k, v in data.items()
+                if not (isinstance(k, str) and k.startswith(EXTENSION_PREFIX))
+            }
+        return data
 
     version: Literal[1] = 1
     robot: str | None = None
     """Robot to run on (plugins.toml name), for every step that names none; `robobasis run
     --robot` overrides it."""
+    robots: dict[RobotName, RobotSetup] = {}
+    """Per robot, where it stands and what runs it in this file (default: plugins.toml)."""
     world: World = World()
     """Objects, camera and skill library (relative paths are relative to this file)."""
+    simulation: Scene | None = None
+    """What each robot on the pybullet executor finds in its own simulation: objects and a
+    camera (the world above is what the robots know; this is what is there)."""
     steps: list[Step] = Field(min_length=1)

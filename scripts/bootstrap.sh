@@ -11,8 +11,8 @@ if [ ! -x "$VENV/bin/python" ]; then
     "$PYTHON" -m venv "$VENV"
     "$VENV/bin/python" -m pip install --quiet --upgrade pip
 fi
-fingerprint=$( { cat pyproject.toml; find robobasis core behaviors adapters schemas benchmarks \
-    -name '*.py' -o -name '*.toml' -o -name '*.json' -o -name 'py.typed' | LC_ALL=C sort; } | sha256sum | cut -c1-16)
+fingerprint=$( { cat pyproject.toml; find robobasis core behaviors adapters schemas benchmarks sequences \
+    -name '*.py' -o -name '*.toml' -o -name '*.json' -o -name '*.yaml' -o -name 'py.typed' | LC_ALL=C sort; } | sha256sum | cut -c1-16)
 stamp="$VENV/.robobasis-install-$fingerprint"
 if [ ! -f "$stamp" ]; then
     log="$VENV/bootstrap.log"

@@ -1,8 +1,8 @@
 """Regenerates sequences/data/: a recorded colored point cloud and calibration observations.
 
-The cloud is what the simulated Kinect of the main job's cell sees of a red cube (5 cm,
-centred at 0.36, 0.0, 0.025) on a white table, in the camera frame, cropped to the
-neighbourhood of the cube plus a sample of the table (to keep the file small). The
+The cloud is what the simulated Kinect of the main job's cell (its task file's camera) sees
+of a red cube (5 cm, centred at 0.36, 0.0, 0.025) on a white table, in the camera frame,
+cropped to the neighbourhood of the cube plus a sample of the table (to keep the file small). The
 observations pair marker positions in that camera's frame with the same points in the world.
 
     .venv/bin/python scripts/make_sequence_data.py
@@ -14,12 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pybullet as p
-from robobasis.core.perception.camera import DepthNoise, render
+from robobasis.core.perception.camera import DepthNoise, look_at, render
 from robobasis.core.perception.scene import add_object
+from robobasis.core.tasks.sequence import load
 from robobasis.schemas.pose import Pose
 from robobasis.schemas.world import WorldObject
 
-from robobasis.thesis.simulation import camera_truth
+from robobasis.thesis.main_job import TASK_FILE
 
 OUT = Path(__file__).resolve().parent.parent / "sequences" / "data"
 CUBE_CENTRE = np.array([0.36, 0.0, 0.025])
@@ -27,7 +28,9 @@ CUBE_CENTRE = np.array([0.36, 0.0, 0.025])
 
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
-    camera = camera_truth()
+    simulation = load(TASK_FILE).sequence.simulation
+    assert simulation is not None and simulation.camera is not None
+    camera = look_at(np.array(simulation.camera.eye), np.array(simulation.camera.target))
     client = p.connect(p.DIRECT)
     try:
         add_object(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 import pytest
 from robobasis.adapters import baxter, hp3jc, ur5
@@ -9,6 +11,7 @@ from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.config import load_embedded_config
 from robobasis.core.framework.plugins import load_plugins
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.model import RobotModel
 
 BUILTIN = ("hp3jc", "ur5", "baxter")
@@ -48,6 +51,18 @@ def ur5_model(adapters: dict[str, RobotAdapter]) -> RobotModel:
 @pytest.fixture(scope="session")
 def baxter_model(adapters: dict[str, RobotAdapter]) -> RobotModel:
     return adapters["baxter"].model()
+
+
+@pytest.fixture(scope="session")
+def ur5_in_scene(registry: RobotRegistry) -> Iterator[Robot]:
+    """The UR5 on pybullet in the main job's scene (tests/_scene.py), connected at home; a
+    test that moves it or the cube puts them back."""
+    from ._scene import SCENE
+
+    robot = registry.robot("ur5").reconfigured(executor="pybullet").in_scene(SCENE)
+    robot.connect()
+    yield robot
+    robot.executor.disconnect()
 
 
 @pytest.fixture(scope="session")

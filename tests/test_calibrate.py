@@ -6,8 +6,11 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from robobasis.behaviors.calibrate import Calibrate
 from robobasis.core.kinematics.frames import se3_from_pose
+from robobasis.schemas.calibrate import CalibrateInput
+from robobasis.schemas.world import World
 
 from .test_hp3jc_adapter import TABLE_3_2_DEG, TABLE_3_3_DM
 
@@ -126,3 +129,75 @@ def test_table_3_2_is_the_observation_pose_sequence(connected: Any) -> None:
     b = Calibrate().run(robot, None, {"observations": _thesis_observations()})
     assert a.rms is not None and b.rms is not None
     assert abs(a.rms - b.rms) < 1e-4
+
+
+# a sweep: the robot makes the observations -------------------------------------------------
+
+SWEEP_STATIONS = [
+    [x, y, z]
+    for z in (0.12, 0.28)
+    for x in (0.25, 0.32, 0.40)
+    for y in (-0.16, -0.08, 0.0, 0.08, 0.16)
+]
+"""The main job's stations: two heights, a 3 x 5 grid each."""
+
+
+def test_a_sweep_recovers_the_true_camera_pose(ur5_in_scene: Any) -> None:
+    """The UR5 takes the marker to 30 stations and the cell's camera sees it at each: the
+    fitted camera is within 2 mm and 0.1 degree of the camera's true pose (a low residual
+    alone would not show that), quality good, every observation kept."""
+    robot = ur5_in_scene
+    out = Calibrate().run(
+        robot,
+        None,
+        {"sweep": {"stations": SWEEP_STATIONS}, "marker_offset": [0.0, 0.0, 0.04]},
+    )
+    assert out.status == "succeeded" and out.quality == "good", out.message
+    assert len(out.observations) == 30 and out.skipped == []
+    assert out.camera_pose is not None
+    estimate, truth = se3_from_pose(out.camera_pose), robot.cell.camera_pose
+    assert np.linalg.norm(estimate.translation - truth.translation) < 2e-3
+    assert np.degrees(np.arccos((np.trace(estimate.rotation.T @ truth.rotation) - 1) / 2)) < 0.1
+    assert robot.executor.connected
+
+
+def test_a_sweep_leaves_out_stations_and_says_why(ur5_in_scene: Any) -> None:
+    """A station out of reach (3 m away) is left out with its reason; with fewer than three
+    seen the calibration fails and says how many it saw."""
+    out = Calibrate().run(
+        ur5_in_scene,
+        None,
+        {
+            "sweep": {"stations": [[3.0, 0.0, 0.2], [0.32, 0.0, 0.12], [0.32, 0.08, 0.12]]},
+            "marker_offset": [0.0, 0.0, 0.04],
+        },
+    )
+    assert out.status == "failed" and out.reason == "degenerate"
+    assert out.skipped == ["station 1: unreachable"]
+    assert "saw the marker at 2 of 3 stations, and a fit needs 3" in out.message
+
+
+def test_a_sweep_needs_a_camera(connected: Any) -> None:
+    """On a robot without a simulated camera the check names the robot and the fix, and a
+    run is refused the same way, with nothing moved."""
+    robot = connected("ur5")
+    inputs = {"sweep": {"stations": SWEEP_STATIONS[:3]}}
+    problems = Calibrate().check(robot, World(), CalibrateInput.model_validate(inputs))
+    assert [p.field for p in problems] == [("sweep",)]
+    assert problems[0].message.startswith("ur5 has no camera to look at the marker: a sweep")
+    before = robot.state().joints.copy()
+    out = Calibrate().run(robot, None, inputs)
+    assert out.status == "failed" and "has no camera" in out.message
+    assert np.array_equal(robot.state().joints, before)
+
+
+def test_observations_or_a_sweep_not_both() -> None:
+    """The input takes exactly one source of observations."""
+    import pydantic
+
+    with pytest.raises(pydantic.ValidationError, match="give exactly one of observations or sweep"):
+        CalibrateInput.model_validate({})
+    with pytest.raises(pydantic.ValidationError, match="give exactly one of observations or sweep"):
+        CalibrateInput.model_validate(
+            {"observations": _thesis_observations(), "sweep": {"stations": SWEEP_STATIONS[:3]}}
+        )

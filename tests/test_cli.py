@@ -150,8 +150,8 @@ BAD_COMMANDS = [
     ["run", "{tmp}/fly.yaml"],
     ["run", "{tmp}/fly.yaml", "--executor", "nosuch"],
     ["schema", "--out", "/dev/null/x"],
-    ["experiments", "--teacher", "nosuch"],
-    ["demo", "--teacher", "nosuch", "--out", "{tmp}/run"],
+    ["experiments", "--tables", "5.4"],
+    ["demo", "{tmp}/fly.yaml", "--out", "{tmp}/run"],
 ]
 
 
@@ -181,7 +181,7 @@ def test_every_subcommand_answers_bad_values_in_one_line(
 @pytest.mark.parametrize(
     ("argv", "expected"),
     [
-        (["demo", "--students", "nosuch"], "error: unknown robot 'nosuch'; available: baxter,"),
+        (["demo", "{tmp}/afile"], "{tmp}/afile:1:1: a sequence file is a mapping with steps:"),
         (["demo", "--out", "{tmp}/afile"], "error: run folder {tmp}/afile: a file, not a folder"),
         (["experiments", "--library", "{tmp}/afile"], "error: motion library {tmp}/afile: a file"),
         (
@@ -198,8 +198,9 @@ def test_every_subcommand_answers_bad_values_in_one_line(
 def test_jobs_check_their_robots_and_folders_before_any_work(
     argv: list[str], expected: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A job given an unknown robot or an output folder it cannot write says so in one line
-    before it starts: nothing printed on stdout, no file made or changed (not a lock file)."""
+    """A job given an unknown robot, a broken task file or an output folder it cannot write
+    says so in one line (a task file's problem, and the summary) before it starts: nothing
+    printed on stdout, no file made or changed (not a lock file)."""
     np.savetxt(tmp_path / "six.csv", np.zeros((5, 6)), delimiter=",")
     (tmp_path / "afile").write_text("a line\n")
     (tmp_path / "grid.yaml").write_text("behavior: home\nrobots: [ur5]\ngrid: {x: [1]}\n")
@@ -211,7 +212,8 @@ def test_jobs_check_their_robots_and_folders_before_any_work(
         code = int(exc.code or 0)
     out, err = capsys.readouterr()
     assert code == 2 and out == "", (out, err)
-    assert err.count("\n") == 1 and expected.replace("{tmp}", str(tmp_path)) in err, err
+    lines = 2 if ":1:1:" in expected else 1  # a task file's problem, and its summary
+    assert err.count("\n") == lines and expected.replace("{tmp}", str(tmp_path)) in err, err
     assert sorted(tmp_path.rglob("*")) == before
     assert (tmp_path / "afile").read_text() == "a line\n"
 

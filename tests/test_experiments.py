@@ -1,4 +1,5 @@
-"""The thesis's experiments (sections 5.1 and 5.2) on the kinematic executor."""
+"""The thesis's experiments (sections 5.1 and 5.2) from their task files, on the kinematic
+executor."""
 
 from __future__ import annotations
 
@@ -32,17 +33,17 @@ def test_reach_and_align_reproduces_every_taught_pose(tables: list[experiments.T
 def test_the_ur5_reaches_table_5_2_s_goals_or_refuses_before_it_hits_itself(
     tables: list[experiments.Table],
 ) -> None:
-    """Section 5.2, UR5, the thesis's 27 goals (Table 5.2): 19 within 1 mm and 1e-3 rad of
-    the assigned goal (the thesis: 40-49 mm); 8 of the 9 nearest (x scaled by 0.6, all but
-    the highest and widest, Test9) are refused before motion: along the skill the wrist_2
-    passes within the 5 mm padding of the forearm (within 1 mm on Test1 and Test4). The
-    thesis's UR5, unchecked, drove on."""
+    """Section 5.2, UR5, the thesis's 27 goals (Table 5.2): 21 within 1 mm and 1e-3 rad of
+    the assigned goal (the thesis: 40-49 mm); 6 of the 9 nearest (x scaled by 0.6, all but
+    the three highest, z scaled by 1.4) are refused before motion: along the skill the
+    wrist_2 passes within the 5 mm padding of the forearm. The thesis's UR5, unchecked,
+    drove on."""
     table = tables[1]
     assert table.student == "ur5" and [r.label for r in table.rows] == [
         f"Test{k}" for k in range(1, 28)
     ]
     for row in table.rows:
-        if row.label in {f"Test{k}" for k in range(1, 9)}:
+        if row.label in {f"Test{k}" for k in (1, 2, 4, 5, 7, 8)}:
             assert (row.status, row.reason) == ("refused", "collision"), row
             continue
         assert row.status == "succeeded", row

@@ -156,3 +156,52 @@ def test_recorded_frame_gives_the_live_result(connected: Any, tmp_path: Path) ->
     )
     assert out.status == "succeeded" and np.allclose(out.position_camera, live.centre)
     assert np.linalg.norm(np.array(out.position_world) - [0.45, 0.05, 0.025]) < 3e-3
+
+
+def test_capture_finds_the_cube_in_the_robots_camera(ur5_in_scene: Any) -> None:
+    """capture: true takes a frame from the cell's camera; with the camera's true pose the
+    cube's world position is within 3 mm of where the scene put it."""
+    from robobasis.core.kinematics.frames import pose_from_se3
+
+    from ._scene import CUBE_CENTRE
+
+    truth = ur5_in_scene.cell.camera_pose
+    out = FindColoredObject().run(
+        ur5_in_scene,
+        None,
+        {
+            "capture": True,
+            "color": "yellow",
+            "shape": "cube",
+            "size": 0.05,
+            "camera_pose": pose_from_se3(truth).model_dump(),
+        },
+    )
+    assert out.status == "succeeded", out.message
+    assert np.linalg.norm(np.array(out.position_world) - CUBE_CENTRE) < 3e-3
+    assert "cube fit RMS" in out.message
+
+
+def test_capture_needs_a_camera(connected: Any) -> None:
+    """Without a simulated camera the check names the robot and the other sources."""
+    from robobasis.schemas.find_colored_object import FindColoredObjectInput
+
+    inputs = FindColoredObjectInput(capture=True, color="red")
+    problems = FindColoredObject().check(connected("ur5"), World(), inputs)
+    assert [p.field for p in problems] == [("capture",)]
+    assert problems[0].message == (
+        "ur5 has no camera to capture with: capture: true needs the robot on the pybullet "
+        "executor in a task file whose simulation: has a camera (or give frame_file or "
+        "cloud_file)"
+    )
+    out = FindColoredObject().run(connected("ur5"), None, inputs)
+    assert out.status == "refused" and "has no camera" in out.message
+
+
+def test_one_source_of_points(connected: Any, rng: np.random.Generator) -> None:
+    """capture: true with a cloud is refused: exactly one source."""
+    out = FindColoredObject().run(
+        connected("ur5"), None, {"cloud": _scene(rng), "capture": True, "color": "red"}
+    )
+    assert out.status == "refused"
+    assert "give exactly one of cloud, cloud_file, frame_file or capture: true" in out.message

@@ -377,12 +377,13 @@ SLOW_COMMANDS = {
     "sweep": ["sweep.yaml", "--workers", "1", "--out", "res.jsonl"],
     "teach": ["ur5", "--joints", "q.csv", "--name", "wave", "--library", "lib"],
     "bench": ["ik", "--robots", "ur5", "--samples", "2", "--rounds", "1"],
-    "experiments": ["--students", "ur5", "--library", "lib"],
-    "demo": ["--students", "baxter", "--out", "runs/one"],
+    "experiments": ["--tables", "5.1", "--library", "lib"],
+    "demo": ["task.yaml", "--out", "runs/one"],
 }
 """Each slow subcommand with arguments that run it in seconds (bench, run, sweep, teach) or
-that, once damaged, are refused before the work starts (experiments, demo: a damaged
-argument list that would still run the whole job is left out)."""
+that, once damaged, are refused before the work starts (experiments; demo, whose task file
+here lacks the steps its report reads: a damaged argument list that would still run the
+whole job is left out)."""
 SLOW_TOKENS = [
     *("--force", "--resume", "--overwrite", "--waypoints", "--duration", "--rate", "--kernels"),
     *("1", "-1", "0", "0.5", "lib", "q.csv", "task.yaml", "sweep.yaml", "out.json", "res.jsonl"),
@@ -398,7 +399,7 @@ def _tree(folder: Path) -> dict[str, bytes | None]:
 
 
 def _runs_whole_job(command: str, argv: list[str]) -> bool:
-    """The argument list parses, and every robot it names is a built-in."""
+    """The argument list parses and so runs the whole job (the shipped task files)."""
     from robobasis.cli import build_parser
 
     if command not in ("experiments", "demo"):
@@ -407,7 +408,7 @@ def _runs_whole_job(command: str, argv: list[str]) -> bool:
         args = build_parser().parse_args([command, *argv])
     except SystemExit:
         return False
-    return {args.teacher, *args.students} <= {"hp3jc", "ur5", "baxter"}
+    return command == "experiments" or args.task is None
 
 
 @settings(

@@ -1,4 +1,5 @@
-"""The main job end to end in pybullet: calibrate, find, teach, transfer, report."""
+"""The main job end to end in pybullet, from its task file: calibrate, find, teach, transfer,
+report."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from typing import Any
 
 import pytest
 from robobasis.behaviors.home import Home
+from robobasis.core.errors import ConfigError
 from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.config import load_embedded_config
 from robobasis.core.framework.hookspecs import hookimpl
@@ -48,6 +50,35 @@ def test_students_find_and_reach_every_new_place(job: tuple[main_job.MainJob, Pa
             assert goal.error_mm < 5.0
 
 
+def test_the_calibrations_are_the_sweeps_of_the_file(job: tuple[main_job.MainJob, Path]) -> None:
+    """Every robot calibrated from its own sweep of 30 stations; a station left out (Baxter
+    cannot reach some) is counted and said why."""
+    result, _ = job
+    calibrations = [result.teacher_calibration, *(s.calibration for s in result.students)]
+    for calibration in calibrations:
+        outcome = calibration.outcome
+        assert calibration.observations + len(outcome.skipped) == 30
+        assert all(": " in why for why in outcome.skipped)
+    assert result.teacher_calibration.observations == 30
+
+
+def test_a_file_without_the_reports_steps_is_refused_before_it_runs(
+    registry: RobotRegistry, tmp_path: Path
+) -> None:
+    """A task file that lacks a step the report reads is refused before any motion, naming
+    what it lacks; the run folder is not made."""
+    task = tmp_path / "task.yaml"
+    task.write_text("robot: ur5\nsteps:\n  - {id: skill, behavior: home}\n")
+    with pytest.raises(ConfigError) as caught:
+        main_job.run(registry, tmp_path / "run", progress=lambda _: None, task=task)
+    assert str(caught.value) == (
+        f"{task}: the main job's report reads steps by their ids, and this file lacks a "
+        "simulation: camera, step 'demonstration', step 'calibration_ROBOT' "
+        "(sequences/thesis/main_job.yaml's header lists them)"
+    )
+    assert not (tmp_path / "run").exists()
+
+
 def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> None:
     """The run folder holds report.md with both tables and the two PNG plots."""
     result, run_dir = job
@@ -81,8 +112,11 @@ def test_the_main_job_uses_an_adapters_home_override(tmp_path: Path) -> None:
     once, naming the robot and the override's message."""
     config = load_embedded_config()
     registry = RobotRegistry(config, load_plugins(config.plugins, extra=[_HomeOverride()]))
-    with pytest.raises(ThesisRunFailed, match="hp3jc could not go home: error: native homing"):
-        main_job.run(registry, tmp_path, progress=lambda _: None)
+    with pytest.raises(
+        ThesisRunFailed,
+        match=r"the main job stopped at step #1 \(home\): error: native homing unavailable",
+    ):
+        main_job.run(registry, tmp_path / "run", progress=lambda _: None)
 
 
 def test_ctrl_c_during_the_main_job_ends_it(tmp_path: Path) -> None:
@@ -103,7 +137,7 @@ def test_ctrl_c_during_the_main_job_ends_it(tmp_path: Path) -> None:
     assert job.stdout is not None
     began = time.monotonic()
     for line in job.stdout:  # wait until the first robot is moving through its stations
-        if "calibrating the camera" in line:
+        if "[1/" in line and "home" in line:
             break
         assert time.monotonic() - began < 120
     time.sleep(1.0)

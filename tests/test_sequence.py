@@ -74,7 +74,7 @@ def test_unknown_field_lists_the_valid_ones(tmp_path: Path, registry: RobotRegis
     assert any(
         e.startswith(
             f"{tmp_path / 'task.yaml'}:2:1: step: unknown field; valid fields: version, robot, "
-            "world, steps"
+            "robots, world, simulation, steps"
         )
         for e in errors
     ), errors

@@ -64,7 +64,7 @@ def test_ajv_strict_mode_refuses_pydantic_keywords(tmp_path: Path) -> None:
     assert 'unknown keyword: "ge"' in str(results["bad.schema.json"]["error"])
 
 
-EXAMPLES = sorted((REPO / "sequences").glob("*.yaml")) + sorted((REPO / "sweeps").glob("*.yaml"))
+EXAMPLES = sorted((REPO / "sequences").rglob("*.yaml")) + sorted((REPO / "sweeps").glob("*.yaml"))
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
@@ -74,7 +74,8 @@ def test_example_files_carry_a_modeline_and_show_nothing(
     """Every task file and sweep in the repository names its schema, and the editor finds no
     problem in it (references, for_each items and quoted values included)."""
     kind = "sweep" if path.parent.name == "sweeps" else "sequence"
-    assert f"$schema=../schemas/json/{kind}.schema.json" in path.read_text().splitlines()[0]
+    up = "../" * len(path.relative_to(REPO).parts[1:])  # from the file's folder to the root
+    assert f"$schema={up}schemas/json/{kind}.schema.json" in path.read_text().splitlines()[0]
     assert server.open(path) == []
 
 

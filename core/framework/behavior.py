@@ -61,7 +61,12 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
     input_model: ClassVar[type[BaseModel]]
     outcome_model: ClassVar[type[BehaviorOutcome]]
     moves: ClassVar[bool] = True
-    """Whether the behavior commands motion (and so needs a connected executor)."""
+    """Whether the behavior commands motion (and so needs a connected executor); see
+    `moves_with` for a behavior that moves only with some inputs."""
+
+    def moves_with(self, inputs: InputT) -> bool:
+        """Whether these inputs command motion (default: the class's `moves`)."""
+        return self.moves
 
     def run(
         self, robot: Robot, world: World | None, inputs: InputT | Mapping[str, Any]
@@ -79,7 +84,8 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
                     "invalid_input",
                     describe_validation_error(exc, self.input_model),
                 )
-        if self.moves and not robot.executor.connected:
+        moves = self.moves_with(validated)
+        if moves and not robot.executor.connected:
             return self.outcome(
                 robot,
                 "refused",
@@ -94,7 +100,7 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
             reason: Reason = "stopped" if isinstance(exc, MotionStopped) else "executor_fault"
             return self.outcome(robot, "failed", reason, str(exc), **_last_known(self, last))
         except RobobasisError as exc:
-            self._stop(robot)
+            self._stop(robot, moves)
             status, reason = next((s, r) for kind, s, r in _DELIBERATE if isinstance(exc, kind))
             return self.outcome(robot, status, reason, str(exc))
         except Exception as exc:  # a bug must still leave the robot stopped and say why
@@ -105,12 +111,12 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
                 type(exc).__name__,
                 exc_info=exc,
             )
-            self._stop(robot)
+            self._stop(robot, moves)
             return self.outcome(
                 robot, "failed", "internal_error", f"{type(exc).__name__}: {exc} (a robobasis bug)"
             )
         if outcome.status != "succeeded":
-            self._stop(robot)
+            self._stop(robot, moves)
         return outcome
 
     def check(self, robot: Robot | None, world: World, inputs: InputT) -> list[Problem]:
@@ -138,8 +144,8 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
         )
         return out  # type: ignore[return-value]
 
-    def _stop(self, robot: Robot) -> None:
-        if self.moves:
+    def _stop(self, robot: Robot, moves: bool) -> None:
+        if moves:
             # stopping must never hide the reason it was needed
             with contextlib.suppress(Exception):
                 robot.executor.stop()

@@ -20,7 +20,9 @@ from robobasis.core.execution.executor import (
     ExecutorFactory,
     KinematicExecutor,
 )
+from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.cell import SimulatedCell
 from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
@@ -40,6 +42,7 @@ from robobasis.core.planning.obstacles import (
     world_obstacles,
 )
 from robobasis.schemas.plugins_config import RobotConfig
+from robobasis.schemas.scene import Scene
 from robobasis.schemas.world import EMPTY_WORLD, World
 
 
@@ -127,6 +130,9 @@ class Robot:
             )
         if config.collision.allowed:  # a misspelt link is a configuration error, found now
             self._configured_pairs(self.collision_geometry)
+        self.scene: Scene | None = None
+        """The simulated scene around the robot (`in_scene`); None: none."""
+        self._cell: SimulatedCell | None = None
 
     @property
     def dof(self) -> int:
@@ -138,6 +144,34 @@ class Robot:
         new, unconnected robot."""
         config = RobotConfig.model_validate({**self.config.model_dump(), **changes})
         return Robot(self.name, self.adapter, config, self._executor_factories)
+
+    def in_scene(self, scene: Scene) -> Robot:
+        """The same robot, unconnected, with the scene built in its simulation at connect
+        (`cell`); it needs an executor with a simulation (pybullet)."""
+        if not isinstance(self.executor, PybulletExecutor):
+            raise ConfigError(
+                f"robot '{self.name}': a simulated scene needs the pybullet executor, and this "
+                f"robot runs on '{self.config.executor}'; give it executor: pybullet (a task "
+                "file's robots: section, or plugins.toml)"
+            )
+        robot = self.reconfigured()
+        robot.scene = scene
+        return robot
+
+    @property
+    def cell(self) -> SimulatedCell | None:
+        """The scene in this robot's simulation while it is connected; None without a scene
+        or a connection. A new simulation (after a fault) gets the scene as it started."""
+        executor = self.executor
+        if (
+            self.scene is None
+            or not executor.connected
+            or not isinstance(executor, PybulletExecutor)
+        ):
+            return None
+        if self._cell is None or self._cell.simulation is not executor.simulation:
+            self._cell = SimulatedCell(executor, self.scene)
+        return self._cell
 
     # collision -------------------------------------------------------------------------------
 

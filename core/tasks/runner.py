@@ -27,7 +27,7 @@ from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.tasks.references import resolve
 from robobasis.core.tasks.sequence import LoadedSequence, file_inputs_relative_to, items_of
-from robobasis.core.tasks.validation import load_and_validate
+from robobasis.core.tasks.validation import prepare
 from robobasis.schemas.outcome import BehaviorOutcome
 from robobasis.schemas.sequence import Retry, Step
 
@@ -58,7 +58,8 @@ class RunResult(BaseModel):
 
     file: str
     robot: str
-    """The robot of the steps that name none (each step's record names its own)."""
+    """The robot of the steps that name none, or the first step's when every step names its
+    own (each step's record names its robot)."""
     executor: str
     started: str
     seconds: float
@@ -81,12 +82,14 @@ class _Run:
         progress: Callable[[str], None],
         extra_context: dict[str, Any] | None,
         journal: TextIO | None = None,
+        on_outcome: Callable[[StepRecord, BehaviorOutcome], None] | None = None,
     ) -> None:
         self.loaded, self.registry, self.progress = loaded, registry, progress
         self.robots, self.default = robots, default
         """The connected robots by name; the one of steps that name none."""
         self.journal = journal
         """Where each step's record goes as soon as it exists (one JSON line, flushed)."""
+        self.on_outcome = on_outcome
         self.world = loaded.world()
         self.context: dict[str, Any] = {
             "world": self.world.model_dump(mode="json"),
@@ -140,6 +143,8 @@ class _Run:
                 outcome=outcome.model_dump(mode="json", exclude={"trajectory"}),
             )
             self.records.append(record)
+            if self.on_outcome is not None:
+                self.on_outcome(record, outcome)
             if self.journal is not None:
                 line = strict_json.dumps(record.model_dump(mode="json"))
                 self.journal.write(line + "\n")
@@ -164,20 +169,43 @@ def run_sequence(
     results: Path | None = None,
     progress: Callable[[str], None] = print,
     extra_context: dict[str, Any] | None = None,
+    skill_library: Path | None = None,
+    on_outcome: Callable[[StepRecord, BehaviorOutcome], None] | None = None,
 ) -> RunResult:
-    """Validate (SequenceInvalid before any motion), then run the file on the robot.
+    """Validate (SequenceInvalid before any motion), then run the file on its robots, set
+    up as its robots: and simulation: say.
 
-    extra_context: more values references may use, e.g. a sweep's {"point": {...}}."""
-    loaded = load_and_validate(path, registry, robot_name, extra_context)
+    extra_context: more values references may use, e.g. a sweep's {"point": {...}}.
+    skill_library: the folder to use instead of the file's world.skill_library.
+    on_outcome: called with every record and its whole outcome (a recorded trajectory
+    included, which the records leave out)."""
+    loaded, robots = prepare(path, registry, robot_name, extra_context, skill_library=skill_library)
     journal = None if results is None else _open_journal(results)
     default = robot_name or loaded.sequence.robot
     names = [step.robot or default for step in loaded.sequence.steps]
-    robots = {name: registry.robot(name) for name in dict.fromkeys(names) if name is not None}
-    for robot in robots.values():
-        if not robot.executor.connected:
-            robot.connect()
-    name = str(default or names[0])
-    run = _Run(loaded, registry, robots, name, progress, extra_context, journal)
+    try:
+        for robot in robots.values():
+            if not robot.executor.connected:
+                robot.connect()
+        name = default if default in robots else str(names[0])  # a robot that runs a step
+        run = _Run(loaded, registry, robots, name, progress, extra_context, journal, on_outcome)
+        return _finish(path, results, journal, robots, name, loaded, run)
+    finally:
+        for robot in robots.values():
+            if robot is not registry.robot(robot.name):  # the file's own copies
+                robot.executor.disconnect()
+
+
+def _finish(
+    path: Path,
+    results: Path | None,
+    journal: TextIO | None,
+    robots: dict[str, Robot],
+    name: str,
+    loaded: LoadedSequence,
+    run: _Run,
+) -> RunResult:
+    """Run every step, stop every robot where the run stops, write the results."""
     started, t0 = datetime.now(UTC).isoformat(timespec="seconds"), time.perf_counter()
     status: Literal["succeeded", "failed", "interrupted"] = "succeeded"
     stopped_at, why = None, ""

@@ -51,6 +51,11 @@ class LoadedSequence(NamedTuple):
         step = self.sequence.steps[index]
         return step.id or f"#{index + 1} ({step.behavior})"
 
+    def with_skill_library(self, folder: Path) -> LoadedSequence:
+        """The same file with its world's skill library in folder (absolute)."""
+        world = self.sequence.world.model_copy(update={"skill_library": str(folder.absolute())})
+        return self._replace(sequence=self.sequence.model_copy(update={"world": world}))
+
     def world(self) -> World:
         """The sequence's world, its skill library resolved relative to the file."""
         world = self.sequence.world

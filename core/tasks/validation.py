@@ -10,10 +10,10 @@ the input can take), and whatever each behavior's own `check` finds on this robo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from pydantic import BaseModel, ValidationError
-from robobasis.core.errors import PluginError, UnknownNameError
+from robobasis.core.errors import PluginError, RobobasisError, UnknownNameError
 from robobasis.core.fileio.messages import readable_errors
 from robobasis.core.framework.behavior import Behavior
 from robobasis.core.framework.registry import RobotRegistry
@@ -29,6 +29,7 @@ from robobasis.core.tasks.references import (
     resolve,
     schema_at,
 )
+from robobasis.core.tasks.robots import file_robot
 from robobasis.core.tasks.sequence import (
     LoadedSequence,
     file_inputs_relative_to,
@@ -59,6 +60,10 @@ class _Validator:
         self.later = {s.id: i for i, s in enumerate(loaded.sequence.steps) if s.id}
         self.default_robot = robot_name or loaded.sequence.robot
         self._robots: dict[tuple[str | None, Location], Robot | None] = {}
+        self.robots: dict[str, Robot] = {}
+        """The robots the steps run on, set up as the file says (what the runner uses)."""
+        self._failed_setups: set[str] = set()
+        self._setups()
 
     def _robot(self, name: str | None, at: Location, label: str | None = None) -> Robot | None:
         """The robot called name (None: the file's default), each problem reported once, at
@@ -76,12 +81,37 @@ class _Validator:
                     label,
                 )
             )
+        elif name in self.robots or name in self._failed_setups:
+            robot = self.robots.get(name)
         else:
             try:
-                robot = self.registry.robot(name)
+                self.registry.robot(name)
             except (UnknownNameError, PluginError) as exc:
                 self.problems.append(self.loaded.problem(at, str(exc), label))
+            else:
+                robot = self._set_up(name)
         self._robots[key] = robot
+        return robot
+
+    def _setups(self) -> None:
+        """Every robots: entry names a robot (set up when a step uses it)."""
+        for name in self.loaded.sequence.robots:
+            try:
+                self.registry.robot(name)
+            except (UnknownNameError, PluginError) as exc:
+                self.problems.append(self.loaded.problem(("robots", name), str(exc)))
+
+    def _set_up(self, name: str) -> Robot | None:
+        """The robot as the file sets it up; a setup that fails is reported at its entry."""
+        try:
+            robot = file_robot(self.loaded.sequence, self.registry, name)
+        except RobobasisError as exc:
+            field = "executor" if getattr(exc, "kind", None) == "executor" else None
+            at: Location = ("robots", name, field) if field else ("robots", name)
+            self.problems.append(self.loaded.problem(at, f"robot '{name}': {exc}"))
+            self._failed_setups.add(name)
+            return None
+        self.robots[name] = robot
         return robot
 
     def step_robot(self, index: int, step: Step, label: str) -> Robot | None:
@@ -268,6 +298,34 @@ def validate(
     return validator.problems
 
 
+class Validated(NamedTuple):
+    """A task file that may run, and its robots as it sets them up (not connected)."""
+
+    loaded: LoadedSequence
+    robots: dict[str, Robot]
+
+
+def prepare(
+    path: Path,
+    registry: RobotRegistry,
+    robot_name: str | None = None,
+    extra: dict[str, Any] | None = None,
+    *,
+    skill_library: Path | None = None,
+) -> Validated:
+    """load + validate, with the robots the steps run on; SequenceInvalid with every
+    problem when there is any. skill_library: the folder to use instead of the file's."""
+    loaded = load(path)
+    if skill_library is not None:
+        loaded = loaded.with_skill_library(skill_library)
+    validator = _Validator(loaded, registry, robot_name, extra)
+    for index, step in enumerate(loaded.sequence.steps):
+        validator.step(index, step)
+    if validator.problems:
+        raise SequenceInvalid(validator.problems)
+    return Validated(loaded, validator.robots)
+
+
 def load_and_validate(
     path: Path,
     registry: RobotRegistry,
@@ -275,11 +333,7 @@ def load_and_validate(
     extra: dict[str, Any] | None = None,
 ) -> LoadedSequence:
     """load + validate; SequenceInvalid with every problem when there is any."""
-    loaded = load(path)
-    problems = validate(loaded, registry, robot_name, extra)
-    if problems:
-        raise SequenceInvalid(problems)
-    return loaded
+    return prepare(path, registry, robot_name, extra).loaded
 
 
-__all__ = ["load_and_validate", "validate"]
+__all__ = ["Validated", "load_and_validate", "prepare", "validate"]

@@ -1,19 +1,20 @@
-"""An operator's stop ends the thesis scripts: they run many motions, and a Ctrl-C (or a
-stop() from another thread) that only skipped one of them would leave the operator pressing
-it again and again."""
+"""How a thesis job ends when its task file's run did not finish: an operator's stop (Ctrl-C,
+or a stop() from another thread) ends the whole job, which runs many motions (a stop that
+only skipped one of them would leave the operator pressing it again and again), and a run
+stopped by a failing step is no result."""
 
 from __future__ import annotations
 
-from typing import TypeVar
-
-from robobasis import BehaviorOutcome
-
-OutcomeT = TypeVar("OutcomeT", bound=BehaviorOutcome)
+from robobasis import RunResult
+from robobasis.thesis.errors import ThesisRunFailed
 
 
-def end_if_stopped(outcome: OutcomeT) -> OutcomeT:
-    """The outcome, unless its motion was stopped by the operator: then KeyboardInterrupt,
-    which the CLI reports as interrupted (exit status 130)."""
-    if outcome.reason == "stopped":
-        raise KeyboardInterrupt(outcome.message)
-    return outcome
+def finished(result: RunResult, job: str) -> RunResult:
+    """The result of a run that went through to its end (a step may have failed with
+    on_failure: continue); KeyboardInterrupt for an operator's stop, which the CLI reports
+    as interrupted (exit status 130); ThesisRunFailed naming the step where it stopped."""
+    if result.status == "interrupted":
+        raise KeyboardInterrupt(result.reason)
+    if result.stopped_at is not None:
+        raise ThesisRunFailed(f"{job} stopped at step {result.stopped_at}: {result.reason}")
+    return result

@@ -1,60 +1,40 @@
-"""The thesis's experiments (Li 2016, chapter 5), on the kinematic executor by default.
+"""The thesis's experiments (Li 2016, chapter 5), from their task files, on the kinematic
+executor: `robobasis experiments`.
 
-Section 5.1, Reach and Align: the HP3JC teaches a sequence of poses (Table 5.1's goals) with
-its tool facing forward; each move is learned as a skill, and the UR5 reproduces the goal
-poses with those skills.
-
-Section 5.2, Find Colored Object: the HP3JC demonstrates one reach (Table 5.2's demo goal);
-the UR5 and Baxter replay the skill toward the thesis's own 27 goals each: Table 5.2's for the
-UR5 (the demonstrated goal scaled by 0.6, 1.0 and 1.4 per coordinate, teacher's frame), Table
-5.3's for Baxter ((10.243, 0, 6.326) dm +- 0.5 dm, Baxter's base frame). Errors are measured
-against the assigned goal, as the thesis measured them (its Eq. 5.3), and printed beside the
-thesis's own figure for the same row (robobasis.thesis.li2016).
-
-Placements follow the thesis's tables (each robot there had a world of its own: the lab for
-the teacher, Gazebo for the students): the UR5 stands where the HP3JC stands (Tables 5.1
-and 5.2 give its goals in the teacher's numbers), and Baxter stands so that the demonstrated
-goal lies at (10.243, 0, 6.326) dm in its base frame, the centre of Table 5.3's grid.
-"Facing forward": the tool's z axis horizontal, pointing away from the teacher's base.
-
-The colored-object demonstration starts facing forward too (at DEMO_START, which the teacher
-reaches first): a demonstration from the tool-down home would teach a 90-degree wrist turn
-along the way, which the students would have to copy through their wrist singularities.
+sequences/thesis/table_5_1.yaml (Reach and Align), table_5_2.yaml (Find Colored Object, UR5)
+and table_5_3.yaml (Baxter) say what happens, and the task runner does it
+(robobasis.thesis.task_files writes them from the thesis's tables and explains the
+placements). What is left here reads each run's outcomes by their step ids and prints them in
+the thesis's layout: errors against the assigned goal, as the thesis measured them (its Eq.
+5.1 and 5.3), each beside the thesis's own figure for the same row (robobasis.thesis.li2016).
 """
 
 from __future__ import annotations
 
-import math
+from importlib import resources
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from robobasis import (
+    BehaviorOutcome,
     FloatArray,
-    Robot,
     RobotRegistry,
     SkillLibrary,
-    World,
-    densify_waypoints,
-    matrix_to_quaternion_xyzw,
-    pose_from_se3,
+    StepRecord,
+    load_sequence,
+    quaternion_xyzw_to_matrix,
     rotation_angle,
-    teach,
+    run_sequence,
 )
-from robobasis.thesis import STUDENTS, TEACHER, li2016
-from robobasis.thesis._operator import end_if_stopped
-from robobasis.thesis.errors import ThesisRunFailed
-from robobasis.thesis.li2016 import DECIMETRE
+from robobasis.thesis import li2016
+from robobasis.thesis._operator import finished
 
-# Table 5.2's demonstration row: the colored-object reach's goal (dm).
-TABLE_5_2_DEMO_GOAL_DM = tuple(li2016.tables().table_5_2.rows[0].goal)
-DEMO_START = (0.40, 0.0, 0.30)
-"""Where the colored-object demonstration starts (m, facing forward)."""
-GOAL_IN_BASE = {"baxter": (1.0243, 0.0, 0.6326)}
-"""Where a student stands: the demonstrated goal at this point of its base frame (m; Baxter:
-the centre of Table 5.3's grid). A student not listed stands where the teacher stands."""
+TASKS = Path(str(resources.files("robobasis.sequences") / "thesis"))
+"""The experiments' task files as shipped (sequences/thesis/)."""
+TABLES = {"5.1": "table_5_1.yaml", "5.2": "table_5_2.yaml", "5.3": "table_5_3.yaml"}
+"""Each thesis table's task file."""
 
 
 class Row(NamedTuple):
@@ -79,170 +59,77 @@ class Table(NamedTuple):
     rows: list[Row]
 
 
-def facing_forward(position: FloatArray) -> FloatArray:
-    """Tool z horizontal and pointing away from the base, tool x pointing down."""
-    heading = math.atan2(position[1], position[0])
-    z = np.array([math.cos(heading), math.sin(heading), 0.0])
-    x = np.array([0.0, 0.0, -1.0])
-    return np.column_stack([x, np.cross(z, x), z])
-
-
-def student_base(name: str, teacher: Robot, demo_goal: FloatArray) -> pin.SE3:
-    """Where a student stands in the experiments (see the module docstring)."""
-    if name in GOAL_IN_BASE:
-        return pin.SE3(np.eye(3), demo_goal - np.asarray(GOAL_IN_BASE[name]))
-    return teacher.world_T_base
-
-
-def _placed(registry: RobotRegistry, name: str, base: pin.SE3, floor: bool = False) -> Robot:
-    """The student robot at the given base pose, connected at home, in a world of its own
-    (as in the thesis's Gazebo). Self collision is checked; the floor only when asked: the
-    thesis's Table 5.1 and 5.2 goals put the UR5's wrist below its own base where it stands
-    (at the teacher's base), so the thesis's kinematics are reproduced without a floor, and a
-    test counts the goals that a floor at the UR5's base refuses."""
-    robot = registry.robot(name)
-    collision = robot.config.collision.model_copy(update={"floor": floor})
-    placed = robot.reconfigured(base_pose=pose_from_se3(base), collision=collision)
-    placed.connect()
-    return placed
-
-
-MAX_TILT_DEG = 30
-"""How far a taught pose may tilt from facing forward when the arm cannot face it exactly."""
-
-
-def _taught_joints(robot: Robot, position: FloatArray, seed: FloatArray) -> FloatArray:
-    """The teacher's joints at position, facing forward as closely as the arm allows: the
-    tool is tilted up or down by 0, 1, 2, ... degrees until the pose is reachable (a few of
-    Table 5.1's poses lie just beyond the corrected model's reach facing exactly forward)."""
-    forward = facing_forward(position)
-    for degrees in range(MAX_TILT_DEG + 1):
-        for sign in (1, -1) if degrees else (1,):
-            tilted = forward @ pin.exp3(np.array([0.0, sign * math.radians(degrees), 0.0]))
-            result = robot.ik.solve_pose(
-                robot.to_base(pin.SE3(tilted, position)), seed, posture=seed
-            )
-            if result.success:
-                return np.asarray(result.joints)
-    raise ThesisRunFailed(f"{robot.name} cannot take a forward-facing pose at {position}")
-
-
-def _row(
-    thesis: li2016.Row, goal: FloatArray, goal_R: FloatArray, robot: Robot, outcome: object
-) -> Row:
+def _row(thesis: li2016.Row, goal: FloatArray, goal_R: FloatArray, outcome: dict[str, Any]) -> Row:
     """Our result for the thesis's row: errors against the assigned goal, as the thesis
     measured them (Eq. 5.1 and 5.3)."""
-    status, reason = outcome.status, outcome.reason  # type: ignore[attr-defined]
-    if status != "succeeded":
+    status, reason = outcome["status"], outcome["reason"]
+    if status != "succeeded" or outcome.get("final_pose") is None:
         return Row(thesis.label, goal, None, None, None, None, status, reason, thesis)
-    reached = robot.state().tool_in_world
+    pose = outcome["final_pose"]
+    reached = np.asarray(pose["position"], dtype=float)
+    R = quaternion_xyzw_to_matrix(pose["quaternion_xyzw"])
     return Row(
         thesis.label,
         goal,
-        reached.translation.copy(),
-        float(np.linalg.norm(reached.translation - goal) * 1e3),
-        rotation_angle(reached.rotation, goal_R),
-        float(np.abs(goal_R - reached.rotation).sum()),
+        reached,
+        float(np.linalg.norm(reached - goal) * 1e3),
+        rotation_angle(R, goal_R),
+        float(np.abs(goal_R - R).sum()),
         status,
         reason,
         thesis,
     )
 
 
-def reach_and_align(
-    registry: RobotRegistry,
-    library: SkillLibrary,
-    student: str = STUDENTS[0],
-    teacher_name: str = TEACHER,
-) -> Table:
-    """Section 5.1: taught poses, one skill per move, reproduced by the student."""
-    teacher = registry.robot(teacher_name)
-    teacher.executor.disconnect()
-    teacher.connect()
-    waypoints = [teacher.home]
-    thesis_rows = li2016.tables().table_5_1.rows
-    for row in thesis_rows:
-        waypoints.append(_taught_joints(teacher, np.array(row.goal) * DECIMETRE, waypoints[-1]))
-    taught = [teacher.fk_world(q) for q in waypoints[1:]]
-    for k in range(len(taught)):  # each pendant move is one movement primitive
-        times, joints = densify_waypoints(teacher, np.array([waypoints[k], waypoints[k + 1]]))
-        skill, _ = teach(
-            teacher, times, joints, f"reach_align_step{k + 1}", source="thesis Table 5.1"
-        )
-        library.save(skill, replace=True)
-    robot = _placed(registry, student, student_base(student, teacher, taught[-1].translation))
-    world = World(skill_library=str(library.folder))
+def _run(
+    registry: RobotRegistry, path: Path, library: SkillLibrary
+) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
+    """Every step's last outcome by id, and the robot each ran on; an operator's stop ends
+    the experiments (KeyboardInterrupt)."""
+    outcomes: dict[str, dict[str, Any]] = {}
+    robots: dict[str, str] = {}
+
+    def keep(record: StepRecord, outcome: BehaviorOutcome) -> None:
+        if record.id is not None:
+            outcomes[record.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
+            robots[record.id] = record.robot
+
+    result = run_sequence(
+        path, registry, skill_library=library.folder, progress=lambda _: None, on_outcome=keep
+    )
+    finished(result, str(path))  # a teacher's step failed: no skill to test
+    return outcomes, robots
+
+
+def reach_and_align(registry: RobotRegistry, library: SkillLibrary, path: Path) -> Table:
+    """Section 5.1: the taught poses, reproduced by the student with one skill per move."""
+    outcomes, robots = _run(registry, path, library)
     rows = []
-    reach = registry.behaviors.for_robot("reach", robot)
-    for k, pose in enumerate(taught):  # the student reproduces the taught poses
-        outcome = reach.run(
-            robot,
-            world,
-            {
-                "target_position": pose.translation.tolist(),
-                "orientation": matrix_to_quaternion_xyzw(pose.rotation).tolist(),
-                "skill": f"reach_align_step{k + 1}",
-            },
-        )
-        end_if_stopped(outcome)
-        rows.append(_row(thesis_rows[k], pose.translation.copy(), pose.rotation, robot, outcome))
-    return Table("Reach and Align (thesis Table 5.1)", student, rows)
+    for k, thesis in enumerate(li2016.tables().table_5_1.rows, 1):
+        taught = outcomes[f"taught_{k}"]["final_pose"]
+        goal = np.asarray(taught["position"], dtype=float)
+        goal_R = quaternion_xyzw_to_matrix(taught["quaternion_xyzw"])
+        rows.append(_row(thesis, goal, goal_R, outcomes[f"step_{k}"]))
+    return Table("Reach and Align (thesis Table 5.1)", robots["step_1"], rows)
 
 
 def find_colored_object(
-    registry: RobotRegistry,
-    library: SkillLibrary,
-    students: tuple[str, ...] = STUDENTS,
-    teacher_name: str = TEACHER,
-) -> list[Table]:
-    """Section 5.2: one demonstrated reach, replayed to the thesis's 27 goals of each
-    student (Table 5.2 for the UR5, 5.3 for Baxter)."""
-    teacher = registry.robot(teacher_name)
-    teacher.executor.disconnect()
-    teacher.connect()
-    demo_goal = np.array(TABLE_5_2_DEMO_GOAL_DM) * DECIMETRE
-    start_q = _taught_joints(teacher, np.array(DEMO_START), teacher.home)
-    goal_q = _taught_joints(teacher, demo_goal, start_q)
-    times, joints = densify_waypoints(teacher, np.array([start_q, goal_q]))
-    skill, _ = teach(teacher, times, joints, "reach_colored_object", source="thesis Table 5.2 demo")
-    library.save(skill, replace=True)
-    world = World(skill_library=str(library.folder))
-    tables = []
-    for name in students:
-        base = student_base(name, teacher, demo_goal)
-        robot = _placed(registry, name, base)
-        # another student than the thesis's gets Table 5.2's goals, in the teacher's frame
-        number = li2016.STUDENT_TABLES.get(name, "5.2")
-        thesis = li2016.result_table(number)
-        in_base = number == "5.3"  # Table 5.3's goals are in Baxter's base frame
-        rows = []
-        home = registry.behaviors.for_robot("home", robot)
-        reach = registry.behaviors.for_robot("reach", robot)
-        for thesis_row in thesis.tests:
-            given = np.array(thesis_row.goal) * DECIMETRE
-            goal = base.act(given) if in_base else given
-            end_if_stopped(home.run(robot, world, {}))
-            R = facing_forward(goal)
-            outcome = reach.run(
-                robot,
-                world,
-                {
-                    "target_position": goal.tolist(),
-                    "orientation": matrix_to_quaternion_xyzw(R).tolist(),
-                    "skill": "reach_colored_object",
-                },
-            )
-            end_if_stopped(outcome)
-            rows.append(_row(thesis_row, goal, R, robot, outcome))
-        frame = f"{name}'s base frame" if in_base else "the teacher's frame"
-        tables.append(
-            Table(
-                f"Find Colored Object, {name} (thesis Table {number}; its goals, in {frame})",
-                name,
-                rows,
-            )
-        )
-    return tables
+    registry: RobotRegistry, library: SkillLibrary, path: Path, number: str
+) -> Table:
+    """Section 5.2 on one student: the thesis's 27 goals of Table 5.2 or 5.3."""
+    outcomes, robots = _run(registry, path, library)
+    steps = {s.id: s for s in load_sequence(path).sequence.steps if s.id}
+    rows = []
+    for k, thesis in enumerate(li2016.result_table(number).tests, 1):
+        given = steps[f"test_{k}"].input
+        goal = np.asarray(given["target_position"], dtype=float)
+        goal_R = quaternion_xyzw_to_matrix(given["orientation"])
+        rows.append(_row(thesis, goal, goal_R, outcomes[f"test_{k}"]))
+    name = robots["test_1"]
+    frame = f"{name}'s base frame" if number == "5.3" else "the teacher's frame"
+    return Table(
+        f"Find Colored Object, {name} (thesis Table {number}; its goals, in {frame})", name, rows
+    )
 
 
 def format_table(table: Table) -> str:
@@ -289,16 +176,21 @@ def run_all(
     registry: RobotRegistry,
     library_folder: Path,
     *,
-    teacher: str = TEACHER,
-    students: tuple[str, ...] = STUDENTS,
+    tables: tuple[str, ...] = tuple(TABLES),
+    folder: Path = TASKS,
 ) -> list[Table]:
-    """Both experiments; the skills they learn go to library_folder. The robots and the
-    folder are checked before anything runs."""
-    for name in (teacher, *students):
-        registry.robot(name)
+    """The experiments of the thesis's tables (5.1, 5.2, 5.3) from their task files in
+    folder; the skills they learn go to library_folder. The folder and every file are
+    checked before anything runs."""
     library = SkillLibrary(library_folder)
     library.check_writable()
-    return [
-        reach_and_align(registry, library, students[0], teacher),
-        *find_colored_object(registry, library, students, teacher),
-    ]
+    for number in tables:
+        load_sequence(folder / TABLES[number])  # SequenceInvalid before any motion
+    out = []
+    for number in tables:
+        path = folder / TABLES[number]
+        if number == "5.1":
+            out.append(reach_and_align(registry, library, path))
+        else:
+            out.append(find_colored_object(registry, library, path, number))
+    return out

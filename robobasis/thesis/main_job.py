@@ -1,92 +1,67 @@
-"""The main job (`make demo`): the thesis's system end to end, in pybullet.
+"""The main job (`make demo`): the thesis's system end to end in pybullet, from its task file.
 
-The HP3JC calibrates the Kinect from a marker on its tool, finds the cube in the camera's
-images and demonstrates reaching it; the motion is learned as a skill. The UR5 and Baxter,
-each in its own simulation at its place in the world, calibrate the camera themselves, find
-the cube at new places, and reach it with the learned skill. Errors are measured against the
-cube's true position, so they include perception and calibration; the thesis's Tables 5.2
-and 5.3 measured the assigned goal against the reached position (its Eq. 5.3), which is what
-`robobasis experiments` reproduces. The thesis's ranges are quoted for scale only: the two
-are not like for like.
+`sequences/thesis/main_job.yaml` says what happens (the HP3JC calibrates the camera, finds
+the cube and demonstrates reaching it; the motion is learned as a skill; the UR5 and Baxter
+calibrate the camera themselves and reach the cube at nine new places with the skill), and
+the task runner does it. What is left here reads the run's outcomes by their step ids and
+reports them. Errors are measured against the cube's true place (where place_object put it),
+so they include perception and calibration; beside them is the error against the goal the
+robot was given (the found cube), which is what the thesis's Tables 5.2 and 5.3 measured
+(its Eq. 5.3) and what `robobasis experiments` reproduces on the thesis's own goals.
 """
 
 from __future__ import annotations
 
-import itertools
+import math
 import time
 from collections.abc import Callable
 from datetime import datetime
+from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from robobasis import (
+    BehaviorOutcome,
+    ConfigError,
     FloatArray,
-    Pose,
+    LoadedSequence,
     Robot,
     RobotRegistry,
-    SkillLibrary,
-    World,
-    WorldObject,
+    StepRecord,
     check_output_folder,
-    detect_in_frame,
-    hue_range,
-    resample,
+    load_sequence,
+    look_at,
+    rotation_angle,
+    run_sequence,
     se3_from_pose,
-    teach,
 )
-from robobasis.thesis import STUDENTS, TEACHER, li2016
-from robobasis.thesis._operator import end_if_stopped
+from robobasis.schemas.calibrate import CalibrateOutcome
+from robobasis.thesis import li2016
+from robobasis.thesis._operator import finished
 from robobasis.thesis.errors import ThesisRunFailed
-from robobasis.thesis.simulation import TOOL_DOWN, CameraCalibration, Cell, calibrate_camera
 
-CUBE = 0.05
-"""Side of the cube (m)."""
-CUBE_COLOR = "yellow"
-"""The thesis's object was red; here Baxter's own meshes are red, so the cube is yellow."""
-STANDOFF = 0.05
-"""The tool stops this far above the cube's top face (m)."""
-DEMO_PLACE = (0.36, 0.0)
-"""Where the cube is when the HP3JC demonstrates (x, y on the table, m)."""
-NEW_PLACES = [
-    (0.36 + dx, dy) for dx, dy in itertools.product((-0.06, 0.0, 0.06), (-0.08, 0.0, 0.08))
-]
-CLEAR_VIEW = (0.25, 0.30, 0.25)
-"""Where a robot holds its tool while the camera looks: beyond the objects as the camera sees
-them, so that the arm does not hide them (Baxter's arm at home would)."""
-TABLE = WorldObject(
-    pose=Pose(position=(0.35, 0.0, -0.01)), shape="box", size=(0.9, 1.0, 0.02), color="white"
-)
-SKILL = "reach_colored_object"
+TASK_FILE = Path(str(resources.files("robobasis.sequences") / "thesis" / "main_job.yaml"))
+"""The main job's task file as shipped (sequences/thesis/main_job.yaml)."""
 
 
-def cube_at(x: float, y: float) -> WorldObject:
-    return WorldObject(
-        pose=Pose(position=(x, y, CUBE / 2)), shape="box", size=(CUBE,) * 3, color=CUBE_COLOR
-    )
+class CameraCalibration(NamedTuple):
+    """A robot's calibration of the camera, against the camera's true pose."""
 
-
-def reach_target(cube_centre: FloatArray) -> FloatArray:
-    """Where the tool goes for a cube centred there: above its top face by STANDOFF."""
-    return np.asarray(cube_centre + np.array([0.0, 0.0, CUBE / 2 + STANDOFF]))
-
-
-def describe(calibration: CameraCalibration) -> str:
-    """One line on a camera calibration against the truth."""
-    rms = calibration.outcome.rms
-    residual = "no fit" if rms is None else f"RMS residual {rms * 1e3:.2f} mm"
-    return (
-        f"{calibration.observations} observations, {residual}; camera within "
-        f"{calibration.position_error_mm:.2f} mm and {calibration.rotation_error_deg:.3f} deg of "
-        f"the truth ({calibration.outcome.quality})"
-    )
+    outcome: CalibrateOutcome
+    position_error_mm: float
+    """Recovered camera position against the truth."""
+    rotation_error_deg: float
+    observations: int
 
 
 class Goal(NamedTuple):
     label: str
     true_target: FloatArray
+    """Where the tool should go for the cube where it really is (world, m)."""
     found_target: FloatArray | None
+    """Where the tool was sent: the same point for the cube where the camera saw it."""
     reached: FloatArray | None
     error_mm: float | None
     """Reached against the true target."""
@@ -122,158 +97,45 @@ class MainJob(NamedTuple):
     seconds: float
 
 
-def _simulated(registry: RobotRegistry, name: str) -> Robot:
-    """The robot on the pybullet executor, connected, and sent home by its home behavior
-    (an adapter's override of home is used)."""
-    robot = registry.robot(name).reconfigured(executor="pybullet")
-    robot.connect()
-    _do(registry, robot, "home", None, {}, "go home")
-    return robot
+class _Outcomes:
+    """The run's last outcome per step id, with the tool paths of recorded motions."""
 
+    def __init__(self, registry: RobotRegistry, loaded: LoadedSequence) -> None:
+        self.registry, self.loaded = registry, loaded
+        self.by_id: dict[str, dict[str, Any]] = {}
+        self.paths: dict[str, FloatArray] = {}
+        self.robot_of: dict[str, str] = {}
+        self._robots: dict[str, Robot] = {}
 
-def _do(
-    registry: RobotRegistry,
-    robot: Robot,
-    behavior: str,
-    world: World | None,
-    inputs: dict[str, Any],
-    what: str,
-) -> Any:
-    """Run a behavior as it runs on this robot; ThesisRunFailed says what could not be done."""
-    out = end_if_stopped(registry.behaviors.for_robot(behavior, robot).run(robot, world, inputs))
-    if out.status != "succeeded":
-        raise ThesisRunFailed(f"{robot.name} could not {what}: {out.reason}: {out.message}")
-    return out
+    def keep(self, record: StepRecord, outcome: BehaviorOutcome) -> None:
+        if record.id is None:
+            return
+        self.by_id[record.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
+        self.robot_of[record.id] = record.robot
+        trajectory = getattr(outcome, "trajectory", None)
+        if trajectory is not None:
+            robot = self._placed(record.robot)
+            self.paths[record.id] = np.array(
+                [robot.fk_world(q).translation for q in trajectory.positions]
+            )
 
+    def _placed(self, name: str) -> Robot:
+        """The robot where the file stands it (for its tool paths in the world)."""
+        if name not in self._robots:
+            setup = self.loaded.sequence.robots.get(name)
+            robot = self.registry.robot(name)
+            if setup is not None and setup.base_pose is not None:
+                robot = robot.reconfigured(base_pose=setup.base_pose)
+            self._robots[name] = robot
+        return self._robots[name]
 
-def _clear_view(registry: RobotRegistry, robot: Robot, world: World) -> None:
-    inputs = {"target_position": list(CLEAR_VIEW), "orientation": list(TOOL_DOWN), "path": "joint"}
-    _do(registry, robot, "reach", world, inputs, "clear the camera's view")
-
-
-def _find_cube(cell: Cell, calibration: CameraCalibration) -> FloatArray | None:
-    frame = cell.capture()
-    found = detect_in_frame(frame, hue_range(CUBE_COLOR), shape="cube", size=CUBE)
-    if found.centre is None or len(found.blobs) != 1 or calibration.outcome.camera_pose is None:
-        return None
-    return np.asarray(se3_from_pose(calibration.outcome.camera_pose).act(found.centre))
-
-
-def _tool_path(robot: Robot, positions: list[list[float]]) -> FloatArray:
-    return np.array([robot.fk_world(q).translation for q in positions])
-
-
-def _calibrated_cell(
-    registry: RobotRegistry, robot: Robot, progress: Callable[[str], None]
-) -> tuple[Cell, CameraCalibration]:
-    """The robot's cell with the table and the cube at the demonstration place, and the
-    camera calibrated by the robot from the marker on its tool."""
-    cell = Cell(robot, {"table": TABLE, "cube": cube_at(*DEMO_PLACE)})
-    progress(f"[{robot.name}] calibrating the camera from the marker on its tool ...")
-    calibration = calibrate_camera(cell, registry.behaviors)
-    progress(f"[{robot.name}] {describe(calibration)}")
-    return cell, calibration
-
-
-class _Teaching(NamedTuple):
-    calibration: CameraCalibration
-    demonstration: FloatArray
-    target: FloatArray
-
-
-def _teach(
-    registry: RobotRegistry,
-    name: str,
-    library: SkillLibrary,
-    world: World,
-    progress: Callable[[str], None],
-) -> _Teaching:
-    """The teacher calibrates the camera, finds the cube, demonstrates reaching it, and the
-    demonstration is learned as the skill."""
-    teacher = _simulated(registry, name)
-    try:
-        cell, calibration = _calibrated_cell(registry, teacher, progress)
-        _clear_view(registry, teacher, world)
-        found = _find_cube(cell, calibration)
-        if found is None:
-            raise ThesisRunFailed(f"the teacher {name} could not find the {CUBE_COLOR} cube")
-        target = reach_target(found)
-        progress(
-            f"[{name}] found the cube; demonstrating the reach to {np.round(target, 4).tolist()} m"
-        )
-        inputs = {
-            "target_position": target.tolist(),
-            "orientation": list(TOOL_DOWN),
-            "path": "joint",
-            "record_trajectory": True,
-        }
-        demo = _do(registry, teacher, "reach", world, inputs, "demonstrate the reach")
-        times, joints = resample(
-            np.array(demo.trajectory.times), np.array(demo.trajectory.positions)
-        )
-        skill, rms = teach(teacher, times, joints, SKILL, source="main job demonstration")
-        library.save(skill, replace=True)
-        progress(
-            f"[{name}] learned '{SKILL}' ({len(times)} samples, {times[-1]:.2f} s, "
-            f"reproduction RMS {rms * 1e3:.3f} mm)"
-        )
-        return _Teaching(calibration, _tool_path(teacher, demo.trajectory.positions), target)
-    finally:
-        teacher.executor.disconnect()
-
-
-def _goal(
-    registry: RobotRegistry, robot: Robot, world: World, cell: Cell, cal: CameraCalibration, k: int
-) -> Goal:
-    """Test k: the cube at its new place, found by the camera, reached with the skill."""
-    label, (x, y) = f"Test{k + 1}", NEW_PLACES[k]
-    _clear_view(registry, robot, world)
-    cell.place("cube", cube_at(x, y))
-    true_target = reach_target(np.array([x, y, CUBE / 2]))
-    found = _find_cube(cell, cal)
-    if found is None:
-        return Goal(label, true_target, None, None, None, None, "failed", "not found", None)
-    target = reach_target(found)
-    perception_mm = float(np.linalg.norm(target - true_target) * 1e3)
-    inputs = {
-        "target_position": target.tolist(),
-        "orientation": list(TOOL_DOWN),
-        "skill": SKILL,
-        "record_trajectory": True,
-    }
-    out = end_if_stopped(registry.behaviors.for_robot("reach", robot).run(robot, world, inputs))
-    if out.status != "succeeded" or out.final_pose is None:
-        return Goal(
-            label, true_target, target, None, None, perception_mm, out.status, out.reason, None
-        )
-    reached = np.array(robot.state().tool_in_world.translation)
-    path = _tool_path(robot, out.trajectory.positions) if out.trajectory else None
-    error_mm = float(np.linalg.norm(reached - true_target) * 1e3)
-    return Goal(
-        label, true_target, target, reached, error_mm, perception_mm, out.status, out.reason, path
-    )
-
-
-def _student(
-    registry: RobotRegistry, name: str, world: World, progress: Callable[[str], None]
-) -> StudentRun:
-    """The student calibrates the camera itself and reaches the cube at every new place."""
-    robot = _simulated(registry, name)
-    try:
-        cell, calibration = _calibrated_cell(registry, robot, progress)
-        goals = []
-        for k in range(len(NEW_PLACES)):
-            goal = _goal(registry, robot, world, cell, calibration, k)
-            goals.append(goal)
-            if goal.error_mm is not None:
-                x, y = NEW_PLACES[k]
-                progress(
-                    f"[{name}] {goal.label}: cube at ({x:.3f}, {y:.3f}); reached within "
-                    f"{goal.error_mm:.2f} mm of the true target"
-                )
-        return StudentRun(name, calibration, goals)
-    finally:
-        robot.executor.disconnect()
+    def get(self, step_id: str) -> dict[str, Any]:
+        if step_id not in self.by_id:
+            raise ThesisRunFailed(
+                f"{self.loaded.path}: no outcome of a step '{step_id}': the report reads the "
+                "steps by their ids (see the file's header)"
+            )
+        return self.by_id[step_id]
 
 
 def run(
@@ -281,29 +143,142 @@ def run(
     run_dir: Path,
     progress: Callable[[str], None] = print,
     *,
-    teacher: str = TEACHER,
-    students: tuple[str, ...] = STUDENTS,
+    task: Path = TASK_FILE,
 ) -> MainJob:
-    """The whole job; skills go to run_dir/skills. The robots and the run folder are checked
-    before anything runs or is written."""
+    """The whole job from its task file; skills go to run_dir/skills. The file is validated
+    and the run folder checked before anything moves or is written; an operator's stop
+    (Ctrl-C) ends it as KeyboardInterrupt."""
     started = time.perf_counter()
-    for name in (teacher, *students):
-        registry.robot(name)
     check_output_folder(run_dir, "run folder")
-    progress(
-        f"robobasis main job: {teacher} teaches, {', '.join(students)} learn (pybullet, headless)\n"
+    loaded = load_sequence(task)
+    check_report_steps(loaded)
+    outcomes = _Outcomes(registry, loaded)
+    progress(f"robobasis main job: {task.name} (pybullet, headless)\n")
+    result = run_sequence(
+        task,
+        registry,
+        skill_library=run_dir / "skills",
+        progress=progress,
+        on_outcome=outcomes.keep,
     )
-    library = SkillLibrary(run_dir / "skills")
-    world = World(skill_library=str(library.folder))
-    taught = _teach(registry, teacher, library, world, progress)
-    runs = [_student(registry, name, world, progress) for name in students]
+    finished(result, "the main job")
+    return _job(loaded, outcomes, time.perf_counter() - started)
+
+
+REPORT_STEPS = ("demonstration", "skill")
+"""Step ids the report reads besides calibration_ROBOT and place/found/test_ROBOT_K."""
+
+
+def check_report_steps(loaded: LoadedSequence) -> None:
+    """The file has what the report reads (ConfigError before anything runs, naming what
+    is missing): a simulation camera, the demonstration and skill steps, and for every
+    calibration_ROBOT of a student its tests, each with place, found and test steps."""
+    ids = [s.id for s in loaded.sequence.steps if s.id]
+    missing = [i for i in REPORT_STEPS if i not in ids]
+    simulation = loaded.sequence.simulation
+    for robot in (i.removeprefix("calibration_") for i in ids if i.startswith("calibration_")):
+        tests = [i for i in ids if i.startswith(f"test_{robot}_")]
+        for k in range(1, len(tests) + 1):
+            missing += [
+                f"{kind}_{robot}_{k}"
+                for kind in ("place", "found", "test")
+                if f"{kind}_{robot}_{k}" not in ids
+            ]
+    if not any(i.startswith("calibration_") for i in ids):
+        missing.append("calibration_ROBOT")
+    problems = [f"step '{i}'" for i in missing if " " not in i]
+    if simulation is None or simulation.camera is None:
+        problems.insert(0, "a simulation: camera")
+    if problems:
+        raise ConfigError(
+            f"{loaded.path}: the main job's report reads steps by their ids, and this file "
+            f"lacks {', '.join(problems)} (sequences/thesis/main_job.yaml's header lists them)"
+        )
+
+
+def _calibration(outcomes: _Outcomes, robot: str, truth: Any) -> CameraCalibration:
+    outcome = CalibrateOutcome.model_validate(outcomes.get(f"calibration_{robot}"))
+    if outcome.camera_pose is None:
+        return CameraCalibration(outcome, math.inf, math.inf, len(outcome.observations))
+    estimate = se3_from_pose(outcome.camera_pose)
+    return CameraCalibration(
+        outcome,
+        float(np.linalg.norm(estimate.translation - truth.translation) * 1e3),
+        math.degrees(rotation_angle(estimate.rotation, truth.rotation)),
+        len(outcome.observations),
+    )
+
+
+def _offset(loaded: LoadedSequence, step_id: str) -> FloatArray:
+    """The target_offset the step's input adds to the found cube (world, m)."""
+    step = next(s for s in loaded.sequence.steps if s.id == step_id)
+    return np.asarray(step.input.get("target_offset", (0.0, 0.0, 0.0)), dtype=float)
+
+
+def _goal(outcomes: _Outcomes, robot: str, k: int) -> Goal:
+    """Test k of a student: the cube's true place, where it was seen, where the tool went."""
+    offset = _offset(outcomes.loaded, f"test_{robot}_{k}")
+    placed = outcomes.get(f"place_{robot}_{k}")
+    true_target = np.asarray(placed["pose"]["position"], dtype=float) + offset
+    found = outcomes.get(f"found_{robot}_{k}")
+    test = outcomes.get(f"test_{robot}_{k}")
+    label = f"Test{k}"
+    if found["status"] != "succeeded" or found["position_world"] is None:
+        why = f"not found ({found['reason']})"
+        return Goal(label, true_target, None, None, None, None, "failed", why, None)
+    target = np.asarray(found["position_world"], dtype=float) + offset
+    perception_mm = float(np.linalg.norm(target - true_target) * 1e3)
+    if test["status"] != "succeeded" or test["final_pose"] is None:
+        return Goal(
+            label, true_target, target, None, None, perception_mm, test["status"],
+            test["reason"], None,
+        )  # fmt: skip
+    reached = np.asarray(test["final_pose"]["position"], dtype=float)
+    error_mm = float(np.linalg.norm(reached - true_target) * 1e3)
+    return Goal(
+        label, true_target, target, reached, error_mm, perception_mm, test["status"],
+        test["reason"], outcomes.paths.get(f"test_{robot}_{k}"),
+    )  # fmt: skip
+
+
+def _job(loaded: LoadedSequence, outcomes: _Outcomes, seconds: float) -> MainJob:
+    """The run's outcomes as the report's tables: the teacher is the robot of the `skill`
+    step, the students every other robot with a calibration_ROBOT step, in file order."""
+    camera = loaded.sequence.simulation.camera if loaded.sequence.simulation else None
+    if camera is None:
+        raise ThesisRunFailed(f"{loaded.path}: the main job needs a simulation: camera")
+    truth = look_at(np.array(camera.eye), np.array(camera.target))
+    outcomes.get("skill")
+    teacher = outcomes.robot_of["skill"]
+    students = [
+        outcomes.robot_of[s.id]
+        for s in loaded.sequence.steps
+        if s.id and s.id.startswith("calibration_") and outcomes.robot_of.get(s.id) != teacher
+    ]
+    runs = []
+    for name in students:
+        count = sum(1 for s in loaded.sequence.steps if s.id and s.id.startswith(f"test_{name}_"))
+        goals = [_goal(outcomes, name, k) for k in range(1, count + 1)]
+        runs.append(StudentRun(name, _calibration(outcomes, name, truth), goals))
+    demonstration = outcomes.get("demonstration")
     return MainJob(
         teacher,
-        taught.calibration,
-        taught.demonstration,
-        taught.target,
+        _calibration(outcomes, teacher, truth),
+        outcomes.paths["demonstration"],
+        np.asarray(demonstration["final_pose"]["position"], dtype=float),
         runs,
-        time.perf_counter() - started,
+        seconds,
+    )
+
+
+def describe(calibration: CameraCalibration) -> str:
+    """One line on a camera calibration against the truth."""
+    rms = calibration.outcome.rms
+    residual = "no fit" if rms is None else f"RMS residual {rms * 1e3:.2f} mm"
+    return (
+        f"{calibration.observations} observations, {residual}; camera within "
+        f"{calibration.position_error_mm:.2f} mm and {calibration.rotation_error_deg:.3f} deg of "
+        f"the truth ({calibration.outcome.quality})"
     )
 
 
@@ -390,9 +365,8 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
     for n, student in enumerate(job.students):
         errors = [g.error_mm if g.error_mm is not None else np.nan for g in student.goals]
         ax.bar(np.arange(len(errors)) + n * width, errors, width, label=student.robot)
-    ax.set_xticks(
-        np.arange(len(NEW_PLACES)) + width / 2, [f"T{k + 1}" for k in range(len(NEW_PLACES))]
-    )
+    tests = max((len(s.goals) for s in job.students), default=0)
+    ax.set_xticks(np.arange(tests) + width / 2, [f"T{k + 1}" for k in range(tests)])
     ax.set_ylabel("final error against the true target (mm)")
     ax.set_title("Errors per goal (perception + calibration + motion)")
     ax.legend()
