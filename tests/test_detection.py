@@ -131,6 +131,24 @@ def test_clusters_are_separated_by_distance(rng: np.random.Generator) -> None:
     assert [len(g) for g in groups] == [50, 30]
 
 
+@pytest.mark.parametrize("seed", range(5))
+def test_clusters_are_scipys_single_linkage(seed: int) -> None:
+    """On random clouds of 400 points with clusters of every size, the clusters of at least
+    3 points are those of scipy's hierarchical single linkage cut at the same distance (an
+    independent implementation), point for point, largest first."""
+    from scipy.cluster.hierarchy import fcluster, linkage
+
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(0.0, 0.2, size=(400, 3))  # 37-50 clusters of 3 to 26 points
+    groups = cluster(points, 0.02, min_size=3)
+    labels = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
+    expected = [points[labels == k] for k in np.unique(labels) if np.sum(labels == k) >= 3]
+    assert sorted(len(g) for g in groups) == sorted(len(e) for e in expected)
+    assert [len(g) for g in groups] == sorted((len(g) for g in groups), reverse=True)
+    as_sets = sorted(sorted(map(tuple, g.tolist())) for g in groups)
+    assert as_sets == sorted(sorted(map(tuple, e.tolist())) for e in expected)
+
+
 def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> None:
     """Stray points far from the body are rejected; the body is kept."""
     body = rng.normal(scale=0.01, size=(100, 3))

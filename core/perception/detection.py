@@ -74,17 +74,27 @@ class Detection(NamedTuple):
     """RMS distance of the kept points from the centroid (m)."""
 
 
-def cluster(points: FloatArray, distance: float) -> list[FloatArray]:
-    """Euclidean clusters (single linkage at `distance`), largest first."""
+def cluster(points: FloatArray, distance: float, min_size: int = 1) -> list[FloatArray]:
+    """Euclidean clusters (single linkage at `distance`) of at least min_size points,
+    largest first."""
     if points.shape[0] == 0:
         return []
     tree = cKDTree(points)
     pairs = tree.query_pairs(distance, output_type="ndarray")
     n = points.shape[0]
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    count, labels = connected_components(graph, directed=False)
-    groups = [points[labels == k] for k in range(count)]
-    return sorted(groups, key=len, reverse=True)
+    _, labels = connected_components(graph, directed=False)
+    # one pass over the labels, not a mask per cluster: a sparse cloud has about as many
+    # clusters as points, and only those of min_size are built
+    sizes = np.bincount(labels)
+    kept = np.flatnonzero(sizes >= min_size)
+    kept = kept[np.argsort(-sizes[kept], kind="stable")]  # largest first
+    rank = np.full(sizes.shape, -1)
+    rank[kept] = np.arange(kept.size)
+    member = rank[labels]
+    order = np.argsort(member[member >= 0], kind="stable")
+    chosen = points[member >= 0][order]
+    return np.split(chosen, np.cumsum(sizes[kept])[:-1]) if kept.size else []
 
 
 def reject_outliers(points: FloatArray, mad_factor: float) -> FloatArray:
@@ -114,7 +124,7 @@ def detect(
     finite = np.isfinite(cloud[:, :3]).all(axis=1)
     cloud = cloud[finite]
     mask = hsv_mask(cloud[:, 3:], hue, saturation, value)
-    blobs = [b for b in cluster(cloud[mask, :3], cluster_distance) if b.shape[0] >= min_points]
+    blobs = cluster(cloud[mask, :3], cluster_distance, min_points)
     if not blobs:
         return Detection([], None, 0, None)
     kept = reject_outliers(blobs[0], outlier_mad)
