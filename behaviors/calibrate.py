@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 from robobasis.core.errors import ConfigError
+from robobasis.core.execution.errors import TrajectoryRefused
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import pose_from_se3, quaternion_xyzw_to_matrix
@@ -117,6 +118,9 @@ class Calibrate(Behavior[CalibrateInput, CalibrateOutcome]):
                 state, _, _ = _motion.execute(robot, world, plan.path, motion)
             except CollisionRefused as exc:
                 skipped.append(f"station {k + 1}: collision ({exc})")
+                continue
+            except TrajectoryRefused as exc:  # the joint limits' speeds or the envelope
+                skipped.append(f"station {k + 1}: limits ({exc})")
                 continue
             cell.show_marker(
                 state.tool_in_world.act(offset), sweep.marker_radius, sweep.marker_color

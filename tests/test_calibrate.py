@@ -201,3 +201,34 @@ def test_observations_or_a_sweep_not_both() -> None:
         CalibrateInput.model_validate(
             {"observations": _thesis_observations(), "sweep": {"stations": SWEEP_STATIONS[:3]}}
         )
+
+
+def test_a_sweep_leaves_out_a_station_in_a_keep_out_box(registry: Any) -> None:
+    """A station whose motion would take the tool into a keep-out box is left out with the
+    refusal's reason, and the sweep goes on to the next: the fit uses the other three."""
+    from ._scene import SCENE
+
+    box = {"min": [0.30, -0.02, 0.14], "max": [0.34, 0.02, 0.18], "name": "fixture"}
+    robot = registry.robot("ur5").reconfigured(executor="pybullet", keep_out=[box]).in_scene(SCENE)
+    robot.connect()
+    try:
+        out = Calibrate().run(
+            robot,
+            None,
+            {
+                "sweep": {
+                    "stations": [
+                        [0.32, 0.0, 0.12],
+                        [0.25, -0.16, 0.12],
+                        [0.40, 0.16, 0.12],
+                        [0.32, 0.08, 0.28],
+                    ]
+                },
+                "marker_offset": [0.0, 0.0, 0.04],
+            },
+        )
+    finally:
+        robot.executor.disconnect()
+    assert len(out.skipped) == 1 and out.skipped[0].startswith("station 1: limits (")
+    assert "keep-out box 'fixture'" in out.skipped[0]
+    assert len(out.observations) == 3 and out.status == "succeeded", out.message
