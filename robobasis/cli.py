@@ -528,6 +528,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
     registry = _registry(args)
     run_dir = args.out or main_job.default_run_dir()
     job = main_job.run(registry, run_dir, task=args.task or main_job.TASK_FILE)
+    print("\ncamera calibrations, against the camera's true pose:")
+    for name, calibration in [
+        (job.teacher, job.teacher_calibration),
+        *((s.robot, s.calibration) for s in job.students),
+    ]:
+        print(f"  {name}: {main_job.describe(calibration)}")
     print()
     for student in job.students:
         print(main_job.format_student_table(student) + "\n")

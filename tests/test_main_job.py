@@ -60,6 +60,9 @@ def test_the_calibrations_are_the_sweeps_of_the_file(job: tuple[main_job.MainJob
         assert calibration.observations + len(outcome.skipped) == 30
         assert all(": " in why for why in outcome.skipped)
     assert result.teacher_calibration.observations == 30
+    assert main_job.describe(result.teacher_calibration).startswith(
+        "30 observations, RMS residual "
+    )
 
 
 def test_a_file_without_the_reports_steps_is_refused_before_it_runs(

@@ -180,8 +180,9 @@ def run_all(
     folder: Path = TASKS,
 ) -> list[Table]:
     """The experiments of the thesis's tables (5.1, 5.2, 5.3) from their task files in
-    folder; the skills they learn go to library_folder. The folder and every file are
-    checked before anything runs."""
+    folder; the skills they learn go to library_folder. The library folder and every file's
+    structure are checked before anything runs, and each file is validated whole (robots,
+    references, reach) before its own run."""
     library = SkillLibrary(library_folder)
     library.check_writable()
     for number in tables:
