@@ -195,3 +195,36 @@ def test_a_file_robot_that_runs_no_step_is_not_the_runs_robot(
     )
     result = run_sequence(path, registry, progress=lambda _: None)
     assert (result.status, result.robot, result.executor) == ("succeeded", "ur5", "kinematic")
+
+
+@pytest.mark.parametrize(
+    ("camera", "message"),
+    [
+        (
+            "{eye: [0.3, 0.0, 1.0], target: [0.3, 0.0, 1.0]}",
+            "eye and target are the same point [0.3, 0.0, 1.0]",
+        ),
+        (
+            "{eye: [0.3, 0.0, 1.0], target: [0.3, 0.0, 0.0]}",
+            "the camera looks straight up or down: image up is undefined; move the target "
+            "sideways a little",
+        ),
+    ],
+)
+def test_a_camera_that_cannot_look_is_refused_at_its_line(
+    tmp_path: Path, registry: RobotRegistry, camera: str, message: str
+) -> None:
+    """A simulated camera without a direction, or looking along the vertical (image up
+    undefined), is refused where it stands, saying why."""
+    path = _file(
+        tmp_path,
+        f"""
+        robot: ur5
+        simulation:
+          camera: {camera}
+        steps:
+          - behavior: home
+        """,
+    )
+    problems = _problems(path, registry)
+    assert problems == [f"3:3: simulation.camera: {message}"], problems
