@@ -4,6 +4,8 @@ world it knows does not change: it has to look to find out."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.schemas.place_object import PlaceObjectInput, PlaceObjectOutcome
@@ -26,13 +28,7 @@ class PlaceObject(Behavior[PlaceObjectInput, PlaceObjectOutcome]):
         if robot.scene is None:
             return [Problem((), _no_scene(robot))]
         if inputs.object_id not in robot.scene.objects:
-            objects = ", ".join(robot.scene.objects) or "(none)"
-            return [
-                Problem(
-                    ("object_id",),
-                    f"unknown object '{inputs.object_id}' in the simulation; available: {objects}",
-                )
-            ]
+            return [Problem(("object_id",), _unknown(inputs.object_id, robot.scene.objects))]
         return []
 
     def _run(self, robot: Robot, world: World, inputs: PlaceObjectInput) -> PlaceObjectOutcome:
@@ -40,19 +36,21 @@ class PlaceObject(Behavior[PlaceObjectInput, PlaceObjectOutcome]):
         if cell is None:
             return self.outcome(robot, "refused", "not_connected", _no_scene(robot))
         if inputs.object_id not in cell.objects:
-            objects = ", ".join(cell.objects) or "(none)"
+            message = _unknown(inputs.object_id, cell.objects)
             return self.outcome(
-                robot,
-                "refused",
-                "unknown_object",
-                f"unknown object '{inputs.object_id}' in the simulation; available: {objects}",
-                object_id=inputs.object_id,
+                robot, "refused", "unknown_object", message, object_id=inputs.object_id
             )
         old = cell.objects[inputs.object_id]
         quaternion = inputs.orientation or old.pose.quaternion_xyzw
         pose = Pose(position=inputs.position, quaternion_xyzw=quaternion)
         cell.place(inputs.object_id, old.model_copy(update={"pose": pose}))
         return self.outcome(robot, "succeeded", "placed", "", object_id=inputs.object_id, pose=pose)
+
+
+def _unknown(object_id: str, names: Iterable[str]) -> str:
+    return (
+        f"unknown object '{object_id}' in the simulation; available: {', '.join(names) or '(none)'}"
+    )
 
 
 def _no_scene(robot: Robot) -> str:
