@@ -185,3 +185,17 @@ def test_a_sequence_sweep_uses_the_point(tmp_path: Path) -> None:
     assert [r["status"] for r in records] == ["succeeded"] * 4
     summary = summarise(records)
     assert summary["ur5"]["success_rate"] == 1.0 and summary["hp3jc"]["points"] == 2
+
+
+def test_progress_writes_to_the_stderr_of_the_moment(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The bar draws on sys.stderr as it is when the sweep starts, not the stream of import
+    time (which a closed capture left behind: 'I/O operation on closed file')."""
+    import io
+
+    from robobasis.core.tasks.sweep import Progress
+
+    now = io.StringIO()
+    monkeypatch.setattr("sys.stderr", now)
+    bar = Progress(1)
+    bar.advance()
+    assert "] 1/1 " in now.getvalue() and now.getvalue().endswith("\n")

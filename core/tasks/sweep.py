@@ -48,8 +48,10 @@ def done_keys(results: Path, keys: set[str] | None = None) -> set[str]:
 class Progress:
     """A one-line progress bar with rate and ETA (on stderr)."""
 
-    def __init__(self, total: int, stream: Any = sys.stderr) -> None:
-        self.total, self.done, self.started, self.stream = total, 0, time.perf_counter(), stream
+    def __init__(self, total: int, stream: Any = None) -> None:
+        # sys.stderr as it is now, not as it was at import (a test's capture may have closed it)
+        self.stream = sys.stderr if stream is None else stream
+        self.total, self.done, self.started = total, 0, time.perf_counter()
         self._drawn = 0.0
 
     def advance(self) -> None:
