@@ -165,7 +165,8 @@ def test_a_simulated_run_sees_its_scene_and_ends_its_simulations(
     before = len(multiprocessing.active_children())
     seen: dict[str, BehaviorOutcome] = {}
 
-    def keep(record: Any, outcome: BehaviorOutcome) -> None:
+    def keep(record: Any, outcome: BehaviorOutcome, robot: Any) -> None:
+        assert robot.name == record.robot and robot.executor.name == "pybullet"
         seen[record.id] = outcome
 
     result = run_sequence(path, registry, progress=lambda _: None, on_outcome=keep)

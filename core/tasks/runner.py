@@ -70,6 +70,10 @@ class RunResult(BaseModel):
     steps: list[StepRecord]
 
 
+OnOutcome = Callable[[StepRecord, BehaviorOutcome, Robot], None]
+"""What run_sequence's on_outcome is called with: the record, the outcome, the robot."""
+
+
 class _Run:
     """One run of a validated sequence: the robot, the references' context and the records."""
 
@@ -82,7 +86,7 @@ class _Run:
         progress: Callable[[str], None],
         extra_context: dict[str, Any] | None,
         journal: TextIO | None = None,
-        on_outcome: Callable[[StepRecord, BehaviorOutcome], None] | None = None,
+        on_outcome: OnOutcome | None = None,
     ) -> None:
         self.loaded, self.registry, self.progress = loaded, registry, progress
         self.robots, self.default = robots, default
@@ -144,7 +148,7 @@ class _Run:
             )
             self.records.append(record)
             if self.on_outcome is not None:
-                self.on_outcome(record, outcome)
+                self.on_outcome(record, outcome, robot)
             if self.journal is not None:
                 line = strict_json.dumps(record.model_dump(mode="json"))
                 self.journal.write(line + "\n")
@@ -170,15 +174,15 @@ def run_sequence(
     progress: Callable[[str], None] = print,
     extra_context: dict[str, Any] | None = None,
     skill_library: Path | None = None,
-    on_outcome: Callable[[StepRecord, BehaviorOutcome], None] | None = None,
+    on_outcome: OnOutcome | None = None,
 ) -> RunResult:
     """Validate (SequenceInvalid before any motion), then run the file on its robots, set
     up as its robots: and simulation: say.
 
     extra_context: more values references may use, e.g. a sweep's {"point": {...}}.
     skill_library: the folder to use instead of the file's world.skill_library.
-    on_outcome: called with every record and its whole outcome (a recorded trajectory
-    included, which the records leave out)."""
+    on_outcome: called with every record, its whole outcome (a recorded trajectory
+    included, which the records leave out) and the robot it ran on, as the file set it up."""
     loaded, robots = prepare(path, registry, robot_name, extra_context, skill_library=skill_library)
     journal = None if results is None else _open_journal(results)
     default = robot_name or loaded.sequence.robot

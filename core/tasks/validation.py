@@ -292,10 +292,20 @@ def validate(
     """Every problem of the sequence on the chosen robot (empty: it may run).
 
     extra: more names references may use (a sweep's ${point...}), with their values."""
+    return _validated(loaded, registry, robot_name, extra).problems
+
+
+def _validated(
+    loaded: LoadedSequence,
+    registry: RobotRegistry,
+    robot_name: str | None,
+    extra: dict[str, Any] | None,
+) -> _Validator:
+    """Every step checked, in order: the validator with its problems and robots."""
     validator = _Validator(loaded, registry, robot_name, extra)
     for index, step in enumerate(loaded.sequence.steps):
         validator.step(index, step)
-    return validator.problems
+    return validator
 
 
 class Validated(NamedTuple):
@@ -318,9 +328,7 @@ def prepare(
     loaded = load(path)
     if skill_library is not None:
         loaded = loaded.with_skill_library(skill_library)
-    validator = _Validator(loaded, registry, robot_name, extra)
-    for index, step in enumerate(loaded.sequence.steps):
-        validator.step(index, step)
+    validator = _validated(loaded, registry, robot_name, extra)
     if validator.problems:
         raise SequenceInvalid(validator.problems)
     return Validated(loaded, validator.robots)

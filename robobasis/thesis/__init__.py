@@ -4,11 +4,8 @@
   task file sequences/thesis/main_job.yaml, and its report.
 - `experiments`: the thesis's sections 5.1 and 5.2 (`robobasis experiments`).
 
-It imports from `robobasis` only (a test checks), finds behaviors through the registry (so an
-adapter's override is used) and takes robot names as arguments.
-"""
+- `task_files`: writes the experiments' task files from the thesis's tables.
 
-TEACHER = "hp3jc"
-"""The thesis's teacher (a plugins.toml robot name); `experiments --teacher` changes it."""
-STUDENTS = ("ur5", "baxter")
-"""The thesis's students; `experiments --students` changes them."""
+It imports from `robobasis` only (a test checks), and runs its task files through the task
+runner, which finds behaviors through the registry (so an adapter's override is used).
+"""

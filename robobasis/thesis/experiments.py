@@ -20,6 +20,7 @@ import numpy as np
 from robobasis import (
     BehaviorOutcome,
     FloatArray,
+    Robot,
     RobotRegistry,
     SkillLibrary,
     StepRecord,
@@ -89,7 +90,7 @@ def _run(
     outcomes: dict[str, dict[str, Any]] = {}
     robots: dict[str, str] = {}
 
-    def keep(record: StepRecord, outcome: BehaviorOutcome) -> None:
+    def keep(record: StepRecord, outcome: BehaviorOutcome, robot: Robot) -> None:
         if record.id is not None:
             outcomes[record.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
             robots[record.id] = record.robot

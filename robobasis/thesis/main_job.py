@@ -100,34 +100,22 @@ class MainJob(NamedTuple):
 class _Outcomes:
     """The run's last outcome per step id, with the tool paths of recorded motions."""
 
-    def __init__(self, registry: RobotRegistry, loaded: LoadedSequence) -> None:
-        self.registry, self.loaded = registry, loaded
+    def __init__(self, loaded: LoadedSequence) -> None:
+        self.loaded = loaded
         self.by_id: dict[str, dict[str, Any]] = {}
         self.paths: dict[str, FloatArray] = {}
         self.robot_of: dict[str, str] = {}
-        self._robots: dict[str, Robot] = {}
 
-    def keep(self, record: StepRecord, outcome: BehaviorOutcome) -> None:
+    def keep(self, record: StepRecord, outcome: BehaviorOutcome, robot: Robot) -> None:
         if record.id is None:
             return
         self.by_id[record.id] = outcome.model_dump(mode="json", exclude={"trajectory"})
         self.robot_of[record.id] = record.robot
         trajectory = getattr(outcome, "trajectory", None)
-        if trajectory is not None:
-            robot = self._placed(record.robot)
+        if trajectory is not None:  # the robot where the file stands it
             self.paths[record.id] = np.array(
                 [robot.fk_world(q).translation for q in trajectory.positions]
             )
-
-    def _placed(self, name: str) -> Robot:
-        """The robot where the file stands it (for its tool paths in the world)."""
-        if name not in self._robots:
-            setup = self.loaded.sequence.robots.get(name)
-            robot = self.registry.robot(name)
-            if setup is not None and setup.base_pose is not None:
-                robot = robot.reconfigured(base_pose=setup.base_pose)
-            self._robots[name] = robot
-        return self._robots[name]
 
     def get(self, step_id: str) -> dict[str, Any]:
         if step_id not in self.by_id:
@@ -152,7 +140,7 @@ def run(
     check_output_folder(run_dir, "run folder")
     loaded = load_sequence(task)
     check_report_steps(loaded)
-    outcomes = _Outcomes(registry, loaded)
+    outcomes = _Outcomes(loaded)
     progress(f"robobasis main job: {task.name} (pybullet, headless)\n")
     result = run_sequence(
         task,
@@ -175,7 +163,6 @@ def check_report_steps(loaded: LoadedSequence) -> None:
     calibration_ROBOT of a student its tests, each with place, found and test steps."""
     ids = [s.id for s in loaded.sequence.steps if s.id]
     missing = [i for i in REPORT_STEPS if i not in ids]
-    simulation = loaded.sequence.simulation
     for robot in (i.removeprefix("calibration_") for i in ids if i.startswith("calibration_")):
         tests = [i for i in ids if i.startswith(f"test_{robot}_")]
         for k in range(1, len(tests) + 1):
@@ -186,7 +173,8 @@ def check_report_steps(loaded: LoadedSequence) -> None:
             ]
     if not any(i.startswith("calibration_") for i in ids):
         missing.append("calibration_ROBOT")
-    problems = [f"step '{i}'" for i in missing if " " not in i]
+    problems = [f"step '{i}'" for i in missing]
+    simulation = loaded.sequence.simulation
     if simulation is None or simulation.camera is None:
         problems.insert(0, "a simulation: camera")
     if problems:
