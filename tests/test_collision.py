@@ -196,6 +196,8 @@ def _hull_points(robot: Any, q: np.ndarray) -> np.ndarray:
     world_T_root = robot.world_T_base * robot.model.root_T_base.inverse()
     out = []
     for k in geometry.meshes:
+        if geometry.shapes[k].joint == 0:
+            continue  # the base's hull: it does not move
         placed = world_T_root * geom_data.oMg[k]
         points = np.array(geometry.geometry.geometryObjects[k].geometry.points())
         out.append(points @ placed.rotation.T + placed.translation)
@@ -264,3 +266,86 @@ def test_a_colliding_ik_branch_gives_way_to_a_free_one(connected: Any) -> None:
     free = _motion.free_solution(robot, World(), target, False, colliding)
     assert free is not None and checker.contact(free) is None
     assert np.linalg.norm(robot.fk_world(free).translation - target.translation) < 1e-6
+
+
+def _exact_contact(checker: CollisionChecker, world_T_base: Any, q: np.ndarray) -> bool:
+    """Whether any checked pair is within the padding at q, every pair collided on its exact
+    shapes with coal directly (no hulls, no broadphase)."""
+    import coal
+    import pinocchio as pin
+
+    robot_geometry = checker.geometry
+    model = checker.model.pin_model
+    data, geom_data = model.createData(), robot_geometry.geometry.createData()
+    pin.updateGeometryPlacements(model, data, robot_geometry.geometry, geom_data, q)
+    own = {s.link: k for k, s in enumerate(robot_geometry.shapes)}
+    root_T_world = checker.model.root_T_base * world_T_base.inverse()
+    by_name = {o.name: o for o in checker.obstacles}
+
+    def placed(name: str) -> tuple[Any, Any]:
+        if name in own:
+            k = own[name]
+            shape = robot_geometry.meshes.get(
+                k, robot_geometry.geometry.geometryObjects[k].geometry
+            )
+            return shape, geom_data.oMg[k]
+        obstacle = by_name[name]
+        return obstacle.exact or obstacle.shape, root_T_world * obstacle.pose
+
+    request = coal.CollisionRequest()
+    request.security_margin = checker.padding
+    for a, b in checker.checked_pairs():
+        (shape_a, pose_a), (shape_b, pose_b) = placed(a), placed(b)
+        result = coal.CollisionResult()
+        if coal.collide(
+            shape_a,
+            coal.Transform3s(pose_a.rotation, pose_a.translation),
+            shape_b,
+            coal.Transform3s(pose_b.rotation, pose_b.translation),
+            request,
+            result,
+        ):
+            return True
+    return False
+
+
+def test_the_first_contact_found_agrees_with_every_pair_on_exact_meshes(
+    registry: RobotRegistry,
+) -> None:
+    """The UR5 among 10 boxes and a second UR5 (whose links are hulls with exact meshes
+    behind): on 400 random configurations the checker says 'in contact' exactly when some
+    checked pair's exact shapes, collided one by one with coal, are within the padding (the
+    broadphase, the hull stage and the confirmation change nothing but speed)."""
+    import pinocchio as pin
+    from robobasis.core.planning.obstacles import robot_obstacles, world_obstacles
+
+    robot = registry.robot("ur5")
+    rng = np.random.default_rng(11)
+    boxes = World(
+        objects={
+            f"box{k}": WorldObject(
+                pose=Pose(position=tuple(rng.uniform([-0.6, -0.6, 0.05], [0.6, 0.6, 0.6]))),
+                size=(0.06,) * 3,
+            )
+            for k in range(10)
+        }
+    )
+    twin_base = robot.world_T_base * pin.SE3(
+        pin.utils.rpyToMatrix(0, 0, np.pi), np.array([0.7, 0, 0])
+    )
+    twin = robot_obstacles("twin", robot.collision_geometry, twin_base, robot.home + 0.3)
+    assert any(o.exact is not None for o in twin)
+    checker = CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        world_obstacles(boxes) + twin,
+        allowed=robot.collision_checker().allowed,
+    )
+    verdicts = []
+    for _ in range(400):
+        q = robot.model.random_configuration(rng)
+        verdicts.append(
+            (checker.contact(q) is not None, _exact_contact(checker, robot.world_T_base, q))
+        )
+    assert all(ours == exact for ours, exact in verdicts)
+    assert 40 <= sum(ours for ours, _ in verdicts) <= 360  # both verdicts well represented

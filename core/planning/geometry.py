@@ -1,11 +1,15 @@
 """A robot's collision geometry: the URDF's <collision> shapes on Pinocchio's GeometryModel.
 
-Meshes of moving links are checked as their convex hulls first: a hull contains its mesh,
-GJK on hulls is fast, and pybullet collides meshes of moving bodies as hulls too. A hull
-contact is then confirmed on the exact meshes (a hull over-approximates a bent link, such as
-a forearm with its elbow housing, by centimetres). The shapes of links the chain does not
-move (the base, a locked torso or second arm) are fixed and keep their exact meshes: a
-concave torso's hull would swallow the space in front of it that the arm works in.
+Every mesh is checked as its convex hull first: a hull contains its mesh, GJK on hulls is
+fast, and pybullet collides meshes as hulls too. A hull contact is then confirmed on the exact
+meshes (a hull over-approximates a bent link, such as a forearm with its elbow housing, by
+centimetres, and a concave torso's hull swallows the space in front of it that the arm works
+in). A fixed mesh (the base, a torso) is a hull first too where the hull fits it closely
+(`TIGHT_HULL`): the UR5's exact base mesh against its upper arm's hull cost 150 us a
+configuration, most of a check, and as a hull 12 us. Baxter's torso and pedestal fill half
+and a quarter of their hulls: the arms working in front of them would hit the hull at nearly
+every check, so they stay exact meshes (a moving mesh is always a hull: mesh against mesh is
+slower still).
 """
 
 from __future__ import annotations
@@ -49,10 +53,12 @@ class RobotGeometry:
         """The exact mesh of each shape checked as its hull, by shape index: a hull contact is
         confirmed on the meshes before it counts."""
         for k, obj in enumerate(geometry.geometryObjects):
-            if isinstance(obj.geometry, coal.BVHModelBase) and obj.parentJoint != 0:
-                self.meshes[k] = obj.geometry
-                obj.geometry.buildConvexHull(True, "Qt")
-                obj.geometry = obj.geometry.convex
+            if isinstance(obj.geometry, coal.BVHModelBase):
+                mesh = obj.geometry
+                mesh.buildConvexHull(True, "Qt")
+                if obj.parentJoint != 0 or _mesh_volume(mesh) >= TIGHT_HULL * _hull_volume(mesh):
+                    self.meshes[k] = mesh
+                    obj.geometry = mesh.convex
         self.geometry: pin.GeometryModel = geometry
         frames = model.pin_model.frames
         self.shapes = [
@@ -123,6 +129,27 @@ class RobotGeometry:
     def max_displacement(self, dq: FloatArray) -> float:
         """Upper bound of how far any point of the robot moves along a straight joint step."""
         return float(np.abs(dq) @ self.reach)
+
+
+TIGHT_HULL = 0.75
+"""A fixed mesh is checked as its hull first when it fills at least this much of it (the UR5's
+base 0.85; Baxter's torso 0.51, pedestal 0.27). Only speed depends on it: a hull contact is
+always confirmed on the mesh."""
+
+
+def _mesh_volume(mesh: coal.BVHModelBase) -> float:
+    """The volume a closed triangle mesh encloses (signed tetrahedra from the origin); an open
+    mesh gives some smaller or larger number, which only changes how it is checked."""
+    vertices = np.asarray(mesh.vertices())
+    triangles = np.array(
+        [[t[0], t[1], t[2]] for t in (mesh.tri_indices(i) for i in range(mesh.num_tris))]
+    )
+    a, b, c = (vertices[triangles[:, i]] for i in range(3))
+    return abs(float(np.einsum("ij,ij->", a, np.cross(b, c)))) / 6
+
+
+def _hull_volume(mesh: coal.BVHModelBase) -> float:
+    return float(mesh.convex.computeVolume())
 
 
 _CACHE: weakref.WeakKeyDictionary[RobotModel, RobotGeometry] = weakref.WeakKeyDictionary()

@@ -69,7 +69,8 @@ def _lowest_point(shape: coal.CollisionGeometry, placement: pin.SE3) -> float:
 def robot_obstacles(
     name: str, geometry: RobotGeometry, world_T_base: pin.SE3, joints: ArrayLike
 ) -> list[Obstacle]:
-    """Another robot's shapes where it stands, named NAME.LINK."""
+    """Another robot's shapes where it stands, named NAME.LINK: hulls, with their exact
+    meshes to confirm a contact on."""
     model = geometry.model
     data = model.pin_model.createData()
     geom_data = geometry.geometry.createData()
@@ -77,7 +78,12 @@ def robot_obstacles(
     pin.updateGeometryPlacements(model.pin_model, data, geometry.geometry, geom_data)
     world_T_root = world_T_base * model.root_T_base.inverse()
     return [
-        Obstacle(f"{name}.{shape.link}", obj.geometry, world_T_root * geom_data.oMg[k])
+        Obstacle(
+            f"{name}.{shape.link}",
+            obj.geometry,
+            world_T_root * geom_data.oMg[k],
+            geometry.meshes.get(k),
+        )
         for k, (shape, obj) in enumerate(
             zip(geometry.shapes, geometry.geometry.geometryObjects, strict=True)
         )
