@@ -26,6 +26,7 @@ from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
 from robobasis.core.planning.collision import PathCollision
 from robobasis.core.planning.errors import CollisionRefused
+from robobasis.core.planning.goals import nearest_free_solution
 from robobasis.core.planning.planner import plan_joint_path
 from robobasis.schemas.motion import MotionInput
 from robobasis.schemas.outcome import Reason, TrajectoryRecord
@@ -262,7 +263,7 @@ def plan_motion(
         goal = solve_target(robot, target_world, start.joints, free_orientation)
         if not goal.success:
             return _unreachable(robot, target_world, goal.reason), None
-        free = free_solution(robot, world, target_world, free_orientation, goal)
+        free = free_solution(robot, world, target_world, free_orientation, goal, start.joints)
         return plan_joint(start, goal.joints if free is None else free), None
     return plan_cartesian(robot, start, target_world, free_orientation), None
 
@@ -283,19 +284,19 @@ TARGET_SEEDS = 10
 
 
 def free_solution(
-    robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any
+    robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any, near: FloatArray
 ) -> FloatArray | None:
-    """goal's joints when they are collision-free, else the first collision-free IK solution
-    of the target from TARGET_SEEDS random seeds (another elbow or wrist branch), else None."""
+    """goal's joints when they are collision-free, else of the IK solutions of the target
+    from TARGET_SEEDS random seeds (other elbow and wrist branches) the collision-free one
+    nearest `near` (`nearest_free_solution`), else None."""
     checker = robot.collision_checker(world)
     if checker.contact(goal.joints) is None:
         return np.asarray(goal.joints)
     rng = np.random.default_rng(0)
-    for _ in range(TARGET_SEEDS):
-        other = solve_target(robot, target_world, robot.model.random_configuration(rng), free)
-        if other.success and checker.contact(other.joints) is None:
-            return np.asarray(other.joints)
-    return None
+    seeds = [robot.model.random_configuration(rng) for _ in range(TARGET_SEEDS)]
+    return nearest_free_solution(
+        checker, lambda seed: solve_target(robot, target_world, seed, free), near, seeds
+    )
 
 
 def _collision_problems(
@@ -303,7 +304,7 @@ def _collision_problems(
 ) -> list[Problem]:
     """None when some IK solution of the target is collision-free (the home one, or one of
     TARGET_SEEDS from random seeds); else the contact of the home one."""
-    if free_solution(robot, world, target_world, free, goal) is not None:
+    if free_solution(robot, world, target_world, free, goal, robot.home) is not None:
         return []
     contact = robot.collision_checker(world).contact(goal.joints)
     return [

@@ -6,14 +6,14 @@ Per robot (ur5, baxter): microseconds per configuration check of self + a world 
 pybullet's collision query (performCollisionDetection + getContactPoints on the same bodies,
 same configurations) timed in the same run; the time to check a 1000-waypoint joint path with
 the sampling guarantee; and planning (avoid: plan) on fixed scenes: a box between start and
-goal, a wall with a window, the HP3JC's arm reaching into the space between them. Targets
+goal, a wall with a window, a shelf, the HP3JC's arm reaching into the space between them. Targets
 live in the issue, not in tests.
 """
 
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -23,6 +23,7 @@ from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import pose_from_se3, se3_from_pose
 from robobasis.core.planning.collision import CollisionChecker
+from robobasis.core.planning.goals import nearest_free_solution
 from robobasis.core.planning.obstacles import robot_obstacles, world_obstacles
 from robobasis.core.planning.planner import plan_joint_path
 from robobasis.schemas.pose import Pose
@@ -118,17 +119,21 @@ ENDPOINTS = {
     "ur5": (np.array([0.45, -0.15, 0.15]), np.array([0.45, 0.15, 0.15])),
     "baxter": (np.array([0.65, -0.55, 0.05]), np.array([0.65, -0.25, 0.05])),
 }
-"""Start and goal tool positions of the planning scenes (base frame, tool down)."""
+"""Start and goal tool positions of the box, wall and shared-workspace scenes (base frame,
+tool down); the shelf's are placed from them."""
+FORWARD = pin.SE3(pin.utils.rpyToMatrix(0.0, np.pi / 2, 0.0), np.zeros(3))
+"""The tool pointing along the base's x axis (into the shelf)."""
 
 
-def _free_ik(robot: Robot, checker: CollisionChecker, position: Any, seed: Any) -> Any:
-    """A collision-free IK solution of the tool-down pose (from seed, else random seeds)."""
-    rng = np.random.default_rng(1)
-    for start in [seed, *(robot.model.random_configuration(rng) for _ in range(30))]:
-        result = robot.ik.solve_pose(pin.SE3(DOWN.rotation, position), start, posture=start)
-        if result.success and checker.contact(result.joints) is None:
-            return result.joints
-    return None
+class Scene(NamedTuple):
+    """A planning problem: obstacles (base frame: centre, size of a box) and the start and
+    goal tool poses. Each is laid out so that the start's and the goal's own IK solutions
+    (the goal's from the start's) are free and the straight joint step between them is
+    not: the planner has to find the way around, not another arm configuration."""
+
+    boxes: dict[str, tuple[Any, tuple[float, float, float]]]
+    start: pin.SE3
+    goal: pin.SE3
 
 
 def _free_path(robot: Robot, checker: CollisionChecker, rng: np.random.Generator) -> Any:
@@ -143,32 +148,62 @@ def _free_path(robot: Robot, checker: CollisionChecker, rng: np.random.Generator
     return np.linspace(robot.home, robot.home + 0.05, 1000)
 
 
-def _scenes(robot: Robot) -> dict[str, tuple[World, Any, Any]]:
-    """Start and goal tool positions (base frame, tool down) with an obstacle between."""
+def _scenes(robot: Robot) -> dict[str, Scene]:
+    """The box between start and goal (8 x 8 x 20 cm, its top 5 cm above the tool); a wall
+    between them with a window 25 cm tall over a 5 cm sill, reaching 35 cm beyond the tool
+    and 5 cm short of it; a shelf in front (two boards 40 cm apart and a back), from above
+    its top board to 20 cm over its bottom one, the tool pointing in."""
     a, b = ENDPOINTS[robot.name]
     mid = (a + b) / 2
-    box = {"box": WorldObject(pose=Pose(position=tuple(mid)), size=(0.08, 0.08, 0.3))}
-    wall = {
-        "wall_low": WorldObject(
-            pose=Pose(position=tuple(mid + np.array([0, 0, -0.05]))), size=(0.5, 0.02, 0.2)
+    down_a, down_b = pin.SE3(DOWN.rotation, a), pin.SE3(DOWN.rotation, b)
+    wall = mid + np.array([0.15, 0.0, 0.0])
+    front, bottom = a[0] + 0.15, a[2] - 0.1
+    shelf = np.array([front + 0.15, mid[1], bottom])
+    return {
+        "box between": Scene(
+            {"box": (mid + np.array([0, 0, -0.05]), (0.08, 0.08, 0.2))}, down_a, down_b
         ),
-        "wall_high": WorldObject(
-            pose=Pose(position=tuple(mid + np.array([0, 0, 0.35]))), size=(0.5, 0.02, 0.3)
+        "wall with a window": Scene(
+            {
+                "sill": (wall + np.array([0, 0, -0.05]), (0.4, 0.02, 0.2)),
+                "lintel": (wall + np.array([0, 0, 0.45]), (0.4, 0.02, 0.3)),
+            },
+            down_a,
+            down_b,
+        ),
+        "shelf": Scene(
+            {
+                "shelf_bottom": (shelf, (0.3, 0.5, 0.02)),
+                "shelf_top": (shelf + np.array([0, 0, 0.4]), (0.3, 0.5, 0.02)),
+                "shelf_back": (shelf + np.array([0.16, 0, 0.2]), (0.02, 0.5, 0.42)),
+            },
+            pin.SE3(FORWARD.rotation, np.array([front - 0.1, mid[1], bottom + 0.55])),
+            pin.SE3(FORWARD.rotation, np.array([front + 0.1, mid[1], bottom + 0.2])),
         ),
     }
 
-    def placed(objects: dict[str, WorldObject]) -> World:
-        """The objects, given in the base frame, placed in the world."""
-        return World(
-            objects={
-                k: v.model_copy(
-                    update={"pose": pose_from_se3(robot.world_T_base * se3_from_pose(v.pose))}
-                )
-                for k, v in objects.items()
-            }
-        )
 
-    return {"box between": (placed(box), a, b), "wall with a window": (placed(wall), a, b)}
+def _placed(robot: Robot, scene: Scene) -> World:
+    """The scene's boxes, given in the base frame, placed in the world."""
+    return World(
+        objects={
+            name: WorldObject(
+                pose=pose_from_se3(robot.world_T_base * pin.SE3(np.eye(3), np.asarray(centre))),
+                size=size,
+            )
+            for name, (centre, size) in scene.boxes.items()
+        }
+    )
+
+
+def _free_ik(robot: Robot, checker: CollisionChecker, target: pin.SE3, near: Any) -> Any:
+    """The collision-free IK solution of the pose (base frame) nearest `near` (from near
+    and 30 random seeds), as a reach's goal is chosen."""
+    rng = np.random.default_rng(1)
+    seeds = [near, *(robot.model.random_configuration(rng) for _ in range(30))]
+    return nearest_free_solution(
+        checker, lambda seed: robot.ik.solve_pose(target, seed, posture=seed), near, seeds
+    )
 
 
 def _reaching_in(robot: Robot, other: Robot, a: Any, b: Any) -> CollisionChecker | None:
@@ -198,18 +233,22 @@ def _reaching_in(robot: Robot, other: Robot, a: Any, b: Any) -> CollisionChecker
 def _planning(robot: Robot, other: Robot, tries: int = 5) -> dict[str, Any]:
     out: dict[str, Any] = {}
     scenes = {
-        name: (robot.collision_checker(world), a, b)
-        for name, (world, a, b) in _scenes(robot).items()
+        name: (robot.collision_checker(_placed(robot, scene)), scene.start, scene.goal)
+        for name, scene in _scenes(robot).items()
     }
     a, b = ENDPOINTS[robot.name]
     shared = _reaching_in(robot, other, a, b)
     if shared is None:
         out[f"{other.name} reaching in"] = {"error": f"{other.name} cannot reach between"}
     else:
-        scenes[f"{other.name} reaching in"] = (shared, a, b)
-    for name, (checker, a, b) in scenes.items():
-        qa = _free_ik(robot, checker, a, robot.home)
-        qb = None if qa is None else _free_ik(robot, checker, b, qa)
+        scenes[f"{other.name} reaching in"] = (
+            shared,
+            pin.SE3(DOWN.rotation, a),
+            pin.SE3(DOWN.rotation, b),
+        )
+    for name, (checker, start, goal) in scenes.items():
+        qa = _free_ik(robot, checker, start, robot.home)
+        qb = None if qa is None else _free_ik(robot, checker, goal, qa)
         if qa is None or qb is None:
             out[name] = {"error": "no collision-free start or goal"}
             continue
@@ -223,6 +262,7 @@ def _planning(robot: Robot, other: Robot, tries: int = 5) -> dict[str, Any]:
                 lengths.append(float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
         out[name] = {
             "direct_path_collides": checker.path_collision(np.array([qa, qb])) is not None,
+            "goal_span_rad": float(np.abs(qb - qa).max()),
             "success_rate": solved / tries,
             "median_ms": float(np.median(times) * 1e3),
             "p95_ms": float(np.percentile(times, 95) * 1e3),

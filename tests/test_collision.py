@@ -263,7 +263,7 @@ def test_a_colliding_ik_branch_gives_way_to_a_free_one(connected: Any) -> None:
             colliding = goal
             break
     assert colliding is not None
-    free = _motion.free_solution(robot, World(), target, False, colliding)
+    free = _motion.free_solution(robot, World(), target, False, colliding, robot.home)
     assert free is not None and checker.contact(free) is None
     assert np.linalg.norm(robot.fk_world(free).translation - target.translation) < 1e-6
 
