@@ -121,6 +121,13 @@ ENDPOINTS = {
 }
 """Start and goal tool positions of the box, wall and shared-workspace scenes (base frame,
 tool down); the shelf's are placed from them."""
+REACHING_IN = {
+    "ur5": ENDPOINTS["ur5"],
+    "baxter": (np.array([0.87, -0.2, 0.05]), np.array([0.63, -0.2, 0.05])),
+}
+"""Start and goal of the shared-workspace scene (base frame, tool down): Baxter's are 12 cm
+either side of the HP3JC's approach, world (0.4, -+0.12, 0.15); its box scene's start lies
+11 cm from the HP3JC's base, under the arm that reaches in."""
 FORWARD = pin.SE3(pin.utils.rpyToMatrix(0.0, np.pi / 2, 0.0), np.zeros(3))
 """The tool pointing along the base's x axis (into the shelf)."""
 
@@ -230,13 +237,13 @@ def _reaching_in(robot: Robot, other: Robot, a: Any, b: Any) -> CollisionChecker
     )
 
 
-def _planning(robot: Robot, other: Robot, tries: int = 5) -> dict[str, Any]:
+def _planning(robot: Robot, other: Robot, tries: int = 10) -> dict[str, Any]:
     out: dict[str, Any] = {}
     scenes = {
         name: (robot.collision_checker(_placed(robot, scene)), scene.start, scene.goal)
         for name, scene in _scenes(robot).items()
     }
-    a, b = ENDPOINTS[robot.name]
+    a, b = REACHING_IN[robot.name]
     shared = _reaching_in(robot, other, a, b)
     if shared is None:
         out[f"{other.name} reaching in"] = {"error": f"{other.name} cannot reach between"}

@@ -9,6 +9,7 @@ OMPL plans with that check as its motion validator (slower, but the edge is shor
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -19,10 +20,18 @@ PLANNING_TIME = 2.0
 """Seconds one planning attempt may take."""
 ATTEMPTS = 3
 """Attempts before the planner gives up."""
-RESOLUTION = 0.05
+RESOLUTION = 0.03
 """m: OMPL checks an edge where the farthest-reaching joint has moved a robot point this far
-(5 cm: 2-5x faster planning on Baxter's scenes of `robobasis bench collision` than 1 cm,
-with every path certified after)."""
+(3 cm: 2-5x faster planning than 1 cm on `robobasis bench collision`'s scenes; at 5 cm every
+fourth plan had an edge to repair, at 3 cm one in ten)."""
+RANGE = 1.0
+"""rad: the longest edge RRT-Connect grows in one step (its default, a fifth of the space's
+diagonal, is 5.6 rad on the UR5, whose trees then reach across the whole space and whose
+first path swings the wrists through turns: 7 rad long for a 0.6 rad goal, and 4x slower)."""
+LOCAL_MARGIN = math.pi / 2
+"""rad: the first attempt samples joints within this of the span from start to goal (inside
+the limits); the later ones, the whole range. A detour rarely needs a joint beyond it, and
+the smaller space is found 1.5-3x sooner."""
 
 
 _SEEDED = False
@@ -53,8 +62,9 @@ def plan_joint_path(
     if checker.contact(start) is not None or checker.contact(goal) is not None:
         return None  # no path leaves or reaches a configuration in collision
     _quiet_ompl()
-    for _ in range(attempts):
-        path = _rrt_connect(checker, start, goal, seconds, certified=False)
+    for attempt in range(attempts):
+        margin = LOCAL_MARGIN if attempt == 0 else None
+        path = _rrt_connect(checker, start, goal, seconds, certified=False, margin=margin)
         if path is None:
             continue
         path = _repaired(checker, path, seconds)
@@ -71,7 +81,7 @@ def _repaired(checker: CollisionChecker, path: FloatArray, seconds: float) -> Fl
         if checker.path_collision(np.array([a, b])) is None:
             out.append(b)
             continue
-        detour = _rrt_connect(checker, a, b, seconds / 2, certified=True)
+        detour = _rrt_connect(checker, a, b, seconds / 2, certified=True, margin=LOCAL_MARGIN)
         if detour is None:
             return None
         out.extend(detour[1:])
@@ -79,19 +89,30 @@ def _repaired(checker: CollisionChecker, path: FloatArray, seconds: float) -> Fl
 
 
 def _rrt_connect(
-    checker: CollisionChecker, start: ArrayLike, goal: ArrayLike, seconds: float, certified: bool
+    checker: CollisionChecker,
+    start: ArrayLike,
+    goal: ArrayLike,
+    seconds: float,
+    certified: bool,
+    margin: float | None = None,
 ) -> FloatArray | None:
-    """RRT-Connect, simplified: edges checked at RESOLUTION, or certified by path_collision."""
+    """RRT-Connect, simplified: edges checked at RESOLUTION, or certified by path_collision;
+    joints sampled within margin of the start-goal span (None: their whole range)."""
     from ompl import base as ob
     from ompl import geometric as og
 
     model = checker.model
     dof = model.dof
+    lower, upper = np.array(model.limits.lower, float), np.array(model.limits.upper, float)
+    if margin is not None:
+        ends = np.array([start, goal], dtype=float)
+        lower = np.maximum(lower, ends.min(axis=0) - margin)
+        upper = np.minimum(upper, ends.max(axis=0) + margin)
     space = ob.RealVectorStateSpace(dof)
     bounds = ob.RealVectorBounds(dof)
     for j in range(dof):
-        bounds.setLow(j, float(model.limits.lower[j]))
-        bounds.setHigh(j, float(model.limits.upper[j]))
+        bounds.setLow(j, float(lower[j]))
+        bounds.setHigh(j, float(upper[j]))
     space.setBounds(bounds)
 
     def joints(state: object) -> FloatArray:
@@ -117,7 +138,9 @@ def _rrt_connect(
         start_state[j] = float(np.asarray(start)[j])
         goal_state[j] = float(np.asarray(goal)[j])
     setup.setStartAndGoalStates(start_state, goal_state)
-    setup.setPlanner(og.RRTConnect(info))
+    planner = og.RRTConnect(info)
+    planner.setRange(RANGE)
+    setup.setPlanner(planner)
     if not setup.solve(seconds):
         return None
     setup.simplifySolution()
@@ -125,4 +148,4 @@ def _rrt_connect(
     return np.array([joints(path.getState(i)) for i in range(path.getStateCount())])
 
 
-__all__ = ["ATTEMPTS", "PLANNING_TIME", "RESOLUTION", "plan_joint_path"]
+__all__ = ["ATTEMPTS", "LOCAL_MARGIN", "PLANNING_TIME", "RANGE", "RESOLUTION", "plan_joint_path"]
