@@ -349,3 +349,59 @@ def test_the_first_contact_found_agrees_with_every_pair_on_exact_meshes(
         )
     assert all(ours == exact for ours, exact in verdicts)
     assert 40 <= sum(ours for ours, _ in verdicts) <= 360  # both verdicts well represented
+
+
+def _boxes_around(robot: Any, rng: np.random.Generator, n: int = 10) -> World:
+    """n boxes of 3-8 cm, 0.3-0.7 m from the robot's base, 0-0.6 m above it."""
+    objects = {}
+    for k in range(n):
+        r, a = rng.uniform(0.3, 0.7), rng.uniform(-np.pi, np.pi)
+        centre = robot.world_T_base.act(
+            np.array([r * np.cos(a), r * np.sin(a), rng.uniform(0, 0.6)])
+        )
+        objects[f"box{k}"] = WorldObject(
+            pose=Pose(position=tuple(centre)), size=tuple(rng.uniform(0.03, 0.08, 3))
+        )
+    return World(objects=objects)
+
+
+def test_world_and_robot_verdicts_agree_with_pybullet(registry: RobotRegistry) -> None:
+    """On 200 random UR5 configurations among 10 boxes, the floor and the HP3JC reaching
+    into its workspace, each checked (link, obstacle) pair is within the padding by our
+    check exactly when pybullet's closest points say so (Bullet's 1 mm hull margin
+    accounted), up to 1 mm at the boundary with a primitive (Bullet rounds their corners)."""
+    import pinocchio as pin
+
+    from robobasis.testing.collision_oracle import obstacle_agreement
+
+    ur5, hp3jc = registry.robot("ur5"), registry.robot("hp3jc")
+    world = _boxes_around(ur5, np.random.default_rng(8))
+    reach_in = hp3jc.to_base(
+        pin.SE3(
+            pin.Quaternion(0.0, 1.0, 0.0, 0.0).matrix(),
+            ur5.world_T_base.act(np.array([0.4, 0.0, 0.3])),
+        )
+    )
+    standing = hp3jc.ik.solve_pose(reach_in, hp3jc.home, posture=hp3jc.home)
+    assert standing.success
+    result = obstacle_agreement(ur5, world, hp3jc, standing.joints)
+    assert result.worst is None, result.worst
+    assert result.checked >= 20000 and result.agreed / result.checked > 0.99
+    assert result.in_contact >= 200, result  # many pairs close: the agreement means something
+
+
+def test_robot_meshes_as_obstacles_agree_with_pybullet(registry: RobotRegistry) -> None:
+    """Baxter's right arm against the UR5 reaching toward it (the UR5's links are hulls with
+    their meshes behind) and 10 boxes: our verdicts agree with pybullet's on 200 random
+    configurations, as above."""
+    from robobasis.testing.collision_oracle import obstacle_agreement
+
+    baxter, ur5 = registry.robot("baxter"), registry.robot("ur5")
+    world = _boxes_around(baxter, np.random.default_rng(9))
+    toward = ur5.world_T_base.actInv(np.array([0.6, 0.4, 0.4]))
+    standing = ur5.ik.solve_position(toward, ur5.home, posture=ur5.home)
+    assert standing.success
+    result = obstacle_agreement(baxter, world, ur5, standing.joints)
+    assert result.worst is None, result.worst
+    assert result.checked >= 20000 and result.agreed / result.checked > 0.99
+    assert result.in_contact >= 100, result

@@ -3,13 +3,28 @@ implementation: Bullet's GJK on its own convex hulls of the same meshes)."""
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from robobasis.core._pybullet import p
-from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core._pybullet import p, silenced
+from robobasis.core.execution.pybullet_world import PybulletWorld, pose_to_pybullet
 from robobasis.core.framework.robot import Robot
+from robobasis.core.kinematics.frames import se3_from_pose
+from robobasis.core.kinematics.urdf_text import with_negligible_inertials
+from robobasis.core.planning.collision import CollisionChecker
+from robobasis.core.planning.obstacles import (
+    FLOOR_SIZE,
+    FLOOR_THICKNESS,
+    floor,
+    robot_obstacles,
+    support_height,
+    world_obstacles,
+)
+from robobasis.schemas.world import World, WorldObject
 
 BULLET_HULL_MARGIN = 0.001
 """Bullet reports closest-point distances this much short per convex hull (its collision
@@ -31,6 +46,8 @@ class Agreement(NamedTuple):
     than our exact mesh (the only direction a hull can err in)."""
     worst: tuple[str, str, float] | None
     """A disagreement outside the boundary slack (pair and Bullet's distance), if any."""
+    in_contact: int
+    """Of the agreements, those where both found the pair within the padding."""
 
 
 def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) -> Agreement:
@@ -49,7 +66,7 @@ def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) ->
         fixed = {s.link for s in geometry.shapes if s.joint == 0}
         pairs = [(a, b) for a, b in checker.checked_pairs() if a in index and b in index]
         rng = np.random.default_rng(seed)
-        checked = agreed = base_hull = 0
+        checked = agreed = base_hull = in_contact = 0
         worst = None
         for _ in range(samples):
             q = robot.model.random_configuration(rng)
@@ -67,15 +84,150 @@ def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) ->
                 checked += 1
                 if theirs == mine:
                     agreed += 1
+                    in_contact += mine
                 elif theirs and not mine and {a, b} & fixed:
                     base_hull += 1
                 else:
                     slack = BOUNDARY if {a, b} <= meshes else PRIMITIVE_BOUNDARY
                     if abs(distance - checker.padding) >= slack and worst is None:
                         worst = (a, b, float(distance))
-        return Agreement(checked, agreed, base_hull, worst)
+        return Agreement(checked, agreed, base_hull, worst, in_contact)
     finally:
         world.close()
 
 
-__all__ = ["BULLET_HULL_MARGIN", "Agreement", "self_collision_agreement"]
+def _primitive(obj: WorldObject, client: int) -> int:
+    if obj.shape == "box":
+        kind = {"shapeType": p.GEOM_BOX, "halfExtents": [s / 2 for s in obj.size]}
+    elif obj.shape == "sphere":
+        kind = {"shapeType": p.GEOM_SPHERE, "radius": obj.size[0]}
+    else:
+        kind = {"shapeType": p.GEOM_CYLINDER, "radius": obj.size[0], "height": obj.size[1]}
+    shape = p.createCollisionShape(**kind, physicsClientId=client)
+    position, orientation = pose_to_pybullet(se3_from_pose(obj.pose))
+    return int(p.createMultiBody(0, shape, -1, position, orientation, physicsClientId=client))
+
+
+def _links(body: int, client: int) -> dict[str, int]:
+    return {
+        p.getJointInfo(body, i, physicsClientId=client)[12].decode(): i
+        for i in range(p.getNumJoints(body, physicsClientId=client))
+    }
+
+
+def obstacle_agreement(
+    robot: Robot,
+    world: World,
+    other: Robot,
+    other_joints: ArrayLike,
+    samples: int = 200,
+    seed: int = 5,
+) -> Agreement:
+    """Our hull verdicts for the robot's links against the world's objects, the floor and
+    another robot standing at other_joints (within the padding or not), against Bullet's
+    closest points between the same bodies, on random configurations. base_hull counts
+    where Bullet, taking a mesh of the other robot that we check exactly as its hull, found
+    it closer."""
+    obstacles = world_obstacles(world)
+    height = support_height(robot.collision_geometry, robot.world_T_base)
+    obstacles.append(floor(height))
+    obstacles += robot_obstacles(
+        other.name, other.collision_geometry, other.world_T_base, other_joints
+    )
+    checker = CollisionChecker(
+        robot.collision_geometry,
+        robot.world_T_base,
+        obstacles,
+        padding=robot.config.collision.padding,
+        allowed=set(),
+        self_collision=False,
+    )
+    sim = PybulletWorld(robot.model, robot.world_T_base)
+    try:
+        c = sim.client
+        bodies = {name: (_primitive(obj, c), -1) for name, obj in world.objects.items()}
+        slab = p.createCollisionShape(
+            p.GEOM_BOX,
+            halfExtents=[FLOOR_SIZE / 2, FLOOR_SIZE / 2, FLOOR_THICKNESS / 2],
+            physicsClientId=c,
+        )
+        floor_body = p.createMultiBody(
+            0, slab, -1, [0, 0, height - FLOOR_THICKNESS / 2], physicsClientId=c
+        )
+        bodies["floor"] = (floor_body, -1)
+        urdf = Path(sim._folder.name) / "other.urdf"
+        urdf.write_text(with_negligible_inertials(other.model.urdf_xml))
+        position, orientation = pose_to_pybullet(
+            other.world_T_base * other.model.root_T_base.inverse()
+        )
+        with silenced():
+            body = p.loadURDF(
+                str(urdf), position, orientation, useFixedBase=True, physicsClientId=c
+            )
+        joints = {
+            p.getJointInfo(body, i, physicsClientId=c)[1].decode(): i
+            for i in range(p.getNumJoints(body, physicsClientId=c))
+        }
+        standing = {
+            **dict(zip(other.model.joint_names, np.asarray(other_joints, float), strict=True)),
+            **other.model.locked_joints,
+        }
+        for name, value in standing.items():
+            p.resetJointState(body, joints[name], float(value), physicsClientId=c)
+        for link, index in {**_links(body, c), _root_link(other): -1}.items():
+            bodies[f"{other.name}.{link}"] = (body, index)
+        own = _links(sim.body, c)
+        geometry, other_geometry = robot.collision_geometry, other.collision_geometry
+        hulls = {s.link for k, s in enumerate(geometry.shapes) if k in geometry.meshes}
+        hulls |= {f"{other.name}.{other_geometry.shapes[k].link}" for k in other_geometry.meshes}
+        exact = {
+            f"{other.name}.{s.link}"
+            for k, s in enumerate(other_geometry.shapes)
+            if k not in other_geometry.meshes and s.joint == 0
+        }
+        pairs = sorted({(a, b) for a, b in checker.checked_pairs() if a in own})
+        rng = np.random.default_rng(seed)
+        checked = agreed = base_hull = in_contact = 0
+        worst = None
+        for _ in range(samples):
+            q = robot.model.random_configuration(rng)
+            sim.set_joints(q)
+            ours = {tuple(contact) for contact in checker.hull_contacts(q)}
+            for a, b in pairs:
+                body_b, link_b = bodies[b]
+                points = p.getClosestPoints(
+                    sim.body, body_b, 0.02, own[a], link_b, physicsClientId=c
+                )
+                distance = min((pt[8] for pt in points), default=np.inf)
+                distance += BULLET_HULL_MARGIN * sum(name in hulls for name in (a, b))
+                theirs, mine = distance < checker.padding, (a, b) in ours
+                checked += 1
+                if theirs == mine:
+                    agreed += 1
+                    in_contact += mine
+                elif theirs and not mine and b in exact:
+                    base_hull += 1
+                else:
+                    slack = BOUNDARY if {a, b} <= hulls else PRIMITIVE_BOUNDARY
+                    if abs(distance - checker.padding) >= slack and worst is None:
+                        worst = (a, b, float(distance))
+        return Agreement(checked, agreed, base_hull, worst, in_contact)
+    finally:
+        sim.close()
+
+
+def _root_link(robot: Robot) -> str:
+    """The URDF's root link (pybullet's link index -1): the one no joint has as its child."""
+    root = ET.fromstring(robot.model.urdf_xml)
+    children = {str(child.get("link")) for child in root.iter("child")}
+    return next(
+        str(link.get("name")) for link in root.iter("link") if link.get("name") not in children
+    )
+
+
+__all__ = [
+    "BULLET_HULL_MARGIN",
+    "Agreement",
+    "obstacle_agreement",
+    "self_collision_agreement",
+]
