@@ -153,14 +153,30 @@ def execute(
     times: FloatArray | None = None,
     touching: frozenset[str] = frozenset(),
 ) -> tuple[RobotState, ExecutionReport, TrajectoryRecord | None]:
-    """Check the path for collision (planning around when the input allows it), time it (or
-    keep its own times, slowed only where the limits need it), run it, and return the state
-    reached, the duration and the record. CollisionRefused before anything moves."""
+    """Check the path (`checked`), run it, and return the state reached, the duration and
+    the record. CollisionRefused or TrajectoryRefused before anything moves."""
+    return run(robot, checked(robot, world, path, inputs, times, touching), inputs)
+
+
+def checked(
+    robot: Robot,
+    world: World,
+    path: FloatArray,
+    inputs: MotionInput,
+    times: FloatArray | None = None,
+    touching: frozenset[str] = frozenset(),
+    moved: str = "nothing moved",
+) -> JointTrajectory:
+    """The path timed (or keeping its own times, slowed only where the limits need it) and
+    checked for collision (planned around when the input allows it) and against the
+    workspace and keep-out boxes: CollisionRefused or TrajectoryRefused when it may not
+    run, saying what had moved (`moved`)."""
     checker = robot.collision_checker(world, touching)
     target_hit = checker.contact(path[-1])
     if target_hit is not None:
         raise CollisionRefused(
-            f"the target configuration itself collides: {target_hit}; move the target"
+            f"the target configuration itself collides: {target_hit}; move the target "
+            f"({moved})"
         )
     trajectory = _timed(robot, path, inputs, times)
     hit = checker.path_collision(trajectory.positions)
@@ -169,16 +185,23 @@ def execute(
         if around is None:
             raise CollisionRefused(
                 f"the path collides ({_where_on(hit, trajectory)}) and no way around was "
-                "found within the planning time; nothing moved"
+                f"found within the planning time; {moved}"
             )
         trajectory = _timed(robot, around, inputs, None)
         hit = checker.path_collision(trajectory.positions)
     if hit is not None:
         raise CollisionRefused(
-            f"the path collides: {_where_on(hit, trajectory)}; nothing moved (avoid: plan "
-            "looks for a way around)"
+            f"the path collides: {_where_on(hit, trajectory)}; {moved}"
+            + (" (avoid: plan looks for a way around)" if inputs.avoid == "refuse" else "")
         )
     robot.check_envelope(trajectory.positions)  # workspace and keep-out boxes
+    return trajectory
+
+
+def run(
+    robot: Robot, trajectory: JointTrajectory, inputs: MotionInput
+) -> tuple[RobotState, ExecutionReport, TrajectoryRecord | None]:
+    """Run a checked trajectory: the state reached, the executor's report, the record."""
     report = robot.executor.execute(trajectory)
     record = None
     if inputs.record_trajectory:
@@ -188,6 +211,31 @@ def execute(
             positions=trajectory.positions.tolist(),
         )
     return robot.state(), report, record
+
+
+def joined(
+    first: tuple[ExecutionReport, TrajectoryRecord | None],
+    then: tuple[ExecutionReport, TrajectoryRecord | None],
+) -> tuple[ExecutionReport, TrajectoryRecord | None]:
+    """Two motions run one after the other as one: durations added, the larger errors, the
+    second record's times running on from the first's end (its first sample, where the
+    first ended, dropped)."""
+    (a, record_a), (b, record_b) = first, then
+    report = b._replace(
+        duration=a.duration + b.duration,
+        max_tracking_error=max(a.max_tracking_error, b.max_tracking_error),
+        max_tool_tracking_error=max(a.max_tool_tracking_error, b.max_tool_tracking_error),
+    )
+    if record_a is None or record_b is None:
+        return report, None
+    end = record_a.times[-1]
+    record = record_a.model_copy(
+        update={
+            "times": record_a.times + [end + t for t in record_b.times[1:]],
+            "positions": record_a.positions + record_b.positions[1:],
+        }
+    )
+    return report, record
 
 
 def _timed(

@@ -5,14 +5,20 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core.execution.executor import ExecutionReport
+from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.framework.behavior import Behavior, Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
+from robobasis.core.kinematics.state import RobotState
 from robobasis.schemas.align import AlignInput, AlignOutcome
-from robobasis.schemas.outcome import Status
+from robobasis.schemas.outcome import Status, TrajectoryRecord
 from robobasis.schemas.world import World
 
 from . import _motion
+
+Motion = tuple[RobotState, ExecutionReport, TrajectoryRecord | None]
+"""Where a motion ended, its report and its record (as `_motion.run` returns them)."""
 
 
 def aligned_rotation(approach: FloatArray, current: FloatArray) -> FloatArray:
@@ -67,7 +73,8 @@ class Align(Behavior[AlignInput, AlignOutcome]):
             aligned_rotation(approach, start.tool_in_world.rotation),
             grasp - inputs.standoff * approach,
         )
-        plan, times = _motion.plan_motion(robot, world, start, target, False, inputs)
+        pre = pin.SE3(target.rotation, target.translation - inputs.approach_distance * approach)
+        plan, times = _motion.plan_motion(robot, world, start, pre, False, inputs)
         if plan.path is None:
             status: Status = "refused" if plan.reason in _motion.REFUSALS else "failed"
             return self.outcome(
@@ -78,12 +85,97 @@ class Align(Behavior[AlignInput, AlignOutcome]):
                 object_id=inputs.object_id,
                 **_motion.stayed(start),
             )
-        state, report, record = _motion.execute(
-            robot, world, plan.path, inputs, times, touching=frozenset({inputs.object_id})
+        if inputs.approach_distance == 0:  # one motion, which may touch the object anywhere
+            touching = frozenset({inputs.object_id})
+            trajectory = _motion.checked(robot, world, plan.path, inputs, times, touching)
+            done = _motion.run(robot, trajectory, inputs)
+            return self._finish(robot, world, done, target, approach, inputs)
+        trajectory = _motion.checked(robot, world, plan.path, inputs, times)
+        # the approach line too is checked before anything moves; it is solved again from
+        # where the robot ends (within the executor's tracking error of the plan)
+        at_pre = RobotState(robot.model, robot.world_T_base, trajectory.positions[-1])
+        line = self._straight(robot, world, at_pre, target, inputs, "nothing moved")
+        if isinstance(line, _motion.Plan):
+            return self.outcome(
+                robot,
+                "failed",
+                line.reason,
+                f"the approach line: {line.message}; nothing moved",
+                object_id=inputs.object_id,
+                **_motion.stayed(start),
+            )
+        done = _motion.run(robot, trajectory, inputs)
+        approached = self._then_straight(
+            robot, world, done, target, inputs, "the robot stopped at the approach's start"
         )
-        return self.outcome(
-            robot,
-            **_motion.measured(state, target, inputs, False),
-            object_id=inputs.object_id,
-            **_motion.moved(state, report, record),
-        )
+        if isinstance(approached, AlignOutcome):
+            return approached
+        return self._finish(robot, world, approached, target, approach, inputs)
+
+    def _finish(
+        self,
+        robot: Robot,
+        world: World,
+        done: Motion,
+        target: pin.SE3,
+        approach: FloatArray,
+        inputs: AlignInput,
+    ) -> AlignOutcome:
+        """The outcome of the aligned pose reached by done, after the retreat if asked for
+        (and aligned)."""
+        result = _motion.measured(done[0], target, inputs, False)
+        if inputs.retreat > 0 and result["status"] == "succeeded":
+            back = pin.SE3(target.rotation, target.translation - inputs.retreat * approach)
+            retreated = self._then_straight(
+                robot, world, done, back, inputs, "the robot stopped aligned, before the retreat"
+            )
+            if isinstance(retreated, AlignOutcome):
+                return retreated
+            done = retreated
+        return self.outcome(robot, **result, object_id=inputs.object_id, **_motion.moved(*done))
+
+    def _then_straight(
+        self,
+        robot: Robot,
+        world: World,
+        done: Motion,
+        target: pin.SE3,
+        inputs: AlignInput,
+        moved: str,
+    ) -> Motion | AlignOutcome:
+        """After the motion done, the straight line to target from where it ended, run; both
+        as one motion. The failed outcome where the robot stopped when the line has no IK
+        path; CollisionRefused (saying what moved) when it collides."""
+        state, report, record = done
+        straight = self._straight(robot, world, state, target, inputs, moved)
+        if isinstance(straight, _motion.Plan):
+            return self.outcome(
+                robot,
+                "failed",
+                straight.reason,
+                f"{straight.message}; {moved}",
+                object_id=inputs.object_id,
+                **_motion.moved(state, report, record),
+            )
+        state, more, more_record = _motion.run(robot, straight, inputs)
+        report, record = _motion.joined((report, record), (more, more_record))
+        return state, report, record
+
+    def _straight(
+        self,
+        robot: Robot,
+        world: World,
+        state: RobotState,
+        target: pin.SE3,
+        inputs: AlignInput,
+        moved: str,
+    ) -> JointTrajectory | _motion.Plan:
+        """The straight line along the approach axis from state to target, checked (the object
+        touchable; never planned around: the line is the point), or the Plan saying why
+        there is none."""
+        plan = _motion.plan_cartesian(robot, state, target, False)
+        if plan.path is None:
+            return plan
+        straight = inputs.model_copy(update={"avoid": "refuse"})
+        touching = frozenset({inputs.object_id})
+        return _motion.checked(robot, world, plan.path, straight, None, touching, moved)

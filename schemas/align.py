@@ -23,6 +23,14 @@ class AlignInput(MotionInput):
     """Direction the tool moves in to grasp, object frame; the tool's z axis aligns with it."""
     standoff: FiniteFloat = Field(0.0, ge=0)
     """Stop this far before the grasp point, backed off along the approach direction (m)."""
+    approach_distance: FiniteFloat = Field(0.05, ge=0, le=1)
+    """The last this-many metres to the target are a straight line along the approach
+    direction, the only part of the motion that may touch the object; the motion before
+    ends at its start and keeps clear of the object like any other (0: one motion, which
+    may touch the object anywhere)."""
+    retreat: FiniteFloat = Field(0.0, ge=0, le=1)
+    """After aligning, back off this far straight along the approach direction (m); the
+    errors are those of the aligned pose, the final pose that of the retreat's end."""
 
 
 class AlignOutcome(MotionOutcome):
