@@ -24,7 +24,7 @@ from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
-from robobasis.core.planning.collision import PathCollision
+from robobasis.core.planning.collision import CollisionChecker, PathCollision
 from robobasis.core.planning.errors import CollisionRefused
 from robobasis.core.planning.goals import nearest_free_solution
 from robobasis.core.planning.planner import plan_joint_path
@@ -173,15 +173,21 @@ def checked(
     run, saying what had moved (`moved`)."""
     checker = robot.collision_checker(world, touching)
     target_hit = checker.contact(path[-1])
+    goal = path[-1]
+    if target_hit is not None and inputs.avoid == "plan":
+        # the tool pose may be free on another elbow or wrist branch: plan to that
+        other = _free_branch(robot, checker, robot.fk_world(goal), False, path[0])
+        if other is not None:
+            goal, target_hit = other, None
+            path, times = np.array([path[0], other]), None
     if target_hit is not None:
         raise CollisionRefused(
-            f"the target configuration itself collides: {target_hit}; move the target "
-            f"({moved})"
+            f"the target configuration itself collides: {target_hit}; move the target ({moved})"
         )
     trajectory = _timed(robot, path, inputs, times)
     hit = checker.path_collision(trajectory.positions)
     if hit is not None and inputs.avoid == "plan":
-        around = plan_joint_path(checker, path[0], path[-1])
+        around = plan_joint_path(checker, path[0], goal)
         if around is None:
             raise CollisionRefused(
                 f"the path collides ({_where_on(hit, trajectory)}) and no way around was "
@@ -196,6 +202,18 @@ def checked(
         )
     robot.check_envelope(trajectory.positions)  # workspace and keep-out boxes
     return trajectory
+
+
+def _free_branch(
+    robot: Robot, checker: CollisionChecker, target_world: pin.SE3, free: bool, near: FloatArray
+) -> FloatArray | None:
+    """Of the IK solutions of the target from TARGET_SEEDS random seeds (other elbow and
+    wrist branches), the collision-free one nearest `near`; None when none is free."""
+    rng = np.random.default_rng(0)
+    seeds = [robot.model.random_configuration(rng) for _ in range(TARGET_SEEDS)]
+    return nearest_free_solution(
+        checker, lambda seed: solve_target(robot, target_world, seed, free), near, seeds
+    )
 
 
 def run(
@@ -334,17 +352,12 @@ TARGET_SEEDS = 10
 def free_solution(
     robot: Robot, world: World, target_world: pin.SE3, free: bool, goal: Any, near: FloatArray
 ) -> FloatArray | None:
-    """goal's joints when they are collision-free, else of the IK solutions of the target
-    from TARGET_SEEDS random seeds (other elbow and wrist branches) the collision-free one
-    nearest `near` (`nearest_free_solution`), else None."""
+    """goal's joints when they are collision-free, else the free IK solution nearest `near`
+    (`_free_branch`), else None."""
     checker = robot.collision_checker(world)
     if checker.contact(goal.joints) is None:
         return np.asarray(goal.joints)
-    rng = np.random.default_rng(0)
-    seeds = [robot.model.random_configuration(rng) for _ in range(TARGET_SEEDS)]
-    return nearest_free_solution(
-        checker, lambda seed: solve_target(robot, target_world, seed, free), near, seeds
-    )
+    return _free_branch(robot, checker, target_world, free, near)
 
 
 def _collision_problems(

@@ -157,3 +157,20 @@ def test_a_missed_tolerance_is_reported_with_significant_digits(connected: Any) 
     assert "rad (tolerance 0.001 rad) from the target" in out.message
     assert out.position_error is not None
     assert f"{out.position_error * 1e3:.3g} mm" in out.message
+
+
+def test_a_colliding_goal_branch_is_replaced_when_planning_is_allowed(connected: Any) -> None:
+    """From this start, the straight line's IK ends with the UR5's upper arm in its base:
+    refused (the target configuration collides), nothing moves; with avoid: plan the same
+    tool pose is reached on another, free branch, 0.1 mm from the target."""
+    start = [0.914, -2.215, 0.487, -1.813, -1.979, -0.092]
+    target = {"target_position": [0.45, 0.1, 0.04], "orientation": [1.0, 0.0, 0.0, 0.0]}
+    robot = connected("ur5", start)
+    refused = Reach().run(robot, None, target)
+    assert (refused.status, refused.reason) == ("refused", "collision")
+    assert "target configuration itself collides: base_link / upper_arm_link" in refused.message
+    assert np.allclose(robot.state().joints, start)
+    planned = Reach().run(robot, None, {**target, "avoid": "plan"})
+    assert planned.status == "succeeded", planned.message
+    assert planned.position_error is not None and planned.position_error < 1e-4
+    assert robot.collision_checker().contact(robot.state().joints) is None
