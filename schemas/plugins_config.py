@@ -118,10 +118,12 @@ class CollisionConfig(BaseModel):
     """The floor's height in the world (m); default: the robot's support height (the lowest
     point of its fixed shapes, such as its base or pedestal)."""
     other_robots: bool = False
-    """Check against the other robots of this configuration where they stand (their
-    executor's joints, or home). Off by default: the built-in robots' homes all reach over
-    the shared workspace, so with it on, an idle robot at home blocks the others; turn it on
-    when idle robots park clear of each other (give them such a `home`)."""
+    """Check against the other robots of this configuration where they stand: a connected
+    one at its executor's joints, one not connected at its adapter's "park" configuration
+    (else home); a task file's robots as the file sets them up. Off by default: Baxter's
+    neutral home reaches 0.26 m from the HP3JC's base, so with the built-in cell every
+    Baxter motion out of home meets the HP3JC (the main job turns it on for its robots and
+    takes Baxter out around it)."""
     allowed: list[tuple[str, str]] = []
     """More link pairs that are never checked against each other, e.g. [["forearm_link",
     "wrist_3_link"]] (adjacent links and pairs that always touch are found by sampling)."""

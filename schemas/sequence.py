@@ -27,6 +27,9 @@ class RobotSetup(BaseModel):
     """Where its base stands in the world frame."""
     floor: bool | None = None
     """Whether its motions are checked against the floor (plugins.toml collision.floor)."""
+    other_robots: bool | None = None
+    """Whether its motions are checked against the other robots where they stand (the
+    file's as it sets them up; plugins.toml collision.other_robots)."""
 
 
 class Retry(BaseModel):

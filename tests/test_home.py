@@ -28,6 +28,17 @@ def test_home_returns_to_the_home_configuration(connected: Any, name: str) -> No
 def test_unknown_configuration_is_refused_with_the_choices(connected: Any) -> None:
     """A configuration name the robot does not define is refused, listing the names."""
     robot = connected("ur5")
-    out = Home().run(robot, None, {"configuration": "park"})
+    out = Home().run(robot, None, {"configuration": "stow"})
     assert out.status == "refused" and out.reason == "unknown_configuration"
-    assert "unknown configuration 'park'; available: home" in out.message
+    assert "unknown configuration 'stow'; available: home, park" in out.message
+
+
+@pytest.mark.parametrize("name", ["hp3jc", "ur5"])
+def test_home_park_takes_the_robot_to_its_park(connected: Any, name: str) -> None:
+    """home: park ends at the adapter's park configuration, which is free of collision."""
+    robot = connected(name)
+    out = Home().run(robot, None, {"configuration": "park"})
+    assert out.status == "succeeded", out.message
+    park = robot.named_configuration("park")
+    assert np.allclose(robot.state().joints, park, atol=1e-6)
+    assert robot.collision_checker().contact(park) is None

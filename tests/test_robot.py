@@ -196,3 +196,56 @@ def test_an_unknown_link_in_allowed_collisions_is_reported_at_load(tmp_path: Pat
     message = str(info.value)
     assert "unknown link in robots.ur5.collision.allowed 'wrist_9_link'; available:" in message
     assert "wrist_3_link" in message
+
+
+def _shared_world(tmp_path: Path) -> RobotRegistry:
+    """The repository's cell with other_robots on for the UR5."""
+    text = (REPO / "plugins.toml").read_text() + "\n[robots.ur5.collision]\nother_robots = true\n"
+    return RobotRegistry.load(_write(tmp_path, text))
+
+
+OVER_THE_TABLE = {"target_position": [0.36, 0.0, 0.15], "orientation": [1.0, 0.0, 0.0, 0.0]}
+
+
+def test_another_robot_is_an_obstacle_where_it_stands(tmp_path: Path) -> None:
+    """other_robots on: with the HP3JC's tool over the table, the UR5's reach to the same
+    point is refused naming an HP3JC link, and the UR5 has not moved; once the HP3JC has
+    parked (home: park) the same reach succeeds."""
+    from robobasis.behaviors.home import Home
+    from robobasis.behaviors.reach import Reach
+
+    registry = _shared_world(tmp_path)
+    hp3jc, ur5 = registry.robot("hp3jc"), registry.robot("ur5")
+    hp3jc.connect()
+    ur5.connect()
+    assert Reach().run(hp3jc, None, OVER_THE_TABLE).status == "succeeded"
+    blocked = Reach().run(ur5, None, OVER_THE_TABLE)
+    assert (blocked.status, blocked.reason) == ("refused", "collision")
+    assert "/ hp3jc." in blocked.message
+    assert np.array_equal(ur5.state().joints, ur5.home)
+    assert Home().run(hp3jc, None, {"configuration": "park"}).status == "succeeded"
+    reached = Reach().run(ur5, None, OVER_THE_TABLE)
+    assert reached.status == "succeeded", reached.message
+
+
+def test_a_robot_not_connected_stands_parked(tmp_path: Path) -> None:
+    """Not connected, the HP3JC stands at its park configuration, a quarter turn off the
+    table: the UR5's checker has its shapes there (its tool's link at the parked tool), and
+    Baxter, which names no park, at home."""
+    from robobasis.adapters.hp3jc import HP3JC_PARK
+
+    registry = _shared_world(tmp_path)
+    hp3jc, ur5, baxter = (registry.robot(n) for n in ("hp3jc", "ur5", "baxter"))
+    assert np.allclose(hp3jc.standing(), HP3JC_PARK)
+    assert np.allclose(baxter.standing(), baxter.home)
+    tool = hp3jc.fk_world(HP3JC_PARK).translation
+    assert tool[1] < -0.2 and abs(tool[0]) < 0.05
+    shapes = [o for o in ur5.collision_checker().obstacles if o.name.startswith("hp3jc.")]
+    assert min(np.linalg.norm(o.pose.translation - tool) for o in shapes) < 0.1
+    assert any(o.name.startswith("baxter.") for o in ur5.collision_checker().obstacles)
+
+
+def test_other_robots_are_not_obstacles_by_default(registry: RobotRegistry) -> None:
+    """Without other_robots, no other robot's shape is among the UR5's obstacles."""
+    names = {o.name.split(".")[0] for o in registry.robot("ur5").collision_checker().obstacles}
+    assert not names & {"hp3jc", "baxter"}

@@ -339,3 +339,36 @@ def test_a_file_whose_steps_all_name_their_robot_needs_no_default(
     )
     result = run_sequence(path, registry, progress=lambda _: None)
     assert result.status == "succeeded" and [s.robot for s in result.steps] == ["ur5", "hp3jc"]
+
+
+SHARED_TABLE = """
+robots:
+  hp3jc: {other_robots: true}
+  ur5: {other_robots: true}
+x-over-the-table: &over {target_position: [0.36, 0.0, 0.15], orientation: [1.0, 0.0, 0.0, 0.0]}
+steps:
+  - {id: first, robot: ur5, behavior: reach, input: {<<: *over, path: joint}}
+  - {id: blocked, robot: hp3jc, behavior: reach, input: *over, on_failure: continue}
+  - {robot: ur5, behavior: home, input: {configuration: park}}
+  - {id: after, robot: hp3jc, behavior: reach, input: *over}
+"""
+
+
+def test_a_file_s_robots_see_each_other_as_it_runs_them(
+    tmp_path: Path, registry: RobotRegistry
+) -> None:
+    """other_robots on in the file: the UR5 reaches over the table while the HP3JC has not
+    run yet (it rests parked; connected at home, its tool would stand 16 cm above that point);
+    the HP3JC's reach to the same point is then refused naming a UR5 link, and succeeds
+    once the UR5 has parked. The registry's robots are not touched (Baxter, which the file
+    does not name, is one of them: disconnected first, it rests at home, off the table)."""
+    for name in registry.names:
+        registry.robot(name).executor.disconnect()  # where earlier tests left them
+    result = run_sequence(_file(tmp_path, SHARED_TABLE), registry, progress=lambda _: None)
+    by_id = {s.id: s for s in result.steps if s.id}
+    assert by_id["first"].status == "succeeded", by_id["first"].outcome
+    blocked = by_id["blocked"]
+    assert (blocked.status, blocked.reason) == ("refused", "collision")
+    assert "/ ur5." in str(blocked.outcome["message"])  # type: ignore[index]
+    assert by_id["after"].status == "succeeded", by_id["after"].outcome
+    assert registry.robot("ur5").config.collision.other_robots is False

@@ -9,11 +9,14 @@ from robobasis.core.framework.hookspecs import hookimpl
 
 from .dh_table import hp3jc_dh_table
 
-__all__ = ["HP3JC_HOME", "make_adapter", "robobasis_adapters"]
+__all__ = ["HP3JC_HOME", "HP3JC_PARK", "make_adapter", "robobasis_adapters"]
 
 # Tool pointing down in front of the robot. Not all zeros: there joints 4 and 6 line up (a
 # wrist singularity) and no straight tool line can start.
 HP3JC_HOME = (0.0, 0.0, 0.0, 0.0, -math.pi / 2, 0.0)
+# Idle: home turned a quarter turn to the robot's right, clear of the table in front that it
+# shares with the UR5 and Baxter (Baxter's home reaches behind it, the UR5 faces it).
+HP3JC_PARK = (-math.pi / 2, 0.0, 0.0, 0.0, -math.pi / 2, 0.0)
 
 
 def make_adapter() -> DHAdapter:
@@ -22,6 +25,7 @@ def make_adapter() -> DHAdapter:
         "hp3jc",
         hp3jc_dh_table(),
         home=HP3JC_HOME,
+        named={"park": HP3JC_PARK},
         description="Yaskawa Motoman HP3JC (thesis Table 2.1, corrected; limits assumed)",
     )
 

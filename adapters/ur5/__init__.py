@@ -16,6 +16,9 @@ __all__ = ["UR5Adapter", "robobasis_adapters"]
 
 # A common "ready" posture: elbow up, tool pointing down, well inside every limit.
 UR5_HOME = (0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0)
+# Idle: home turned half a turn about the base, the arm behind the robot (away from the
+# workspace it shares with the HP3JC and Baxter).
+UR5_PARK = (math.pi, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0)
 
 
 class UR5Adapter(UrdfAdapter):
@@ -28,6 +31,7 @@ class UR5Adapter(UrdfAdapter):
             "base_link",
             "tool0",
             home=UR5_HOME,
+            named={"park": UR5_PARK},
             description="Universal Robots UR5 (example-robot-data ur5_robot.urdf)",
         )
 

@@ -81,7 +81,9 @@ class RobotAdapter(ABC):
         return []
 
     def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
-        """Configurations besides home that `home` can go to by name (none by default)."""
+        """Configurations besides home that `home` can go to by name (none by default).
+        "park" is where the robot rests while idle, clear of the workspace it shares with
+        other robots: where the others assume it stands while it is not connected."""
         return {}
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
@@ -121,8 +123,10 @@ class UrdfAdapter(RobotAdapter):
         allowed_collisions: Sequence[tuple[str, str]] = (),
         tool_offset: pin.SE3 | Pose | None = None,
         package_dirs: Sequence[Path | str] | None = None,
+        named: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
         super().__init__(name, description)
+        self._named = {k: np.asarray(v, dtype=float) for k, v in (named or {}).items()}
         self._allowed_collisions = list(allowed_collisions)
         self.tool_offset = (
             se3_from_pose(tool_offset) if isinstance(tool_offset, Pose) else tool_offset
@@ -158,6 +162,10 @@ class UrdfAdapter(RobotAdapter):
     def home_configuration(self, model: RobotModel) -> FloatArray:
         return super().home_configuration(model) if self._home is None else self._home.copy()
 
+    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
+        """The configurations given at construction (`named`), such as "park"."""
+        return {k: v.copy() for k, v in self._named.items()}
+
 
 class DHAdapter(RobotAdapter):
     """A robot defined by a Denavit-Hartenberg table, converted to a URDF so that Pinocchio
@@ -170,10 +178,12 @@ class DHAdapter(RobotAdapter):
         *,
         home: Sequence[float] | None = None,
         description: str = "",
+        named: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
         super().__init__(name, description)
         self.table = table
         self._home = None if home is None else np.asarray(home, dtype=float)
+        self._named = {k: np.asarray(v, dtype=float) for k, v in (named or {}).items()}
 
     def urdf_xml(self) -> str:
         """The generated URDF text."""
@@ -186,3 +196,7 @@ class DHAdapter(RobotAdapter):
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
         return super().home_configuration(model) if self._home is None else self._home.copy()
+
+    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
+        """The configurations given at construction (`named`), such as "park"."""
+        return {k: v.copy() for k, v in self._named.items()}

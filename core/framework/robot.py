@@ -78,6 +78,10 @@ def _build_executor(
     return executor
 
 
+PARK = "park"
+"""The named configuration a robot rests at while idle (see `Robot.resting`)."""
+
+
 class Robot:
     """One configured robot. Built by `RobotRegistry.robot`; its model, limits and home are
     read-only, and `reconfigured` gives a changed copy."""
@@ -141,9 +145,15 @@ class Robot:
 
     def reconfigured(self, **changes: Any) -> Robot:
         """The same robot with configuration fields changed (executor, base_pose, ...), as a
-        new, unconnected robot."""
+        new, unconnected robot in the same world (the same neighbours)."""
         config = RobotConfig.model_validate({**self.config.model_dump(), **changes})
-        return Robot(self.name, self.adapter, config, self._executor_factories)
+        return Robot(self.name, self.adapter, config, self._executor_factories, self._neighbours)
+
+    def sharing(self, neighbours: Callable[[], list[Robot]]) -> None:
+        """Stand among these robots from now on (a task file's robots see each other as the
+        file sets them up, not the registry's robots they were copied from)."""
+        self._neighbours = neighbours
+        self._checker = None
 
     def in_scene(self, scene: Scene) -> Robot:
         """The same robot, unconnected, with the scene built in its simulation at connect
@@ -181,7 +191,7 @@ class Robot:
         return geometry_of(self.model)
 
     def neighbours(self) -> list[Robot]:
-        """The other robots standing in this robot's world (none for a reconfigured copy)."""
+        """The other robots standing in this robot's world."""
         return [] if self._neighbours is None else self._neighbours()
 
     def collision_checker(
@@ -230,8 +240,14 @@ class Robot:
         return pairs
 
     def standing(self) -> FloatArray:
-        """Where the robot's joints are now: the executor's, or home when not connected."""
-        return self.executor.state().positions if self.executor.connected else self.home
+        """Where the robot's joints are now: the executor's; when it is not connected, where
+        it rests (`resting`), which is all the others can assume of it."""
+        return self.executor.state().positions if self.executor.connected else self.resting()
+
+    def resting(self) -> FloatArray:
+        """The adapter's "park" configuration, clear of the shared workspace; else home."""
+        named = self.adapter.named_configurations(self.model)
+        return np.array(named[PARK]) if PARK in named else self.home.copy()
 
     def connect(self, joints: ArrayLike | None = None) -> RobotState:
         """Connect the executor with the robot at `joints` (default: home)."""

@@ -90,7 +90,10 @@ class _Run:
     ) -> None:
         self.loaded, self.registry, self.progress = loaded, registry, progress
         self.robots, self.default = robots, default
-        """The connected robots by name; the one of steps that name none."""
+        """The file's robots by name; the one of steps that name none."""
+        self.started: set[str] = set()
+        """The robots whose first step has come: each is connected then (at home), not
+        before, so that until its turn the others see it resting where it parks."""
         self.journal = journal
         """Where each step's record goes as soon as it exists (one JSON line, flushed)."""
         self.on_outcome = on_outcome
@@ -109,6 +112,10 @@ class _Run:
     def step(self, index: int, step: Step) -> str | None:
         """Every item of one step, with its retries; why the sequence stops here, or None."""
         robot = self.robots[step.robot or self.default]
+        if robot.name not in self.started:  # at its first step (once: a fault disconnects)
+            self.started.add(robot.name)
+            if not robot.executor.connected:
+                robot.connect()
         behavior = self.registry.behaviors.for_robot(step.behavior, robot)
         for item in items_of(step):
             self.done += 1
@@ -188,9 +195,6 @@ def run_sequence(
     default = robot_name or loaded.sequence.robot
     names = [step.robot or default for step in loaded.sequence.steps]
     try:
-        for robot in robots.values():
-            if not robot.executor.connected:
-                robot.connect()
         name = default if default in robots else str(names[0])  # a robot that runs a step
         run = _Run(loaded, registry, robots, name, progress, extra_context, journal, on_outcome)
         return _finish(path, results, journal, robots, name, loaded, run)

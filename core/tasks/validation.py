@@ -104,7 +104,7 @@ class _Validator:
     def _set_up(self, name: str) -> Robot | None:
         """The robot as the file sets it up; a setup that fails is reported at its entry."""
         try:
-            robot = file_robot(self.loaded.sequence, self.registry, name)
+            robot = file_robot(self.loaded.sequence, self.registry, name, self.robots)
         except RobobasisError as exc:
             field = "executor" if getattr(exc, "kind", None) == "executor" else None
             at: Location = ("robots", name, field) if field else ("robots", name)

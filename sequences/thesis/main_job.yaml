@@ -6,16 +6,19 @@
 # sweep), finds the yellow cube in the camera's image and demonstrates reaching it; the
 # motion is learned as a skill. The UR5 and Baxter, each in a simulation of its own at its
 # place in the world, calibrate the camera themselves, and for each of nine new places of
-# the cube find it and reach it with the skill, the tool 5 cm above its top face.
+# the cube find it and reach it with the skill, the tool 5 cm above its top face. The robots
+# share the world (other_robots: true): each checks its motions against the others where
+# they stand, so each parks clear of the table when its part is done (a robot not connected
+# yet, before its first step, is taken to rest parked).
 #
 # The report (`robobasis demo`) reads the steps by their ids: calibration_ROBOT, and per
 # test K of a student place_ROBOT_K (the truth), found_ROBOT_K (what the camera saw) and
 # test_ROBOT_K (the reach); the demonstration and its skill are `demonstration` and `skill`.
 # The cube is yellow: Baxter's own meshes are red, the thesis's object's color.
 robots:
-  hp3jc: {executor: pybullet}
-  ur5: {executor: pybullet}
-  baxter: {executor: pybullet}
+  hp3jc: {executor: pybullet, other_robots: true}
+  ur5: {executor: pybullet, other_robots: true}
+  baxter: {executor: pybullet, other_robots: true}
 world:
   skill_library: skills
 simulation:
@@ -73,6 +76,8 @@ steps:
     robot: hp3jc
     behavior: learn_skill
     input: {trajectory: "${demonstration.trajectory}", name: reach_colored_object, replace: true}
+  # the robots share the table: each parks clear of it when its part is done
+  - {robot: hp3jc, behavior: home, input: {configuration: park}}
 
   # ur5: calibrate, then find the cube at each new place and reach it with the skill
   # (a test that fails is reported, and the next one runs)
@@ -222,10 +227,13 @@ steps:
       skill: "${skill.skill}"
       record_trajectory: true
     on_failure: continue
+  - {robot: ur5, behavior: home, input: {configuration: park}}
 
   # baxter: calibrate, then find the cube at each new place and reach it with the skill
   # (a test that fails is reported, and the next one runs)
   - {robot: baxter, behavior: home}
+  # Baxter's home reaches behind the parked HP3JC: the way out to the table goes around it
+  - {robot: baxter, behavior: reach, input: {<<: *clear_view, avoid: plan}}
   - {id: calibration_baxter, robot: baxter, behavior: calibrate, input: *calibration}
   - {robot: baxter, behavior: reach, input: *clear_view}
   - {id: place_baxter_1, robot: baxter, behavior: place_object, input: {object_id: cube, position: [0.30, -0.08, 0.025]}}
