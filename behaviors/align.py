@@ -3,6 +3,8 @@ section 5.1: object id, grasp point, 3-D position in the workspace, object pose)
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pinocchio as pin
 from robobasis.core.execution.executor import ExecutionReport
@@ -96,14 +98,7 @@ class Align(Behavior[AlignInput, AlignOutcome]):
         at_pre = RobotState(robot.model, robot.world_T_base, trajectory.positions[-1])
         line = self._straight(robot, world, at_pre, target, inputs, "nothing moved")
         if isinstance(line, _motion.Plan):
-            return self.outcome(
-                robot,
-                "failed",
-                line.reason,
-                f"the approach line: {line.message}; nothing moved",
-                object_id=inputs.object_id,
-                **_motion.stayed(start),
-            )
+            return self._no_line(robot, line, "nothing moved", inputs, _motion.stayed(start))
         done = _motion.run(robot, trajectory, inputs)
         approached = self._then_straight(
             robot, world, done, target, inputs, "the robot stopped at the approach's start"
@@ -149,14 +144,8 @@ class Align(Behavior[AlignInput, AlignOutcome]):
         state, report, record = done
         straight = self._straight(robot, world, state, target, inputs, moved)
         if isinstance(straight, _motion.Plan):
-            return self.outcome(
-                robot,
-                "failed",
-                straight.reason,
-                f"{straight.message}; {moved}",
-                object_id=inputs.object_id,
-                **_motion.moved(state, report, record),
-            )
+            where = _motion.moved(state, report, record)
+            return self._no_line(robot, straight, moved, inputs, where)
         state, more, more_record = _motion.run(robot, straight, inputs)
         report, record = _motion.joined((report, record), (more, more_record))
         return state, report, record
@@ -179,3 +168,21 @@ class Align(Behavior[AlignInput, AlignOutcome]):
         straight = inputs.model_copy(update={"avoid": "refuse"})
         touching = frozenset({inputs.object_id})
         return _motion.checked(robot, world, plan.path, straight, None, touching, moved)
+
+    def _no_line(
+        self,
+        robot: Robot,
+        line: _motion.Plan,
+        moved: str,
+        inputs: AlignInput,
+        where: dict[str, Any],
+    ) -> AlignOutcome:
+        """A line along the approach axis with no IK path: failed, saying what had moved."""
+        return self.outcome(
+            robot,
+            "failed",
+            line.reason,
+            f"the line along the approach axis: {line.message}; {moved}",
+            object_id=inputs.object_id,
+            **where,
+        )

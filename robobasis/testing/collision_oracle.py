@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -50,6 +50,37 @@ class Agreement(NamedTuple):
     """Of the agreements, those where both found the pair within the padding."""
 
 
+class _Tally:
+    """Our verdicts against Bullet's, pair by pair, counted into an Agreement."""
+
+    def __init__(self, padding: float, hulls: set[str]) -> None:
+        self.padding = padding
+        self.hulls = hulls
+        """Names Bullet takes as convex hulls (its margin is added back to its distance)."""
+        self.checked = self.agreed = self.base_hull = self.in_contact = 0
+        self.worst: tuple[str, str, float] | None = None
+
+    def compare(self, a: str, b: str, points: Any, mine: bool, coarser: bool) -> None:
+        """One pair: Bullet's closest points against our verdict; coarser: Bullet takes one
+        side as its hull where we check the exact mesh, so only Bullet can find it closer."""
+        distance = min((pt[8] for pt in points), default=np.inf)
+        distance += BULLET_HULL_MARGIN * sum(name in self.hulls for name in (a, b))
+        theirs = distance < self.padding
+        self.checked += 1
+        if theirs == mine:
+            self.agreed += 1
+            self.in_contact += mine
+        elif theirs and not mine and coarser:
+            self.base_hull += 1
+        else:
+            slack = BOUNDARY if {a, b} <= self.hulls else PRIMITIVE_BOUNDARY
+            if abs(distance - self.padding) >= slack and self.worst is None:
+                self.worst = (a, b, float(distance))
+
+    def agreement(self) -> Agreement:
+        return Agreement(self.checked, self.agreed, self.base_hull, self.worst, self.in_contact)
+
+
 def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) -> Agreement:
     """Our hull verdicts (within the padding or not) against Bullet's for every checked pair
     of links, on random configurations."""
@@ -57,17 +88,13 @@ def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) ->
     world = PybulletWorld(robot.model, robot.world_T_base)
     try:
         c = world.client
-        index = {
-            p.getJointInfo(world.body, i, physicsClientId=c)[12].decode(): i
-            for i in range(p.getNumJoints(world.body, physicsClientId=c))
-        }
+        index = _links(world.body, c)
         geometry = robot.collision_geometry
         meshes = {geometry.shapes[k].link for k in geometry.meshes}
         fixed = {s.link for s in geometry.shapes if s.joint == 0}
         pairs = [(a, b) for a, b in checker.checked_pairs() if a in index and b in index]
         rng = np.random.default_rng(seed)
-        checked = agreed = base_hull = in_contact = 0
-        worst = None
+        tally = _Tally(checker.padding, meshes)
         for _ in range(samples):
             q = robot.model.random_configuration(rng)
             world.set_joints(q)
@@ -76,22 +103,9 @@ def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) ->
                 points = p.getClosestPoints(
                     world.body, world.body, 0.02, index[a], index[b], physicsClientId=c
                 )
-                hulls = sum(link in meshes for link in (a, b))
-                distance = (
-                    min((pt[8] for pt in points), default=np.inf) + BULLET_HULL_MARGIN * hulls
-                )
-                theirs, mine = distance < checker.padding, frozenset((a, b)) in ours
-                checked += 1
-                if theirs == mine:
-                    agreed += 1
-                    in_contact += mine
-                elif theirs and not mine and {a, b} & fixed:
-                    base_hull += 1
-                else:
-                    slack = BOUNDARY if {a, b} <= meshes else PRIMITIVE_BOUNDARY
-                    if abs(distance - checker.padding) >= slack and worst is None:
-                        worst = (a, b, float(distance))
-        return Agreement(checked, agreed, base_hull, worst, in_contact)
+                mine = frozenset((a, b)) in ours
+                tally.compare(a, b, points, mine, coarser=bool({a, b} & fixed))
+        return tally.agreement()
     finally:
         world.close()
 
@@ -187,8 +201,7 @@ def obstacle_agreement(
         }
         pairs = sorted({(a, b) for a, b in checker.checked_pairs() if a in own})
         rng = np.random.default_rng(seed)
-        checked = agreed = base_hull = in_contact = 0
-        worst = None
+        tally = _Tally(checker.padding, hulls)
         for _ in range(samples):
             q = robot.model.random_configuration(rng)
             sim.set_joints(q)
@@ -198,20 +211,8 @@ def obstacle_agreement(
                 points = p.getClosestPoints(
                     sim.body, body_b, 0.02, own[a], link_b, physicsClientId=c
                 )
-                distance = min((pt[8] for pt in points), default=np.inf)
-                distance += BULLET_HULL_MARGIN * sum(name in hulls for name in (a, b))
-                theirs, mine = distance < checker.padding, (a, b) in ours
-                checked += 1
-                if theirs == mine:
-                    agreed += 1
-                    in_contact += mine
-                elif theirs and not mine and b in exact:
-                    base_hull += 1
-                else:
-                    slack = BOUNDARY if {a, b} <= hulls else PRIMITIVE_BOUNDARY
-                    if abs(distance - checker.padding) >= slack and worst is None:
-                        worst = (a, b, float(distance))
-        return Agreement(checked, agreed, base_hull, worst, in_contact)
+                tally.compare(a, b, points, (a, b) in ours, coarser=b in exact)
+        return tally.agreement()
     finally:
         sim.close()
 
