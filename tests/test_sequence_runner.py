@@ -372,3 +372,27 @@ def test_a_file_s_robots_see_each_other_as_it_runs_them(
     assert "/ ur5." in str(blocked.outcome["message"])  # type: ignore[index]
     assert by_id["after"].status == "succeeded", by_id["after"].outcome
     assert registry.robot("ur5").config.collision.other_robots is False
+
+
+def test_a_robot_the_file_leaves_alone_sees_the_file_s_others(tmp_path: Path) -> None:
+    """plugins.toml turns other_robots on for the UR5; the file sets up only the HP3JC (a
+    copy of the registry's): the UR5 sees that copy where the file has put it, so its reach
+    to the HP3JC's tool is refused naming an HP3JC link."""
+    plugins = tmp_path / "plugins.toml"
+    plugins.write_text(
+        (EXAMPLES.parent / "plugins.toml").read_text()
+        + "\n[robots.ur5.collision]\nother_robots = true\n"
+    )
+    registry = RobotRegistry.load(plugins)
+    text = """
+    robots:
+      hp3jc: {executor: kinematic}
+    x-over-the-table: &over {target_position: [0.36, 0.0, 0.15], orientation: [1.0, 0.0, 0.0, 0.0]}
+    steps:
+      - {robot: hp3jc, behavior: reach, input: *over}
+      - {id: blocked, robot: ur5, behavior: reach, input: {<<: *over, path: joint}}
+    """
+    result = run_sequence(_file(tmp_path, text), registry, progress=lambda _: None)
+    blocked = next(s for s in result.steps if s.id == "blocked")
+    assert (blocked.status, blocked.reason) == ("refused", "collision")
+    assert "/ hp3jc." in str(blocked.outcome["message"])  # type: ignore[index]

@@ -19,8 +19,9 @@ def file_robot(
     shared: Mapping[str, Robot] | None = None,
 ) -> Robot:
     """The registry's robot `name` with the file's setup: a new, unconnected copy when the
-    file changes anything (the registry's robot stays as plugins.toml says). A copy stands
-    among the file's robots in `shared` (as the file sets them up) and the registry's others.
+    file changes anything, or sets up any robot (the registry's robot stays as plugins.toml
+    says). A copy stands among the file's robots in `shared` (as the file sets them up) and
+    the registry's others.
     Raises what the registry or the robot's constructor raises (an unknown robot or
     executor)."""
     original = registry.robot(name)
@@ -43,6 +44,8 @@ def file_robot(
             robot = robot.reconfigured(**changes)
     if sequence.simulation is not None and isinstance(robot.executor, PybulletExecutor):
         robot = robot.in_scene(sequence.simulation)
+    if robot is original and shared is not None and sequence.robots:
+        robot = robot.reconfigured()  # the file sets up others: see them, not the registry's
     if robot is not original and shared is not None:
         files = shared
         robot.sharing(lambda: [files.get(other.name, other) for other in original.neighbours()])
