@@ -255,3 +255,29 @@ def test_the_watchdog_stops_a_real_time_kinematic_motion_that_stalls(
     assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
     assert "watchdog: the control period ending at" in out.message
     assert "late, beyond its 0.25 s deadline" in out.message
+
+
+def test_a_ctrl_c_as_a_motion_ends_is_not_lost(registry: RobotRegistry) -> None:
+    """Ctrl-C arriving after the motion's last stop check (here: as the executor returns)
+    interrupts once the motion has ended (KeyboardInterrupt), instead of being swallowed by
+    the stop request nothing will read; the robot rests at the end, connected, and Python's
+    handler is back. (A one-worker sweep under load once ran to its end through a Ctrl-C.)"""
+    from robobasis.core.execution.executor import KinematicExecutor
+    from robobasis.core.execution.trajectory import time_parameterize
+
+    class LateCtrlC(KinematicExecutor):
+        def _run(self, trajectory: Any) -> Any:
+            report = super()._run(trajectory)
+            signal.raise_signal(signal.SIGINT)  # handled here, before execute() returns
+            return report
+
+    model = registry.robot("ur5").model
+    executor = LateCtrlC(model)
+    executor.connect(registry.robot("ur5").home)
+    start = executor.state().positions
+    path = np.linspace(start, start + 0.1, 5)
+    before = signal.getsignal(signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt):
+        executor.execute(time_parameterize(path, model.limits))
+    assert executor.connected and np.allclose(executor.state().positions, path[-1])
+    assert signal.getsignal(signal.SIGINT) is before

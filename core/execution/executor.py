@@ -232,14 +232,18 @@ class Executor(ABC):
     @contextlib.contextmanager
     def _ctrl_c_stops(self) -> Iterator[None]:
         """In the main thread, make Ctrl-C a stop request for the duration (a second Ctrl-C
-        interrupts as usual, should the stop itself hang)."""
+        interrupts as usual, should the stop itself hang). A Ctrl-C that comes after the
+        motion's last stop check (as it ends) is not lost: KeyboardInterrupt once it has."""
         if threading.current_thread() is not threading.main_thread():
             yield
             return
+        pressed = False
 
         def on_ctrl_c(signum: int, frame: Any) -> None:
+            nonlocal pressed
             if self._stop_requested.is_set():
                 raise KeyboardInterrupt
+            pressed = True
             self._request_stop("Ctrl-C")
 
         previous = signal.signal(signal.SIGINT, on_ctrl_c)
@@ -247,6 +251,8 @@ class Executor(ABC):
             yield
         finally:
             signal.signal(signal.SIGINT, previous)
+        if pressed:  # the motion ended without meeting the stop: the Ctrl-C still interrupts
+            raise KeyboardInterrupt
 
     def _fault(self) -> FloatArray | None:
         """Stop as well as possible after a failure, keep the last known joints, disconnect."""
