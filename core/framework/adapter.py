@@ -37,7 +37,13 @@ class RobotAdapter(ABC):
 
     api_version: int = ADAPTER_API_VERSION
 
-    def __init__(self, name: str, description: str = "") -> None:
+    def __init__(
+        self,
+        name: str,
+        description: str = "",
+        named: Mapping[str, Sequence[float]] | None = None,
+    ) -> None:
+        """named: configurations besides home, such as "park" (see named_configurations)."""
         if not _NAME.match(name):
             raise ModelError(
                 f"adapter name {name!r} must be lower case letters, digits and '_', "
@@ -45,6 +51,7 @@ class RobotAdapter(ABC):
             )
         self.name = name
         self.description = description
+        self._named = {k: np.asarray(v, dtype=float) for k, v in (named or {}).items()}
         self._model: RobotModel | None = None
 
     @abstractmethod
@@ -81,10 +88,11 @@ class RobotAdapter(ABC):
         return []
 
     def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
-        """Configurations besides home that `home` can go to by name (none by default).
-        "park" is where the robot rests while idle, clear of the workspace it shares with
-        other robots: where the others assume it stands while it is not connected."""
-        return {}
+        """Configurations besides home that `home` can go to by name (those given as `named`,
+        none by default). "park" is where the robot rests while idle, clear of the workspace
+        it shares with other robots: where the others assume it stands while it is not
+        connected."""
+        return {k: v.copy() for k, v in self._named.items()}
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
         """Default home: 0 for a joint whose limits leave zero well inside (a tenth of the
@@ -125,8 +133,7 @@ class UrdfAdapter(RobotAdapter):
         package_dirs: Sequence[Path | str] | None = None,
         named: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
-        super().__init__(name, description)
-        self._named = {k: np.asarray(v, dtype=float) for k, v in (named or {}).items()}
+        super().__init__(name, description, named)
         self._allowed_collisions = list(allowed_collisions)
         self.tool_offset = (
             se3_from_pose(tool_offset) if isinstance(tool_offset, Pose) else tool_offset
@@ -162,10 +169,6 @@ class UrdfAdapter(RobotAdapter):
     def home_configuration(self, model: RobotModel) -> FloatArray:
         return super().home_configuration(model) if self._home is None else self._home.copy()
 
-    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
-        """The configurations given at construction (`named`), such as "park"."""
-        return {k: v.copy() for k, v in self._named.items()}
-
 
 class DHAdapter(RobotAdapter):
     """A robot defined by a Denavit-Hartenberg table, converted to a URDF so that Pinocchio
@@ -180,10 +183,9 @@ class DHAdapter(RobotAdapter):
         description: str = "",
         named: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
-        super().__init__(name, description)
+        super().__init__(name, description, named)
         self.table = table
         self._home = None if home is None else np.asarray(home, dtype=float)
-        self._named = {k: np.asarray(v, dtype=float) for k, v in (named or {}).items()}
 
     def urdf_xml(self) -> str:
         """The generated URDF text."""
@@ -196,7 +198,3 @@ class DHAdapter(RobotAdapter):
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
         return super().home_configuration(model) if self._home is None else self._home.copy()
-
-    def named_configurations(self, model: RobotModel) -> dict[str, FloatArray]:
-        """The configurations given at construction (`named`), such as "park"."""
-        return {k: v.copy() for k, v in self._named.items()}
