@@ -182,7 +182,9 @@ def checked(
             path, times = np.array([path[0], other]), None
     if target_hit is not None:
         raise CollisionRefused(
-            f"the target configuration itself collides: {target_hit}; move the target ({moved})"
+            f"the target configuration itself collides: {target_hit}; move the target ({moved})",
+            (target_hit.first, target_hit.second),
+            goal,
         )
     trajectory = _timed(robot, path, inputs, times)
     hit = checker.path_collision(trajectory.positions)
@@ -191,14 +193,18 @@ def checked(
         if around is None:
             raise CollisionRefused(
                 f"the path collides ({_where_on(hit, trajectory)}) and no way around was "
-                f"found within the planning time; {moved}"
+                f"found within the planning time; {moved}",
+                (hit.contact.first, hit.contact.second),
+                hit.joints,
             )
         trajectory = _timed(robot, around, inputs, None)
         hit = checker.path_collision(trajectory.positions)
     if hit is not None:
         raise CollisionRefused(
             f"the path collides: {_where_on(hit, trajectory)}; {moved}"
-            + (" (avoid: plan looks for a way around)" if inputs.avoid == "refuse" else "")
+            + (" (avoid: plan looks for a way around)" if inputs.avoid == "refuse" else ""),
+            (hit.contact.first, hit.contact.second),
+            hit.joints,
         )
     robot.check_envelope(trajectory.positions)  # workspace and keep-out boxes
     return trajectory

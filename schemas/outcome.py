@@ -77,6 +77,20 @@ class TrajectoryRecord(BaseModel):
     """Joint positions (rad), one row per time."""
 
 
+class CollisionRecord(BaseModel):
+    """Where a motion refused for a collision would touch."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
+
+    link: str
+    """The robot's link."""
+    other: str
+    """What it would touch: another of its links, an object ('cube'), 'floor', or another
+    robot's link ('hp3jc.joint_u_link')."""
+    joints: list[FiniteFloat]
+    """The robot's joints where they touch (rad)."""
+
+
 class BehaviorOutcome(BaseModel):
     """The part of an outcome every behavior shares."""
 
@@ -91,6 +105,8 @@ class BehaviorOutcome(BaseModel):
     """What happened, for a person."""
     duration: FiniteFloat = Field(0.0, ge=0)
     """Seconds of motion on the executor's clock."""
+    collision: CollisionRecord | None = None
+    """For reason collision: the pair that would touch and where, when the check knows."""
 
 
 class MotionOutcome(BehaviorOutcome):

@@ -128,3 +128,43 @@ def test_speed_scales_below_one_percent_are_refused(connected: Any, scale: float
     )
     assert (out.status, out.reason) == ("refused", "invalid_input")
     assert "speed_scale" in out.message and "greater than or equal to 0.01" in out.message
+
+
+def test_listeners_hear_each_motion_as_it_ran(ur5_model: RobotModel) -> None:
+    """An ideal executor tells its listeners each motion it ran, the commanded waypoints as
+    what was executed; a refused trajectory moved nothing and is not told."""
+    executor = KinematicExecutor(ur5_model)
+    heard: list[Any] = []
+    executor.motion_listeners.append(heard.append)
+    executor.connect(np.zeros(6))
+    trajectory = _move(ur5_model, np.zeros(6), np.full(6, 0.2))
+    executor.execute(trajectory)
+    with pytest.raises(TrajectoryRefused):
+        executor.execute(_move(ur5_model, np.full(6, 0.5), np.full(6, 0.6)))  # not from here
+    assert len(heard) == 1
+    motion = heard[0]
+    assert motion.ended == "completed" and motion.commanded is trajectory
+    assert np.array_equal(motion.times, trajectory.times)
+    assert np.array_equal(motion.positions, trajectory.positions)
+
+
+def test_a_stopped_motion_is_told_where_it_rests(ur5_model: RobotModel) -> None:
+    """A real-time motion stopped from another thread is told as stopped, its samples
+    ending where the robot is held, before the commanded end."""
+    import threading
+
+    from robobasis.core.execution.errors import MotionStopped
+
+    executor = KinematicExecutor(ur5_model, real_time=True)
+    heard: list[Any] = []
+    executor.motion_listeners.append(heard.append)
+    executor.connect(np.zeros(6))
+    trajectory = _move(ur5_model, np.zeros(6), np.full(6, 1.0))
+    threading.Timer(0.15, executor.stop).start()
+    with pytest.raises(MotionStopped):
+        executor.execute(trajectory)
+    (motion,) = heard
+    assert motion.ended == "stopped"
+    assert 0.1 < motion.times[-1] < trajectory.duration
+    assert np.allclose(motion.positions[-1], executor.state().positions)
+    assert np.all(np.diff(motion.times) > 0)

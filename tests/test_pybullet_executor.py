@@ -137,3 +137,28 @@ def test_an_unexpected_contact_stops_the_motion_and_names_the_pair(
         assert y < 0.0  # stopped at the box, short of its far side
     finally:
         robot.executor.disconnect()
+
+
+def test_listeners_hear_the_joints_the_simulation_measured(simulated: Any) -> None:
+    """In physics the told motion is the measured joints, one sample per control period,
+    within the tracking error of the command and ending at the reported final joints."""
+    robot = simulated("ur5")
+    heard: list[Any] = []
+    robot.executor.motion_listeners.append(heard.append)
+    try:
+        start = robot.executor.state().positions
+        trajectory = time_parameterize(np.linspace(start, start + 0.3, 20), robot.model.limits)
+        report = robot.executor.execute(trajectory)
+    finally:
+        robot.executor.motion_listeners.remove(heard.append)
+    (motion,) = heard
+    assert motion.ended == "completed"
+    assert np.all(np.diff(motion.times) > 0)
+    periods = np.diff(motion.times[:-1])
+    assert np.allclose(periods[1:-1], 0.01, atol=1e-9)  # each control period
+    assert motion.times[-1] == pytest.approx(report.duration)
+    assert np.allclose(motion.positions[-1], report.final_positions)
+    inside = motion.times <= trajectory.duration
+    commanded = np.array([trajectory.sample(t) for t in motion.times[inside]])
+    deviation = np.max(np.abs(motion.positions[inside] - commanded))
+    assert 0 < deviation <= report.max_tracking_error + 1e-12

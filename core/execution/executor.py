@@ -18,7 +18,7 @@ import threading
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterator, Mapping
-from typing import Any, ClassVar, NamedTuple, NoReturn
+from typing import Any, ClassVar, Literal, NamedTuple, NoReturn
 
 import numpy as np
 import pinocchio as pin
@@ -88,6 +88,23 @@ class ExecutionReport(NamedTuple):
     """Distance of the tool from the trajectory's last commanded position at the end (m)."""
 
 
+class ExecutedMotion(NamedTuple):
+    """One trajectory an executor ran, or began to run, as its listeners receive it."""
+
+    commanded: JointTrajectory
+    """What was asked for (checked before anything moved)."""
+    times: FloatArray
+    """Seconds from the motion's start at which the joints were measured (shape N)."""
+    positions: FloatArray
+    """The joints measured then (N x dof): for an ideal executor, the commanded waypoints."""
+    ended: Literal["completed", "stopped", "fault"]
+    """completed: ran to its end; stopped: stop() or Ctrl-C; fault: the executor failed."""
+
+
+MotionListener = Callable[[ExecutedMotion], None]
+"""Called after every motion an executor started (not for a refused trajectory)."""
+
+
 class Executor(ABC):
     """Runs joint trajectories for one robot model."""
 
@@ -107,6 +124,10 @@ class Executor(ABC):
         """Longest trajectory (s) this executor accepts; the robot sets it from its config."""
         self.max_duration_setting = "the executor's max_duration"
         """Where a user changes max_duration, for the refusal's message."""
+        self.motion_listeners: list[MotionListener] = []
+        """Told of every motion this executor starts, once it has ended (replays, live
+        views); a refused trajectory moves nothing and is not told."""
+        self._trace: list[tuple[float, FloatArray]] = []
 
     @property
     def connected(self) -> bool:
@@ -179,28 +200,69 @@ class Executor(ABC):
         self._stop_requested.clear()
         self._mover = threading.get_ident()
         self._idle.clear()
+        self._trace = [(0.0, np.array(trajectory.positions[0]))]
+        ended, end, rest = "fault", 0.0, None
         try:
-            with self._ctrl_c_stops():
-                return self._run(trajectory)
-        except MotionStopped as stopped:
-            self._held(stopped)
-        except KeyboardInterrupt:  # a second Ctrl-C, or one outside the main thread's handler
-            with contextlib.suppress(Exception):
-                self._stop()
+            try:
+                with self._ctrl_c_stops():
+                    report = self._run(trajectory)
+                ended, end, rest = "completed", report.duration, report.final_positions
+                return report
+            except MotionStopped as stopped:
+                ended = "stopped"
+                self._held(stopped)
+            except KeyboardInterrupt:  # a second Ctrl-C, or one outside the main thread's
+                ended = "stopped"  # handler
+                with contextlib.suppress(Exception):
+                    self._stop()
+                raise
+            except ExecutorFault as fault:
+                rest = fault.last_positions
+                self._fault()
+                raise
+            except Exception as exc:  # a simulator disconnect, a driver error, a bug: say why
+                rest = self._fault()
+                raise ExecutorFault(
+                    f"the {self.name} executor of {self.model.name} failed during the motion: "
+                    f"{type(exc).__name__}: {exc}",
+                    rest,
+                ) from exc
+        except MotionStopped as held:
+            rest = held.last_positions
             raise
-        except ExecutorFault:
-            self._fault()
-            raise
-        except Exception as exc:  # a simulator disconnect, a driver error, a bug: stop, say why
-            last = self._fault()
-            raise ExecutorFault(
-                f"the {self.name} executor of {self.model.name} failed during the motion: "
-                f"{type(exc).__name__}: {exc}",
-                last,
-            ) from exc
         finally:
             self._mover = None
             self._idle.set()
+            self._tell_listeners(trajectory, ended, end, rest)
+
+    def _traced(self, t: float, positions: ArrayLike) -> None:
+        """For `_run`: the joints measured t seconds into the motion, what listeners see of
+        it. An executor that traces nothing is taken to have followed the command exactly."""
+        if t > self._trace[-1][0]:
+            self._trace.append((float(t), np.array(positions, dtype=float)))
+
+    def _tell_listeners(
+        self, commanded: JointTrajectory, ended: str, end: float, rest: ArrayLike | None
+    ) -> None:
+        """Tell the listeners of a motion that ended `end` s in, at rest at `rest` (None:
+        not known; the last joints traced)."""
+        trace, self._trace = self._trace, []
+        if not self.motion_listeners:
+            return
+        if ended == "completed" and len(trace) == 1:  # untraced: it followed the command
+            trace = [*zip(commanded.times.tolist(), commanded.positions, strict=True)]
+        if rest is not None:
+            at = max(end, trace[-1][0] + CONTROL_PERIOD * (ended != "completed"))
+            if at > trace[-1][0]:
+                trace.append((at, np.array(rest, dtype=float)))
+        motion = ExecutedMotion(
+            commanded,
+            np.array([t for t, _ in trace]),
+            np.array([q for _, q in trace]),
+            ended,  # type: ignore[arg-type]
+        )
+        for listener in list(self.motion_listeners):
+            listener(motion)
 
     def _check_stop(self, t: float, positions: FloatArray) -> None:
         """For `_run`, once per control period: raise MotionStopped if a stop was requested
@@ -377,6 +439,7 @@ class KinematicExecutor(Executor):
                         self._positions.copy(),
                     )
                 self._positions = trajectory.sample(t)
+                self._traced(t, self._positions)
         finally:
             self._time += t
         self._positions = np.array(trajectory.positions[-1])

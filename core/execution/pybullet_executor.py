@@ -139,6 +139,7 @@ class PybulletExecutor(Executor):
             )
             if len(result.positions):
                 self._measured = result.positions[-1]
+                self._traced((first + len(result.positions)) * dt, self._measured)
                 deviation = np.abs(result.positions - desired[: len(result.positions)])
                 errors.extend(np.max(deviation, axis=1).tolist())
             tool_errors.extend(result.tool_errors)

@@ -24,7 +24,7 @@ from robobasis.core.execution.errors import (
 )
 from robobasis.core.fileio.messages import describe_validation_error
 from robobasis.core.planning.errors import CollisionRefused
-from robobasis.schemas.outcome import BehaviorOutcome, Reason, Status
+from robobasis.schemas.outcome import BehaviorOutcome, CollisionRecord, Reason, Status
 from robobasis.schemas.world import EMPTY_WORLD, World
 
 if TYPE_CHECKING:
@@ -42,6 +42,14 @@ _DELIBERATE: tuple[tuple[type[RobobasisError], Status, Reason], ...] = (
     (RobobasisError, "failed", "error"),
 )
 """The outcome of a deliberate error out of _run, most specific kind first."""
+
+
+def _collision(exc: RobobasisError) -> dict[str, Any]:
+    """The outcome's collision field for a refusal that knows the pair and the joints."""
+    if isinstance(exc, CollisionRefused) and exc.pair is not None and exc.joints is not None:
+        link, other = exc.pair
+        return {"collision": CollisionRecord(link=link, other=other, joints=exc.joints)}
+    return {}
 
 
 class Problem(NamedTuple):
@@ -102,7 +110,7 @@ class Behavior(ABC, Generic[InputT, OutcomeT]):
         except RobobasisError as exc:
             self._stop(robot, moves)
             status, reason = next((s, r) for kind, s, r in _DELIBERATE if isinstance(exc, kind))
-            return self.outcome(robot, status, reason, str(exc))
+            return self.outcome(robot, status, reason, str(exc), **_collision(exc))
         except Exception as exc:  # a bug must still leave the robot stopped and say why
             _log.error(
                 "behavior %s on %s raised %s",

@@ -74,6 +74,20 @@ OnOutcome = Callable[[StepRecord, BehaviorOutcome, Robot], None]
 """What run_sequence's on_outcome is called with: the record, the outcome, the robot."""
 
 
+class RunObserver:
+    """Watches a run as it goes (a replay recording, a live view); every method is a no-op
+    here, and a subclass overrides those it needs."""
+
+    def run_started(self, loaded: LoadedSequence, robots: dict[str, Robot]) -> None:
+        """The file validated; its robots (unconnected, where they rest) are about to run."""
+
+    def step_started(self, label: str, robot: Robot, inputs: dict[str, Any]) -> None:
+        """A step's item is about to run on robot, with its references resolved."""
+
+    def step_finished(self, record: StepRecord, outcome: BehaviorOutcome, robot: Robot) -> None:
+        """It ran (every attempt is a record)."""
+
+
 class _Run:
     """One run of a validated sequence: the robot, the references' context and the records."""
 
@@ -87,8 +101,10 @@ class _Run:
         extra_context: dict[str, Any] | None,
         journal: TextIO | None = None,
         on_outcome: OnOutcome | None = None,
+        observer: RunObserver | None = None,
     ) -> None:
         self.loaded, self.registry, self.progress = loaded, registry, progress
+        self.observer = observer or RunObserver()
         self.robots, self.default = robots, default
         """The file's robots by name; the one of steps that name none."""
         self.started: set[str] = set()
@@ -140,6 +156,7 @@ class _Run:
         folder = self.loaded.path.parent
         for attempt in range(1, attempts + 1):
             inputs = resolve(file_inputs_relative_to(folder, step.input), context, var)
+            self.observer.step_started(self.loaded.step_label(index), robot, inputs)
             outcome: BehaviorOutcome = behavior.run(robot, self.world, inputs)
             record = StepRecord(
                 index=index + 1,
@@ -154,6 +171,7 @@ class _Run:
                 outcome=outcome.model_dump(mode="json", exclude={"trajectory"}),
             )
             self.records.append(record)
+            self.observer.step_finished(record, outcome, robot)
             if self.on_outcome is not None:
                 self.on_outcome(record, outcome, robot)
             if self.journal is not None:
@@ -182,6 +200,7 @@ def run_sequence(
     extra_context: dict[str, Any] | None = None,
     skill_library: Path | None = None,
     on_outcome: OnOutcome | None = None,
+    observer: RunObserver | None = None,
 ) -> RunResult:
     """Validate (SequenceInvalid before any motion), then run the file on its robots, set
     up as its robots: and simulation: say.
@@ -189,14 +208,18 @@ def run_sequence(
     extra_context: more values references may use, e.g. a sweep's {"point": {...}}.
     skill_library: the folder to use instead of the file's world.skill_library.
     on_outcome: called with every record, its whole outcome (a recorded trajectory
-    included, which the records leave out) and the robot it ran on, as the file set it up."""
+    included, which the records leave out) and the robot it ran on, as the file set it up.
+    observer: told of the run's robots, and of every step as it starts and ends."""
     loaded, robots = prepare(path, registry, robot_name, extra_context, skill_library=skill_library)
     journal = None if results is None else _open_journal(results)
     default = robot_name or loaded.sequence.robot
     names = [step.robot or default for step in loaded.sequence.steps]
     try:
         name = default if default in robots else str(names[0])  # a robot that runs a step
-        run = _Run(loaded, registry, robots, name, progress, extra_context, journal, on_outcome)
+        run = _Run(
+            loaded, registry, robots, name, progress, extra_context, journal, on_outcome, observer
+        )
+        run.observer.run_started(loaded, robots)
         return _finish(path, results, journal, robots, name, loaded, run)
     finally:
         for robot in robots.values():
@@ -269,4 +292,4 @@ def _open_journal(results: Path) -> TextIO:
         raise ConfigError(f"{results}: cannot write next to it ({exc.strerror})") from None
 
 
-__all__ = ["RunResult", "StepRecord", "run_sequence"]
+__all__ = ["RunObserver", "RunResult", "StepRecord", "run_sequence"]
