@@ -11,7 +11,8 @@ The public API, by who uses it:
 - executor authors: `Executor`, `ExecutorContext`, `ExecutorFault`, `TrajectoryRefused`,
   `JointTrajectory`, `ExecutionReport`, `JointState`;
 - perception: `render`, `look_at`, `KINECT`, `DepthNoise`, `detect`, `detect_in_frame`,
-  `hue_range`, scene objects `add_object` / `move_object`.
+  `hue_range`, scene objects `add_object` / `move_object`;
+- viewing a run: `Recording` (a `RunObserver` for `run_sequence`) and `write_replay`.
 
 Every error robobasis raises on purpose derives from `RobobasisError` (see `robobasis.errors`).
 """
@@ -81,7 +82,9 @@ from robobasis.core.perception.detection import (
     detect_in_frame,
 )
 from robobasis.core.perception.scene import add_object, move_object, rgba
-from robobasis.core.tasks.runner import RunResult, StepRecord, run_sequence
+from robobasis.core.replay.html import write_replay
+from robobasis.core.replay.recording import Recording
+from robobasis.core.tasks.runner import RunObserver, RunResult, StepRecord, run_sequence
 from robobasis.core.tasks.sequence import LoadedSequence
 from robobasis.core.tasks.sequence import load as load_sequence
 from robobasis.errors import (
@@ -169,12 +172,14 @@ __all__ = [
     "ReachInput",
     "ReachOutcome",
     "Reason",
+    "Recording",
     "RobobasisError",
     "Robot",
     "RobotAdapter",
     "RobotModel",
     "RobotRegistry",
     "RobotState",
+    "RunObserver",
     "RunResult",
     "SequenceInvalid",
     "Skill",
@@ -209,4 +214,5 @@ __all__ = [
     "se3_from_pose",
     "teach",
     "time_parameterize",
+    "write_replay",
 ]

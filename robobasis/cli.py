@@ -18,7 +18,7 @@ import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
@@ -30,6 +30,9 @@ from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
 from robobasis.core.tasks.errors import SequenceInvalid
 from robobasis.schemas._types import UnitQuaternionXYZW
+
+if TYPE_CHECKING:
+    from robobasis.core.replay.recording import Recording
 
 log = logging.getLogger("robobasis")
 EXIT_FAILED, EXIT_BAD_INPUT, EXIT_BUG, EXIT_INTERRUPTED = 1, 2, 3, 130
@@ -337,7 +340,24 @@ def cmd_run(args: argparse.Namespace) -> int:
     from robobasis.core.tasks.runner import run_sequence
 
     registry = _registry(args)
-    result = run_sequence(args.file, registry, args.robot, results=args.json)
+    replay = _replay_path(args.replay)
+    recording: Recording | None = None
+    if replay is not None:
+        from robobasis.core.fileio.folders import check_output_folder
+        from robobasis.core.replay.recording import Recording
+
+        check_output_folder(replay.parent, "replay folder")  # before anything moves
+        recording = Recording()
+    try:
+        result = run_sequence(
+            args.file, registry, args.robot, results=args.json, observer=recording
+        )
+    finally:  # an interrupted or failed run's replay shows how far it got
+        if replay is not None and recording is not None and recording.robots:
+            from robobasis.core.replay.html import write_replay
+
+            replay.parent.mkdir(parents=True, exist_ok=True)
+            print(f"replay: {write_replay(recording, replay)}")
     failed = sum(1 for s in result.steps if s.status != "succeeded")
     where = f"; stopped at {result.stopped_at}: {result.reason}" if result.stopped_at else ""
     print(
@@ -347,6 +367,65 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         print(f"results: {args.json}")
     return 0 if result.status == "succeeded" else (130 if result.status == "interrupted" else 1)
+
+
+def _replay_path(option: Path | None) -> Path | None:
+    """--replay: None (no replay); the default (runs/DATE-TIME/replay.html); a path."""
+    if option is None:
+        return None
+    if str(option) == _DEFAULT_REPLAY:
+        from datetime import datetime
+
+        return Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S") / "replay.html"
+    return option
+
+
+_DEFAULT_REPLAY = "<runs/DATE-TIME/replay.html>"
+
+
+# view -----------------------------------------------------------------------------------------
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    """The live view: the scene on localhost, while a task file runs, or a robot at home."""
+    import time
+
+    from robobasis.core.replay.live import LiveView
+
+    if args.file is None and args.robot is None:
+        raise CommandError("robobasis view: give a task file to run, or --robot NAME to show")
+    registry = _registry(args)
+    if args.file is not None:  # bad input is refused before the server starts
+        from robobasis.core.tasks.validation import load_and_validate
+
+        load_and_validate(args.file, registry, args.robot)
+    view = LiveView(speed=args.speed)
+    try:
+        print(f"live view: {view.url} (MeshCat; commands at {view.zmq_url})", flush=True)
+        if args.wait:
+            print("waiting for a browser to open it", flush=True)
+            view._viewer.wait()
+        status = 0
+        if args.file is None:
+            view.show([registry.robot(args.robot)])
+        else:
+            from robobasis.core.tasks.runner import run_sequence
+
+            result = run_sequence(args.file, registry, args.robot, observer=view)
+            print(f"run: {result.status} ({len(result.steps)} step runs)", flush=True)
+            status = 0 if result.status == "succeeded" else 1
+        if args.replay is not None:
+            from robobasis.core.replay.html import write_replay
+
+            print(f"replay: {write_replay(view, args.replay)}", flush=True)
+        if args.hold is None:
+            print("serving until Ctrl-C", flush=True)
+            while True:
+                time.sleep(3600)
+        time.sleep(args.hold)
+        return status
+    finally:
+        view.close()
 
 
 # sweep ----------------------------------------------------------------------------------------
@@ -539,6 +618,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
         print(main_job.format_student_table(student) + "\n")
     report = main_job.write_report(job, run_dir)
     print(f"report: {report} (with paths.png and errors.png), {job.seconds:.0f} s")
+    if job.replay is not None:
+        print(f"replay: {job.replay} (open it in a browser)")
     failed = any(g.status != "succeeded" for s in job.students for g in s.goals)
     return 1 if failed else 0
 
@@ -693,6 +774,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", type=Path)
     p.add_argument("--robot", help="robot to run on (default: the file's robot:)")
     p.add_argument("--json", type=Path, default=None, metavar="OUT", help="write the results here")
+    p.add_argument(
+        "--replay",
+        type=Path,
+        nargs="?",
+        const=Path(_DEFAULT_REPLAY),
+        default=None,
+        metavar="HTML",
+        help="write a 3-D replay of the run, one HTML file that opens offline in a browser "
+        "(default file: runs/DATE-TIME/replay.html)",
+    )
     p.set_defaults(func=cmd_run)
 
     p = add("schema", help="write the JSON Schema files (./schemas/json/)")
@@ -715,6 +806,23 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_experiments)
+
+    p = add("view", help="a live 3-D view on localhost: a task file as it runs, or a robot")
+    p.add_argument("file", type=Path, nargs="?", default=None, metavar="TASKFILE")
+    p.add_argument("--robot", help="robot to run on, or to show (default: the file's robot:)")
+    p.add_argument(
+        "--speed", type=_positive(float), default=1.0, help="play motions this many times faster"
+    )
+    p.add_argument("--wait", action="store_true", help="start the task once a browser is open")
+    p.add_argument(
+        "--hold",
+        type=_number(float, positive=False),
+        default=None,
+        metavar="SECONDS",
+        help="serve this long after the task (default: until Ctrl-C)",
+    )
+    p.add_argument("--replay", type=Path, default=None, metavar="HTML", help="also write a replay")
+    p.set_defaults(func=cmd_view)
 
     p = add("demo", help="the main job: the thesis's system in pybullet, with a report")
     p.add_argument(

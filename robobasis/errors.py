@@ -22,9 +22,12 @@ from robobasis.core.execution.errors import (
     TrajectoryRefused,
 )
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
+from robobasis.core.planning.errors import CollisionRefused
+from robobasis.core.replay.errors import ReplayError
 from robobasis.core.tasks.errors import SequenceInvalid, SequenceProblem, UnresolvedReference
 
 __all__ = [
+    "CollisionRefused",
     "ConfigError",
     "ExecutorError",
     "ExecutorFault",
@@ -34,6 +37,7 @@ __all__ = [
     "ModelError",
     "MotionStopped",
     "PluginError",
+    "ReplayError",
     "RobobasisError",
     "SequenceInvalid",
     "SequenceProblem",

@@ -351,3 +351,32 @@ def test_ray_without_a_cluster_says_how_to_start_one(
     assert main(["sweep", str(spec), "--ray", "auto"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "`ray start --head`" in err and "--ray local" in err
+
+
+def test_run_replay_writes_the_page(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """`run FILE --replay PATH` writes the replay and says where."""
+    replay = tmp_path / "out" / "replay.html"
+    sequences = Path(__file__).resolve().parent.parent / "sequences"
+    code, out, _ = _run(
+        capsys, "run", str(sequences / "reach_and_align.yaml"), "--replay", str(replay)
+    )
+    assert code == 0 and f"replay: {replay}" in out
+    assert replay.read_text().startswith("<!DOCTYPE html>")
+
+
+def test_run_replay_into_a_file_is_refused_before_anything_runs(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """A replay path under a file is a one-line error (status 2) before the first step: no
+    step runs, no results are written."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    results = tmp_path / "results.json"
+    sequences = Path(__file__).resolve().parent.parent / "sequences"
+    code, out, err = _run(
+        capsys, "run", str(sequences / "reach_and_align.yaml"), "--json", str(results),
+        "--replay", str(blocker / "replay.html"),
+    )  # fmt: skip
+    assert code == 2
+    assert f"replay folder {blocker}: a file, not a folder" in err
+    assert "[1/" not in out and not results.exists()

@@ -24,8 +24,9 @@ README = REPO / "README.md"
 GUIDE = REPO / "docs" / "adding-a-robot.md"
 ROBOBASIS = str(Path(sys.executable).parent / "robobasis")
 FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.MULTILINE | re.DOTALL)
-LONG_JOBS = {"demo", "experiments", "sweep", "bench"}
-"""Subcommands that run for minutes: parsed here, run by `make demo`, CI and their tests."""
+LONG_JOBS = {"demo", "experiments", "sweep", "bench", "view"}
+"""Subcommands that run for minutes (or serve until Ctrl-C: view): parsed here, run by
+`make demo`, CI and their tests (tests/test_live.py runs view)."""
 
 
 def _blocks(path: Path, language: str) -> list[str]:

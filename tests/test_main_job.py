@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from robobasis.behaviors.home import Home
 from robobasis.core.errors import ConfigError
@@ -15,6 +16,7 @@ from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.core.framework.plugins import load_plugins
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
+from robobasis.core.replay.html import unpack
 from robobasis.schemas.home import HomeInput, HomeOutcome
 from robobasis.schemas.world import World
 
@@ -95,6 +97,64 @@ def test_report_and_plots_are_written(job: tuple[main_job.MainJob, Path]) -> Non
     for name in ("paths.png", "errors.png"):
         assert (run_dir / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (run_dir / "skills" / "reach_colored_object.skill.json").is_file()
+
+
+def test_the_replay_shows_the_teacher_demonstrating_and_the_students_reaching(
+    job: tuple[main_job.MainJob, Path],
+) -> None:
+    """replay.html beside the report, opened in headless Chromium at two moments of the
+    HP3JC's demonstration and of a UR5 and a Baxter reach of the cube: the robot is drawn
+    (its pixels differ from the same view with the robots hidden) and it has moved between
+    the two moments. The report links the replay and each goal to its reach; the
+    screenshots go into the run folder."""
+    from robobasis.testing.browser import changed_pixels, screenshot
+
+    result, run_dir = job
+    replay = run_dir / "replay.html"
+    assert result.replay == replay and replay.is_file()
+    document, _ = unpack(_replay_payload(replay))
+    steps = {s["label"]: s for s in document["steps"]}
+    for robot, label in (
+        ("hp3jc", "demonstration"),
+        ("ur5", "test_ur5_1"),
+        ("baxter", "test_baxter_1"),
+    ):
+        start, end = steps[label]["start"], steps[label]["end"]
+        others = ",".join(r for r in document["robots"] if r != robot)
+        shots = {}
+        for name, t, hide in (
+            ("early", 0.2, others),
+            ("late", 0.8, others),
+            ("none", 0.2, "robots"),
+        ):
+            at = start + t * (end - start)
+            url = f"{replay.as_uri()}#t={at:.3f}&panel=0&hide={hide}"
+            shots[name] = screenshot(url, run_dir / f"replay_{label}_{name}.png")
+        assert changed_pixels(shots["early"], shots["none"]) > 1000, label  # the robot is drawn
+        assert changed_pixels(shots["late"], shots["none"]) > 1000, label
+        assert changed_pixels(shots["early"], shots["late"]) > 300, label  # and it moved
+    animation = next(c for c in document["commands"] if c["type"] == "set_animation")
+    (cube,) = [a for a in animation["animations"] if a["path"] == "/robobasis/objects/cube"]
+    keyed = np.array([key["value"] for key in cube["clip"]["tracks"][0]["keys"]])
+    for goal in (g for student in result.students for g in student.goals):  # every place
+        placed = goal.true_target - np.array([0.0, 0.0, 0.075])  # the file's target_offset
+        assert np.min(np.linalg.norm(keyed - placed, axis=1)) < 1e-4, goal.label
+    text = main_job.write_report(result, run_dir).read_text()
+    assert "[replay.html](replay.html)" in text
+    first = result.students[0].goals[0]
+    assert first.replay_time == pytest.approx(steps[f"test_{result.students[0].robot}_1"]["start"])
+    assert f"[Test1](replay.html#t={first.replay_time:.2f})" in text
+
+
+def _replay_payload(path: Path) -> bytes:
+    import base64
+    import re
+
+    found = re.search(
+        r'id="replay-data" type="application/octet-stream">([^<]*)<', path.read_text()
+    )
+    assert found is not None
+    return base64.b64decode(found.group(1))
 
 
 class _RefusingHome(Home):

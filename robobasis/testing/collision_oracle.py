@@ -169,26 +169,8 @@ def obstacle_agreement(
             0, slab, -1, [0, 0, height - FLOOR_THICKNESS / 2], physicsClientId=c
         )
         bodies["floor"] = (floor_body, -1)
-        urdf = Path(sim._folder.name) / "other.urdf"
-        urdf.write_text(with_negligible_inertials(other.model.urdf_xml))
-        position, orientation = pose_to_pybullet(
-            other.world_T_base * other.model.root_T_base.inverse()
-        )
-        with silenced():
-            body = p.loadURDF(
-                str(urdf), position, orientation, useFixedBase=True, physicsClientId=c
-            )
-        joints = {
-            p.getJointInfo(body, i, physicsClientId=c)[1].decode(): i
-            for i in range(p.getNumJoints(body, physicsClientId=c))
-        }
-        standing = {
-            **dict(zip(other.model.joint_names, np.asarray(other_joints, float), strict=True)),
-            **other.model.locked_joints,
-        }
-        for name, value in standing.items():
-            p.resetJointState(body, joints[name], float(value), physicsClientId=c)
-        for link, index in {**_links(body, c), _root_link(other): -1}.items():
+        body, links = _load_other(sim, other, other_joints)
+        for link, index in links.items():
             bodies[f"{other.name}.{link}"] = (body, index)
         own = _links(sim.body, c)
         geometry, other_geometry = robot.collision_geometry, other.collision_geometry
@@ -217,6 +199,54 @@ def obstacle_agreement(
         sim.close()
 
 
+def link_distance(
+    robot: Robot,
+    joints: ArrayLike,
+    link: str,
+    other: Robot,
+    other_joints: ArrayLike,
+    other_link: str,
+) -> float:
+    """Bullet's closest distance (m, its hull margins added back) between a link of the
+    robot at joints and a link of another robot at other_joints, each at its place in the
+    world; 1 m or more is reported as 1.0."""
+    sim = PybulletWorld(robot.model, robot.world_T_base)
+    try:
+        sim.set_joints(np.asarray(joints, dtype=float))
+        body, links = _load_other(sim, other, other_joints)
+        points = p.getClosestPoints(
+            sim.body, body, 1.0, _links(sim.body, sim.client)[link], links[other_link],
+            physicsClientId=sim.client,
+        )  # fmt: skip
+        if not points:
+            return 1.0
+        return min(float(point[8]) for point in points) + 2 * BULLET_HULL_MARGIN
+    finally:
+        sim.close()
+
+
+def _load_other(sim: PybulletWorld, other: Robot, joints: ArrayLike) -> tuple[int, dict[str, int]]:
+    """Another robot's URDF in sim's client at its place and joints: its body and its links'
+    indices by name (the root link -1)."""
+    c = sim.client
+    urdf = Path(sim._folder.name) / f"{other.name}.urdf"
+    urdf.write_text(with_negligible_inertials(other.model.urdf_xml))
+    position, orientation = pose_to_pybullet(other.world_T_base * other.model.root_T_base.inverse())
+    with silenced():
+        body = p.loadURDF(str(urdf), position, orientation, useFixedBase=True, physicsClientId=c)
+    indices = {
+        p.getJointInfo(body, i, physicsClientId=c)[1].decode(): i
+        for i in range(p.getNumJoints(body, physicsClientId=c))
+    }
+    standing = {
+        **dict(zip(other.model.joint_names, np.asarray(joints, float), strict=True)),
+        **other.model.locked_joints,
+    }
+    for name, value in standing.items():
+        p.resetJointState(body, indices[name], float(value), physicsClientId=c)
+    return int(body), {**_links(body, c), _root_link(other): -1}
+
+
 def _root_link(robot: Robot) -> str:
     """The URDF's root link (pybullet's link index -1): the one no joint has as its child."""
     root = ET.fromstring(robot.model.urdf_xml)
@@ -229,6 +259,7 @@ def _root_link(robot: Robot) -> str:
 __all__ = [
     "BULLET_HULL_MARGIN",
     "Agreement",
+    "link_distance",
     "obstacle_agreement",
     "self_collision_agreement",
 ]

@@ -27,6 +27,7 @@ from robobasis import (
     ConfigError,
     FloatArray,
     LoadedSequence,
+    Recording,
     Robot,
     RobotRegistry,
     StepRecord,
@@ -36,6 +37,7 @@ from robobasis import (
     rotation_angle,
     run_sequence,
     se3_from_pose,
+    write_replay,
 )
 from robobasis.schemas.calibrate import CalibrateOutcome
 from robobasis.thesis import li2016
@@ -71,6 +73,8 @@ class Goal(NamedTuple):
     reason: str
     path: FloatArray | None
     """Executed tool positions (world), for the plots."""
+    replay_time: float | None = None
+    """When the reach begins in the replay (s)."""
 
     @property
     def goal_error_mm(self) -> float | None:
@@ -95,6 +99,8 @@ class MainJob(NamedTuple):
     demo_target: FloatArray
     students: list[StudentRun]
     seconds: float
+    replay: Path | None = None
+    """The run's 3-D replay (replay.html in the run folder)."""
 
 
 class _Outcomes:
@@ -142,15 +148,36 @@ def run(
     check_report_steps(loaded)
     outcomes = _Outcomes(loaded)
     progress(f"robobasis main job: {task.name} (pybullet, headless)\n")
-    result = run_sequence(
-        task,
-        registry,
-        skill_library=run_dir / "skills",
-        progress=progress,
-        on_outcome=outcomes.keep,
-    )
+    recording = Recording()
+    try:
+        result = run_sequence(
+            task,
+            registry,
+            skill_library=run_dir / "skills",
+            progress=progress,
+            on_outcome=outcomes.keep,
+            observer=recording,
+        )
+    finally:  # a run that stops early still shows how far it got
+        replay = run_dir / "replay.html"
+        if recording.robots:
+            run_dir.mkdir(parents=True, exist_ok=True)
+            write_replay(recording, replay, f"robobasis main job: {task.name}")
     finished(result, "the main job")
-    return _job(loaded, outcomes, time.perf_counter() - started)
+    job = _job(loaded, outcomes, time.perf_counter() - started)
+    return _with_replay_times(job, recording, replay)
+
+
+def _with_replay_times(job: MainJob, recording: Recording, replay: Path) -> MainJob:
+    """The job with its replay, and each goal with the time its reach begins there."""
+    students = []
+    for student in job.students:
+        goals = []
+        for k, goal in enumerate(student.goals, start=1):
+            step = recording.step_at(f"test_{student.robot}_{k}")
+            goals.append(goal._replace(replay_time=None if step is None else step.start))
+        students.append(student._replace(goals=goals))
+    return job._replace(students=students, replay=replay)
 
 
 REPORT_STEPS = ("demonstration", "skill")
@@ -270,8 +297,9 @@ def describe(calibration: CameraCalibration) -> str:
     )
 
 
-def format_student_table(run: StudentRun) -> str:
-    """The thesis's Table 5.2 / 5.3 layout: goal and reached side by side (m), error (mm)."""
+def format_student_table(run: StudentRun, replay: str | None = None) -> str:
+    """The thesis's Table 5.2 / 5.3 layout: goal and reached side by side (m), error (mm).
+    replay: the replay file's name, to link each goal to its reach there (markdown)."""
     number = li2016.STUDENT_TABLES.get(run.robot)
     lines = [
         f"### Find Colored Object, {run.robot} in pybullet (thesis Table {number or '5.2/5.3'})",
@@ -281,15 +309,18 @@ def format_student_table(run: StudentRun) -> str:
     ]
     for g in run.goals:
         t = g.true_target
+        label = g.label
+        if replay is not None and g.replay_time is not None:
+            label = f"[{g.label}]({replay}#t={g.replay_time:.2f})"
         if g.reached is None:
             lines.append(
-                f"| {g.label} | {t[0]:.4f} | - | {t[1]:.4f} | - | {t[2]:.4f} | - "
+                f"| {label} | {t[0]:.4f} | - | {t[1]:.4f} | - | {t[2]:.4f} | - "
                 f"| {g.status}: {g.reason} | | |"
             )
             continue
         r = g.reached
         lines.append(
-            f"| {g.label} | {t[0]:.4f} | {r[0]:.4f} | {t[1]:.4f} | {r[1]:.4f} | {t[2]:.4f} "
+            f"| {label} | {t[0]:.4f} | {r[0]:.4f} | {t[1]:.4f} | {r[1]:.4f} | {t[2]:.4f} "
             f"| {r[2]:.4f} | {g.error_mm:.2f} | {g.goal_error_mm:.2g} | {g.perception_mm:.2f} |"
         )
     errors = [g.error_mm for g in run.goals if g.error_mm is not None]
@@ -376,6 +407,21 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
             f"| {name} | {cal.observations} | {rms} | {cal.position_error_mm:.2f} "
             f"| {cal.rotation_error_deg:.3f} | {cal.outcome.quality} |"
         )
+    replay_file = job.replay if job.replay is not None and job.replay.is_file() else None
+    replay = None if replay_file is None else replay_file.name
+    replay_lines = []
+    if replay_file is not None:
+        size = replay_file.stat().st_size / 1e6
+        replay_lines = [
+            "## Replay",
+            "",
+            f"[{replay}]({replay}) ({size:.1f} MB, opens offline in a browser): every robot at "
+            "its place, the table, the cube and the camera's field of view, the run as an "
+            "animation (Open Controls, Animations: play, pause, time, timeScale), commanded and "
+            "executed tool paths, each step's target. A test's label above opens it at that "
+            "reach.",
+            "",
+        ]
     text = "\n".join(
         [
             f"# robobasis main job: skill transfer {job.teacher} -> "
@@ -389,7 +435,8 @@ def write_report(job: MainJob, run_dir: Path) -> Path:
             "",
             *cal_lines,
             "",
-            *(format_student_table(s) + "\n" for s in job.students),
+            *(format_student_table(s, replay) + "\n" for s in job.students),
+            *replay_lines,
             "## Plots",
             "",
             "![paths](paths.png)",
