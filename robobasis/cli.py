@@ -404,7 +404,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         print(f"live view: {view.url} (MeshCat; commands at {view.zmq_url})", flush=True)
         if args.wait:
             print("waiting for a browser to open it", flush=True)
-            view._viewer.wait()
+            view.wait_for_browser()
         status = 0
         if args.file is None:
             view.show([registry.robot(args.robot)])

@@ -113,3 +113,17 @@ def test_a_collision_refused_at_run_time_keeps_its_pair_and_joints(
     )
     assert distance < baxter.config.collision.padding + 1e-3
     assert not [m for m in recording.motions if m.start >= refused.start]  # nothing moved
+
+
+def test_a_recording_lets_go_of_the_robots_when_the_run_ends(registry: RobotRegistry) -> None:
+    """After the run (the registry's own robot, no robots: section) the executor has no
+    listener left: a later run is not recorded into this recording."""
+    robot = registry.robot("ur5")
+    before = list(robot.executor.motion_listeners)
+    recording = Recording()
+    run_sequence(
+        SEQUENCES / "reach_and_align.yaml", registry, "ur5", observer=recording,
+        progress=lambda _: None,
+    )  # fmt: skip
+    assert recording.robots["ur5"].robot is robot  # the run moved the registry's robot
+    assert recording.motions and robot.executor.motion_listeners == before

@@ -183,6 +183,15 @@ class Robot:
             self._cell = SimulatedCell(executor, self.scene)
         return self._cell
 
+    @property
+    def built_cell(self) -> SimulatedCell | None:
+        """The cell if a behavior has built it in the current simulation, else None (what an
+        observer reads: building it would add the scene's bodies to the simulation)."""
+        executor = self.executor
+        if self._cell is None or not isinstance(executor, PybulletExecutor):
+            return None
+        return self._cell if self._cell.simulation is executor.simulation else None
+
     # collision -------------------------------------------------------------------------------
 
     @property

@@ -4,8 +4,9 @@
 scene to MeshCat's own server (meshcat-server, started as a child process, listening on
 127.0.0.1): the robots at their places, the objects, the floor and the camera when the run
 starts; each motion, once the executor reports it, played at its own pace (times `speed`) as
-joint poses; each step's paths, target and collision when it ends. A browser that opens the
-URL at any time gets the scene as it is then (the server keeps it).
+joint poses; each step's paths and target when it ends, and a collision refusal until the
+next step ends. A browser that opens the URL at any time gets the scene as it is then (the
+server keeps it).
 """
 
 from __future__ import annotations
@@ -19,10 +20,11 @@ import numpy as np
 from robobasis.core.execution.executor import ExecutedMotion
 from robobasis.core.framework.robot import Robot
 from robobasis.core.replay.errors import ReplayError
-from robobasis.core.replay.recording import Recording
+from robobasis.core.replay.recording import RecordedRobot, Recording
 from robobasis.core.replay.scene import (
     Command,
     collision_commands,
+    collision_path,
     path_commands,
     pose_commands,
     static_commands,
@@ -57,12 +59,17 @@ class LiveView(Recording):
         """Where a browser sees the scene."""
         self.zmq_url: str = self._viewer.window.zmq_url
         self._paths_sent = 0
+        self._shown_collision: str | None = None
 
     def show(self, robots: list[Robot]) -> None:
         """Show robots where they stand, with nothing running (`robobasis view --robot`)."""
         for robot in robots:
-            self.watch(robot)
+            self.robots[robot.name] = RecordedRobot(robot, np.array(robot.standing()))
         self._send_all([*view_commands(self), *static_commands(self)])
+
+    def wait_for_browser(self) -> None:
+        """Block until a browser has the page open."""
+        self._viewer.wait()
 
     def close(self) -> None:
         """Stop the MeshCat server."""
@@ -83,7 +90,12 @@ class LiveView(Recording):
         commands = path_commands(self, start=self._paths_sent)
         self._paths_sent = len(self.motions)
         commands += target_commands(self.steps, start=len(self.steps) - 1)
-        commands += collision_commands(self, start=len(self.steps) - 1)
+        if self._shown_collision is not None:  # a refusal is shown until the next step ends
+            commands.append({"type": "delete", "path": self._shown_collision})
+            self._shown_collision = None
+        if outcome.collision is not None:
+            commands += collision_commands(self, start=len(self.steps) - 1)
+            self._shown_collision = collision_path(len(self.steps) - 1, self.steps[-1])
         for name, poses in self.objects.items():
             if poses[-1][1] != moved[name]:
                 commands += static_commands(self, only_object=name)
@@ -93,7 +105,7 @@ class LiveView(Recording):
         if robot.name in self.robots:
             return
         super().watch(robot)
-        robot.executor.motion_listeners.append(lambda motion: self._play(robot, motion))
+        self.listen(robot, lambda motion: self._play(robot, motion))
 
     # sending ---------------------------------------------------------------------------
 

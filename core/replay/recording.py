@@ -12,7 +12,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.execution.executor import ExecutedMotion
+from robobasis.core.execution.executor import ExecutedMotion, MotionListener
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.tasks.runner import RunObserver, StepRecord
@@ -74,7 +74,9 @@ class Recording(RunObserver):
         self.clock = 0.0
         """Replay seconds so far."""
         self._step_start = 0.0
+        self._label = ""
         self._target: FloatArray | None = None
+        self._listening: list[tuple[Robot, MotionListener]] = []
 
     # RunObserver ---------------------------------------------------------------------------
 
@@ -88,11 +90,11 @@ class Recording(RunObserver):
             self.watch(robot)
 
     def step_started(self, label: str, robot: Robot, inputs: dict[str, Any]) -> None:
-        self._step_start = self.clock
+        self._step_start, self._label = self.clock, label
         self._target = _target_of(inputs, self.objects)
 
     def step_finished(self, record: StepRecord, outcome: BehaviorOutcome, robot: Robot) -> None:
-        cell = robot.cell
+        cell = robot.built_cell
         if cell is not None:  # a place_object step moved one of the cell's objects
             for name, obj in cell.objects.items():
                 if name in self.objects and self.objects[name][-1][1] != obj:
@@ -100,7 +102,7 @@ class Recording(RunObserver):
         self.steps.append(
             RecordedStep(
                 record.index,
-                record.id or f"#{record.index} ({record.behavior})",
+                self._label,
                 record.robot,
                 record.behavior,
                 record.status,
@@ -114,6 +116,11 @@ class Recording(RunObserver):
         )
         self.clock += STEP_PAUSE
 
+    def run_finished(self) -> None:
+        for robot, listener in self._listening:
+            robot.executor.motion_listeners.remove(listener)
+        self._listening.clear()
+
     # motions -------------------------------------------------------------------------------
 
     def watch(self, robot: Robot) -> None:
@@ -126,7 +133,12 @@ class Recording(RunObserver):
             self.motions.append(RecordedMotion(robot.name, self.clock, motion))
             self.clock += float(motion.times[-1])
 
+        self.listen(robot, listener)
+
+    def listen(self, robot: Robot, listener: MotionListener) -> None:
+        """Add a listener to the robot's executor until the run finishes."""
         robot.executor.motion_listeners.append(listener)
+        self._listening.append((robot, listener))
 
     @property
     def duration(self) -> float:

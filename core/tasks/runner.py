@@ -87,6 +87,9 @@ class RunObserver:
     def step_finished(self, record: StepRecord, outcome: BehaviorOutcome, robot: Robot) -> None:
         """It ran (every attempt is a record)."""
 
+    def run_finished(self) -> None:
+        """The run is over (done, stopped, failed or raising): let go of its robots."""
+
 
 class _Run:
     """One run of a validated sequence: the robot, the references' context and the records."""
@@ -220,7 +223,10 @@ def run_sequence(
             loaded, registry, robots, name, progress, extra_context, journal, on_outcome, observer
         )
         run.observer.run_started(loaded, robots)
-        return _finish(path, results, journal, robots, name, loaded, run)
+        try:
+            return _finish(path, results, journal, robots, name, loaded, run)
+        finally:
+            run.observer.run_finished()
     finally:
         for robot in robots.values():
             if robot is not registry.robot(robot.name):  # the file's own copies
