@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -17,22 +15,13 @@ from robobasis.core.replay.animation import (
 )
 from robobasis.core.replay.recording import Recording, world_T_root
 from robobasis.core.replay.scene import robot_path
-from robobasis.core.tasks.runner import run_sequence
 
-SEQUENCES = Path(__file__).resolve().parent.parent / "sequences"
+from ._replays import record_run
 
 
 @pytest.fixture(scope="module")
 def recording(registry: RobotRegistry) -> Recording:
-    recording = Recording()
-    run_sequence(
-        SEQUENCES / "reach_and_align.yaml",
-        registry,
-        "ur5",
-        observer=recording,
-        progress=lambda _: None,
-    )
-    return recording
+    return record_run(registry, "ur5")[0]
 
 
 def _interpolated(times: np.ndarray, values: np.ndarray, at: np.ndarray) -> np.ndarray:

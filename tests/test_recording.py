@@ -9,11 +9,12 @@ import numpy as np
 import pytest
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.replay.recording import STEP_PAUSE, Recording
-from robobasis.core.tasks.runner import RunResult, run_sequence
+from robobasis.core.tasks.runner import RunResult
 
 from robobasis.testing.collision_oracle import link_distance
 
-SEQUENCES = Path(__file__).resolve().parent.parent / "sequences"
+from ._replays import record_run
+
 SHARED_CELL = """
 robots:
   hp3jc: {other_robots: true}
@@ -36,22 +37,14 @@ against the others where they stand, not the path from where the robot will be).
 
 
 @pytest.fixture(scope="module")
-def recorded(registry: RobotRegistry) -> tuple[Recording, RunResult]:
-    recording = Recording()
-    result = run_sequence(
-        SEQUENCES / "reach_and_align.yaml",
-        registry,
-        "ur5",
-        observer=recording,
-        progress=lambda _: None,
-    )
-    return recording, result
+def ur5_run(registry: RobotRegistry) -> tuple[Recording, RunResult]:
+    return record_run(registry, "ur5")
 
 
-def test_every_step_run_is_recorded_on_one_clock(recorded: tuple[Recording, RunResult]) -> None:
+def test_every_step_run_is_recorded_on_one_clock(ur5_run: tuple[Recording, RunResult]) -> None:
     """Each step's record appears once, in order, with its status; the clock is the motions'
     durations end to end plus a pause after each step."""
-    recording, result = recorded
+    recording, result = ur5_run
     assert [(s.number, s.status, s.reason) for s in recording.steps] == [
         (r.index, r.status, r.reason) for r in result.steps
     ]
@@ -65,10 +58,10 @@ def test_every_step_run_is_recorded_on_one_clock(recorded: tuple[Recording, RunR
     assert starts == sorted(starts)
 
 
-def test_targets_are_the_steps_inputs(recorded: tuple[Recording, RunResult]) -> None:
+def test_targets_are_the_steps_inputs(ur5_run: tuple[Recording, RunResult]) -> None:
     """A reach's target is its resolved target_position (each for_each item); align's is its
     object's place."""
-    recording, _ = recorded
+    recording, _ = ur5_run
     poses = [s.target for s in recording.steps if s.label == "poses"]
     expected = [[0.30, -0.10, 0.25], [0.40, -0.05, 0.20], [0.40, 0.10, 0.15], [0.28, 0.08, 0.22]]
     assert np.allclose(np.array(poses), expected)
@@ -79,10 +72,10 @@ def test_targets_are_the_steps_inputs(recorded: tuple[Recording, RunResult]) -> 
     assert recording.step_at("#1 (home)").target is None  # type: ignore[union-attr]
 
 
-def test_a_motion_ends_where_the_next_one_starts(recorded: tuple[Recording, RunResult]) -> None:
+def test_a_motion_ends_where_the_next_one_starts(ur5_run: tuple[Recording, RunResult]) -> None:
     """The recorded motions of a robot join up: each starts where the previous one ended
     (the kinematic executor follows its commands exactly)."""
-    recording, _ = recorded
+    recording, _ = ur5_run
     motions = [m.motion for m in recording.motions]
     for before, after in itertools.pairwise(motions):
         assert np.allclose(before.positions[-1], after.positions[0], atol=1e-6)
@@ -95,8 +88,7 @@ def test_a_collision_refused_at_run_time_keeps_its_pair_and_joints(
     joints where they touch; Bullet finds the same links within the padding there."""
     task = tmp_path / "shared.yaml"
     task.write_text(SHARED_CELL)
-    recording = Recording()
-    run_sequence(task, registry, observer=recording, progress=lambda _: None)
+    recording, _ = record_run(registry, None, task)
     refused = recording.steps[-1]
     assert (refused.status, refused.reason) == ("refused", "collision")
     assert refused.collision is not None
@@ -120,10 +112,6 @@ def test_a_recording_lets_go_of_the_robots_when_the_run_ends(registry: RobotRegi
     listener left: a later run is not recorded into this recording."""
     robot = registry.robot("ur5")
     before = list(robot.executor.motion_listeners)
-    recording = Recording()
-    run_sequence(
-        SEQUENCES / "reach_and_align.yaml", registry, "ur5", observer=recording,
-        progress=lambda _: None,
-    )  # fmt: skip
+    recording, _ = record_run(registry, "ur5")
     assert recording.robots["ur5"].robot is robot  # the run moved the registry's robot
     assert recording.motions and robot.executor.motion_listeners == before

@@ -14,9 +14,8 @@ from robobasis.core.replay.errors import ReplayError
 from robobasis.core.replay.html import pack, replay_html, unpack, write_replay
 from robobasis.core.replay.meshes import visual_parts
 from robobasis.core.replay.recording import Recording
-from robobasis.core.tasks.runner import run_sequence
 
-SEQUENCES = Path(__file__).resolve().parent.parent / "sequences"
+from ._replays import record_run
 
 
 def _payload(page: str) -> bytes:
@@ -27,15 +26,7 @@ def _payload(page: str) -> bytes:
 
 @pytest.fixture(scope="module")
 def baxter_run(registry: RobotRegistry) -> Recording:
-    recording = Recording()
-    run_sequence(
-        SEQUENCES / "reach_and_align.yaml",
-        registry,
-        "baxter",
-        observer=recording,
-        progress=lambda _: None,
-    )
-    return recording
+    return record_run(registry, "baxter")[0]
 
 
 def test_pack_round_trips_and_stores_each_array_once() -> None:
