@@ -357,7 +357,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             from robobasis.core.replay.html import write_replay
 
             replay.parent.mkdir(parents=True, exist_ok=True)
-            print(f"replay: {write_replay(recording, replay)}")
+            print(_replay_line(write_replay(recording, replay)))
     failed = sum(1 for s in result.steps if s.status != "succeeded")
     where = f"; stopped at {result.stopped_at}: {result.reason}" if result.stopped_at else ""
     print(
@@ -367,6 +367,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         print(f"results: {args.json}")
     return 0 if result.status == "succeeded" else (130 if result.status == "interrupted" else 1)
+
+
+def _replay_line(path: Path) -> str:
+    """What the CLI says of a replay it wrote."""
+    return f"replay: {path} ({path.stat().st_size / 1e6:.1f} MB; open it in a browser)"
 
 
 def _replay_path(option: Path | None) -> Path | None:
@@ -417,7 +422,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         if args.replay is not None:
             from robobasis.core.replay.html import write_replay
 
-            print(f"replay: {write_replay(view, args.replay)}", flush=True)
+            print(_replay_line(write_replay(view, args.replay)), flush=True)
         if args.hold is None:
             print("serving until Ctrl-C", flush=True)
             while True:
@@ -619,7 +624,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     report = main_job.write_report(job, run_dir)
     print(f"report: {report} (with paths.png and errors.png), {job.seconds:.0f} s")
     if job.replay is not None:
-        print(f"replay: {job.replay} (open it in a browser)")
+        print(_replay_line(job.replay))
     failed = any(g.status != "succeeded" for s in job.students for g in s.goals)
     return 1 if failed else 0
 
