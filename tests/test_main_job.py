@@ -143,7 +143,7 @@ def test_the_replay_shows_the_teacher_demonstrating_and_the_students_reaching(
     assert "[replay.html](replay.html)" in text
     first = result.students[0].goals[0]
     assert first.replay_time == pytest.approx(steps[f"test_{result.students[0].robot}_1"]["start"])
-    assert f"[Test1](replay.html#t={first.replay_time:.2f})" in text
+    assert f"[Test1](replay.html#t={first.replay_time:.3f})" in text
 
 
 def _replay_payload(path: Path) -> bytes:

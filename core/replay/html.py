@@ -215,7 +215,7 @@ function show_steps(steps) {
   const follow = () => {
     const t = viewer.animator.time;
     let k = -1;
-    steps.forEach((s, i) => { if (s.start <= t + 1e-6) k = i; });
+    steps.forEach((s, i) => { if (s.start <= t + 0.001) k = i; });  // starts: 3 decimals
     if (k !== shown) {
       rows.querySelectorAll("tr.current").forEach(r => r.classList.remove("current"));
       const row = rows.querySelectorAll("tr[data-start]")[k];

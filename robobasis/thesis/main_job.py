@@ -311,7 +311,7 @@ def format_student_table(run: StudentRun, replay: str | None = None) -> str:
         t = g.true_target
         label = g.label
         if replay is not None and g.replay_time is not None:
-            label = f"[{g.label}]({replay}#t={g.replay_time:.2f})"
+            label = f"[{g.label}]({replay}#t={g.replay_time:.3f})"
         if g.reached is None:
             lines.append(
                 f"| {label} | {t[0]:.4f} | - | {t[1]:.4f} | - | {t[2]:.4f} | - "
