@@ -54,3 +54,22 @@ def test_behaviors_are_built_only_where_they_are_registered() -> None:
             ):
                 offenders.append(f"{path.relative_to(REPO)}:{node.lineno}: {node.func.id}()")
     assert offenders == []
+
+
+def test_heavy_modules_wait_until_they_are_used() -> None:
+    """Answering `robobasis fk` leaves out what only some commands need: scipy.signal (DMP
+    rollouts), MeshCat and its IPython (the live view), fast-simplification (replays).
+    (scipy.sparse and .spatial come in with yourdfpy's trimesh, for the HP3JC's DH model.)"""
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys; from robobasis.cli import main; main(['fk', 'ur5', '0', '0', '0', '0', "
+        "'0', '0']); print(sorted(m for m in ('scipy.signal', 'meshcat', 'IPython', "
+        "'fast_simplification') if m in sys.modules))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[]"

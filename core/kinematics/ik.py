@@ -20,7 +20,6 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field
 from robobasis.core.kinematics.frames import FloatArray, pose_errors
 from robobasis.core.kinematics.model import RobotModel
-from scipy.linalg.lapack import dposv
 
 REASON_CONVERGED = "converged"
 REASON_UNREACHABLE = "unreachable"
@@ -384,6 +383,8 @@ class LevenbergMarquardtIK(IKSolver):
         residual: _Residual,
         redundant: bool,
     ) -> tuple[FloatArray, float, int, bool]:
+        from scipy.linalg.lapack import dposv  # here, not at import: scipy.linalg costs 0.2-0.5 s
+
         opts = self.options
         lo, hi = self.model.limits.lower, self.model.limits.upper
         eye = self._eye

@@ -37,7 +37,6 @@ from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.schemas.skill import DMPParameters
-from scipy.signal import lfilter
 
 AMPLITUDE_EPS = 1e-6
 """|g - x0| below this fraction of a dimension's extent counts as no displacement (ijspeert
@@ -220,6 +219,8 @@ class PositionDMP(_Primitive):
             tau > 0 and math.isfinite(tau)
         ):
             raise InvalidValue("start, goal and tau must be finite (tau > 0)")
+        from scipy.signal import lfilter  # here: importing scipy.signal costs 0.3-1 s
+
         T = self.duration * tau
         step = dt if dt is not None else T / 1000.0
         omega = math.sqrt(self.parameters.stiffness) / T

@@ -18,9 +18,6 @@ from numpy.typing import ArrayLike
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.perception.camera import RGBDFrame
 from robobasis.core.perception.shape_fit import fit_sphere, fit_upright_cube
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 Shape = Literal["cube", "sphere"]
 MAX_FIT_POINTS = 150
@@ -79,6 +76,10 @@ def cluster(points: FloatArray, distance: float, min_size: int = 1) -> list[Floa
     largest first."""
     if points.shape[0] == 0:
         return []
+    from scipy.sparse import coo_matrix  # here: scipy.sparse and .spatial cost 0.5-1 s
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(points)
     pairs = tree.query_pairs(distance, output_type="ndarray")
     n = points.shape[0]
