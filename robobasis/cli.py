@@ -236,8 +236,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import ik as ik_bench
 
     registry = _registry(args)
-    if args.suite in ("dmp", "transfer", "vision", "sweep", "collision"):
-        if args.suite == "collision":
+    if args.suite in ("kinematics", "dmp", "transfer", "vision", "sweep", "collision"):
+        if args.suite == "kinematics":
+            from robobasis.benchmarks import kinematics as kinematics_bench
+
+            data = kinematics_bench.run(registry, args.robots or registry.names, seed=args.seed)
+        elif args.suite == "collision":
             from robobasis.benchmarks import collision as collision_bench
 
             data = collision_bench.run(registry)
@@ -711,7 +715,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_ik)
 
     p = add("bench", help="performance benchmarks (JSON with --json)")
-    p.add_argument("suite", choices=["ik", "dmp", "transfer", "vision", "sweep", "collision"])
+    p.add_argument(
+        "suite", choices=["ik", "kinematics", "dmp", "transfer", "vision", "sweep", "collision"]
+    )
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=_positive(int), default=300)
     p.add_argument("--rounds", type=_positive(int), default=3)

@@ -14,3 +14,15 @@ def test_ik_benchmark_report_has_the_protocol_fields(registry: RobotRegistry) ->
         assert row["success_percent"] == 100.0
         assert row["median_us"] > 0 and row["p95_us"] >= row["median_us"]
     assert "URAnalyticIK" in ik_bench.format_table(report)
+
+
+def test_kinematics_benchmark_times_the_wrappers_beside_pinocchio(registry: RobotRegistry) -> None:
+    """A small run gives fk and jacobian beside the raw Pinocchio calls, with their ratio."""
+    from robobasis.benchmarks import kinematics
+
+    report = kinematics.run(registry, ["ur5", "baxter"], samples=50, rounds=2)
+    assert report["benchmark"] == "kinematics" and report["protocol"]["target_ratio"] == 1.5
+    for row in report["results"]:
+        for label in ("fk", "jacobian"):
+            assert row[f"{label}_us"] > 0 and row[f"raw_{label}_us"] > 0
+            assert row[f"{label}_ratio"] == row[f"{label}_us"] / row[f"raw_{label}_us"]

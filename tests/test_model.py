@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from robobasis.core.errors import UnknownNameError
+from robobasis.core.errors import InvalidValue, UnknownNameError
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.robot_data import example_robot_urdf
@@ -131,3 +131,43 @@ def test_joint_limits_are_read_only(ur5_model: RobotModel) -> None:
         ur5_model.limits.upper[0] = 0.0
     with pytest.raises(ValueError, match="read-only"):
         ur5_model.limits.velocity[:] = 1.0
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_fk_and_the_jacobian_refuse_a_value_that_is_not_finite(
+    ur5_model: RobotModel, bad: float
+) -> None:
+    """A NaN or an infinity among the joints (float64 array or list) is refused by name,
+    however it comes."""
+    for q in (np.array([0.1, 0.2, bad, 0.0, 0.0, 0.0]), [0.1, 0.2, bad, 0.0, 0.0, 0.0]):
+        with pytest.raises(InvalidValue, match="joint values must be finite"):
+            ur5_model.fk(q)
+        with pytest.raises(InvalidValue, match="joint values must be finite"):
+            ur5_model.jacobian(q)
+
+
+def test_a_pose_is_not_overwritten_by_the_next_call(ur5_model: RobotModel) -> None:
+    """fk returns a pose of its own: the next call does not change the last one's."""
+    first = ur5_model.fk(np.zeros(6))
+    kept = first.translation.copy()
+    ur5_model.fk(np.full(6, 0.5))
+    assert np.array_equal(first.translation, kept)
+
+
+def test_a_base_frame_that_is_not_the_root(rng: np.random.Generator) -> None:
+    """With the UR5's `base` link (turned by pi from base_link) as the base frame, fk is
+    Pinocchio's own base-to-tool placement and the Jacobian matches FK's differences."""
+    import pinocchio as pin
+
+    path = example_robot_urdf("ur_description/urdf/ur5_robot.urdf")
+    model = RobotModel.from_urdf(path, "base", "tool0")
+    assert not model.root_T_base.isIdentity()  # the path with the transform
+    raw = pin.buildModelFromUrdf(str(path))
+    data = raw.createData()
+    base, tool = raw.getFrameId("base"), raw.getFrameId("tool0")
+    for _ in range(3):
+        q = model.random_configuration(rng)
+        pin.framesForwardKinematics(raw, data, q)
+        expected = data.oMf[base].inverse() * data.oMf[tool]
+        assert np.allclose(model.fk(q).homogeneous, expected.homogeneous, atol=1e-12)
+        assert np.allclose(model.jacobian(q), model.numeric_jacobian(q), atol=1e-6)

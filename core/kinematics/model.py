@@ -6,6 +6,7 @@ frame; the world placement of the base belongs to the robot's configuration, not
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NamedTuple
@@ -56,6 +57,9 @@ _FRAME_PREFERENCE = (
 """When a link and a joint share a name (a URDF may name both 'tool0'), the link is meant."""
 
 
+_FLOAT64 = np.dtype(np.float64)
+
+
 def frame_id(model: pin.Model, frame: str) -> int:
     """The id of the frame called frame: the link of that name if a joint or another frame
     shares it (Pinocchio's own lookup refuses: 'Several frames match the filter');
@@ -101,6 +105,9 @@ class RobotModel:
         pin.framesForwardKinematics(model, self._data, pin.neutral(model))
         self._root_T_base = pin.SE3(self._data.oMf[self._base_id])
         self._base_T_root = self._root_T_base.inverse()
+        self._base_is_root = bool(self._root_T_base.isIdentity(1e-12))
+        """The base frame is the model's root (most URDFs): no transform to apply."""
+        self._shape = (len(model.names) - 1,)
         self.limits = JointLimits(
             lower=_read_only(model.lowerPositionLimit),
             upper=_read_only(model.upperPositionLimit),
@@ -261,6 +268,15 @@ class RobotModel:
 
     def joint_vector(self, q: ArrayLike) -> FloatArray:
         """q as a float array, after checking its length and that every value is finite."""
+        if (
+            type(q) is np.ndarray
+            and q.dtype is _FLOAT64
+            and q.shape == self._shape
+            and math.isfinite(sum(q.tolist()))
+        ):  # the common case, checked in under a microsecond (numpy's own reductions take
+            # two on a short vector): a NaN or an infinity makes the sum NaN or infinite,
+            # and finite joint values cannot add up to an overflow
+            return q
         arr = np.asarray(q, dtype=float).reshape(-1)
         if arr.shape[0] != self.dof:
             raise JointCountError(self.name, self.joint_names, arr.shape[0])
@@ -295,6 +311,8 @@ class RobotModel:
         arr = self.joint_vector(q)
         pin.forwardKinematics(self.pin_model, self._data, arr)
         root_T_tool = pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
+        if self._base_is_root:
+            return root_T_tool.copy()  # the data's own is overwritten by the next call
         return self._base_T_root * root_T_tool
 
     def frame_pose(self, q: ArrayLike, frame: str) -> pin.SE3:
@@ -310,11 +328,15 @@ class RobotModel:
         arr = self.joint_vector(q)
         pin.computeJointJacobians(self.pin_model, self._data, arr)
         pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
-        J = pin.getFrameJacobian(
+        J: FloatArray = pin.getFrameJacobian(
             self.pin_model, self._data, self._tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         )
+        if self._base_is_root:
+            return J
         R = self._base_T_root.rotation
-        return np.vstack([R @ J[:3], R @ J[3:]])
+        J[:3] = R @ J[:3]
+        J[3:] = R @ J[3:]
+        return J
 
     def numeric_jacobian(self, q: ArrayLike, step: float = 1e-6) -> FloatArray:
         """The Jacobian by central differences of FK (same layout as `jacobian`): the
