@@ -168,3 +168,22 @@ def test_a_stopped_motion_is_told_where_it_rests(ur5_model: RobotModel) -> None:
     assert 0.1 < motion.times[-1] < trajectory.duration
     assert np.allclose(motion.positions[-1], executor.state().positions)
     assert np.all(np.diff(motion.times) > 0)
+
+
+def test_a_failing_listener_changes_nothing_the_motion_did(
+    ur5_model: RobotModel, caplog: pytest.LogCaptureFixture
+) -> None:
+    """A listener that raises is logged with its traceback; the motion's report is returned
+    and the listeners after it are still told."""
+    executor = KinematicExecutor(ur5_model)
+    heard: list[Any] = []
+
+    def broken(motion: Any) -> None:
+        raise RuntimeError("viewer gone")
+
+    executor.motion_listeners += [broken, heard.append]
+    executor.connect(np.zeros(6))
+    report = executor.execute(_move(ur5_model, np.zeros(6), np.full(6, 0.2)))
+    assert np.allclose(report.final_positions, 0.2) and len(heard) == 1
+    assert "a motion listener of the kinematic executor of ur5 failed" in caplog.text
+    assert "viewer gone" in caplog.text

@@ -13,6 +13,7 @@ executor then holds the robot at rest where it stopped and `execute` raises Moti
 from __future__ import annotations
 
 import contextlib
+import logging
 import signal
 import threading
 import time
@@ -32,6 +33,8 @@ from robobasis.core.execution.errors import (
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
+
+_log = logging.getLogger("robobasis.executor")
 
 VELOCITY_TOLERANCE = 1e-6
 """Relative slack on velocity limits for rounding in the timing (1 ppm)."""
@@ -262,7 +265,12 @@ class Executor(ABC):
             ended,  # type: ignore[arg-type]
         )
         for listener in list(self.motion_listeners):
-            listener(motion)
+            try:
+                listener(motion)
+            except Exception:  # a viewer's failure must not change what the motion did
+                _log.exception(
+                    "a motion listener of the %s executor of %s failed", self.name, self.model.name
+                )
 
     def _check_stop(self, t: float, positions: FloatArray) -> None:
         """For `_run`, once per control period: raise MotionStopped if a stop was requested
