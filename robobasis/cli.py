@@ -408,6 +408,11 @@ def cmd_view(args: argparse.Namespace) -> int:
         from robobasis.core.tasks.validation import load_and_validate
 
         load_and_validate(args.file, registry, args.robot)
+    import signal
+
+    # a SIGTERM (a test, a service manager) ends the command through its finally, which
+    # stops MeshCat's server: that runs in a session of its own and would outlive us
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     view = LiveView(speed=args.speed)
     try:
         print(f"live view: {view.url} (MeshCat; commands at {view.zmq_url})", flush=True)

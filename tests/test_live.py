@@ -91,6 +91,9 @@ def test_the_live_view_shows_the_run_as_the_replay_does(view: type[_View], tmp_p
     empty = screenshot(end + "&hide=robots", tmp_path / "replay_end_without_robots.png")
     assert changed_pixels(shown, empty) > 1000
     assert changed_pixels(shown, replayed) < 0.01 * shown.shape[0] * shown.shape[1]
+    live.close()  # SIGTERM: the command ends, and MeshCat's server with it
+    with pytest.raises(OSError):
+        _get(url)
 
 
 def test_a_robot_alone_is_served_until_the_hold_ends(view: type[_View]) -> None:
