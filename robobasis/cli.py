@@ -397,8 +397,10 @@ _DEFAULT_REPLAY = "<runs/DATE-TIME/replay.html>"
 
 def cmd_view(args: argparse.Namespace) -> int:
     """The live view: the scene on localhost, while a task file runs, or a robot at home."""
+    import signal
     import time
 
+    from robobasis.core.fileio.folders import check_output_folder
     from robobasis.core.replay.live import LiveView
 
     if args.file is None and args.robot is None:
@@ -408,8 +410,8 @@ def cmd_view(args: argparse.Namespace) -> int:
         from robobasis.core.tasks.validation import load_and_validate
 
         load_and_validate(args.file, registry, args.robot)
-    import signal
-
+    if args.replay is not None:
+        check_output_folder(args.replay.parent, "replay folder")
     # a SIGTERM (a test, a service manager) ends the command through its finally, which
     # stops MeshCat's server: that runs in a session of its own and would outlive us
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
@@ -431,6 +433,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         if args.replay is not None:
             from robobasis.core.replay.html import write_replay
 
+            args.replay.parent.mkdir(parents=True, exist_ok=True)
             print(_replay_line(write_replay(view, args.replay)), flush=True)
         if args.hold is None:
             print("serving until Ctrl-C", flush=True)

@@ -105,6 +105,20 @@ def test_a_robot_alone_is_served_until_the_hold_ends(view: type[_View]) -> None:
     assert live.process.wait(120) == 0
 
 
+def test_a_replay_under_a_file_is_refused_before_the_server_starts(
+    view: type[_View], tmp_path: Path
+) -> None:
+    """`view FILE --replay` into a folder that cannot be made: one line, status 2, before
+    any server or step."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    live = view(str(SEQUENCES / "reach_and_align.yaml"), "--replay", str(blocker / "r.html"))
+    assert live.process.wait(60) == 2
+    assert live.process.stdout is not None
+    out = live.process.stdout.read()
+    assert f"replay folder {blocker}: a file, not a folder" in out and "live view:" not in out
+
+
 def test_view_without_a_file_or_a_robot_is_refused(view: type[_View]) -> None:
     """Neither a task file nor --robot: a one-line error, exit status 2, no server."""
     live = view()
