@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import base64
+import re
 from pathlib import Path
 
 from robobasis.core.framework.registry import RobotRegistry
@@ -19,3 +21,10 @@ def record_run(
     recording = Recording()
     result = run_sequence(task, registry, robot, observer=recording, progress=lambda _: None)
     return recording, result
+
+
+def payload(page: str) -> bytes:
+    """The packed document of a replay page (what its script unpacks)."""
+    found = re.search(r'id="replay-data" type="application/octet-stream">([^<]*)<', page)
+    assert found is not None
+    return base64.b64decode(found.group(1))

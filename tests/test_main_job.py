@@ -23,6 +23,8 @@ from robobasis.schemas.world import World
 from robobasis.thesis import li2016, main_job
 from robobasis.thesis.errors import ThesisRunFailed
 
+from ._replays import payload
+
 
 @pytest.fixture(scope="module")
 def job(
@@ -112,7 +114,7 @@ def test_the_replay_shows_the_teacher_demonstrating_and_the_students_reaching(
     result, run_dir = job
     replay = run_dir / "replay.html"
     assert result.replay == replay and replay.is_file()
-    document, _ = unpack(_replay_payload(replay))
+    document, _ = unpack(payload(replay.read_text()))
     steps = {s["label"]: s for s in document["steps"]}
     for robot, label in (
         ("hp3jc", "demonstration"),
@@ -144,17 +146,6 @@ def test_the_replay_shows_the_teacher_demonstrating_and_the_students_reaching(
     first = result.students[0].goals[0]
     assert first.replay_time == pytest.approx(steps[f"test_{result.students[0].robot}_1"]["start"])
     assert f"[Test1](replay.html#t={first.replay_time:.3f})" in text
-
-
-def _replay_payload(path: Path) -> bytes:
-    import base64
-    import re
-
-    found = re.search(
-        r'id="replay-data" type="application/octet-stream">([^<]*)<', path.read_text()
-    )
-    assert found is not None
-    return base64.b64decode(found.group(1))
 
 
 class _RefusingHome(Home):

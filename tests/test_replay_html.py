@@ -3,8 +3,6 @@ losslessly; written atomically, refused with the reason when it cannot be."""
 
 from __future__ import annotations
 
-import base64
-import re
 from pathlib import Path
 
 import numpy as np
@@ -15,13 +13,7 @@ from robobasis.core.replay.html import pack, replay_html, unpack, write_replay
 from robobasis.core.replay.meshes import visual_parts
 from robobasis.core.replay.recording import Recording
 
-from ._replays import record_run
-
-
-def _payload(page: str) -> bytes:
-    found = re.search(r'id="replay-data" type="application/octet-stream">([^<]*)<', page)
-    assert found is not None
-    return base64.b64decode(found.group(1))
+from ._replays import payload, record_run
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +39,7 @@ def test_the_page_carries_the_viewer_and_every_mesh_once(baxter_run: Recording) 
     share their meshes' arrays (fewer arrays than mesh parts need)."""
     page = replay_html(baxter_run)
     assert "MeshCat.Viewer" in page and page.count("<script") == page.count("</script>")
-    document, arrays = unpack(_payload(page))
+    document, arrays = unpack(payload(page))
     meshes = [p for p in visual_parts(baxter_run.robots["baxter"].robot.model) if p.mesh]
     distinct = {id(p.mesh) for p in meshes}
     mesh_arrays = sum(

@@ -241,7 +241,7 @@ class Executor(ABC):
     def _traced(self, t: float, positions: ArrayLike) -> None:
         """For `_run`: the joints measured t seconds into the motion, what listeners see of
         it. An executor that traces nothing is taken to have followed the command exactly."""
-        if t > self._trace[-1][0]:
+        if self.motion_listeners and t > self._trace[-1][0]:  # nobody listening: no copies
             self._trace.append((float(t), np.array(positions, dtype=float)))
 
     def _tell_listeners(

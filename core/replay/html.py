@@ -25,7 +25,7 @@ from robobasis.core.fileio.atomic import write_atomically
 from robobasis.core.replay.animation import animation_command
 from robobasis.core.replay.errors import ReplayError
 from robobasis.core.replay.recording import Recording
-from robobasis.core.replay.scene import scene_commands
+from robobasis.core.replay.scene import TYPED_ARRAYS, scene_commands
 
 
 def replay_html(recording: Recording, title: str | None = None) -> str:
@@ -89,7 +89,7 @@ def pack(document: dict[str, Any]) -> bytes:
             if digest not in index:
                 index[digest] = len(blobs)
                 blobs.append(data + b"\0" * (-len(data) % 4))
-                kind = {"float32": "Float32Array", "uint32": "Uint32Array"}[str(value.dtype)]
+                kind = TYPED_ARRAYS[str(value.dtype)][0]
                 described.append({"type": kind, "offset": offset, "length": int(value.size)})
                 offset += len(blobs[-1])
             return {"$blob": index[digest]}

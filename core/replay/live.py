@@ -22,6 +22,7 @@ from robobasis.core.framework.robot import Robot
 from robobasis.core.replay.errors import ReplayError
 from robobasis.core.replay.recording import RecordedRobot, Recording
 from robobasis.core.replay.scene import (
+    TYPED_ARRAYS,
     Command,
     collision_commands,
     collision_path,
@@ -144,7 +145,7 @@ def _msgpack_ready(value: Any) -> Any:
     import umsgpack
 
     if isinstance(value, np.ndarray):
-        code = {"float32": 0x17, "uint32": 0x16}[str(value.dtype)]
+        code = TYPED_ARRAYS[str(value.dtype)][1]
         return umsgpack.Ext(code, np.ascontiguousarray(value).tobytes())
     if isinstance(value, dict):
         return {k: _msgpack_ready(v) for k, v in value.items()}

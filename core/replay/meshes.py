@@ -201,9 +201,15 @@ def _main_color(piece: object) -> FloatArray:
 
 def joint_placements(model: RobotModel, q: FloatArray) -> list[pin.SE3]:
     """Every joint's placement in the model's root frame at q (index 0: the root)."""
-    data = model.pin_model.createData()
+    data = _data(model)
     pin.forwardKinematics(model.pin_model, data, np.asarray(q, dtype=float))
     return [pin.SE3(m) for m in data.oMi]
+
+
+@functools.lru_cache(maxsize=16)
+def _data(model: RobotModel) -> pin.Data:
+    """A Pinocchio data of the replay's own per model (the animation asks once per key)."""
+    return model.pin_model.createData()
 
 
 __all__ = ["MESH_TRIANGLES", "Mesh", "VisualPart", "joint_placements", "load_mesh", "visual_parts"]

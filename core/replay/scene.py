@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from robobasis.core.framework.robot import Robot
-from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
 from robobasis.core.perception.camera import KINECT, look_at
 from robobasis.core.planning.obstacles import support_height
 from robobasis.core.replay.meshes import VisualPart, joint_placements, visual_parts
@@ -45,6 +45,11 @@ FLOOR_MARGIN = 0.8
 FLOOR_RGB = (0.78, 0.78, 0.76)
 CAMERA_RANGE = 1.0
 """How far (m) the drawn field of view reaches from the camera."""
+TYPED_ARRAYS: dict[str, tuple[str, int]] = {
+    "float32": ("Float32Array", 0x17),
+    "uint32": ("Uint32Array", 0x16),
+}
+"""numpy dtype -> the three.js typed array and MeshCat's msgpack extension code for it."""
 _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 """three.js cylinders run along y; URDF and coal cylinders along z."""
 
@@ -296,10 +301,9 @@ def _cylinder(radius: float, length: float) -> dict[str, Any]:
 
 def _attribute(array: np.ndarray, item_size: int | None = None) -> dict[str, Any]:
     """A three.js buffer attribute; the array stays numpy until the page is packed."""
-    kind = {"float32": "Float32Array", "uint32": "Uint32Array"}[str(array.dtype)]
     return {
         "itemSize": item_size or int(array.shape[1]),
-        "type": kind,
+        "type": TYPED_ARRAYS[str(array.dtype)][0],
         "array": np.ascontiguousarray(array).reshape(-1),
         "normalized": False,
     }
@@ -396,8 +400,7 @@ def _transform(path: str, matrix: FloatArray) -> Command:
 
 def object_pose(obj: WorldObject) -> pin.SE3:
     """A world object's pose in the world."""
-    x, y, z, w = obj.pose.quaternion_xyzw
-    return pin.SE3(pin.Quaternion(w, x, y, z).matrix(), np.array(obj.pose.position, dtype=float))
+    return se3_from_pose(obj.pose)
 
 
 def _pose_matrix(obj: WorldObject, inflate: float = 1.0) -> FloatArray:
