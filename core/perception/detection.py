@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 from numpy.typing import ArrayLike
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.perception._linkage import single_linkage_labels
 from robobasis.core.perception.camera import RGBDFrame
 from robobasis.core.perception.shape_fit import fit_sphere, fit_upright_cube
 
@@ -76,15 +77,7 @@ def cluster(points: FloatArray, distance: float, min_size: int = 1) -> list[Floa
     largest first."""
     if points.shape[0] == 0:
         return []
-    from scipy.sparse import coo_matrix  # here: scipy.sparse and .spatial cost 0.5-1 s
-    from scipy.sparse.csgraph import connected_components
-    from scipy.spatial import cKDTree
-
-    tree = cKDTree(points)
-    pairs = tree.query_pairs(distance, output_type="ndarray")
-    n = points.shape[0]
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, labels = connected_components(graph, directed=False)
+    labels = single_linkage_labels(points, distance)
     # one pass over the labels, not a mask per cluster: a sparse cloud has about as many
     # clusters as points, and only those of min_size are built
     sizes = np.bincount(labels)

@@ -1,0 +1,139 @@
+"""Single-linkage clusters of a point cloud at a distance, exact, without listing every pair.
+
+A k-d tree's pairs within the distance grow with the square of the density: a dense
+all-red cloud of a million points has ~1e9 of them (bad_alloc). Here the points are first
+binned into voxels of side distance / sqrt(3), inside which every two points are within the
+distance: each voxel is one group from the start. Voxels are then linked through one
+representative each (the point nearest the voxel's centre):
+
+- representatives within the distance link their voxels (a true pair of points);
+- voxels whose representatives are further apart than the distance plus both voxels' radii
+  (the furthest point from the representative) hold no pair within the distance;
+- only the pairs in between, and in different groups so far, are decided point by point.
+
+In a dense cloud neighbouring representatives are a voxel apart and link at once; in a
+sparse cloud most voxels hold one point, whose radius is zero. Both leave few pairs to
+decide.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from robobasis.core.kinematics.frames import FloatArray
+
+BLOCK = 50_000
+"""Representatives whose candidate pairs are listed at once (bounds the memory)."""
+
+
+def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.intp]:
+    """A cluster label per point: two points share one when a chain of points, each within
+    `distance` of the next, joins them."""
+    from scipy.spatial import cKDTree  # here: scipy.spatial costs 0.3-0.5 s to import
+
+    side = distance / math.sqrt(3.0)
+    origin = points.min(axis=0)
+    cells = np.floor((points - origin) / side).astype(np.int64)
+    voxel_of = _voxel_index(cells)
+    voxels = int(voxel_of.max()) + 1
+    centres = (cells + 0.5) * side + origin
+    offset = np.einsum("ij,ij->i", points - centres, points - centres)
+    # each voxel's points, nearest its centre first: one float sort (a lexsort costs 3x more)
+    by_voxel = np.argsort(voxel_of + offset / (3.0 * side * side + 1e-300))
+    starts = np.r_[0, np.flatnonzero(np.diff(voxel_of[by_voxel])) + 1, len(points)]
+    reps = points[by_voxel[starts[:-1]]]
+    spread = points[by_voxel] - reps[voxel_of[by_voxel]]
+    radius = np.maximum.reduceat(np.sqrt(np.einsum("ij,ij->i", spread, spread)), starts[:-1])
+
+    groups = _UnionFind(voxels)
+    tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)  # builds 3x faster
+    groups.union_pairs(tree.query_pairs(distance, output_type="ndarray"))
+    reach = distance + 2.0 * float(radius.max())
+    for low in range(0, voxels, BLOCK):
+        roots = groups.labels()
+        if radius.max() == 0 or np.all(roots == roots[0]):
+            break  # one-point voxels only (their reps decided), or a single group already
+        block = np.arange(low, min(low + BLOCK, voxels))
+        block = block[radius[block] > 0]  # a one-point voxel's pairs are its rep's
+        if block.size == 0:
+            continue
+        near = cKDTree(reps[block]).sparse_distance_matrix(tree, reach, output_type="ndarray")
+        a, b = block[near["i"]], near["j"]
+        between = (
+            (roots[a] != roots[b])
+            & (near["v"] > distance)
+            & (near["v"] <= distance + radius[a] + radius[b])
+        )
+        for i, j in zip(a[between].tolist(), b[between].tolist(), strict=True):
+            if groups.find(i) != groups.find(j) and _touch(
+                points[by_voxel[starts[i] : starts[i + 1]]],
+                points[by_voxel[starts[j] : starts[j + 1]]],
+                distance,
+            ):
+                groups.union(i, j)
+    return groups.labels()[voxel_of]
+
+
+def _voxel_index(cells: NDArray[np.int64]) -> NDArray[np.intp]:
+    """0..voxels-1 per point, from its integer cell."""
+    dims = cells.max(axis=0) + 1
+    if float(np.prod(dims.astype(float))) < 2.0**62:  # one integer key per cell: sorts faster
+        key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]
+        _, index = np.unique(key, return_inverse=True)
+    else:
+        _, index = np.unique(cells, axis=0, return_inverse=True)
+    return np.asarray(index).reshape(-1)
+
+
+def _touch(a: FloatArray, b: FloatArray, distance: float) -> bool:
+    """Whether some point of a lies within distance of some point of b."""
+    if len(a) * len(b) > 100_000:
+        from scipy.spatial import cKDTree
+
+        gaps, _ = cKDTree(b).query(a, distance_upper_bound=distance)
+        return bool(np.isfinite(gaps).any())
+    gap = a[:, None, :] - b[None, :, :]
+    return bool((np.einsum("ijk,ijk->ij", gap, gap) <= distance * distance).any())
+
+
+class _UnionFind:
+    """Disjoint sets over 0..n-1 with path halving."""
+
+    def __init__(self, n: int) -> None:
+        self.parent = np.arange(n)
+
+    def union_pairs(self, pairs: NDArray[np.intp]) -> None:
+        """Join every pair at once (through connected components of the pair graph)."""
+        if len(pairs) == 0:
+            return
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        n = len(self.parent)
+        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+        _, labels = connected_components(graph, directed=False)
+        # every member of a component points at the component's first member
+        first = np.full(labels.max() + 1, n)
+        np.minimum.at(first, labels, np.arange(n))
+        self.parent = first[labels]
+
+    def find(self, i: int) -> int:
+        parent = self.parent
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = int(parent[i])
+        return i
+
+    def union(self, i: int, j: int) -> None:
+        self.parent[self.find(i)] = self.find(j)
+
+    def labels(self) -> NDArray[np.intp]:
+        """Each element's root, compressed."""
+        parent = self.parent
+        while True:
+            grand = parent[parent]
+            if np.array_equal(grand, parent):
+                return parent
+            parent = grand
