@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from robobasis.core.errors import UnknownNameError
 from robobasis.core.tasks.sweep import run_sweep
-from robobasis.core.tasks.sweep_pool import SweepCrashed
+from robobasis.core.tasks.sweep_pool import CHUNK_SECONDS, MAX_CHUNK, ChunkSize, SweepCrashed
 
 CRASHING = """
 import os
@@ -74,6 +74,38 @@ def test_a_killed_worker_fails_only_its_point_and_the_sweep_goes_on(tmp_path: Pa
     assert [(v["x"], v["z"]) for v in by_reason["worker_crashed"]] == [(0.4, 0.2)] * 4
     assert len(by_reason["reached"]) == 12
     assert len(out.read_text().splitlines()) == 16
+
+
+def test_chunks_hold_about_a_quarter_second_of_points() -> None:
+    """One point before anything is measured, then CHUNK_SECONDS of points at the mean
+    point time so far, never more than MAX_CHUNK and never fewer than one."""
+    size = ChunkSize()
+    assert size.next() == 1
+    for seconds in (0.02, 0.04):
+        size.record(seconds)
+    assert size.next() == int(CHUNK_SECONDS / 0.03)
+    fast = ChunkSize()
+    fast.record(1e-5)
+    assert fast.next() == MAX_CHUNK
+    slow = ChunkSize()
+    slow.record(5.0)
+    assert slow.next() == 1
+
+
+def test_a_pybullet_sweep_with_two_workers_after_one_in_the_same_process(
+    tmp_path: Path,
+) -> None:
+    """A one-worker pybullet sweep starts the forkserver in this process; the workers of a
+    two-worker sweep forked after it start their own (they died with ChildProcessError)."""
+    _, spec = _setup(tmp_path, "reach")
+    spec.write_text(
+        SPEC.replace("BEHAVIOR", "reach").replace("[ur5, hp3jc]", "[ur5]") + "executor: pybullet\n"
+    )
+    for workers in (1, 2):
+        records = run_sweep(
+            spec, tmp_path / f"r{workers}.jsonl", workers=workers, progress=lambda: None
+        )
+        assert [r["reason"] for r in records] == ["reached"] * 8
 
 
 def test_on_crash_stop_ends_the_sweep_with_the_results_kept(tmp_path: Path) -> None:

@@ -15,6 +15,7 @@ threads or locks.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import threading
 import time
 from collections.abc import Callable
@@ -33,6 +34,27 @@ REQUEST_DEADLINE = 30.0
 
 _context = multiprocessing.get_context("forkserver")
 _context.set_forkserver_preload(["robobasis.core.execution._simulation_server"])
+
+
+def _forget_parents_forkserver() -> None:
+    """A process forked from one that started the forkserver (a sweep's worker after a
+    one-worker pybullet sweep in the same process) must start its own: multiprocessing checks
+    the inherited server with waitpid, which fails (ChildProcessError) in a process that is
+    not the server's parent."""
+    from multiprocessing import forkserver
+
+    server: Any = getattr(forkserver, "_forkserver", None)
+    if server is None or getattr(server, "_forkserver_pid", None) is None:
+        return
+    alive = getattr(server, "_forkserver_alive_fd", None)
+    if alive is not None:
+        os.close(alive)  # our copy only: the parent's keeps its server alive
+    server._forkserver_alive_fd = None
+    server._forkserver_address = None
+    server._forkserver_pid = None
+
+
+os.register_at_fork(after_in_child=_forget_parents_forkserver)
 
 
 class SimulationLost(ExecutorError):

@@ -150,3 +150,9 @@ def init_worker(config: Path | None, executor: str | None, spec: SweepSpec, spec
 def run_point(point: Point) -> dict[str, Any]:
     assert _WORKER is not None
     return _WORKER.run(point)
+
+
+def run_points(chunk: list[Point]) -> list[dict[str, Any]]:
+    """The records of a chunk of points, run one after the other in this worker."""
+    assert _WORKER is not None
+    return [_WORKER.run(point) for point in chunk]

@@ -1,10 +1,12 @@
 """The local worker pool of a sweep: points in worker processes, a crashed worker costs only
 the point it was running.
 
-concurrent.futures marks the whole pool broken when one worker dies (a segfault in native
-code, the OOM killer, kill -9) and fails every pending point with BrokenProcessPool. Here at
-most `workers` points are in flight, so a crash leaves a handful of suspects: each runs
-again alone in a one-worker pool, which finds the point that kills its worker (recorded as
+Points go to the workers in chunks of about a quarter second of work (one task per point
+cost more than the points on a kinematic sweep: 2 workers ran slower than one), two chunks
+per worker in flight. concurrent.futures marks the whole pool broken when one worker dies (a
+segfault in native code, the OOM killer, kill -9) and fails every pending chunk with
+BrokenProcessPool. The points of the chunks in flight are the suspects: each runs again
+alone in a one-worker pool, which finds the point that kills its worker (recorded as
 failed, reason worker_crashed) and runs the innocent ones. Then the sweep goes on in
 parallel. Workers die with the sweep (Linux: PR_SET_PDEATHSIG), so a kill -9 of the sweep
 leaves no orphans running points for minutes.
@@ -23,10 +25,14 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Literal
 
 from robobasis.core.errors import RobobasisError
-from robobasis.core.tasks.sweep_points import Point, init_worker, run_point
+from robobasis.core.tasks.sweep_points import Point, init_worker, run_point, run_points
 
 OnCrash = Literal["continue", "stop"]
 PR_SET_PDEATHSIG = 1
+CHUNK_SECONDS = 0.25
+"""Work handed to a worker at once: per-task overhead (pickling, two process switches, the
+pool's threads) stays small beside it, and a crash re-runs at most a few seconds of points."""
+MAX_CHUNK = 64
 
 
 class SweepCrashed(RobobasisError, RuntimeError):
@@ -64,36 +70,60 @@ def run_in_pool(
             yield from _isolated(suspects, args)
 
 
+class ChunkSize:
+    """How many points to hand a worker at once: about CHUNK_SECONDS of work, from the
+    seconds the finished points took. One point at first (nothing is known yet); at most
+    MAX_CHUNK, so that a crash leaves few suspects and results keep streaming."""
+
+    def __init__(self) -> None:
+        self._seconds, self._points = 0.0, 0
+
+    def record(self, seconds: float) -> None:
+        self._seconds += seconds
+        self._points += 1
+
+    def next(self) -> int:
+        if not self._points:
+            return 1
+        per_point = self._seconds / self._points
+        return max(1, min(MAX_CHUNK, int(CHUNK_SECONDS / max(per_point, 1e-6))))
+
+
 def _parallel(
     queue: deque[Point], args: tuple[Any, ...], workers: int
 ) -> Generator[dict[str, Any], None, list[Point]]:
-    """Run from the queue with at most `workers` points in flight until it is empty or a
-    worker dies; returns the points in flight at the crash (none if there was none)."""
+    """Run from the queue in chunks, two per worker in flight (one running, one waiting, so
+    no worker idles while the sweep writes), until the queue is empty or a worker dies;
+    returns the points in flight at the crash (none if there was none)."""
     pool = _pool(workers, args)
-    in_flight: dict[Future[dict[str, Any]], Point] = {}
+    in_flight: dict[Future[list[dict[str, Any]]], list[Point]] = {}
     suspects: list[Point] = []
+    size = ChunkSize()
     try:
         while queue or in_flight:
             broken = False
-            while queue and len(in_flight) < workers:
-                point = queue.popleft()
+            while queue and len(in_flight) < 2 * workers:
+                chunk = [queue.popleft() for _ in range(min(size.next(), len(queue)))]
                 try:
-                    in_flight[pool.submit(run_point, point)] = point
+                    in_flight[pool.submit(run_points, chunk)] = chunk
                 except BrokenProcessPool:  # a worker died since the last wait: no more work
-                    queue.appendleft(point)
+                    queue.extendleft(reversed(chunk))
                     broken = True
                     break
             done, _ = wait(in_flight, return_when=ALL_COMPLETED if broken else FIRST_COMPLETED)
             for future in done:
-                point = in_flight.pop(future)
+                chunk = in_flight.pop(future)
                 try:
-                    record = future.result()
+                    records = future.result()
                 except BrokenProcessPool:
-                    suspects.append(point)
+                    suspects.extend(chunk)
                     continue
-                yield record
+                for record in records:
+                    size.record(float(record.get("seconds", 0.0)))
+                    yield record
             if suspects or broken:  # (broken with no suspect: an idle worker died)
-                suspects.extend(in_flight.values())
+                for chunk in in_flight.values():
+                    suspects.extend(chunk)
                 return suspects
         return suspects
     finally:
