@@ -50,7 +50,8 @@ def write_plots(records: list[dict[str, Any]], folder: Path) -> list[Path]:
     ax.set_ylabel("points")
     ax.legend()
     ax.set_title("Final position error per robot")
-    fig.tight_layout()
+    # Fixed margins: tight_layout measured every tick label and took 40 % of the plotting.
+    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.13, top=0.9)
     histogram = folder / "errors_histogram.png"
     fig.savefig(histogram, dpi=110)
     plt.close(fig)
@@ -82,7 +83,7 @@ def write_plots(records: list[dict[str, Any]], folder: Path) -> list[Path]:
         ax.set_xlabel(axes[0] if axes else "point")
         ax.set_ylabel(axes[1] if len(axes) > 1 else "")
         fig.colorbar(points, ax=ax, label="error (mm)")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.97, bottom=0.13, top=0.9, wspace=0.45)
     grid = folder / "errors_grid.png"
     fig.savefig(grid, dpi=110)
     plt.close(fig)
