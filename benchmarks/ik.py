@@ -1,10 +1,14 @@
-"""`robobasis bench ik`: IK success rate and time per solve on every robot.
+"""`robobasis bench ik [--peers]`: IK success rate and time per solve on every robot.
 
 Protocol: per robot, `samples` configurations drawn uniformly inside the joint limits
 (fixed seed), targets by FK, IK seeds drawn inside the limits independently. Success means
-position error < 0.1 mm, rotation error < 1e-3 rad and every joint inside its limits.
-Times are wall-clock per solve, garbage collection paused, after a warm-up; the solves are
-repeated `rounds` times and the percentiles are over all of them.
+position error < 0.1 mm, rotation error < 1e-3 rad and every joint inside its limits,
+measured on a Pinocchio model built separately from the URDF text (not the solver's own
+model). Times are wall-clock per solve, garbage collection paused, after a warm-up; the
+solves are repeated `rounds` times and the percentiles are over all of them. With peers
+(benchmarks/peers.py) every peer solves the same targets from the same seeds in the same
+process, and each robobasis row gives its ratio to the fastest peer at 100 % success (or
+to the fastest peer at all when none reaches 100 %).
 """
 
 from __future__ import annotations
@@ -13,13 +17,20 @@ import gc
 import os
 import platform
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.kinematics.frames import FloatArray, pose_errors
+from robobasis.core.kinematics.model import RobotModel
 
 POSITION_OK = 1e-4
 ROTATION_OK = 1e-3
+WARM_UP = 20
+
+Solve = Callable[[pin.SE3, FloatArray], FloatArray | None]
 
 
 def machine() -> dict[str, Any]:
@@ -32,10 +43,95 @@ def machine() -> dict[str, Any]:
     }
 
 
+class IndependentFK:
+    """Tool pose in the base frame from a Pinocchio model of its own, built from the URDF
+    text: the full robot (Baxter's other arm and head held at the locked values), joints
+    placed by name. It shares no code path with RobotModel past the URDF parser."""
+
+    def __init__(self, model: RobotModel) -> None:
+        self._model = pin.buildModelFromXML(model.urdf_xml)
+        self._data = self._model.createData()
+        self._q = pin.neutral(self._model)
+        for name, value in model.locked_joints.items():
+            self._q[self._model.joints[self._model.getJointId(name)].idx_q] = value
+        self._slots = [
+            self._model.joints[self._model.getJointId(name)].idx_q for name in model.joint_names
+        ]
+        self._base = self._model.getFrameId(model.base_frame)
+        self._tool = self._model.getFrameId(model.tool_frame)
+        self._lower, self._upper = model.limits.lower, model.limits.upper
+
+    def pose(self, joints: FloatArray) -> pin.SE3:
+        """The tool's pose in the base frame at these chain joints."""
+        q = self._q.copy()
+        q[self._slots] = joints
+        pin.framesForwardKinematics(self._model, self._data, q)
+        return self._data.oMf[self._base].actInv(self._data.oMf[self._tool])
+
+    def solved(self, joints: FloatArray | None, target: pin.SE3) -> tuple[bool, float]:
+        """(meets the benchmark's criterion, position error in m)."""
+        if joints is None:
+            return False, float("inf")
+        q = np.asarray(joints, dtype=float)
+        if q.shape != self._lower.shape or not np.isfinite(q).all():
+            return False, float("inf")
+        position_error, rotation_error = pose_errors(self.pose(q), target)
+        inside = bool(((q >= self._lower) & (q <= self._upper)).all())
+        return inside and position_error < POSITION_OK and rotation_error < ROTATION_OK, float(
+            position_error
+        )
+
+
+def measure(
+    solve: Solve,
+    targets: list[pin.SE3],
+    seeds: list[FloatArray],
+    check: IndependentFK,
+    rounds: int,
+) -> dict[str, Any]:
+    """Success (first round) and time per solve (all rounds) of one solver."""
+    for target, start in list(zip(targets, seeds, strict=True))[:WARM_UP]:
+        solve(target, start)
+    times: list[float] = []
+    ok, position_errors = 0, []
+    gc_was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for r in range(rounds):
+            for target, start in zip(targets, seeds, strict=True):
+                t0 = time.perf_counter()
+                joints = solve(target, start)
+                times.append(time.perf_counter() - t0)
+                if r == 0:
+                    good, error = check.solved(joints, target)
+                    ok += good
+                    position_errors.append(error if good else np.nan)
+    finally:
+        if gc_was_enabled:
+            gc.enable()
+    us = np.array(times) * 1e6
+    solved = np.array(position_errors)
+    return {
+        "success_percent": 100.0 * ok / len(targets),
+        "median_us": float(np.median(us)),
+        "p95_us": float(np.percentile(us, 95)),
+        "max_us": float(us.max()),
+        "max_position_error_m": float(np.nanmax(solved)) if ok else None,
+    }
+
+
 def run(
-    registry: RobotRegistry, names: list[str], *, samples: int = 300, rounds: int = 3, seed: int = 0
+    registry: RobotRegistry,
+    names: list[str],
+    *,
+    samples: int = 300,
+    rounds: int = 3,
+    seed: int = 0,
+    peers: bool = False,
 ) -> dict[str, Any]:
     """The benchmark report as a JSON-ready dict."""
+    if peers:
+        from .peers import ik_peers  # the bench extra; PeerMissing says how to install it
     results = []
     for name in names:
         robot = registry.robot(name)
@@ -44,55 +140,47 @@ def run(
         configs = [model.random_configuration(rng) for _ in range(samples)]
         seeds = [model.random_configuration(rng) for _ in range(samples)]
         targets = [model.fk(q) for q in configs]
-        for target, start in list(zip(targets, seeds, strict=True))[: min(20, samples)]:
-            ik.solve_pose(target, start)  # warm-up
-        times: list[float] = []
-        ok = 0
-        position_errors: list[float] = []
-        gc_was_enabled = gc.isenabled()
-        gc.disable()
-        try:
-            for r in range(rounds):
-                for target, start in zip(targets, seeds, strict=True):
-                    t0 = time.perf_counter()
-                    result = ik.solve_pose(target, start)
-                    times.append(time.perf_counter() - t0)
-                    if r == 0:
-                        good = (
-                            result.success
-                            and result.position_error < POSITION_OK
-                            and result.rotation_error < ROTATION_OK
-                            and model.within_limits(result.joints)
-                        )
-                        ok += good
-                        position_errors.append(result.position_error)
-        finally:
-            if gc_was_enabled:
-                gc.enable()
-        us = np.array(times) * 1e6
-        results.append(
-            {
-                "robot": name,
-                "dof": model.dof,
-                "solver": type(ik).__name__,
-                "samples": samples,
-                "rounds": rounds,
-                "success_percent": 100.0 * ok / samples,
-                "median_us": float(np.median(us)),
-                "p95_us": float(np.percentile(us, 95)),
-                "max_us": float(us.max()),
-                "max_position_error_m": float(np.max(position_errors)),
-            }
-        )
-    return {"benchmark": "ik", "machine": machine(), "results": results}
+        check = IndependentFK(model)
+
+        def ours(target: pin.SE3, start: FloatArray, solver: Any = ik) -> FloatArray | None:
+            result = solver.solve_pose(target, start)
+            return result.joints if result.success else None
+
+        row = {"robot": name, "dof": model.dof, "solver": type(ik).__name__, "samples": samples}
+        row |= {"rounds": rounds} | measure(ours, targets, seeds, check, rounds)
+        peer_rows = []
+        if peers:
+            for peer in ik_peers(model):
+                peer_rows.append(
+                    {"robot": name, "dof": model.dof, "solver": peer.name, "samples": samples}
+                    | {"rounds": rounds}
+                    | measure(peer.solve, targets, seeds, check, rounds)
+                )
+            row |= _against(row, peer_rows)
+        results += [row, *peer_rows]
+    return {"benchmark": "ik", "machine": machine(), "peers": peers, "results": results}
+
+
+def _against(ours: dict[str, Any], peer_rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The fastest peer at full success (else the fastest at all) and our ratio to it."""
+    full = [r for r in peer_rows if r["success_percent"] == 100.0]
+    best = min(full or peer_rows, key=lambda r: r["median_us"])
+    return {
+        "best_peer": best["solver"],
+        "best_peer_success_percent": best["success_percent"],
+        "ratio_to_best_peer": ours["median_us"] / best["median_us"],
+    }
 
 
 def format_table(report: dict[str, Any]) -> str:
     """The report as a fixed-width table."""
-    lines = [f"{'robot':<8} {'solver':<22} {'success':>8} {'median':>10} {'p95':>10}"]
+    lines = [
+        f"{'robot':<8} {'solver':<26} {'success':>8} {'median':>10} {'p95':>10} {'vs peer':>8}"
+    ]
     for r in report["results"]:
+        ratio = f"{r['ratio_to_best_peer']:7.2f}x" if "ratio_to_best_peer" in r else ""
         lines.append(
-            f"{r['robot']:<8} {r['solver']:<22} {r['success_percent']:7.1f}% "
-            f"{r['median_us']:8.0f}us {r['p95_us']:8.0f}us"
+            f"{r['robot']:<8} {r['solver']:<26} {r['success_percent']:7.1f}% "
+            f"{r['median_us']:8.0f}us {r['p95_us']:8.0f}us {ratio:>8}"
         )
     return "\n".join(lines)

@@ -231,10 +231,18 @@ def cmd_ik(args: argparse.Namespace) -> int:
 # bench ----------------------------------------------------------------------------------------
 
 
+# The suites that measure peer libraries beside robobasis with --peers.
+PEER_SUITES = ("ik",)
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import dmp as dmp_bench
     from robobasis.benchmarks import ik as ik_bench
 
+    if args.peers and args.suite not in PEER_SUITES:
+        raise CommandError(
+            f"bench {args.suite} has no peers; --peers applies to: {', '.join(PEER_SUITES)}"
+        )
     registry = _registry(args)
     if args.suite in ("kinematics", "dmp", "transfer", "vision", "sweep", "collision"):
         if args.suite == "kinematics":
@@ -267,7 +275,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
                 )
         return 0
     names = args.robots or registry.names
-    report = ik_bench.run(registry, names, samples=args.samples, rounds=args.rounds, seed=args.seed)
+    report = ik_bench.run(
+        registry, names, samples=args.samples, rounds=args.rounds, seed=args.seed, peers=args.peers
+    )
     if args.json:
         _print_json(report)
     else:
@@ -730,6 +740,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=_positive(int), default=300)
     p.add_argument("--rounds", type=_positive(int), default=3)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--peers",
+        action="store_true",
+        help=f"also run the peer libraries on the same problems ({', '.join(PEER_SUITES)}; "
+        'they come with pip install "robobasis[bench]")',
+    )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_bench)
 

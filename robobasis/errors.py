@@ -8,6 +8,7 @@ running); anything else is a bug, logged with its traceback.
 
 from __future__ import annotations
 
+from robobasis.benchmarks.errors import PeerMismatch, PeerMissing
 from robobasis.core.errors import (
     ConfigError,
     InvalidValue,
@@ -36,6 +37,8 @@ __all__ = [
     "JointCountError",
     "ModelError",
     "MotionStopped",
+    "PeerMismatch",
+    "PeerMissing",
     "PluginError",
     "ReplayError",
     "RobobasisError",
