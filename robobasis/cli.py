@@ -528,6 +528,7 @@ def cmd_contract(args: argparse.Namespace) -> int:
         raise CommandError(
             unknown + (f"; plugins that did not load: {'; '.join(plugins)}" if plugins else "")
         )
+    registry.adapter(args.adapter)  # its registration checks: PluginError if they fail
     path = config_path(args.plugins)
     results = _ClauseResults()
     code = pytest.main(

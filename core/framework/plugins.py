@@ -229,15 +229,21 @@ def _collect(
     return found
 
 
+def adapter_check_failure(name: str, adapter: RobotAdapter) -> PluginFailure | None:
+    """The registration checks of one adapter (they build its model): None when it passes."""
+    problems = registration_problems(adapter)
+    return PluginFailure(name, "adapter check", "; ".join(problems)) if problems else None
+
+
 def _checked(
     adapters: dict[str, RobotAdapter], failures: list[PluginFailure]
 ) -> dict[str, RobotAdapter]:
     """Adapters that pass the registration-time checks; the others become failures."""
     kept = {}
     for name, adapter in adapters.items():
-        problems = registration_problems(adapter)
-        if problems:
-            failures.append(PluginFailure(name, "adapter check", "; ".join(problems)))
+        failure = adapter_check_failure(name, adapter)
+        if failure is not None:
+            failures.append(failure)
         else:
             kept[name] = adapter
     return kept
@@ -354,8 +360,9 @@ class _Loader:
         if adapters:
             self.register(TableAdapters(adapters), "adapters", f"{label} [adapters]")
 
-    def provided(self) -> LoadedPlugins:
-        """What the registered plugins provide, each hook implementation called on its own."""
+    def provided(self, check_adapters: bool = True) -> LoadedPlugins:
+        """What the registered plugins provide, each hook implementation called on its own;
+        without check_adapters the adapters are returned unchecked (their models unbuilt)."""
         hook = self.manager.hook
         found = _collect(
             hook.robobasis_adapters,
@@ -367,7 +374,7 @@ class _Loader:
             self.builtin,
             self.origins,
         )
-        adapters = _checked(found, self.failures)
+        adapters = _checked(found, self.failures) if check_adapters else found
         behaviors = _collect(
             hook.robobasis_behaviors,
             _validated_behaviors,
@@ -406,13 +413,17 @@ def load_plugins(
     extra: list[object] | None = None,
     adapter_tables: dict[str, AdapterTable] | None = None,
     label: str = "plugins.toml",
+    check_adapters: bool = True,
 ) -> LoadedPlugins:
     """Load every plugin; failures are collected, never raised.
 
     sources: the [plugins] table of plugins.toml; files (and modules first) are found
     relative to base_dir. adapter_tables: its [adapters] tables. extra: plugin objects
     (modules, instances) to register directly, e.g. in tests. When two plugins provide one
-    name, the first loaded keeps it (LOAD_ORDER).
+    name, the first loaded keeps it (LOAD_ORDER). check_adapters=False leaves the
+    registration checks (which build every adapter's model) to the caller: RobotRegistry
+    runs them for the robots a command uses, so that a question about one robot does not
+    build the others.
     """
     sources = sources or PluginSources()
     loader = _Loader()
@@ -426,4 +437,4 @@ def load_plugins(
     loader.tables(adapter_tables or {}, base_dir or Path.cwd(), label)
     for i, plugin in enumerate(extra or []):
         loader.register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
-    return loader.provided()
+    return loader.provided(check_adapters)

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 
 from robobasis.core.errors import PluginError, RobobasisError, UnknownNameError
 from robobasis.core.execution.executor import Executor, ExecutorContext
+from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.config import load_config
-from robobasis.core.framework.plugins import LoadedPlugins, PluginFailure, load_plugins
+from robobasis.core.framework.plugins import (
+    LoadedPlugins,
+    PluginFailure,
+    adapter_check_failure,
+    load_plugins,
+)
 from robobasis.core.framework.robot import Robot
 from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
 
@@ -17,15 +24,25 @@ class RobotRegistry:
     """The robots of one configuration, built on first use.
 
     Failures of plugins (import, hook, validation) and of robots (model building) are
-    collected in `failures`; asking for a failed robot raises with its reason.
+    collected in `failures`; asking for a failed robot raises with its reason. `load` leaves
+    each adapter's registration checks (which build its model: the HP3JC's from its DH table
+    through a URDF) until a robot of it is first built: a command about the UR5 builds the
+    UR5 only. `available()` builds every robot, so every failure is then in `failures`.
     """
 
     def __init__(
-        self, config: PluginsConfig, plugins: LoadedPlugins, label: str = "plugins.toml"
+        self,
+        config: PluginsConfig,
+        plugins: LoadedPlugins,
+        label: str = "plugins.toml",
+        *,
+        unchecked: Iterable[str] = (),
     ) -> None:
+        """unchecked: adapters of plugins whose registration checks have not run yet."""
         self.config = config
         self.plugins = plugins
         self.label = label
+        self._unchecked = set(unchecked)
         self.failures: list[PluginFailure] = list(plugins.failures)
         self._robots: dict[str, Robot] = {}
         self.behaviors = Behaviors(plugins.behaviors, plugins.manager)
@@ -72,14 +89,17 @@ class RobotRegistry:
             entry_points=entry_points,
             adapter_tables=config.adapters,
             label=label,
+            check_adapters=False,
         )
-        return cls(config, plugins, label)
+        return cls(config, plugins, label, unchecked=plugins.adapters)
 
     @property
     def unconfigured(self) -> list[str]:
-        """Adapters that loaded but no [robots] table uses: invisible until one is added."""
+        """Adapters that loaded but no [robots] table uses: invisible until one is added
+        (those whose checks failed, once run, are in failures instead)."""
         used = {cfg.adapter for cfg in self._robot_configs.values()}
-        return sorted(name for name in self.plugins.adapters if name not in used)
+        checked_out = {f.name for f in self.failures if f.source == "adapter check"}
+        return sorted(n for n in self.plugins.adapters if n not in used | checked_out)
 
     @property
     def names(self) -> list[str]:
@@ -93,6 +113,7 @@ class RobotRegistry:
         cfg = self._robot_configs.get(name)
         if cfg is None:
             raise UnknownNameError("robot", name, self._robot_configs)
+        self._check(cfg.adapter)
         failed = [f for f in self.failures if f.name == name or f.name == cfg.adapter]
         if failed:
             raise PluginError(f"robot '{name}' is not available: {failed[0].reason}")
@@ -113,6 +134,25 @@ class RobotRegistry:
             raise PluginError(f"robot '{name}' is not available: {reason}") from exc
         self._robots[name] = robot
         return robot
+
+    def adapter(self, name: str) -> RobotAdapter:
+        """The adapter called name, its registration checks passed (run now if they have
+        not run yet); PluginError with the problems if they fail."""
+        self._check(name)
+        failed = [f for f in self.failures if f.name == name]
+        if failed:
+            raise PluginError(f"adapter '{name}' did not load: {failed[0].reason}")
+        if name not in self.plugins.adapters:
+            raise UnknownNameError("adapter", name, self.plugins.adapters)
+        return self.plugins.adapters[name]
+
+    def _check(self, adapter: str) -> None:
+        """Run the adapter's registration checks if they are pending; a failure is added."""
+        if adapter in self._unchecked:
+            self._unchecked.discard(adapter)
+            failure = adapter_check_failure(adapter, self.plugins.adapters[adapter])
+            if failure is not None:
+                self.failures.append(failure)
 
     def _others(self, name: str) -> list[Robot]:
         """The configured robots other than name that build: they share the world."""
@@ -152,7 +192,10 @@ class RobotRegistry:
                 )
 
     def available(self) -> list[Robot]:
-        """Every robot that builds; the others are added to `failures`."""
+        """Every robot that builds; the others are added to `failures`, and so is every
+        adapter that fails its checks (configured or not)."""
+        for adapter in sorted(self._unchecked):
+            self._check(adapter)
         out = []
         for name in self.names:
             try:

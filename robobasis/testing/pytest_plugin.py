@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from robobasis.core.errors import UnknownNameError
+from robobasis.core.errors import PluginError, UnknownNameError
 from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.registry import RobotRegistry
 
@@ -37,7 +37,8 @@ def adapter(request: pytest.FixtureRequest) -> RobotAdapter:
     if name is None:
         pytest.fail("pass --robobasis-adapter NAME")
     config = request.config.getoption("--robobasis-plugins")
-    loaded = RobotRegistry.load(None if config is None else Path(config)).plugins
+    registry = RobotRegistry.load(None if config is None else Path(config))
+    loaded = registry.plugins
     if name not in loaded.adapters:
         failed = [f"{f.name}: {f.reason}" for f in loaded.failures if f.name == name]
         raise (
@@ -45,4 +46,7 @@ def adapter(request: pytest.FixtureRequest) -> RobotAdapter:
             if not failed
             else pytest.fail(failed[0])
         )
-    return loaded.adapters[name]
+    try:
+        return registry.adapter(name)  # its registration checks run here
+    except PluginError as exc:
+        pytest.fail(str(exc))
