@@ -1,7 +1,9 @@
-"""pybullet, imported once with its C-level "pybullet build time" banner kept off the
-terminal (it would land in the middle of robobasis's own output, or in a script's stderr).
+"""pybullet, imported on first use with its C-level "pybullet build time" banner kept off
+the terminal (it would land in the middle of robobasis's own output, or in a script's
+stderr).
 
-Import it as `from robobasis.core._pybullet import p`; wrap loads in `silenced()`.
+Import it as `from robobasis.core._pybullet import p`; wrap loads in `silenced()`. Importing
+pybullet costs 0.2 s, which a command that never simulates (`robobasis fk`) does not pay.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import contextlib
 import os
 import sys
 from collections.abc import Iterator
+from typing import Any
 
 
 @contextlib.contextmanager
@@ -31,7 +34,17 @@ def silenced() -> Iterator[None]:
             os.close(fd)
 
 
-with silenced():
-    import pybullet as p
+class _Pybullet:
+    """Stands for the pybullet module; the first attribute asked for imports it."""
+
+    def __getattr__(self, name: str) -> Any:
+        with silenced():
+            import pybullet
+        value = getattr(pybullet, name)
+        setattr(self, name, value)  # later lookups are plain attribute reads
+        return value
+
+
+p: Any = _Pybullet()
 
 __all__ = ["p", "silenced"]

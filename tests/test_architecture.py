@@ -57,19 +57,58 @@ def test_behaviors_are_built_only_where_they_are_registered() -> None:
 
 
 def test_heavy_modules_wait_until_they_are_used() -> None:
-    """Answering `robobasis fk` leaves out what only some commands need: scipy.signal (DMP
-    rollouts), MeshCat and its IPython (the live view), fast-simplification (replays).
-    (scipy.sparse and .spatial come in with yourdfpy's trimesh, for the HP3JC's DH model.)"""
+    """Answering `robobasis fk ur5` leaves out what only other commands need: scipy (DMPs,
+    clustering, planning), yourdfpy and trimesh (the HP3JC's URDF from its DH table), pybullet
+    (simulation), OpenCV (cameras), MeshCat and its IPython (the live view),
+    fast-simplification (replays); and it builds no other robot's model."""
     import subprocess
     import sys
 
+    heavy = (
+        "scipy",
+        "yourdfpy",
+        "trimesh",
+        "pybullet",
+        "cv2",
+        "meshcat",
+        "IPython",
+        "fast_simplification",
+    )
     probe = (
         "import sys; from robobasis.cli import main; main(['fk', 'ur5', '0', '0', '0', '0', "
-        "'0', '0']); print(sorted(m for m in ('scipy.signal', 'meshcat', 'IPython', "
-        "'fast_simplification') if m in sys.modules))"
+        f"'0', '0']); print(sorted(m for m in {heavy!r} "
+        "if m in sys.modules))\n"
+        "from robobasis.core.framework.registry import RobotRegistry\n"
+        "registry = RobotRegistry.load(None); registry.robot('ur5')\n"
+        "print(sorted(n for n, a in registry.plugins.adapters.items() if a._model is not None))"
     )
     done = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip().splitlines()[-1] == "[]"
+    assert done.stdout.strip().splitlines()[-2:] == ["[]", "['ur5']"]
+
+
+def test_the_public_names_are_imported_when_first_used() -> None:
+    """robobasis/__init__.py's lazy table and its TYPE_CHECKING imports name the same
+    objects from the same modules, one per name in __all__."""
+    import robobasis
+
+    tree = ast.parse((REPO / "robobasis" / "__init__.py").read_text())
+    guarded = next(
+        node
+        for node in tree.body
+        if isinstance(node, ast.If) and getattr(node.test, "id", "") == "TYPE_CHECKING"
+    )
+    imported = {
+        alias.asname or alias.name: f"{node.module}:{alias.name}"
+        for node in guarded.body
+        if isinstance(node, ast.ImportFrom)
+        for alias in node.names
+    }
+    table = {
+        name: target if ":" in target else f"{target}:{name}"
+        for name, target in robobasis._LAZY.items()
+    }
+    assert table == imported
+    assert set(table) == set(robobasis.__all__) - {"__version__"}

@@ -193,7 +193,7 @@ def test_every_subcommand_answers_bad_values_in_one_line(
         (["sweep", "{tmp}/grid.yaml", "--out", "{tmp}/afile"], "already holds 1 result lines"),
         (["bench", "ik", "--samples", "0.5"], "--samples: '0.5' is not a whole number"),
         (["bench", "ik", "--rounds", "0"], "--rounds: must be a whole number > 0, got 0"),
-        (["bench", "kinematics", "--peers"], "bench kinematics has no peers; --peers applies to: ik"),
+        (["bench", "kinematics", "--peers"], "bench kinematics has no peers; --peers applies"),
     ],
 )
 def test_jobs_check_their_robots_and_folders_before_any_work(

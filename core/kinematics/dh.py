@@ -9,13 +9,16 @@ from __future__ import annotations
 
 import itertools
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.schemas.dh import DHJoint, DHTable
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 
 def _rot_x(angle: float) -> FloatArray:
@@ -116,6 +119,8 @@ def _segment_frame(p0: FloatArray, p1: FloatArray) -> FloatArray:
 def _link_geometry(
     name: str, points: list[FloatArray], radius: float, mass: float
 ) -> tuple[list[yourdfpy.Visual], list[yourdfpy.Collision], yourdfpy.Inertial]:
+    import yourdfpy  # here: it imports trimesh and scipy.spatial (1-1.4 s), not needed for FK
+
     material = yourdfpy.Material(
         name="robobasis_grey", color=yourdfpy.Color(np.array([0.6, 0.6, 0.65, 1]))
     )
@@ -156,6 +161,8 @@ def _link_geometry(
 
 def dh_to_urdf(table: DHTable, robot_name: str) -> str:
     """URDF text of the chain: base frame, one link per joint, and a fixed tool frame."""
+    import yourdfpy
+
     base_visual = yourdfpy.Visual(
         name="base",
         origin=np.eye(4),

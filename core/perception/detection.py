@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from typing import Literal, NamedTuple
 
-import cv2
 import numpy as np
 from numpy.typing import ArrayLike
 from robobasis.core.kinematics.frames import FloatArray
@@ -38,6 +37,8 @@ def hsv_mask(
     """Boolean mask of the colors inside the range, for an image (H x W x 3) or a list of
     colors (N x 3), channels in 0..255; hue in degrees (low > high wraps through 0), S and V
     in [0, 1]."""
+    import cv2  # here: OpenCV costs 0.3 s to import, which commands without a camera skip
+
     colors = np.asarray(rgb)
     shape = colors.shape[:-1]
     if colors.size == 0:
@@ -152,6 +153,7 @@ def detect_in_frame(
     outlier_mad: float = 3.0,
 ) -> FrameDetection:
     """The largest blob of the color, its 3-D points and centre (camera frame)."""
+    import cv2
     mask = hsv_mask(frame.rgb, hue, saturation, value) & np.isfinite(frame.depth)
     rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
     if rows.size == 0:
