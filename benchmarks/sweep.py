@@ -1,30 +1,39 @@
 """`robobasis bench sweep`: points per second of a sweep with 1 and 2 workers.
 
-A 1000-point kinematic sweep (the UR5 reaching a 10 x 10 x 10 grid) and a 100-point pybullet
-sweep (5 x 5 x 4), each with 1 and 2 workers; scaling efficiency = (rate with 2) / (2 x rate
-with 1). The times include starting the worker processes and building the robots in them.
+The kinematic sweep is sweeps/reach_grid.yaml (reach with the tool down, home before each
+point, the three built-in robots) on a finer grid of the same box: `kinematic_points` points
+(10,125 by default, a 15 x 15 x 15 grid per robot). The pybullet sweep is the UR5 on a
+5 x 5 x 4 grid. Each runs with 1 and 2 workers; speedup = (rate with 2) / (rate with 1). The
+times include starting the worker processes, building the robots in them and the plots.
+
+The machine's own ceiling is measured beside it: the same CPU-bound work (UR5 IK solves) in
+one process, then in two at once. On a VM whose two vCPUs share a core's resources the two
+run slower each, and no sweep can scale past that.
 """
 
 from __future__ import annotations
 
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 from robobasis.core.tasks.sweep import run_sweep
+from robobasis.core.tasks.sweep_report import write_plots
 
 from .ik import machine
 
+REACH_GRID_ROBOTS = ["hp3jc", "ur5", "baxter"]
+REACH_GRID_BOX = {"x": (0.25, 0.41), "y": (-0.10, 0.10), "z": (0.05, 0.26)}
 
-def _spec(folder: Path, executor: str, n: int) -> Path:
-    """n points (a cube of side n^(1/3), rounded down in z) on the UR5 in the shared workspace."""
-    side = round(n ** (1 / 3))
+
+def _spec(folder: Path, executor: str, robots: list[str], side: int, z_side: int) -> Path:
     spec = {
         "behavior": "reach",
-        "robots": ["ur5"],
+        "robots": robots,
         "executor": executor,
         "before_each": {"behavior": "home"},
         "input": {
@@ -33,9 +42,8 @@ def _spec(folder: Path, executor: str, n: int) -> Path:
             "path": "joint",
         },
         "grid": {
-            "x": np.linspace(0.25, 0.40, side).round(4).tolist(),
-            "y": np.linspace(-0.10, 0.10, side).round(4).tolist(),
-            "z": np.linspace(0.05, 0.25, max(1, n // (side * side))).round(4).tolist(),
+            axis: np.linspace(low, high, z_side if axis == "z" else side).round(4).tolist()
+            for axis, (low, high) in REACH_GRID_BOX.items()
         },
     }
     path = folder / f"{executor}.yaml"
@@ -43,12 +51,19 @@ def _spec(folder: Path, executor: str, n: int) -> Path:
     return path
 
 
-def run(kinematic_points: int = 1000, pybullet_points: int = 100) -> dict[str, Any]:
+def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str, Any]:
+    """The report: per sweep, seconds and rate with 1 and 2 workers, the speedup, the plots'
+    seconds, and the machine's ceiling."""
+    side = max(1, round((kinematic_points / len(REACH_GRID_ROBOTS)) ** (1 / 3)))
+    pybullet_side = max(1, round((pybullet_points / 4) ** 0.5))
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for executor, n in (("kinematic", kinematic_points), ("pybullet", pybullet_points)):
-            spec = _spec(folder, executor, n)
+        for executor, robots, grid_side, z_side in (
+            ("kinematic", REACH_GRID_ROBOTS, side, side),
+            ("pybullet", ["ur5"], pybullet_side, 4),
+        ):
+            spec = _spec(folder, executor, robots, grid_side, z_side)
             rates = {}
             for workers in (1, 2):
                 t0 = time.perf_counter()
@@ -57,7 +72,10 @@ def run(kinematic_points: int = 1000, pybullet_points: int = 100) -> dict[str, A
                     folder / f"{executor}-{workers}.jsonl",
                     workers=workers,
                     progress=lambda: None,
+                    notes=lambda _: None,
                 )
+                t1 = time.perf_counter()
+                write_plots(records, folder / f"{executor}-{workers}-plots")
                 elapsed = time.perf_counter() - t0
                 rates[workers] = len(records) / elapsed
                 results.append(
@@ -66,9 +84,47 @@ def run(kinematic_points: int = 1000, pybullet_points: int = 100) -> dict[str, A
                         "points": len(records),
                         "workers": workers,
                         "seconds": elapsed,
+                        "plots_seconds": elapsed - (t1 - t0),
                         "points_per_second": rates[workers],
                         "succeeded": sum(r["status"] == "succeeded" for r in records),
                     }
                 )
-            results.append({"executor": executor, "scaling_efficiency": rates[2] / (2 * rates[1])})
+            results.append(
+                {"executor": executor, "speedup_2_workers": rates[2] / rates[1], "target": 1.8}
+            )
+    results.append({"machine_ceiling_2_processes": machine_ceiling()})
     return {"benchmark": "sweep", "machine": machine(), "results": results}
+
+
+def machine_ceiling(solves: int = 1000) -> float:
+    """Throughput of two processes at once over one, on the same CPU-bound work."""
+    with ProcessPoolExecutor(max_workers=2, initializer=_make_solver) as pool:
+        list(pool.map(_busy, [10, 10]))  # both workers started
+        t0 = time.perf_counter()
+        pool.submit(_busy, solves).result()
+        one = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        list(pool.map(_busy, [solves, solves]))
+        two = time.perf_counter() - t0
+    return 2 * one / two
+
+
+_SOLVER: Any = None
+
+
+def _make_solver() -> None:
+    global _SOLVER
+    from robobasis.core.framework.registry import RobotRegistry
+    from robobasis.core.kinematics.ik import LevenbergMarquardtIK
+
+    _SOLVER = LevenbergMarquardtIK(RobotRegistry.load(None).robot("ur5").model)
+
+
+def _busy(solves: int) -> None:
+    """UR5 numeric IK solves: the Python + Pinocchio mix of a kinematic sweep point."""
+    model = _SOLVER.model
+    rng = np.random.default_rng(0)
+    for _ in range(max(1, solves // 10)):
+        target = model.fk(model.random_configuration(rng))
+        for _ in range(10):
+            _SOLVER.solve_pose(target, model.random_configuration(rng))

@@ -1,19 +1,26 @@
-"""`robobasis bench vision`: colored-cube detection in 640 x 480 RGB-D frames.
+"""`robobasis bench vision [--peers]`: colored-cube detection in 640 x 480 RGB-D frames,
+and finding a colored object in large unorganized clouds.
 
-Time per frame (the render excluded) and the fitted centre's error over random placements,
-with the Kinect depth-noise model on.
+Frames: time per frame (the render excluded) and the fitted centre's error over random
+placements, with the Kinect depth-noise model on. With peers, the plain OpenCV pipeline
+(cvtColor + inRange mask, the masked pixels' 3-D points, their centroid: no blobs, no
+outlier rejection, no shape fit) on the same frames, with its error.
+
+Clouds: `detect` (HSV mask, single-linkage blobs at 2 cm, outlier rejection, centroid) on
+1e6 red points laid out four ways, time and peak traced memory.
 """
 
 from __future__ import annotations
 
 import gc
 import time
+import tracemalloc
 from typing import Any
 
 import numpy as np
-import pybullet as p
-from robobasis.core.perception.camera import DepthNoise, look_at, render
-from robobasis.core.perception.detection import detect_in_frame
+from robobasis.core._pybullet import p
+from robobasis.core.perception.camera import DepthNoise, RGBDFrame, look_at, render
+from robobasis.core.perception.detection import SATURATION, VALUE, detect, detect_in_frame
 from robobasis.core.perception.scene import add_object, move_object
 from robobasis.schemas.colors import hue_range
 from robobasis.schemas.pose import Pose
@@ -22,7 +29,29 @@ from robobasis.schemas.world import WorldObject
 from .ik import machine
 
 
-def run(frames: int = 50, seed: int = 0) -> dict[str, Any]:
+def run(frames: int = 50, seed: int = 0, *, peers: bool = False) -> dict[str, Any]:
+    """The report: the frame pipeline's row (and the OpenCV peer's), then one per cloud."""
+    rows = _frames(frames, seed, peers)
+    return {"benchmark": "vision", "machine": machine(), "results": rows + clouds()}
+
+
+def _opencv_centroid(frame: RGBDFrame, hue: tuple[float, float]) -> np.ndarray | None:
+    """The peer: the color's pixels by cv2.inRange on HSV, and their 3-D centroid."""
+    import cv2
+
+    hsv = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2HSV)
+    low = np.array([hue[0] / 2, SATURATION[0] * 255, VALUE[0] * 255])
+    high = np.array([hue[1] / 2, SATURATION[1] * 255, VALUE[1] * 255])
+    mask = cv2.inRange(hsv, low, high) > 0
+    if hue[0] > hue[1]:  # red wraps through 0
+        mask = (cv2.inRange(hsv, low, np.array([179, high[1], high[2]])) > 0) | (
+            cv2.inRange(hsv, np.array([0, low[1], low[2]]), high) > 0
+        )
+    points = frame.points(mask)
+    return points.mean(axis=0) if len(points) else None
+
+
+def _frames(frames: int, seed: int, peers: bool) -> list[dict[str, Any]]:
     client = p.connect(p.DIRECT)
     try:
         add_object(
@@ -41,6 +70,7 @@ def run(frames: int = 50, seed: int = 0) -> dict[str, Any]:
         camera = look_at(np.array([1.4, 0.0, 1.0]), np.array([0.45, 0.0, 0.0]))
         rng = np.random.default_rng(seed)
         detect_s, render_s, errors, surface = [], [], [], []
+        peer_s, peer_errors = [], []
         for i in range(frames):
             x, y, yaw = rng.uniform(0.25, 0.7), rng.uniform(-0.3, 0.3), rng.uniform(0.0, np.pi)
             move_object(
@@ -67,6 +97,10 @@ def run(frames: int = 50, seed: int = 0) -> dict[str, Any]:
             t0 = time.perf_counter()
             found = detect_in_frame(frame, hue_range("red"), shape="cube", size=0.05)
             detect_s.append(time.perf_counter() - t0)
+            if peers:
+                t0 = time.perf_counter()
+                centroid = _opencv_centroid(frame, hue_range("red"))
+                peer_s.append(time.perf_counter() - t0)
             gc.enable()
             if found.centre is None or found.surface_centroid is None:
                 raise RuntimeError(f"frame {i}: the cube was not found")
@@ -74,21 +108,82 @@ def run(frames: int = 50, seed: int = 0) -> dict[str, Any]:
             truth = np.array([x, y, 0.025])
             errors.append(float(np.linalg.norm(R @ found.centre + t - truth)))
             surface.append(float(np.linalg.norm(R @ found.surface_centroid + t - truth)))
+            if peers:
+                if centroid is None:
+                    raise RuntimeError(f"frame {i}: the OpenCV peer found no red pixel")
+                peer_errors.append(float(np.linalg.norm(R @ centroid + t - truth)))
     finally:
         p.disconnect(client)
-    return {
-        "benchmark": "vision",
-        "machine": machine(),
-        "results": [
+    peer_rows = (
+        [
             {
+                "peer": "OpenCV mask + 3-D centroid",
                 "frames": frames,
-                "image": "640x480",
-                "detect_median_ms": float(np.median(detect_s) * 1e3),
-                "detect_p95_ms": float(np.percentile(detect_s, 95) * 1e3),
-                "render_median_ms": float(np.median(render_s) * 1e3),
-                "centre_error_max_mm": max(errors) * 1e3,
-                "centre_error_mean_mm": float(np.mean(errors) * 1e3),
-                "surface_centroid_error_mean_mm": float(np.mean(surface) * 1e3),
+                "detect_median_ms": float(np.median(peer_s) * 1e3),
+                "centre_error_mean_mm": float(np.mean(peer_errors) * 1e3),
+                "centre_error_max_mm": max(peer_errors) * 1e3,
             }
-        ],
+        ]
+        if peers
+        else []
+    )
+    return [
+        {
+            "frames": frames,
+            "image": "640x480",
+            "detect_median_ms": float(np.median(detect_s) * 1e3),
+            "detect_p95_ms": float(np.percentile(detect_s, 95) * 1e3),
+            "render_median_ms": float(np.median(render_s) * 1e3),
+            "centre_error_max_mm": max(errors) * 1e3,
+            "centre_error_mean_mm": float(np.mean(errors) * 1e3),
+            "surface_centroid_error_mean_mm": float(np.mean(surface) * 1e3),
+        },
+        *peer_rows,
+    ]
+
+
+def clouds(points: int = 1_000_000, seed: int = 0) -> list[dict[str, Any]]:
+    """detect() on red clouds of `points` points: dense (a 1 m x 1 m surface, a 30 cm
+    volume), uniform in 1 m^3, and sparse (5 m^3: blobs of a few points, none kept)."""
+    rng = np.random.default_rng(seed)
+    n = points
+    layouts = {
+        "dense surface 1 m^2": np.column_stack(
+            [rng.uniform(0, 1, n), rng.uniform(0, 1, n), rng.normal(0, 0.001, n)]
+        ),
+        "dense volume 0.3 m cube": rng.uniform(0, 0.3, (n, 3)),
+        "uniform 1 m cube": rng.uniform(0, 1, (n, 3)),
+        "sparse 5 m cube": rng.uniform(0, 5, (n, 3)),
     }
+    red = np.tile([220.0, 30.0, 30.0], (n, 1))
+    rows = []
+    for name, xyz in layouts.items():
+        cloud = np.hstack([xyz, red])
+        tracemalloc.start()
+        try:
+            t0 = time.perf_counter()
+            found = detect(
+                cloud,
+                hue_range("red"),
+                SATURATION,
+                VALUE,
+                cluster_distance=0.02,
+                outlier_mad=3.0,
+                min_points=30,
+            )
+            seconds = time.perf_counter() - t0
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        rows.append(
+            {
+                "cloud": name,
+                "points": n,
+                "seconds": seconds,
+                "peak_traced_gb": peak / 1e9,
+                "blobs": len(found.blobs),
+                "target_seconds": 2.0,
+                "target_gb": 2.0,
+            }
+        )
+    return rows

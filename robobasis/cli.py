@@ -232,7 +232,7 @@ def cmd_ik(args: argparse.Namespace) -> int:
 
 
 # The suites that measure peer libraries beside robobasis with --peers.
-PEER_SUITES = ("ik",)
+PEER_SUITES = ("ik", "vision")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -244,11 +244,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"bench {args.suite} has no peers; --peers applies to: {', '.join(PEER_SUITES)}"
         )
     registry = _registry(args)
-    if args.suite in ("kinematics", "dmp", "transfer", "vision", "sweep", "collision"):
+    if args.suite in ("kinematics", "dmp", "transfer", "vision", "sweep", "collision", "startup"):
         if args.suite == "kinematics":
             from robobasis.benchmarks import kinematics as kinematics_bench
 
             data = kinematics_bench.run(registry, args.robots or registry.names, seed=args.seed)
+        elif args.suite == "startup":
+            from robobasis.benchmarks import startup as startup_bench
+
+            data = startup_bench.run(rounds=max(args.rounds, 5))
         elif args.suite == "collision":
             from robobasis.benchmarks import collision as collision_bench
 
@@ -260,7 +264,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         elif args.suite == "vision":
             from robobasis.benchmarks import vision as vision_bench
 
-            data = vision_bench.run()
+            data = vision_bench.run(peers=args.peers)
         else:
             data = dmp_bench.report(args.suite, registry)
         if args.json:
@@ -735,7 +739,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = add("bench", help="performance benchmarks (JSON with --json)")
     p.add_argument(
-        "suite", choices=["ik", "kinematics", "dmp", "transfer", "vision", "sweep", "collision"]
+        "suite",
+        choices=["ik", "kinematics", "dmp", "transfer", "vision", "sweep", "collision", "startup"],
     )
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=_positive(int), default=300)

@@ -26,3 +26,15 @@ def test_kinematics_benchmark_times_the_wrappers_beside_pinocchio(registry: Robo
         for label in ("fk", "jacobian"):
             assert row[f"{label}_us"] > 0 and row[f"raw_{label}_us"] > 0
             assert row[f"{label}_ratio"] == row[f"{label}_us"] / row[f"raw_{label}_us"]
+
+
+def test_vision_clouds_report_time_memory_and_blobs() -> None:
+    """The cloud rows give seconds, peak traced memory and the blobs found: one blob in the
+    dense layouts, none of 30 points in the sparse one."""
+    from robobasis.benchmarks import vision
+
+    rows = {r["cloud"]: r for r in vision.clouds(points=20_000)}
+    assert rows["dense volume 0.3 m cube"]["blobs"] == 1
+    assert rows["dense surface 1 m^2"]["blobs"] >= 1
+    assert rows["sparse 5 m cube"]["blobs"] == 0
+    assert all(r["seconds"] > 0 and r["peak_traced_gb"] > 0 for r in rows.values())

@@ -96,7 +96,8 @@ def test_ik_unreachable_exits_non_zero(capsys: pytest.CaptureFixture[str]) -> No
         (
             ["bench", "fly"],
             "robobasis bench: error: argument suite: invalid choice: 'fly' "
-            "(choose from 'ik', 'kinematics', 'dmp', 'transfer', 'vision', 'sweep', 'collision')",
+            "(choose from 'ik', 'kinematics', 'dmp', 'transfer', 'vision', 'sweep', 'collision', "
+            "'startup')",
         ),
         (
             ["ik", "ur5", "--position", "0", "0", "0", "--quaternion-xyzw", "0", "0", "0", "0"],
@@ -193,7 +194,7 @@ def test_every_subcommand_answers_bad_values_in_one_line(
         (["sweep", "{tmp}/grid.yaml", "--out", "{tmp}/afile"], "already holds 1 result lines"),
         (["bench", "ik", "--samples", "0.5"], "--samples: '0.5' is not a whole number"),
         (["bench", "ik", "--rounds", "0"], "--rounds: must be a whole number > 0, got 0"),
-        (["bench", "kinematics", "--peers"], "bench kinematics has no peers; --peers applies"),
+        (["bench", "kinematics", "--peers"], "has no peers; --peers applies to: ik, vision"),
     ],
 )
 def test_jobs_check_their_robots_and_folders_before_any_work(

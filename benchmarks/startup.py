@@ -1,0 +1,47 @@
+"""`robobasis bench startup`: a whole `robobasis fk ur5 0 0 0 0 0 0` process beside
+`python -c "import numpy, pinocchio"`, the floor any robobasis command stands on.
+
+Protocol: `rounds` runs of each, alternated so that both see the same machine load; wall
+time per process, medians; the ratio is the target's (<= 1.5).
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from typing import Any
+
+from .ik import machine
+
+FLOOR = [sys.executable, "-c", "import numpy, pinocchio"]
+FK = [sys.executable, "-m", "robobasis", "fk", "ur5", "0", "0", "0", "0", "0", "0"]
+
+
+def _seconds(command: list[str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
+def run(rounds: int = 7) -> dict[str, Any]:
+    """The report: median seconds of both processes and their ratio."""
+    _seconds(FK)  # compiled bytecode and the disk cache warm, as for a user's second call
+    floor, fk = [], []
+    for _ in range(rounds):
+        floor.append(_seconds(FLOOR))
+        fk.append(_seconds(FK))
+    return {
+        "benchmark": "startup",
+        "machine": machine(),
+        "results": [
+            {
+                "rounds": rounds,
+                "fk_process_s": statistics.median(fk),
+                "numpy_pinocchio_import_s": statistics.median(floor),
+                "ratio": statistics.median(fk) / statistics.median(floor),
+                "target_ratio": 1.5,
+            }
+        ],
+    }
