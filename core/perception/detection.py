@@ -154,6 +154,7 @@ def detect_in_frame(
 ) -> FrameDetection:
     """The largest blob of the color, its 3-D points and centre (camera frame)."""
     import cv2
+
     mask = hsv_mask(frame.rgb, hue, saturation, value) & np.isfinite(frame.depth)
     rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
     if rows.size == 0:
