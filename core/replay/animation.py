@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.polyline import simplified
 from robobasis.core.replay.meshes import joint_placements
 from robobasis.core.replay.recording import STEP_PAUSE, Recording
 from robobasis.core.replay.scene import (
@@ -87,29 +88,6 @@ def robot_keys(recording: Recording, name: str) -> tuple[FloatArray, FloatArray]
     return np.array(times), np.array(joints)
 
 
-def simplified(times: FloatArray, positions: FloatArray, tolerance: float) -> np.ndarray:
-    """Indices of the samples to keep so that linear interpolation in time between them
-    stays within tolerance of every sample (Ramer-Douglas-Peucker); first and last kept."""
-    n = len(times)
-    keep = np.zeros(n, dtype=bool)
-    keep[0] = keep[-1] = True
-    stack = [(0, n - 1)]
-    while stack:
-        a, b = stack.pop()
-        if b - a < 2:
-            continue
-        span = times[b] - times[a]
-        s = (times[a + 1 : b] - times[a]) / span if span > 0 else np.zeros(b - a - 1)
-        line = positions[a] + s[:, None] * (positions[b] - positions[a])
-        error = np.max(np.abs(positions[a + 1 : b] - line), axis=1)
-        worst = int(np.argmax(error))
-        if error[worst] > tolerance:
-            k = a + 1 + worst
-            keep[k] = True
-            stack += [(a, k), (k, b)]
-    return np.flatnonzero(keep)
-
-
 def _clip(path: str, times: FloatArray, poses: list[pin.SE3]) -> dict[str, Any]:
     rounded = np.round(times, 4)
     positions = [[round(float(v), 5) for v in p.translation] for p in poses]
@@ -145,4 +123,4 @@ def _track(name: str, kind: str, times: FloatArray, values: list[Any]) -> dict[s
     return {"name": name, "type": kind, "keys": keys}
 
 
-__all__ = ["JUMP", "KEY_TOLERANCE", "animation_command", "robot_keys", "simplified"]
+__all__ = ["JUMP", "KEY_TOLERANCE", "animation_command", "robot_keys"]
