@@ -6,11 +6,13 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core.kinematics.path_ik import PATH_TOLERANCE
 from robobasis.core.learning.transfer import follow_path, retime
 
 
 def test_a_thousand_point_path_to_baxter_is_continuous_and_in_limits(connected: Any) -> None:
-    """1000 waypoints with a turning tool: every solution inside the limits, steps tiny."""
+    """1000 waypoints with a turning tool: every solution inside the limits, steps tiny,
+    every waypoint within the path tolerance (0.1 mm, 1 mrad), the last one exact."""
     robot = connected("baxter")
     start = robot.state()
     s = np.linspace(0, 1, 1000)[:, None]
@@ -22,9 +24,12 @@ def test_a_thousand_point_path_to_baxter_is_continuous_and_in_limits(connected: 
     assert result.joints is not None and result.joints.shape == (1000, 7)
     assert all(robot.model.within_limits(q) for q in result.joints)
     assert np.abs(np.diff(result.joints, axis=0)).max() < 0.01
-    for k in (0, 499, 999):
-        pose = robot.fk_world(result.joints[k])
-        assert np.linalg.norm(pose.translation - positions[k]) < 1e-6
+    for k, q in enumerate(result.joints):
+        pose = robot.fk_world(q)
+        assert np.linalg.norm(pose.translation - positions[k]) <= PATH_TOLERANCE[0]
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ rotations[k])) <= PATH_TOLERANCE[1]
+    pose = robot.fk_world(result.joints[-1])
+    assert np.linalg.norm(pose.translation - positions[-1]) < 1e-6
 
 
 def test_an_unreachable_point_is_named_before_any_motion(connected: Any) -> None:

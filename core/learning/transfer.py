@@ -1,10 +1,11 @@
 """Transfer: a Cartesian path in the world frame becomes a student's joint trajectory.
 
-IK along the path (warm-started, limit-aware, redundancy resolved: IKSolver.solve_path),
-then timing: the path keeps its own timing (a DMP rollout's) where the joint velocity and
-acceleration limits allow it, and is slowed down uniformly where they do not. The path is
-never changed and nothing is clipped; a point the student cannot reach fails the transfer
-before any motion, naming the point.
+IK along the path (warm-started, limit-aware, redundancy resolved), solved at the waypoints
+the path's accuracy needs and interpolated between them (kinematics/path_ik.py: every
+waypoint within 0.1 mm and 1 mrad, the last exact), then timing: the path keeps its own
+timing (a DMP rollout's) where the joint velocity and acceleration limits allow it, and is
+slowed down uniformly where they do not. The path is never changed and nothing is clipped;
+a point the student cannot reach fails the transfer before any motion, naming the point.
 """
 
 from __future__ import annotations
@@ -12,12 +13,12 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.execution.trajectory import JointTrajectory, slowed_to_limits
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import JointLimits
+from robobasis.core.kinematics.path_ik import solve_keyed_path
 
 
 class JointPathResult(NamedTuple):
@@ -43,13 +44,9 @@ def follow_path(
     base = robot.world_T_base.inverse()
     Rb, tb = base.rotation, base.translation
     p_base = p @ Rb.T + tb
-    if rotations is None:
-        targets = [pin.SE3(np.eye(3), pk) for pk in p_base]
-    else:
-        R = np.asarray(rotations, dtype=float)
-        targets = [pin.SE3(Rb @ Rk, pk) for Rk, pk in zip(R, p_base, strict=True)]
-    result = robot.ik.solve_path(
-        targets, seed, position_only=rotations is None, max_joint_step=max_joint_step
+    R_base = None if rotations is None else Rb @ np.asarray(rotations, dtype=float)
+    result = solve_keyed_path(
+        robot.ik, p_base, R_base, robot.model.joint_vector(seed), max_joint_step=max_joint_step
     )
     if result.success:
         return JointPathResult(result.joints, None, "")

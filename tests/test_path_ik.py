@@ -1,0 +1,123 @@
+"""IK along a dense path at its key waypoints: every waypoint within the tolerance on a
+separately built model, the last exact, far fewer solves, and the failures of a dense solve."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.benchmarks.dmp import demonstration
+from robobasis.benchmarks.ik import IndependentFK
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.kinematics.ik import IKSolver
+from robobasis.core.kinematics.path_ik import PATH_TOLERANCE, solve_keyed_path
+from robobasis.core.learning.skills import Skill
+
+
+def _rollout_in_base(registry: RobotRegistry, name: str) -> tuple[Any, np.ndarray, np.ndarray]:
+    """A skill's rollout (the benchmark's demonstration) from home to a target, base frame."""
+    robot = registry.robot(name)
+    model = robot.model
+    home = robot.adapter.home_configuration(model)
+    start = model.fk(home)
+    t, x = demonstration()
+    skill = Skill.fit("wave", t, x, None, teacher="hp3jc")
+    goal = start.translation + np.array([0.05, 0.05, -0.05])  # the dense solve succeeds too
+    rollout = skill.rollout(start, goal, start.rotation)
+    return robot, rollout.positions, rollout.rotations
+
+
+class _Counting:
+    """Counts the solver's path steps (the IK solves)."""
+
+    def __init__(self, solver: IKSolver) -> None:
+        self.solves = 0
+        original = solver._path_step
+
+        def counted(*args: Any) -> Any:
+            self.solves += 1
+            return original(*args)
+
+        solver._path_step = counted  # type: ignore[method-assign, assignment]
+        self._solver = solver
+
+    def close(self) -> None:
+        del self._solver._path_step  # the class's method again
+
+
+@pytest.mark.parametrize("name", ["ur5", "baxter", "hp3jc"])
+def test_every_waypoint_is_within_the_tolerance_and_the_last_exact(
+    registry: RobotRegistry, name: str
+) -> None:
+    """Along a skill's rollout (~1500 waypoints) every waypoint's tool pose, on a Pinocchio
+    model built separately from the URDF, is within 0.1 mm and 1 mrad, the last within
+    1e-6; the joints stay inside the limits and move less than 0.05 rad between waypoints;
+    IK ran at under a fifth of the waypoints."""
+    robot, positions, rotations = _rollout_in_base(registry, name)
+    model = robot.model
+    counter = _Counting(robot.ik)
+    try:
+        result = solve_keyed_path(
+            robot.ik, positions, rotations, robot.adapter.home_configuration(model)
+        )
+    finally:
+        counter.close()
+    assert result.success, result.reason
+    joints = result.joints
+    assert joints.shape == (len(positions), model.dof)
+    check = IndependentFK(model)
+    for k, q in enumerate(joints):
+        pose = check.pose(q)
+        assert np.linalg.norm(pose.translation - positions[k]) <= PATH_TOLERANCE[0]
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ rotations[k])) <= PATH_TOLERANCE[1]
+    last = check.pose(joints[-1])
+    assert np.linalg.norm(last.translation - positions[-1]) < 1e-6
+    assert all(model.within_limits(q) for q in joints)
+    assert np.abs(np.diff(joints, axis=0)).max() < 0.05
+    assert counter.solves < len(positions) / 5
+
+
+def test_a_tight_tolerance_adds_keys_until_it_holds(registry: RobotRegistry) -> None:
+    """At 1 um and 10 urad the interpolation between the first keys misses: the worst
+    waypoints become keys until every waypoint is within the tolerance."""
+    robot, positions, rotations = _rollout_in_base(registry, "ur5")
+    tight = (1e-6, 1e-5)
+    loose = solve_keyed_path(
+        robot.ik, positions, rotations, robot.adapter.home_configuration(robot.model)
+    )
+    result = solve_keyed_path(
+        robot.ik,
+        positions,
+        rotations,
+        robot.adapter.home_configuration(robot.model),
+        tolerance=tight,
+    )
+    assert result.success and loose.success
+    check = IndependentFK(robot.model)
+    worst = max(
+        np.linalg.norm(check.pose(q).translation - p)
+        for q, p in zip(result.joints, positions, strict=True)
+    )
+    assert worst <= tight[0] * (1 + 1e-6)
+    worst_loose = max(
+        np.linalg.norm(check.pose(q).translation - p)
+        for q, p in zip(loose.joints, positions, strict=True)
+    )
+    assert worst_loose > tight[0]  # the default tolerance did leave room
+
+
+def test_a_waypoint_out_of_reach_fails_the_path_there(registry: RobotRegistry) -> None:
+    """A straight line leaving the UR5's workspace fails at a waypoint beyond its reach
+    (1 m from the base or more), with the solutions of the keys before it."""
+    robot = registry.robot("ur5")
+    model = robot.model
+    home = robot.adapter.home_configuration(model)
+    start = model.fk(home)
+    s = np.linspace(0.0, 1.0, 200)[:, None]
+    positions = start.translation + s * np.array([1.5, 0.0, 0.0])
+    result = solve_keyed_path(robot.ik, positions, None, home)
+    assert not result.success and result.failed_index is not None
+    assert np.linalg.norm(positions[result.failed_index]) > 0.8
+    assert result.joints.shape[1] == model.dof
