@@ -136,4 +136,46 @@ def report(kind: str, registry: RobotRegistry) -> dict[str, Any]:
             "machine": machine(),
             "results": [run_dmp("hoffmann"), run_dmp("ijspeert")],
         }
-    return {"benchmark": "transfer", "machine": machine(), "results": [run_transfer(registry)]}
+    return {
+        "benchmark": "transfer",
+        "machine": machine(),
+        "results": [
+            run_transfer(registry),
+            *(reach_with_skill(registry, name) for name in ("ur5", "baxter")),
+        ],
+    }
+
+
+def reach_with_skill(registry: RobotRegistry, robot_name: str, repeats: int = 7) -> dict[str, Any]:
+    """The reach behavior along a learned skill (the demonstration above) on the kinematic
+    executor, from home each time: rollout, path IK, timing, collision checks, execution."""
+    import tempfile
+
+    from robobasis.core.learning.skills import Skill, SkillLibrary
+    from robobasis.schemas.world import World
+
+    robot = registry.robot(robot_name).reconfigured(executor="kinematic")
+    reach = registry.behaviors.for_robot("reach", robot)
+    t, x = demonstration()
+    inputs = {
+        "target_position": [0.35, 0.05, 0.2],
+        "orientation": [1.0, 0.0, 0.0, 0.0],
+        "skill": "wave",
+    }
+    with tempfile.TemporaryDirectory() as folder:
+        SkillLibrary(folder).save(Skill.fit("wave", t, x, None, teacher="hp3jc"), replace=False)
+        world = World(skill_library=folder)
+        elapsed = []
+        for _ in range(repeats + 1):  # the first warms the caches up
+            robot.executor.disconnect()
+            robot.connect()
+            t0 = time.perf_counter()
+            outcome = reach.run(robot, world, inputs)
+            elapsed.append(time.perf_counter() - t0)
+    return {
+        "robot": robot_name,
+        "reach_with_skill_median_ms": float(np.median(elapsed[1:]) * 1e3),
+        "status": outcome.status,
+        "position_error_m": outcome.position_error,
+        "target_ms": 10.0,
+    }

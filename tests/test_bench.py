@@ -38,3 +38,13 @@ def test_vision_clouds_report_time_memory_and_blobs() -> None:
     assert rows["dense surface 1 m^2"]["blobs"] >= 1
     assert rows["sparse 5 m cube"]["blobs"] == 0
     assert all(r["seconds"] > 0 and r["peak_traced_gb"] > 0 for r in rows.values())
+
+
+def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegistry) -> None:
+    """The transfer report's reach-with-skill row comes from a reach that succeeded, with
+    the target's position error, on the kinematic executor."""
+    from robobasis.benchmarks.dmp import reach_with_skill
+
+    row = reach_with_skill(registry, "ur5", repeats=1)
+    assert row["status"] == "succeeded" and row["position_error_m"] < 1e-6
+    assert row["reach_with_skill_median_ms"] > 0 and row["target_ms"] == 10.0
