@@ -231,6 +231,17 @@ def cmd_ik(args: argparse.Namespace) -> int:
 # bench ----------------------------------------------------------------------------------------
 
 
+BENCH_SUITES = (
+    "ik",
+    "kinematics",
+    "dmp",
+    "transfer",
+    "vision",
+    "sweep",
+    "collision",
+    "startup",
+    "executor",
+)
 # The suites that measure peer libraries beside robobasis with --peers.
 PEER_SUITES = ("ik", "vision")
 
@@ -244,11 +255,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"bench {args.suite} has no peers; --peers applies to: {', '.join(PEER_SUITES)}"
         )
     registry = _registry(args)
-    if args.suite in ("kinematics", "dmp", "transfer", "vision", "sweep", "collision", "startup"):
+    if args.suite != "ik":
         if args.suite == "kinematics":
             from robobasis.benchmarks import kinematics as kinematics_bench
 
             data = kinematics_bench.run(registry, args.robots or registry.names, seed=args.seed)
+        elif args.suite == "executor":
+            from robobasis.benchmarks import executor as executor_bench
+
+            data = executor_bench.run(registry)
         elif args.suite == "startup":
             from robobasis.benchmarks import startup as startup_bench
 
@@ -740,7 +755,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("bench", help="performance benchmarks (JSON with --json)")
     p.add_argument(
         "suite",
-        choices=["ik", "kinematics", "dmp", "transfer", "vision", "sweep", "collision", "startup"],
+        choices=[*BENCH_SUITES],
     )
     p.add_argument("--robots", nargs="+", metavar="ROBOT")
     p.add_argument("--samples", type=_positive(int), default=300)

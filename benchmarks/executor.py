@@ -1,0 +1,101 @@
+"""`robobasis bench executor`: the pybullet executor beside a plain pybullet stepping loop.
+
+Protocol: the UR5 moves from home by (0.6, -0.3, 0.4, 0.3, 0.5, 0.6) rad at half its speed
+limits (one time-parameterized trajectory). The executor runs it as every behavior does:
+its simulation in a supervised child process, a request per 10 ms control period, gravity
+compensation and the controller's checks (limits, runaway, contacts) at every step, then
+settling. The plain loop is the same PybulletWorld in this process, stepping the same
+trajectory with position control and nothing else; "with gravity" adds the gravity
+compensation and the joint reading of every step. Times are per simulated step (the
+executor's include its settling steps), best of `rounds`; the ratio is the target's (<= 1.3).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from robobasis.core.execution.pybullet_executor import PybulletExecutor
+from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.trajectory import time_parameterize
+from robobasis.core.framework.registry import RobotRegistry
+
+from .ik import machine
+
+MOVE = np.array([0.6, -0.3, 0.4, 0.3, 0.5, 0.6])
+
+
+def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
+    """The report: microseconds per simulated step of the executor and the plain loops."""
+    robot = registry.robot("ur5").reconfigured(executor="pybullet")
+    model = robot.model
+    home = robot.adapter.home_configuration(model)
+    trajectory = time_parameterize(np.array([home, home + MOVE]), model.limits, speed_scale=0.5)
+    executor = robot.executor
+    if not isinstance(executor, PybulletExecutor):
+        raise TypeError(f"the ur5's pybullet executor is a {type(executor).__name__}")
+    dt = executor.time_step
+    executor_us = []
+    try:
+        for _ in range(rounds):
+            executor.disconnect()
+            robot.connect(home)
+            t0 = time.perf_counter()
+            report = executor.execute(trajectory)
+            wall = time.perf_counter() - t0
+            executor_us.append(wall / (report.duration / dt) * 1e6)
+    finally:
+        executor.disconnect()
+    steps = int(np.ceil(trajectory.duration / dt))
+    desired = np.array([trajectory.sample((k + 1) * dt) for k in range(steps)])
+    velocity = np.diff(np.vstack([home, desired]), axis=0) / dt
+    world = PybulletWorld(model, robot.world_T_base, time_step=dt)
+    try:
+        plain = _loop(world, home, desired, velocity, rounds, gravity=False)
+        with_gravity = _loop(world, home, desired, velocity, rounds, gravity=True)
+    finally:
+        world.close()
+    best = min(executor_us)
+    return {
+        "benchmark": "executor",
+        "machine": machine(),
+        "results": [
+            {
+                "robot": "ur5",
+                "time_step_s": dt,
+                "motion_steps": steps,
+                "executor_us_per_step": best,
+                "plain_loop_us_per_step": plain,
+                "plain_loop_with_gravity_us_per_step": with_gravity,
+                "ratio_to_plain_loop": best / plain,
+                "ratio_to_loop_with_gravity": best / with_gravity,
+                "target_ratio": 1.3,
+            }
+        ],
+    }
+
+
+def _loop(
+    world: PybulletWorld,
+    home: np.ndarray,
+    desired: np.ndarray,
+    velocity: np.ndarray,
+    rounds: int,
+    *,
+    gravity: bool,
+) -> float:
+    """Best microseconds per step of a plain stepping loop along desired."""
+    times = []
+    for _ in range(rounds):
+        world.set_joints(home)
+        t0 = time.perf_counter()
+        for q, v in zip(desired, velocity, strict=True):
+            world.command(q, v)
+            if gravity:
+                world.compensate_gravity()
+            world.step()
+            if gravity:
+                world.joints()
+        times.append((time.perf_counter() - t0) / len(desired) * 1e6)
+    return min(times)
