@@ -189,3 +189,19 @@ def test_skill_names_are_portable_file_names(name: str) -> None:
     """'/', '..', a leading dot, empty, 101 characters, non-ASCII and spaces are refused."""
     with pytest.raises(ValueError, match="use 1 to 100 ASCII letters, digits"):
         Skill.fit(name, T, X, None, teacher="hp3jc")
+
+
+def test_orientation_interpolation_is_the_per_sample_exponential() -> None:
+    """The vectorised slerp equals R0 exp3(s log3(R0^T R1)) sample by sample (1e-12), and a
+    rotation to itself stays put."""
+    import pinocchio as pin
+    from robobasis.core.learning.skills import _slerp
+
+    rng = np.random.default_rng(7)
+    s = np.linspace(0.0, 1.0, 50)
+    for _ in range(5):
+        R0, R1 = pin.exp3(rng.normal(size=3)), pin.exp3(rng.normal(size=3))
+        w = pin.log3(R0.T @ R1)
+        expected = np.array([R0 @ pin.exp3(si * w) for si in s])
+        assert np.abs(_slerp(R0, R1, s) - expected).max() < 1e-12
+    assert np.array_equal(_slerp(R0, R0, s), np.repeat(R0[None], len(s), axis=0))

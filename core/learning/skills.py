@@ -177,8 +177,16 @@ def _hold(values: FloatArray, n: int) -> FloatArray:
 
 
 def _slerp(R0: FloatArray, R1: FloatArray, s: FloatArray) -> FloatArray:
+    """R0 exp(s log(R0^T R1)) for each s, by Rodrigues' formula on all of them at once (an
+    exp3 per sample took 15 ms of a 1500-sample rollout)."""
     w = pin.log3(R0.T @ R1)
-    return np.array([R0 @ pin.exp3(si * w) for si in s])
+    angle = float(np.linalg.norm(w))
+    if angle < 1e-12:
+        return np.repeat(R0[None], len(s), axis=0)
+    K = pin.skew(w / angle)
+    theta = np.asarray(s, dtype=float) * angle
+    sin, versine = np.sin(theta)[:, None, None], (1.0 - np.cos(theta))[:, None, None]
+    return np.asarray(R0 + sin * (R0 @ K) + versine * (R0 @ K @ K))
 
 
 def save_skill(skill: Skill, path: Path) -> Path:
