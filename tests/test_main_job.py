@@ -24,6 +24,7 @@ from robobasis.thesis import li2016, main_job
 from robobasis.thesis.errors import ThesisRunFailed
 
 from ._replays import payload
+from ._signals import default_sigint
 
 
 @pytest.fixture(scope="module")
@@ -187,6 +188,7 @@ def test_ctrl_c_during_the_main_job_ends_it(tmp_path: Path) -> None:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=default_sigint,
     )
     assert job.stdout is not None
     began = time.monotonic()

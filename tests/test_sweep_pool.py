@@ -16,6 +16,8 @@ from robobasis.core.errors import UnknownNameError
 from robobasis.core.tasks.sweep import run_sweep
 from robobasis.core.tasks.sweep_pool import CHUNK_SECONDS, MAX_CHUNK, ChunkSize, SweepCrashed
 
+from ._signals import default_sigint
+
 CRASHING = """
 import os
 import signal
@@ -192,6 +194,7 @@ def test_ctrl_c_ends_the_sweep_with_the_finished_results_kept(tmp_path: Path) ->
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=default_sigint,
     )
     deadline = time.monotonic() + 120
     while not (out.is_file() and out.read_text().count("\n") >= 2):
