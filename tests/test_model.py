@@ -57,6 +57,33 @@ def test_wrong_joint_count_names_the_joints(ur5_model: RobotModel) -> None:
         ur5_model.fk([0.0, 1.0])
 
 
+@pytest.mark.parametrize("length", [0, 5, 7, 12])
+def test_a_joint_array_of_the_wrong_length_is_refused_by_name(
+    ur5_model: RobotModel, length: int
+) -> None:
+    """A float array of the wrong length (the case Pinocchio sees first) raises
+    JointCountError from fk and the Jacobian, not Pinocchio's own error."""
+    for call in (ur5_model.fk, ur5_model.jacobian):
+        with pytest.raises(JointCountError, match=rf"ur5 has 6 joints .*got {length} values"):
+            call(np.zeros(length))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_every_joint_of_every_robot_refuses_a_value_that_is_not_finite(
+    model: RobotModel, bad: float, dtype: type
+) -> None:
+    """fk and the Jacobian check finiteness through the pose: a NaN or an infinity at any
+    joint of any robot, in an array of either float type, is refused by name."""
+    q0 = np.clip(np.zeros(model.dof), model.limits.lower, model.limits.upper)
+    for joint in range(model.dof):
+        q = q0.astype(dtype)
+        q[joint] = bad
+        for call in (model.fk, model.jacobian):
+            with pytest.raises(InvalidValue, match="joint values must be finite"):
+                call(q)
+
+
 def test_non_finite_joints_are_rejected(ur5_model: RobotModel) -> None:
     """NaN or infinite joint values raise instead of producing a NaN pose."""
     with pytest.raises(ValueError, match="finite"):

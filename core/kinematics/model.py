@@ -7,7 +7,7 @@ frame; the world placement of the base belongs to the robot's configuration, not
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import NamedTuple
 
@@ -58,6 +58,9 @@ _FRAME_PREFERENCE = (
 
 
 _FLOAT64 = np.dtype(np.float64)
+
+_Kinematics = Callable[[pin.Model, pin.Data, ArrayLike], object]
+"""pin.forwardKinematics or pin.computeJointJacobians: either updates the joints' placements."""
 
 
 def frame_id(model: pin.Model, frame: str) -> int:
@@ -308,12 +311,35 @@ class RobotModel:
 
     def fk(self, q: ArrayLike) -> pin.SE3:
         """Pose of the tool frame in the base frame."""
-        arr = self.joint_vector(q)
-        pin.forwardKinematics(self.pin_model, self._data, arr)
-        root_T_tool = pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
-        if self._base_is_root:
-            return root_T_tool.copy()  # the data's own is overwritten by the next call
-        return self._base_T_root * root_T_tool
+        # _tool_placement inlined: fk is the innermost call of every path check
+        model, data = self.pin_model, self._data
+        try:
+            pin.forwardKinematics(model, data, q)
+        except (TypeError, ValueError, RuntimeError):
+            pin.forwardKinematics(model, data, self.joint_vector(q))
+        root_T_tool: pin.SE3 = pin.updateFramePlacement(model, data, self._tool_id)
+        if not root_T_tool.isApprox(root_T_tool):
+            self._refuse_non_finite(q)
+        return root_T_tool if self._base_is_root else self._base_T_root * root_T_tool
+
+    def _tool_placement(self, q: ArrayLike, kinematics: _Kinematics) -> pin.SE3:
+        """kinematics(model, data, q), then the root-to-tool placement (Pinocchio returns a
+        copy), with q checked at the cost of one C++ call: Pinocchio refuses what it cannot
+        read as dof floats (then `joint_vector` reads or refuses it), and a NaN or an
+        infinity among the joints (each one moves the tool: `_check_chain`) leaves a NaN in
+        the pose, which then differs from itself."""
+        try:
+            kinematics(self.pin_model, self._data, q)
+        except (TypeError, ValueError, RuntimeError):
+            kinematics(self.pin_model, self._data, self.joint_vector(q))
+        root_T_tool: pin.SE3 = pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
+        if not root_T_tool.isApprox(root_T_tool):
+            self._refuse_non_finite(q)
+        return root_T_tool
+
+    def _refuse_non_finite(self, q: ArrayLike) -> None:
+        self.joint_vector(q)  # raises InvalidValue naming the values
+        raise InvalidValue(f"{self.name}: the tool's pose at {q!r} is not finite")
 
     def frame_pose(self, q: ArrayLike, frame: str) -> pin.SE3:
         """Pose of any model frame in the base frame."""
@@ -325,9 +351,7 @@ class RobotModel:
     def jacobian(self, q: ArrayLike) -> FloatArray:
         """6 x dof Jacobian of the tool frame: rows are (linear, angular) velocity of the tool
         origin, both expressed in the base frame axes."""
-        arr = self.joint_vector(q)
-        pin.computeJointJacobians(self.pin_model, self._data, arr)
-        pin.updateFramePlacement(self.pin_model, self._data, self._tool_id)
+        self._tool_placement(q, pin.computeJointJacobians)
         J: FloatArray = pin.getFrameJacobian(
             self.pin_model, self._data, self._tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         )
