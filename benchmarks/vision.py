@@ -7,7 +7,11 @@ placements, with the Kinect depth-noise model on. With peers, the plain OpenCV p
 outlier rejection, no shape fit) on the same frames, with its error.
 
 Clouds: `detect` (HSV mask, single-linkage blobs at 2 cm, outlier rejection, centroid) on
-1e6 red points laid out four ways, time and peak traced memory.
+1e6 red points laid out four ways. Time and memory come from two calls: tracing slows
+numpy's allocations (by 1.5-2x here), so the timed call runs untraced. Memory is the
+process's peak resident set during the second call (Linux's VmHWM, reset just before it:
+it counts the C++ allocations of scipy's k-d trees, which tracemalloc never sees), beside
+the resident set before it; elsewhere, tracemalloc's peak, labelled so.
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ from __future__ import annotations
 import gc
 import time
 import tracemalloc
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -159,9 +165,8 @@ def clouds(points: int = 1_000_000, seed: int = 0) -> list[dict[str, Any]]:
     rows = []
     for name, xyz in layouts.items():
         cloud = np.hstack([xyz, red])
-        tracemalloc.start()
-        try:
-            t0 = time.perf_counter()
+
+        def find(cloud: np.ndarray = cloud) -> int:
             found = detect(
                 cloud,
                 hue_range("red"),
@@ -171,19 +176,55 @@ def clouds(points: int = 1_000_000, seed: int = 0) -> list[dict[str, Any]]:
                 outlier_mad=3.0,
                 min_points=30,
             )
-            seconds = time.perf_counter() - t0
-            peak = tracemalloc.get_traced_memory()[1]
-        finally:
-            tracemalloc.stop()
+            return len(found.blobs)
+
+        t0 = time.perf_counter()
+        blobs = find()
+        seconds = time.perf_counter() - t0
         rows.append(
             {
                 "cloud": name,
                 "points": n,
                 "seconds": seconds,
-                "peak_traced_gb": peak / 1e9,
-                "blobs": len(found.blobs),
+                **_peak_memory(find),
+                "blobs": blobs,
                 "target_seconds": 2.0,
                 "target_gb": 2.0,
             }
         )
     return rows
+
+
+_STATUS = Path("/proc/self/status")
+
+
+def _peak_memory(call: Callable[[], object]) -> dict[str, Any]:
+    """The peak memory of one call: resident (all allocations) where Linux lets the peak be
+    reset, else traced by tracemalloc (numpy's and Python's allocations only)."""
+    gc.collect()
+    try:
+        Path("/proc/self/clear_refs").write_text("5")  # resets VmHWM to the current VmRSS
+    except OSError:
+        tracemalloc.start()
+        try:
+            call()
+            return {
+                "memory": "tracemalloc peak",
+                "peak_gb": tracemalloc.get_traced_memory()[1] / 1e9,
+            }
+        finally:
+            tracemalloc.stop()
+    before = _status_kb("VmRSS")
+    call()
+    return {
+        "memory": "peak resident set (VmHWM)",
+        "peak_gb": _status_kb("VmHWM") / 1e6,
+        "resident_before_gb": before / 1e6,
+    }
+
+
+def _status_kb(field: str) -> int:
+    for line in _STATUS.read_text().splitlines():
+        if line.startswith(f"{field}:"):
+            return int(line.split()[1])
+    raise RuntimeError(f"{_STATUS} has no {field}")

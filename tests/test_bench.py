@@ -29,15 +29,18 @@ def test_kinematics_benchmark_times_the_wrappers_beside_pinocchio(registry: Robo
 
 
 def test_vision_clouds_report_time_memory_and_blobs() -> None:
-    """The cloud rows give seconds, peak traced memory and the blobs found: one blob in the
-    dense layouts, none of 30 points in the sparse one."""
+    """The cloud rows give seconds, the peak memory of the call (never below the resident
+    set it started from) and the blobs found: one blob in the dense layouts, none of 30
+    points in the sparse one."""
     from robobasis.benchmarks import vision
 
     rows = {r["cloud"]: r for r in vision.clouds(points=20_000)}
     assert rows["dense volume 0.3 m cube"]["blobs"] == 1
     assert rows["dense surface 1 m^2"]["blobs"] >= 1
     assert rows["sparse 5 m cube"]["blobs"] == 0
-    assert all(r["seconds"] > 0 and r["peak_traced_gb"] > 0 for r in rows.values())
+    for row in rows.values():
+        assert row["seconds"] > 0 and row["peak_gb"] > 0
+        assert row["peak_gb"] >= row.get("resident_before_gb", 0.0)
 
 
 def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegistry) -> None:
