@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 import signal
 import threading
@@ -101,10 +102,18 @@ def test_the_watchdog_ends_a_hung_step_within_its_deadline(simulated: Any) -> No
 def test_the_watchdog_ends_a_frozen_simulation_process(simulated: Any) -> None:
     """The simulation's process frozen by the OS (SIGSTOP) mid-motion: the watchdog kills it
     and the motion fails with executor_fault instead of waiting for it."""
-    pid = simulated.executor.simulation.pid
-    freezer = during_motion(simulated.executor, lambda: os.kill(pid, signal.SIGSTOP))
+    simulation = simulated.executor.simulation
+    send, periods = simulation.call, itertools.count()
+
+    def freeze_at_the_third_period(method: str, *args: Any, **kwargs: Any) -> Any:
+        # at a known period, not after a wall-clock wait: a reach simulated faster than
+        # real time could end before a timer fires
+        if method == "track" and next(periods) == 3:
+            os.kill(simulation.pid, signal.SIGSTOP)
+        return send(method, *args, **kwargs)
+
+    simulation.call = freeze_at_the_third_period
     out = Reach().run(simulated, None, TARGET)
-    freezer.join()
     assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
     assert "deadline; it was killed" in out.message
 
