@@ -12,9 +12,6 @@ import math
 import numpy as np
 from robobasis.core.kinematics.frames import FloatArray
 
-GOOD_FIT_RMS = 1.5e-3
-"""A cube fit this close to the points (m, about the Kinect's noise) needs no second start."""
-
 
 def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
     """Centre of a sphere of known radius through the points (camera frame: the centre lies
@@ -33,71 +30,153 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
     return c, float(np.sqrt(np.mean((np.linalg.norm(points - c, axis=1) - radius) ** 2)))
 
 
-def _box_distance(
-    params: FloatArray, points: FloatArray, half: float, up: FloatArray, x0: FloatArray
+_AXES = np.arange(3)
+
+RACE_ITERATIONS = 3
+"""Iterations both yaw starts of a cube fit take side by side before the better one goes on."""
+ITERATIONS = 15
+"""Levenberg-Marquardt iterations of a cube fit in all."""
+SETTLED_STEP = 1e-5
+"""A step of the centre this small (m, far below the depth noise) ends a fit."""
+
+
+def _box_distances(
+    params: FloatArray,
+    points: FloatArray,
+    half: float,
+    frame: FloatArray,
 ) -> tuple[FloatArray, FloatArray]:
-    """Signed distances of the points to an upright box (centre c, yaw about up), and their
-    Jacobian with respect to (c, yaw)."""
-    c, yaw = params[:3], params[3]
-    y0 = np.cross(up, x0)
-    ca, sa = math.cos(yaw), math.sin(yaw)
-    axes = np.column_stack([ca * x0 + sa * y0, -sa * x0 + ca * y0, up])  # box axes, frame coords
-    q = (points - c) @ axes  # local coordinates
-    dq_dyaw = np.column_stack([q[:, 1], -q[:, 0], np.zeros(len(q))])
-    local = np.abs(q) - half
-    sign = np.sign(q)
-    outside = np.maximum(local, 0.0)
-    out_norm = np.linalg.norm(outside, axis=1)
+    """Signed distances (k x n) of the points to k upright boxes (params k x 4: centre c,
+    yaw about up; frame: 3 x 3, columns x0, y0 = up x x0, up: the box's axes at yaw 0),
+    and their Jacobians
+    (k x n x 4) with respect to (c, yaw).
+
+    Written for ~150 points, where numpy's per-call cost dominates: the k fits share every
+    call, no boolean indexing, one where() per branch of the distance."""
+    yaw = np.zeros((len(params), 3, 3))  # per fit, the turn about up
+    yaw[:, 0, 0] = yaw[:, 1, 1] = np.cos(params[:, 3])
+    yaw[:, 1, 0] = np.sin(params[:, 3])
+    yaw[:, 0, 1] = -yaw[:, 1, 0]
+    yaw[:, 2, 2] = 1.0
+    axes = frame @ yaw  # per fit, columns: the box's axes in frame coordinates
+    q = (points - params[:, None, :3]) @ axes  # local coordinates
+    offset = q - np.clip(q, -half, half)  # from the box's nearest point; zero inside
+    out_norm = np.sqrt(np.einsum("kni,kni->kn", offset, offset))
     is_out = out_norm > 0
-    # gradient of the distance with respect to the local coordinates
-    grad = np.zeros_like(q)
-    grad[is_out] = sign[is_out] * outside[is_out] / out_norm[is_out, None]
-    inner = ~is_out
-    k = np.argmax(local[inner], axis=1)
-    rows = np.flatnonzero(inner)
-    grad[rows, k] = sign[rows, k]
-    distance = np.where(is_out, out_norm, local.max(axis=1))
-    jac = np.column_stack([-(grad @ axes.T), np.sum(grad * dq_dyaw, axis=1)])
-    return distance, jac
+    local = np.abs(q) - half
+    nearest = np.argmax(local, axis=2)  # the nearest face, for a point inside
+    # the gradient of the distance in local coordinates: along the offset outside, along
+    # the nearest face's normal inside
+    grad = np.where(
+        is_out[:, :, None],
+        offset / np.where(is_out, out_norm, 1.0)[:, :, None],
+        (nearest[:, :, None] == _AXES) * np.sign(q),
+    )
+    jac = np.empty((*q.shape[:2], 4))
+    jac[:, :, :3] = -(grad @ axes.transpose(0, 2, 1))
+    jac[:, :, 3] = grad[:, :, 0] * q[:, :, 1] - grad[:, :, 1] * q[:, :, 0]  # dq/dyaw = (q1, -q0, 0)
+    inside = np.maximum(np.maximum(local[:, :, 0], local[:, :, 1]), local[:, :, 2])
+    return np.where(is_out, out_norm, inside), jac
+
+
+class _CubeFits:
+    """k Levenberg-Marquardt fits of an upright cube to the same points, stepped at once."""
+
+    def __init__(
+        self,
+        params: FloatArray,
+        points: FloatArray,
+        half: float,
+        frame: FloatArray,
+    ) -> None:
+        self.points, self.half, self.frame = points, half, frame
+        self.params = params
+        """k x 4: centre and yaw of each fit."""
+        self.r, self.J = _box_distances(params, points, half, frame)
+        self.cost = np.einsum("kn,kn->k", self.r, self.r)
+        """k: sum of squared distances."""
+        self.mu = np.full(len(params), 1e-6)
+        self.settled = np.zeros(len(params), dtype=bool)
+        """k: whether the fit stopped refining (a step under SETTLED_STEP, or no gain)."""
+
+    def only(self, i: int) -> _CubeFits:
+        """Fit i alone, as it stands."""
+        one = object.__new__(_CubeFits)
+        one.points, one.half, one.frame = self.points, self.half, self.frame
+        for name in ("params", "r", "J", "cost", "mu", "settled"):
+            setattr(one, name, getattr(self, name)[i : i + 1])
+        return one
+
+    def iterate(self, iterations: int) -> None:
+        """Up to `iterations` steps, fewer once every fit has settled."""
+        params, r, J, cost, mu, settled = (
+            self.params,
+            self.r,
+            self.J,
+            self.cost,
+            self.mu,
+            self.settled.copy(),
+        )
+        for _ in range(iterations):
+            if settled.all():
+                break
+            H = J.transpose(0, 2, 1) @ J
+            diagonal = np.einsum("kii->ki", H)  # a view: Marquardt's damping of the diagonal
+            diagonal += mu[:, None] * (diagonal + 1e-12)
+            step = np.linalg.solve(H, -(r[:, None, :] @ J).transpose(0, 2, 1))[:, :, 0]
+            trial = params + step
+            r2, J2 = _box_distances(trial, self.points, self.half, self.frame)
+            cost2 = np.einsum("kn,kn->k", r2, r2)
+            better = (cost2 < cost) & ~settled
+            gain = (cost - cost2) / np.maximum(cost, 1e-300)
+            moved = np.sqrt(np.einsum("ki,ki->k", step[:, :3], step[:, :3]))
+            params = np.where(better[:, None], trial, params)
+            r = np.where(better[:, None], r2, r)
+            J = np.where(better[:, None, None], J2, J)
+            cost = np.where(better, cost2, cost)
+            mu = np.where(better, mu * 0.3, np.where(settled, mu, mu * 10))
+            settled |= better & ((moved < SETTLED_STEP) | (gain < 1e-6))
+        self.params, self.r, self.J, self.cost, self.mu, self.settled = (
+            params,
+            r,
+            J,
+            cost,
+            mu,
+            settled,
+        )
+
+
+_X = np.array([1.0, 0.0, 0.0])
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a x b of two 3-vectors (np.cross costs 20 us on them)."""
+    (a0, a1, a2), (b0, b1, b2) = a.tolist(), b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[FloatArray, float]:
     """Centre of a cube of known side standing upright (one axis along `up`, camera frame):
-    Levenberg-Marquardt on the box's signed distance over the centre and the yaw."""
+    Levenberg-Marquardt on the box's signed distance over the centre and the yaw, from two
+    yaws 45 degrees apart (the points' spread gives the yaw modulo 90 degrees, not which of
+    the two diagonals it is); after RACE_ITERATIONS the better start goes on alone."""
     half = side / 2
     centroid = points.mean(axis=0)
     view = centroid / np.linalg.norm(centroid)
-    x0 = np.cross(up, view)
-    x0 = x0 / np.linalg.norm(x0) if np.linalg.norm(x0) > 1e-6 else np.cross(up, [1.0, 0.0, 0.0])
+    x0 = _cross(up, view)
+    x0 = x0 / np.linalg.norm(x0) if np.linalg.norm(x0) > 1e-6 else _cross(up, _X)
     x0 = x0 / np.linalg.norm(x0)
+    frame = np.column_stack([x0, _cross(up, x0), up])
     # the horizontal spread of the points gives the yaw modulo 90 degrees
     flat = points - np.outer(points @ up, up)
     flat -= flat.mean(axis=0)
     _, _, vt = np.linalg.svd(flat, full_matrices=False)
-    yaw0 = math.atan2(vt[0] @ np.cross(up, x0), vt[0] @ x0) % (math.pi / 2)
-    best: tuple[float, FloatArray] | None = None
-    for yaw in (yaw0, yaw0 + math.pi / 4):
-        params = np.append(centroid + half * view, yaw)
-        mu = 1e-6
-        r, J = _box_distance(params, points, half, up, x0)
-        cost = float(r @ r)
-        for _ in range(15):
-            H = J.T @ J
-            step = np.linalg.solve(H + mu * np.diag(np.diag(H) + 1e-12), -J.T @ r)
-            trial = params + step
-            r2, J2 = _box_distance(trial, points, half, up, x0)
-            cost2 = float(r2 @ r2)
-            if cost2 < cost:
-                gain = (cost - cost2) / cost
-                params, r, J, cost, mu = trial, r2, J2, cost2, mu * 0.3
-                # a micrometre is far below the depth noise: stop refining there
-                if np.linalg.norm(step[:3]) < 1e-6 or gain < 1e-6:
-                    break
-            else:
-                mu *= 10
-        if best is None or cost < best[0]:
-            best = (cost, params)
-        if math.sqrt(cost / len(points)) < GOOD_FIT_RMS:  # no need to try the other yaw
-            break
-    assert best is not None
-    return best[1][:3], float(np.sqrt(best[0] / len(points)))
+    yaw0 = math.atan2(vt[0] @ frame[:, 1], vt[0] @ x0) % (math.pi / 2)
+    starts = np.empty((2, 4))
+    starts[:, :3] = centroid + half * view
+    starts[:, 3] = (yaw0, yaw0 + math.pi / 4)
+    fits = _CubeFits(starts, points, half, frame)
+    fits.iterate(RACE_ITERATIONS)
+    best = fits.only(int(np.argmin(fits.cost)))
+    best.iterate(ITERATIONS - RACE_ITERATIONS)
+    return best.params[0, :3], math.sqrt(float(best.cost[0]) / len(points))
