@@ -10,6 +10,7 @@ import pybullet as p
 import pytest
 from robobasis.core.perception.camera import DepthNoise, RGBDFrame, render
 from robobasis.core.perception.detection import (
+    _median,
     cluster,
     detect_in_frame,
     hsv_mask,
@@ -155,3 +156,12 @@ def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> N
     stray = np.array([[0.5, 0, 0], [0, 0.4, 0]])
     kept = reject_outliers(np.vstack([body, stray]), 3.0)
     assert kept.shape[0] >= 95 and np.abs(kept).max() < 0.1
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 101, 800, 801])
+def test_the_partition_median_is_numpy_s(rng: np.random.Generator, n: int) -> None:
+    """The outlier test's median equals np.median exactly, for odd and even counts and per
+    column of a blob."""
+    blob, values = rng.normal(size=(n, 3)), rng.normal(size=n)
+    assert np.array_equal(_median(blob), np.median(blob, axis=0))
+    assert _median(values) == np.median(values)

@@ -77,7 +77,7 @@ def test_every_joint_of_every_robot_refuses_a_value_that_is_not_finite(
     joint of any robot, in an array of either float type, is refused by name."""
     q0 = np.clip(np.zeros(model.dof), model.limits.lower, model.limits.upper)
     for joint in range(model.dof):
-        q = q0.astype(dtype)
+        q: np.ndarray = q0.astype(dtype)
         q[joint] = bad
         for call in (model.fk, model.jacobian):
             with pytest.raises(InvalidValue, match="joint values must be finite"):

@@ -104,13 +104,21 @@ class RGBDFrame:
 
     def points(self, mask: np.ndarray | None = None, *, world: bool = False) -> FloatArray:
         """N x 3 points (camera frame, or world) of the pixels in mask that have depth."""
-        k = self.intrinsics
         valid = np.isfinite(self.depth)
         if mask is not None:
             valid &= mask
         v, u = np.nonzero(valid)
+        return self.pixel_points(v, u, world=world)
+
+    def pixel_points(self, v: np.ndarray, u: np.ndarray, *, world: bool = False) -> FloatArray:
+        """N x 3 points (camera frame, or world) of the pixels at rows v, columns u, which
+        must have depth."""
+        k = self.intrinsics
         z = self.depth[v, u].astype(float)
-        pts = np.column_stack([(u + 0.5 - k.cx) / k.fx * z, (v + 0.5 - k.cy) / k.fy * z, z])
+        pts = np.empty((len(z), 3))
+        pts[:, 0] = (u + 0.5 - k.cx) / k.fx * z
+        pts[:, 1] = (v + 0.5 - k.cy) / k.fy * z
+        pts[:, 2] = z
         if world:
             pts = pts @ self.camera_pose[:3, :3].T + self.camera_pose[:3, 3]
         return pts

@@ -37,8 +37,6 @@ def hsv_mask(
     """Boolean mask of the colors inside the range, for an image (H x W x 3) or a list of
     colors (N x 3), channels in 0..255; hue in degrees (low > high wraps through 0), S and V
     in [0, 1]."""
-    import cv2  # here: OpenCV costs 0.3 s to import, which commands without a camera skip
-
     colors = np.asarray(rgb)
     shape = colors.shape[:-1]
     if colors.size == 0:
@@ -46,6 +44,18 @@ def hsv_mask(
     if colors.dtype != np.uint8:
         colors = np.clip(np.rint(colors), 0, 255).astype(np.uint8)
     image = colors.reshape(-1, 1, 3) if colors.ndim != 3 else colors
+    return np.asarray(_hsv_mask_u8(image, hue, saturation, value) > 0).reshape(shape)
+
+
+def _hsv_mask_u8(
+    image: np.ndarray,
+    hue: tuple[float, float],
+    saturation: tuple[float, float],
+    value: tuple[float, float],
+) -> np.ndarray:
+    """OpenCV's mask (255 inside the range, else 0, as uint8) of an H x W x 3 uint8 image."""
+    import cv2  # here: OpenCV costs 0.3 s to import, which commands without a camera skip
+
     hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)  # H in [0, 180), S and V in [0, 255]
     s_lo, s_hi = round(saturation[0] * 255), round(saturation[1] * 255)
     v_lo, v_hi = round(value[0] * 255), round(value[1] * 255)
@@ -56,8 +66,11 @@ def hsv_mask(
             hsv, np.array([math.floor(a), s_lo, v_lo]), np.array([math.ceil(b), s_hi, v_hi])
         )
 
-    mask = band(h_lo, h_hi) if h_lo <= h_hi else cv2.bitwise_or(band(h_lo, 179), band(0, h_hi))
-    return np.asarray(mask > 0).reshape(shape)
+    if h_lo <= h_hi:
+        return np.asarray(band(h_lo, h_hi))
+    # in place: a third 640 x 480 array costs more in fresh pages (~0.8 ms here) than the or
+    upper = band(h_lo, 179)
+    return np.asarray(cv2.bitwise_or(upper, band(0, h_hi), dst=upper))
 
 
 class Detection(NamedTuple):
@@ -96,12 +109,21 @@ def reject_outliers(points: FloatArray, mad_factor: float) -> FloatArray:
     """Points within mad_factor median absolute deviations of the median distance."""
     if points.shape[0] < 4:
         return points
-    median = np.median(points, axis=0)
-    dist = np.linalg.norm(points - median, axis=1)
-    mad = np.median(np.abs(dist - np.median(dist)))
+    offset = points - _median(points)
+    dist = np.sqrt(np.einsum("ij,ij->i", offset, offset))
+    deviation = np.abs(dist - _median(dist))
+    mad = _median(deviation)
     if mad == 0:
         return points
-    return np.asarray(points[np.abs(dist - np.median(dist)) <= mad_factor * 1.4826 * mad])
+    return np.asarray(points[deviation <= mad_factor * 1.4826 * mad])
+
+
+def _median(values: FloatArray) -> FloatArray:
+    """np.median along the first axis, exactly (the mean of the middle two of an even
+    count), by one partial sort: np.median's own checks cost 50 us a call on a blob."""
+    n = len(values)
+    middle = np.partition(values, [(n - 1) // 2, n // 2], axis=0)
+    return np.asarray((middle[(n - 1) // 2] + middle[n // 2]) / 2)
 
 
 def detect(
@@ -155,24 +177,23 @@ def detect_in_frame(
     """The largest blob of the color, its 3-D points and centre (camera frame)."""
     import cv2
 
-    mask = hsv_mask(frame.rgb, hue, saturation, value) & np.isfinite(frame.depth)
-    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
-    if rows.size == 0:
+    color = _hsv_mask_u8(frame.rgb, hue, saturation, value)
+    c0, r0, width, height = cv2.boundingRect(color)
+    if width == 0:
         return FrameDetection([], None, None, 0, None)
-    # label only the region that holds the color: most of a frame is something else
-    r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
-    crop = mask[r0:r1, c0:c1]
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(
-        crop.astype(np.uint8), connectivity=8
-    )
+    # the rest looks only at the region that holds the color: most of a frame is not
+    window = np.s_[r0 : r0 + height, c0 : c0 + width]
+    crop = (color[window] > 0) & np.isfinite(frame.depth[window])
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(crop.view(np.uint8), connectivity=8)
     order = sorted(
         (k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= min_pixels),
         key=lambda k: -stats[k, cv2.CC_STAT_AREA],
     )
     if not order:
         return FrameDetection([], None, None, 0, None)
-    all_points = frame.points(mask)  # once, in the row-major order of np.nonzero(mask)
-    pixel_labels = labels[crop]
+    v, u = np.nonzero(crop)
+    all_points = frame.pixel_points(v + r0, u + c0)
+    pixel_labels = labels[v, u]
     grouped = {k: all_points[pixel_labels == k] for k in order}
     blobs = [(int(stats[k, cv2.CC_STAT_AREA]), grouped[k].mean(axis=0)) for k in order]
     points = reject_outliers(grouped[order[0]], outlier_mad)
