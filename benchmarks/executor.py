@@ -4,10 +4,11 @@ Protocol: the UR5 moves from home by (0.6, -0.3, 0.4, 0.3, 0.5, 0.6) rad at half
 limits (one time-parameterized trajectory). The executor runs it as every behavior does:
 its simulation in a supervised child process, a request per 10 ms control period, gravity
 compensation and the controller's checks (limits, runaway, contacts) at every step, then
-settling. The plain loop is the same PybulletWorld in this process, stepping the same
-trajectory with position control and nothing else; "with gravity" adds the gravity
-compensation and the joint reading of every step. Times are per simulated step (the
-executor's include its settling steps), best of `rounds`; the ratio is the target's (<= 1.3).
+settling. The plain loop is the same PybulletWorld's robot in this process, stepped by bare
+pybullet calls along the same trajectory (position control, stepSimulation, nothing else);
+"with readings" adds the joint reading of every step that any controller needs. Times are
+per simulated step (the executor's include its settling steps), best of `rounds`; the ratio
+is the target's (<= 1.3).
 """
 
 from __future__ import annotations
@@ -52,8 +53,8 @@ def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
     velocity = np.diff(np.vstack([home, desired]), axis=0) / dt
     world = PybulletWorld(model, robot.world_T_base, time_step=dt)
     try:
-        plain = _loop(world, home, desired, velocity, rounds, gravity=False)
-        with_gravity = _loop(world, home, desired, velocity, rounds, gravity=True)
+        plain = _loop(world, home, desired, velocity, rounds, readings=False)
+        with_readings = _loop(world, home, desired, velocity, rounds, readings=True)
     finally:
         world.close()
     best = min(executor_us)
@@ -67,9 +68,9 @@ def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
                 "motion_steps": steps,
                 "executor_us_per_step": best,
                 "plain_loop_us_per_step": plain,
-                "plain_loop_with_gravity_us_per_step": with_gravity,
+                "plain_loop_with_readings_us_per_step": with_readings,
                 "ratio_to_plain_loop": best / plain,
-                "ratio_to_loop_with_gravity": best / with_gravity,
+                "ratio_to_loop_with_readings": best / with_readings,
                 "target_ratio": 1.3,
             }
         ],
@@ -83,19 +84,29 @@ def _loop(
     velocity: np.ndarray,
     rounds: int,
     *,
-    gravity: bool,
+    readings: bool,
 ) -> float:
     """Best microseconds per step of a plain stepping loop along desired."""
+    from robobasis.core._pybullet import p
+
+    body, joints, client = world.body, world.joint_indices, world.client
+    efforts = world.model.limits.effort.tolist()
     times = []
     for _ in range(rounds):
         world.set_joints(home)
         t0 = time.perf_counter()
         for q, v in zip(desired, velocity, strict=True):
-            world.command(q, v)
-            if gravity:
-                world.compensate_gravity()
-            world.step()
-            if gravity:
+            p.setJointMotorControlArray(
+                body,
+                joints,
+                p.POSITION_CONTROL,
+                targetPositions=q.tolist(),
+                targetVelocities=v.tolist(),
+                forces=efforts,
+                physicsClientId=client,
+            )
+            p.stepSimulation(physicsClientId=client)
+            if readings:
                 world.joints()
         times.append((time.perf_counter() - t0) / len(desired) * 1e6)
     return min(times)

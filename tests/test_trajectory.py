@@ -81,3 +81,21 @@ def test_sample_interpolates_linearly() -> None:
     assert np.allclose(trajectory.sample(0.5), [0.25]) and np.allclose(
         trajectory.sample(9.0), [1.0]
     )
+
+
+def test_samples_at_many_times_are_sample_s_exactly(
+    ur5_model: RobotModel, rng: np.random.Generator
+) -> None:
+    """samples(times) equals sample(t) at each time, bit for bit: before the start, after
+    the end, at every knot and in between, and for a single-waypoint trajectory."""
+    for _ in range(20):
+        path = [ur5_model.random_configuration(rng) for _ in range(int(rng.integers(2, 7)))]
+        trajectory = time_parameterize(np.array(path), ur5_model.limits, speed_scale=0.7)
+        times = np.concatenate(
+            [rng.uniform(-1.0, trajectory.duration + 1.0, 100), trajectory.times]
+        )
+        one_by_one = np.array([trajectory.sample(t) for t in times])
+        assert np.array_equal(trajectory.samples(times), one_by_one)
+    still = time_parameterize(np.array(path[:1]), ur5_model.limits)
+    times = np.array([-1.0, 0.0, 2.0])
+    assert np.array_equal(still.samples(times), np.array([still.sample(t) for t in times]))

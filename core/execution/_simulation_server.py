@@ -56,6 +56,13 @@ class SimulationServer:
         self.model = model
         self.world = world_class(model, world_T_base, time_step=time_step)
         self.resting: set[tuple[str, str]] = set()
+        lim = model.limits
+        self._bounds = (
+            lim.lower - LIMIT_SLACK,
+            lim.upper + LIMIT_SLACK,
+            RUNAWAY_SPEED * lim.velocity,
+        )
+        """Measured joints outside (lowest, highest), or faster than fastest, are a fault."""
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         return self.world.joints()
@@ -98,11 +105,11 @@ class SimulationServer:
         dt = world.time_step
         qs, vs, tool_errors = [], [], []
         fault = None
+        lowest, highest, fastest = self._bounds
         for row in range(len(desired)):
             k = first_step + row
             t = (k + 1) * dt
             world.command(desired[row], velocity[row])
-            world.compensate_gravity()
             world.step()
             q, v = world.joints()
             qs.append(q)
@@ -111,11 +118,11 @@ class SimulationServer:
                 commanded = (world.world_T_base * model.fk(desired[row])).translation
                 actual = world.tool_pose().translation
                 tool_errors.append(float(np.linalg.norm(actual - commanded)))
-            if np.any(q < lim.lower - LIMIT_SLACK) or np.any(q > lim.upper + LIMIT_SLACK):
+            if (q < lowest).any() or (q > highest).any():
                 fault = f"joints left their limits during the motion at t = {t:.3f} s: " + (
                     "; ".join(model.limit_violations(q))
                 )
-            elif (runaway := np.abs(v) > RUNAWAY_SPEED * lim.velocity).any():
+            elif (runaway := np.abs(v) > fastest).any():
                 j = int(np.argmax(runaway))
                 fault = (
                     f"{model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
@@ -137,7 +144,6 @@ class SimulationServer:
         zero = np.zeros(self.model.dof)
         for steps in range(1, max_steps + 1):
             world.command(goal, zero)
-            world.compensate_gravity()
             world.step()
             q, v = world.joints()
             if np.max(np.abs(q - goal)) < tolerance and np.max(np.abs(v)) < tolerance:

@@ -126,7 +126,7 @@ class PybulletExecutor(Executor):
             self._check_stop(first * dt, self._measured)
             # the period's steps end at times[1:]; times[0] is where it starts (for the velocity)
             times = np.arange(first, min(first + period, n_motion) + 1) * dt
-            samples = np.array([trajectory.sample(t) for t in times])
+            samples = trajectory.samples(times)
             desired, velocity = samples[1:], np.diff(samples, axis=0) / dt
             result: PeriodResult = self._call(
                 "track",

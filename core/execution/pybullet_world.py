@@ -73,7 +73,9 @@ class PybulletWorld:
             raise ExecutorError(
                 f"pybullet cannot load the URDF of {self.model.name}: {exc}"
             ) from exc
-        p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
+        # the robot's controller compensates its weight exactly (see step): no gravity in
+        # the world, and the weight of any other body that can move applied by hand
+        p.setGravity(0, 0, 0, physicsClientId=c)
         p.setTimeStep(self.time_step, physicsClientId=c)
         joints, links = {}, {}
         for i in range(p.getNumJoints(self.body, physicsClientId=c)):
@@ -98,9 +100,9 @@ class PybulletWorld:
         p.setJointMotorControlArray(
             self.body, every, p.VELOCITY_CONTROL, forces=[0.0] * len(every), physicsClientId=c
         )
-        masses = [(i, p.getDynamicsInfo(self.body, i, physicsClientId=c)[0]) for i in every]
-        self._weighted = [i for i, m in masses if m > 0]
-        self._weights = [m * GRAVITY for i, m in masses if m > 0]
+        self._efforts = self.model.limits.effort.tolist()
+        self._bodies: tuple[int, ...] = ()
+        self._weighed: list[tuple[int, int, float]] = []
         for index, value in zip(self.locked_indices, self.locked_values, strict=True):
             p.resetJointState(self.body, index, value, physicsClientId=c)
 
@@ -174,14 +176,31 @@ class PybulletWorld:
             )
         return worst
 
-    def compensate_gravity(self) -> None:
-        """Apply every robot link's weight upward at its centre of mass for the next step:
-        the ideal gravity compensation industrial controllers perform."""
+    def _weigh_other_bodies(self) -> None:
+        """Apply, for the next step, the weight of every link with mass of the bodies other
+        than the robot (scene objects are static, so usually none), at its centre of mass."""
         c = self.client
-        states = p.getLinkStates(self.body, self._weighted, physicsClientId=c)
-        for index, state, weight in zip(self._weighted, states, self._weights, strict=True):
+        bodies = tuple(
+            p.getBodyUniqueId(i, physicsClientId=c)
+            for i in range(p.getNumBodies(physicsClientId=c))
+        )
+        if bodies != self._bodies:  # a body came or went: find what has weight again
+            self._bodies = bodies
+            self._weighed = [
+                (body, link, mass * GRAVITY)
+                for body in bodies
+                if body != self.body
+                for link in range(-1, p.getNumJoints(body, physicsClientId=c))
+                if (mass := p.getDynamicsInfo(body, link, physicsClientId=c)[0]) > 0
+            ]
+        for body, link, weight in self._weighed:
+            centre = (
+                p.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+                if link == -1
+                else p.getLinkState(body, link, physicsClientId=c)[0]
+            )
             p.applyExternalForce(
-                self.body, index, [0.0, 0.0, weight], state[0], p.WORLD_FRAME, physicsClientId=c
+                body, link, [0.0, 0.0, -weight], centre, p.WORLD_FRAME, physicsClientId=c
             )
 
     def command(self, positions: FloatArray, velocities: FloatArray) -> None:
@@ -194,7 +213,7 @@ class PybulletWorld:
             p.POSITION_CONTROL,
             targetPositions=positions.tolist(),
             targetVelocities=velocities.tolist(),
-            forces=self.model.limits.effort.tolist(),
+            forces=self._efforts,
             physicsClientId=c,
         )
         if self.locked_indices:
@@ -208,4 +227,8 @@ class PybulletWorld:
             )
 
     def step(self) -> None:
+        """One time step, the robot under ideal gravity compensation (as industrial
+        controllers hold an arm): its links feel no weight. That is what applying each link's
+        weight upward at its centre of mass did, for a sixth of the step's cost on the UR5."""
+        self._weigh_other_bodies()
         p.stepSimulation(physicsClientId=self.client)

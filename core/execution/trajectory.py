@@ -93,6 +93,20 @@ class JointTrajectory:
         w = (t - self.times[k]) / (self.times[k + 1] - self.times[k])
         return np.asarray(self.positions[k] * (1 - w) + self.positions[k + 1] * w)
 
+    def samples(self, times: FloatArray) -> FloatArray:
+        """Positions at each of times (len(times) x dof), exactly as `sample` gives them one
+        by one, in one pass."""
+        t = np.asarray(times, dtype=float)
+        if self.times.shape[0] == 1:
+            return np.repeat(self.positions[:1], len(t), axis=0)
+        last = len(self.times) - 2
+        k = np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, last)
+        span = self.times[k + 1] - self.times[k]
+        w = np.where(span > 0, (t - self.times[k]) / np.where(span > 0, span, 1.0), 0.0)
+        w = np.where(t >= self.duration, 1.0, np.where(t <= 0, 0.0, w))[:, None]
+        k = np.where(t >= self.duration, last, k)
+        return np.asarray(self.positions[k] * (1 - w) + self.positions[k + 1] * w)
+
 
 def time_parameterize(
     path: ArrayLike, limits: JointLimits, *, speed_scale: float = 1.0

@@ -1,0 +1,93 @@
+"""The simulated world: the robot under ideal gravity compensation, other bodies under
+gravity, checked against pybullet doing both the long way."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+import pybullet as p
+from robobasis.core.execution.pybullet_world import GRAVITY, PybulletWorld
+from robobasis.core.framework.registry import RobotRegistry
+
+
+def _joints_with_weights_cancelled(world: PybulletWorld, commands: np.ndarray) -> np.ndarray:
+    """The oracle: the same world with gravity on and each robot link's weight applied
+    upward at its centre of mass before every step (what a compensating controller does)."""
+    c, body = world.client, world.body
+    p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
+    links = [
+        (i, mass * GRAVITY)
+        for i in range(p.getNumJoints(body, physicsClientId=c))
+        if (mass := p.getDynamicsInfo(body, i, physicsClientId=c)[0]) > 0
+    ]
+    out = []
+    for q in commands:
+        world.command(q, np.zeros(len(q)))
+        for link, weight in links:
+            centre = p.getLinkState(body, link, physicsClientId=c)[0]
+            p.applyExternalForce(
+                body, link, [0, 0, weight], centre, p.WORLD_FRAME, physicsClientId=c
+            )
+        p.stepSimulation(physicsClientId=c)
+        out.append(world.joints()[0])
+    return np.array(out)
+
+
+def test_the_robot_moves_as_with_its_weight_cancelled_link_by_link(
+    registry: RobotRegistry,
+) -> None:
+    """300 steps of position control on the UR5: the joints equal, to 1e-9 rad, those of the
+    same commands with gravity on and every link's weight cancelled at its centre of mass."""
+    robot = registry.robot("ur5")
+    home = robot.adapter.home_configuration(robot.model)
+    commands = home + np.linspace(0, 1, 300)[:, None] * np.array([0.5, -0.4, 0.3, 0.6, -0.5, 0.4])
+    ours, oracle = (PybulletWorld(robot.model, pin.SE3.Identity()) for _ in range(2))
+    try:
+        ours.set_joints(home)
+        oracle.set_joints(home)
+        measured = []
+        for q in commands:
+            ours.command(q, np.zeros(len(q)))
+            ours.step()
+            measured.append(ours.joints()[0])
+        expected = _joints_with_weights_cancelled(oracle, commands)
+    finally:
+        ours.close()
+        oracle.close()
+    assert np.abs(np.array(measured) - expected).max() < 1e-9
+    assert np.abs(expected[-1] - commands[-1]).max() < 0.05  # it did move along
+
+
+def _drop(client: int, steps: int, each_step: Callable[[], object]) -> tuple[float, float]:
+    """How far a free 1 kg sphere and a static one at 5 m fall in `steps` steps."""
+    shape = p.createCollisionShape(p.GEOM_SPHERE, radius=0.02, physicsClientId=client)
+    free = p.createMultiBody(1.0, shape, basePosition=[2, 0, 5], physicsClientId=client)
+    fixed = p.createMultiBody(0.0, shape, basePosition=[-2, 0, 5], physicsClientId=client)
+    for _ in range(steps):
+        each_step()
+    height = [
+        p.getBasePositionAndOrientation(b, physicsClientId=client)[0][2] for b in (free, fixed)
+    ]
+    return 5 - height[0], 5 - height[1]
+
+
+def test_a_body_with_mass_added_to_the_world_falls_under_gravity(
+    registry: RobotRegistry,
+) -> None:
+    """A free sphere added beside the robot falls exactly as in a pybullet world with
+    gravity on (the oracle; about 0.2 m in 0.2 s); a static one stays."""
+    robot = registry.robot("ur5")
+    world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
+    oracle = p.connect(p.DIRECT)
+    try:
+        p.setGravity(0, 0, -GRAVITY, physicsClientId=oracle)
+        p.setTimeStep(1e-3, physicsClientId=oracle)
+        ours = _drop(world.client, 200, world.step)
+        expected = _drop(oracle, 200, lambda: p.stepSimulation(physicsClientId=oracle))
+    finally:
+        world.close()
+        p.disconnect(oracle)
+    assert 0.15 < expected[0] < 0.2 and expected[1] == 0.0
+    assert abs(ours[0] - expected[0]) < 1e-9 and ours[1] == 0.0
