@@ -20,3 +20,40 @@ def test_thinned_samples_stay_within_the_tolerance() -> None:
     assert error <= 1e-3
     assert len(keep) < len(t) / 10
     assert keep[0] == 0 and keep[-1] == len(t) - 1
+
+
+def _recursive_rdp(times: np.ndarray, values: np.ndarray, tolerance: float) -> np.ndarray:
+    """Ramer-Douglas-Peucker as textbooks write it, one segment at a time (the oracle)."""
+    keep = np.zeros(len(times), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(times) - 1)]
+    while stack:
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        span = times[b] - times[a]
+        s = (times[a + 1 : b] - times[a]) / span if span > 0 else np.zeros(b - a - 1)
+        line = values[a] + s[:, None] * (values[b] - values[a])
+        error = np.max(np.abs(values[a + 1 : b] - line), axis=1)
+        worst = int(np.argmax(error))
+        if error[worst] > tolerance:
+            keep[a + 1 + worst] = True
+            stack += [(a, a + 1 + worst), (a + 1 + worst, b)]
+    return np.flatnonzero(keep)
+
+
+def test_level_by_level_keeps_what_the_recursion_keeps(rng: np.random.Generator) -> None:
+    """The samples kept are the recursive algorithm's, exactly, over random walks of 2 to
+    400 samples: uneven and repeated times, ties among the errors, any tolerance."""
+    for trial in range(200):
+        n, dims = int(rng.integers(2, 400)), int(rng.integers(1, 12))
+        times = np.sort(rng.uniform(0, 3, n)) if trial % 3 else np.arange(n, dtype=float)
+        if trial % 7 == 0:
+            times[n // 2 :] = times[n // 2]  # segments of no duration
+        values = np.cumsum(rng.normal(size=(n, dims)), axis=0)
+        if trial % 5 == 0:
+            values = np.round(values, 1)  # equal errors: the first is the split
+        tolerance = float(10 ** rng.uniform(-3, 0.5))
+        assert np.array_equal(
+            simplified(times, values, tolerance), _recursive_rdp(times, values, tolerance)
+        )

@@ -10,24 +10,33 @@ from robobasis.core.kinematics.frames import FloatArray
 
 def simplified(times: FloatArray, positions: FloatArray, tolerance: float) -> np.ndarray:
     """Indices of the samples to keep so that linear interpolation in time between them
-    stays within tolerance of every sample (Ramer-Douglas-Peucker); first and last kept."""
+    stays within tolerance of every sample (Ramer-Douglas-Peucker); first and last kept.
+
+    Every segment is split at once, level by level (a segment's split depends on its ends
+    only, so these are the recursion's splits), in a few numpy passes over the samples
+    instead of one per segment."""
     n = len(times)
     keep = np.zeros(n, dtype=bool)
     keep[0] = keep[-1] = True
-    stack = [(0, n - 1)]
-    while stack:
-        a, b = stack.pop()
-        if b - a < 2:
-            continue
+    candidates = np.arange(1, n - 1)  # samples inside a segment that may still split
+    while candidates.size:
+        kept = np.flatnonzero(keep)
+        segment = np.searchsorted(kept, candidates) - 1  # candidates are never kept
+        a, b = kept[segment], kept[segment + 1]
         span = times[b] - times[a]
-        s = (times[a + 1 : b] - times[a]) / span if span > 0 else np.zeros(b - a - 1)
+        s = np.where(span > 0, (times[candidates] - times[a]) / np.where(span > 0, span, 1.0), 0.0)
         line = positions[a] + s[:, None] * (positions[b] - positions[a])
-        error = np.max(np.abs(positions[a + 1 : b] - line), axis=1)
-        worst = int(np.argmax(error))
-        if error[worst] > tolerance:
-            k = a + 1 + worst
-            keep[k] = True
-            stack += [(a, k), (k, b)]
+        error = np.max(np.abs(positions[candidates] - line), axis=1)
+        # candidates come in index order, so each segment's are contiguous: its worst (the
+        # first of equals, as argmax) splits it if over the tolerance, else it is done
+        starts = np.r_[0, np.flatnonzero(np.diff(segment)) + 1]
+        group = np.repeat(np.arange(starts.size), np.diff(np.r_[starts, segment.size]))
+        worst = np.maximum.reduceat(error, starts)
+        at_worst = np.flatnonzero(error == worst[group])
+        first = at_worst[np.r_[True, group[at_worst][1:] != group[at_worst][:-1]]]
+        splitting = worst > tolerance
+        keep[candidates[first[splitting]]] = True
+        candidates = candidates[splitting[group] & ~keep[candidates]]
     return np.flatnonzero(keep)
 
 
