@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pinocchio as pin
+import pytest
 from robobasis.adapters.ur5 import UR5Adapter
 from robobasis.adapters.ur5.analytic_ik import (
     _BASE_LINK_T_DH,
@@ -13,7 +16,7 @@ from robobasis.adapters.ur5.analytic_ik import (
     ur_ik_branches,
 )
 from robobasis.core.kinematics.dh import dh_forward_kinematics
-from robobasis.core.kinematics.ik import LevenbergMarquardtIK
+from robobasis.core.kinematics.ik import IKResult, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
@@ -92,6 +95,37 @@ def test_closed_form_is_used_and_agrees_with_the_numeric_solver(rng: np.random.G
         a, b = closed.solve_pose(target, q + 0.01), numeric.solve_pose(target, q + 0.01)
         assert a.success and b.success
         assert np.allclose(a.joints, q, atol=1e-6) and np.allclose(b.joints, q, atol=1e-3)
+
+
+def test_a_path_is_followed_in_closed_form_on_the_continuous_branch(
+    rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """solve_path along a smooth joint path's poses: every waypoint from the closed form (no
+    numeric step), the joints those of the path (1e-6 rad), as the numeric solver follows
+    it (1e-3 rad); a position-only path takes the numeric step at every waypoint."""
+    adapter = UR5Adapter()
+    model = adapter.model()
+    closed = adapter.make_ik_solver(model)
+    lim = model.limits
+    a, b = rng.uniform(lim.lower * 0.5, lim.upper * 0.5, (2, 6))
+    path = a + np.linspace(0, 1, 60)[:, None] * (b - a)
+    targets = [model.fk(q) for q in path]
+    numeric_steps: list[object] = []
+    numeric_step = LevenbergMarquardtIK._path_step
+
+    def counted(solver: LevenbergMarquardtIK, *args: Any) -> IKResult:
+        numeric_steps.append(args)
+        return numeric_step(solver, *args)
+
+    monkeypatch.setattr(LevenbergMarquardtIK, "_path_step", counted)
+    result = closed.solve_path(targets, path[0])
+    assert result.success and not numeric_steps
+    assert np.allclose(result.joints, path, atol=1e-6)
+    position_only = closed.solve_path(targets, path[0], position_only=True)
+    assert position_only.success and len(numeric_steps) == len(targets)
+    monkeypatch.undo()
+    numeric = LevenbergMarquardtIK(model).solve_path(targets, path[0])
+    assert numeric.success and np.allclose(numeric.joints, path, atol=1e-3)
 
 
 def test_other_tool_frame_falls_back_to_the_numeric_solver() -> None:

@@ -20,6 +20,7 @@ from robobasis.core.kinematics.ik import (
     IKOptions,
     IKResult,
     LevenbergMarquardtIK,
+    pose_errors,
 )
 from robobasis.core.kinematics.model import RobotModel
 
@@ -162,3 +163,25 @@ class URAnalyticIK(LevenbergMarquardtIK):
             else f"{REASON_UNREACHABLE}: out of reach"
         )
         return IKResult(False, seed, math.inf, math.inf, 1, 0, reason)
+
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        # Along a path: the closed-form branch nearest the last solution (the continuous
+        # one; 35 us against 90-130 for the numeric step), measured by FK here since a
+        # path's keys skip the template's guard; the numeric step when that is no solution
+        # (position only, no branch inside the limits).
+        if not position_only:
+            lim, opts = self.model.limits, self.options
+            dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
+            qk = nearest_within_limits(
+                _branches(dh_target, self.geometry, float(q[5])), q, lim.lower, lim.upper
+            )
+            if qk is not None:
+                position_error, rotation_error = pose_errors(self.model.fk(qk), target)
+                if (
+                    position_error <= opts.position_tolerance
+                    and rotation_error <= opts.rotation_tolerance
+                ):
+                    return IKResult(
+                        True, qk, position_error, rotation_error, 1, 0, REASON_CONVERGED
+                    )
+        return super()._path_step(target, q, position_only)

@@ -149,14 +149,12 @@ def _worst_off_path(
     between = np.setdiff1d(np.arange(len(joints)), keys)
     if between.size == 0:
         return []
-    reached = [fk(joints[k]) for k in between]
-    gap = np.array([r.translation for r in reached]) - positions[between]
+    reached = np.array([fk(q).homogeneous for q in joints[between]])  # one array per pose
+    gap = reached[:, :3, 3] - positions[between]
     # worst first: the position error in units of its tolerance, or the rotation's
-    score = np.linalg.norm(gap, axis=1) / tolerance[0]
+    score = np.sqrt(np.einsum("ij,ij->i", gap, gap)) / tolerance[0]
     if not position_only:
-        relative = np.einsum(
-            "kji,kjl->kil", np.array([r.rotation for r in reached]), rotations[between]
-        )
+        relative = reached[:, :3, :3].transpose(0, 2, 1) @ rotations[between]
         cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
         score = np.maximum(score, np.arccos(cos) / tolerance[1])
     segment = np.searchsorted(keys, between)  # waypoints between keys[s - 1] and keys[s]
