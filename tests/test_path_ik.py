@@ -12,7 +12,7 @@ from robobasis.benchmarks.dmp import demonstration
 from robobasis.benchmarks.ik import IndependentFK
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.kinematics.ik import IKSolver
-from robobasis.core.kinematics.path_ik import PATH_TOLERANCE, solve_keyed_path
+from robobasis.core.kinematics.path_ik import PATH_TOLERANCE, _Path, solve_keyed_path
 from robobasis.core.learning.skills import Skill
 
 
@@ -54,7 +54,7 @@ def test_every_waypoint_is_within_the_tolerance_and_the_last_exact(
     """Along a skill's rollout (~1500 waypoints) every waypoint's tool pose, on a Pinocchio
     model built separately from the URDF, is within 0.1 mm and 1 mrad, the last within
     1e-6; the joints stay inside the limits and move less than 0.05 rad between waypoints;
-    IK ran at under a fifth of the waypoints."""
+    IK ran at under a twentieth of the waypoints (the Hermite curves between keys)."""
     robot, positions, rotations = _rollout_in_base(registry, name)
     model = robot.model
     counter = _Counting(robot.ik)
@@ -76,7 +76,7 @@ def test_every_waypoint_is_within_the_tolerance_and_the_last_exact(
     assert np.linalg.norm(last.translation - positions[-1]) < 1e-6
     assert all(model.within_limits(q) for q in joints)
     assert np.abs(np.diff(joints, axis=0)).max() < 0.05
-    assert counter.solves < len(positions) / 5
+    assert counter.solves < len(positions) / 20
 
 
 def test_a_tight_tolerance_adds_keys_until_it_holds(registry: RobotRegistry) -> None:
@@ -121,3 +121,30 @@ def test_a_waypoint_out_of_reach_fails_the_path_there(registry: RobotRegistry) -
     assert not result.success and result.failed_index is not None
     assert np.linalg.norm(positions[result.failed_index]) > 0.8
     assert result.joints.shape[1] == model.dof
+
+
+def test_a_curve_that_leaves_the_limits_between_keys_gets_a_key_there(
+    registry: RobotRegistry, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Keys inside the limits whose velocities would carry the curve past a joint's upper
+    limit between them: the first waypoint beyond it is named, to become a key, and none
+    is named where the curve stays inside."""
+    robot = registry.robot("ur5")
+    model = robot.model
+    upper = model.limits.upper
+    n = 11
+    positions = np.zeros((n, 3))
+    path = _Path(model, positions, np.broadcast_to(np.eye(3), (n, 3, 3)), True, PATH_TOLERANCE)
+    near = upper - 0.01
+    solved = {0: near, n - 1: near}
+    monkeypatch.setattr(
+        path, "velocity", lambda k, q: np.full(model.dof, 0.05 if k == 0 else -0.05)
+    )
+    joints = np.zeros((n, model.dof))
+    off = path.fill_and_check(joints, [(0, n - 1)], solved)
+    beyond = np.flatnonzero((joints[1 : n - 1] > upper).any(axis=1))
+    assert beyond.size and off == {0: 1 + int(beyond[0])}
+    monkeypatch.setattr(path, "velocity", lambda k, q: np.zeros(model.dof))
+    still = np.zeros((n, model.dof))
+    path.fill_and_check(still, [(0, n - 1)], solved)
+    assert np.allclose(still[1 : n - 1], near)  # equal keys at rest: the curve stays there

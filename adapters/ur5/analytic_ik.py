@@ -13,14 +13,13 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.frames import FloatArray, pose_errors
 from robobasis.core.kinematics.ik import (
     REASON_CONVERGED,
     REASON_UNREACHABLE,
     IKOptions,
     IKResult,
     LevenbergMarquardtIK,
-    pose_errors,
 )
 from robobasis.core.kinematics.model import RobotModel
 

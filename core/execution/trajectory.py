@@ -93,7 +93,7 @@ class JointTrajectory:
         w = (t - self.times[k]) / (self.times[k + 1] - self.times[k])
         return np.asarray(self.positions[k] * (1 - w) + self.positions[k + 1] * w)
 
-    def samples(self, times: FloatArray) -> FloatArray:
+    def samples(self, times: ArrayLike) -> FloatArray:
         """Positions at each of times (len(times) x dof), exactly as `sample` gives them one
         by one, in one pass."""
         t = np.asarray(times, dtype=float)

@@ -2,18 +2,22 @@
 
 A skill's rollout has a waypoint every few milliseconds of its motion (about 1500 for the
 benchmark's 2 s skill, which settles for longer): IK at every one cost 250 ms of a reach.
-Here IK runs at key waypoints, the joints in between are interpolated linearly (as the
-executor interpolates joint waypoints), and every waypoint is then checked by FK against
-the path tolerance:
+Here IK runs at key waypoints and the joints in between follow a cubic Hermite curve
+through the keys' solutions, with the joint velocities the Jacobian gives for the path's
+own velocity there (a curve that is right to third order, where a straight line in joint
+space is right to first: a quarter of the keys for the same tolerance). Every waypoint is
+then checked by FK against the path tolerance and the joint limits:
 
 1. keys: the waypoints that Ramer-Douglas-Peucker keeps so that the chords between them (in
-   position, and in rotation-matrix entries) stay within half the tolerance;
+   position, and in rotation-matrix entries) stay within INITIAL_KEY_SPACING tolerances;
 2. each key is solved from the previous key's solution (IKSolver._path_step); a joint jump
    above max_joint_step between keys with waypoints between them gets the middle waypoint
    as a new key, and only between neighbouring waypoints is it the branch switch that fails
    the path, as in IKSolver.solve_path;
-3. a segment with a waypoint off the path by more than the tolerance gets its worst
-   waypoint as a new key, until none is off (at worst every waypoint is a key).
+3. a segment between keys with a waypoint off the path by more than the tolerance, or
+   outside the joint limits, gets its worst waypoint as a new key, until none is off (at
+   worst every waypoint is a key). A segment's curve depends on its two keys only, so only
+   the segments a new key split are checked again, all of a round's at once.
 
 Keys are met to the solver's own tolerances (the last waypoint, the reach's target, is a
 key); every other waypoint is met within `tolerance`.
@@ -21,16 +25,22 @@ key); every other waypoint is met within `tolerance`.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
+from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.polyline import simplified
 
 PATH_TOLERANCE = (1e-4, 1e-3)
 """Largest position (m) and rotation (rad) error of a waypoint between keys."""
+INITIAL_KEY_SPACING = 8.0
+"""The first keys' chords stay within this many tolerances of the path: the Hermite curve
+between keys is far closer to the path than the chord (measured on the benchmark's skill:
+35-38 keys in all on the UR5 and Baxter where straight lines between keys needed 138-141)."""
 
 
 def solve_keyed_path(
@@ -57,43 +67,144 @@ def solve_keyed_path(
         features = np.hstack([features, rotations.reshape(n, 9) / rotation_tol])
     else:
         rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
-    targets = _Targets(positions, rotations)
-    keys = set(simplified(np.arange(n, dtype=float), features, 0.5).tolist())
+    path = _Path(model, positions, rotations, position_only, tolerance)
+    keys = set(simplified(np.arange(n, dtype=float), features, INITIAL_KEY_SPACING).tolist())
     start = np.clip(model.joint_vector(seed), model.limits.lower, model.limits.upper)
     solved: dict[int, FloatArray] = {}
+    joints = np.empty((n, model.dof))
+    checked: set[tuple[int, int]] = set()  # segments (key, next key) found within tolerance
     while True:
-        failure = _solve_keys(solver, targets, start, keys, solved, position_only, max_joint_step)
+        failure = _solve_keys(solver, path, start, keys, solved, max_joint_step)
         if isinstance(failure, PathIKResult):
             return failure
         if failure:  # keys were added between two that jumped: solve them first
             continue
-        ordered = np.array(sorted(keys))
-        joints = _interpolated(ordered, np.array([solved[k] for k in ordered]), n)
-        off = _worst_off_path(
-            model.fk, joints, positions, rotations, ordered, position_only, tolerance
-        )
+        ordered = sorted(keys)
+        joints[ordered] = [solved[k] for k in ordered]
+        pairs = [
+            (a, b) for a, b in itertools.pairwise(ordered) if b - a > 1 and (a, b) not in checked
+        ]
+        off = path.fill_and_check(joints, pairs, solved)
+        checked.update(pair for pair in pairs if pair[0] not in off)
         if not off:
             return PathIKResult(True, joints, None, REASON_CONVERGED)
-        keys.update(off)
+        keys.update(off.values())
 
 
-class _Targets:
-    """The waypoints as poses, each built when first asked for (only keys are)."""
+class _Path:
+    """The waypoints, their joint-space curve between keys, and its check."""
 
-    def __init__(self, positions: FloatArray, rotations: FloatArray) -> None:
-        self._positions, self._rotations = positions, rotations
+    def __init__(
+        self,
+        model: RobotModel,
+        positions: FloatArray,
+        rotations: FloatArray,
+        position_only: bool,
+        tolerance: tuple[float, float],
+    ) -> None:
+        self.model, self.positions, self.rotations = model, positions, rotations
+        self.position_only, self.tolerance = position_only, tolerance
+        self._velocities: dict[int, FloatArray] = {}
 
-    def __getitem__(self, k: int) -> pin.SE3:
-        return pin.SE3(np.array(self._rotations[k]), np.array(self._positions[k]))
+    def target(self, k: int) -> pin.SE3:
+        """Waypoint k as a pose (built only for keys)."""
+        return pin.SE3(np.array(self.rotations[k]), np.array(self.positions[k]))
+
+    def velocity(self, k: int, q: FloatArray) -> FloatArray:
+        """Joint velocity per waypoint at key k (solved at q, once: a key is solved once):
+        the least-squares (for a redundant arm, least-norm) solution of J dq = the path's
+        velocity there, from the neighbouring waypoints."""
+        if k not in self._velocities:
+            n = len(self.positions)
+            a, b = max(k - 1, 0), min(k + 1, n - 1)
+            if b == a:
+                return np.zeros(self.model.dof)
+            twist = (self.positions[b] - self.positions[a]) / (b - a)
+            J = self.model.jacobian(q)
+            if not self.position_only:
+                turn = pin.log3(self.rotations[b] @ self.rotations[a].T) / (b - a)
+                twist = np.concatenate([twist, turn])
+            else:
+                J = J[:3]
+            self._velocities[k] = np.linalg.lstsq(J, twist, rcond=1e-9)[0]
+        return self._velocities[k]
+
+    def fill_and_check(
+        self,
+        joints: FloatArray,
+        segments: list[tuple[int, int]],
+        solved: dict[int, FloatArray],
+    ) -> dict[int, int]:
+        """Write the cubic Hermite curve of each segment (key a, key b) into the joints
+        between them, all segments at once; per segment with a waypoint outside the joint
+        limits (the first such) or off the tolerance (the worst), a -> that waypoint."""
+        if not segments:
+            return {}
+        a, b = (np.array(ends) for ends in zip(*segments, strict=True))
+        counts = b - a - 1
+        firsts = np.cumsum(counts) - counts  # each segment's first row
+        segment = np.repeat(np.arange(len(segments)), counts)
+        at = a[segment] + 1 + np.arange(counts.sum()) - firsts[segment]  # waypoint of a row
+        h = (b - a)[segment, None].astype(float)
+        t = (at - a[segment])[:, None] / h
+        ends = [(solved[k], self.velocity(k, solved[k])) for k in a.tolist() + b.tolist()]
+        qa, qb = np.split(np.array([q for q, _ in ends]), 2)
+        va, vb = np.split(np.array([v for _, v in ends]), 2)
+        t2, t3 = t * t, t * t * t
+        curve = (
+            (2 * t3 - 3 * t2 + 1) * qa[segment]
+            + (t3 - 2 * t2 + t) * h * va[segment]
+            + (3 * t2 - 2 * t3) * qb[segment]
+            + (t3 - t2) * h * vb[segment]
+        )
+        joints[at] = curve
+        lim = self.model.limits
+        outside = ((curve < lim.lower) | (curve > lim.upper)).any(axis=1)
+        score = np.full(len(at), np.inf)
+        score[~outside] = _scores(
+            self.model.fk,
+            curve[~outside],
+            self.positions[at[~outside]],
+            self.rotations[at[~outside]],
+            self.position_only,
+            self.tolerance,
+        )
+        worst = np.maximum.reduceat(score, firsts)
+        off = {}
+        for s in np.flatnonzero(worst > 1.0).tolist():
+            rows = score[firsts[s] : firsts[s] + counts[s]]
+            off[int(a[s])] = int(at[firsts[s] + int(np.argmax(rows))])  # the first at the worst
+        return off
+
+
+def _scores(
+    fk: Callable[[FloatArray], pin.SE3],
+    joints: FloatArray,
+    positions: FloatArray,
+    rotations: FloatArray,
+    position_only: bool,
+    tolerance: tuple[float, float],
+) -> FloatArray:
+    """Per waypoint, the position error in units of its tolerance, or the rotation's if
+    worse (> 1: off the path)."""
+    if len(joints) == 0:
+        return np.zeros(0)
+    reached = np.array([fk(q).homogeneous for q in joints])  # one array per pose
+    gap = reached[:, :3, 3] - positions
+    score = np.sqrt(np.einsum("ij,ij->i", gap, gap)) / tolerance[0]
+    if not position_only:
+        relative = reached[:, :3, :3].transpose(0, 2, 1) @ rotations
+        cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+        score = np.maximum(score, np.arccos(cos) / tolerance[1])
+    return np.asarray(score)
 
 
 def _solve_keys(
     solver: IKSolver,
-    targets: _Targets,
+    path: _Path,
     start: FloatArray,
     keys: set[int],
     solved: dict[int, FloatArray],
-    position_only: bool,
     max_joint_step: float,
 ) -> PathIKResult | bool:
     """Solve the keys not solved yet, in order; True if keys were added, a failed result if
@@ -103,7 +214,7 @@ def _solve_keys(
         if k in solved:
             previous, previous_key = solved[k], k
             continue
-        result = solver._path_step(targets[k], previous, position_only)
+        result = solver._path_step(path.target(k), previous, path.position_only)
         if not result.success:
             return _failed(solved, k, len(start), result.reason)
         jump = float(np.max(np.abs(result.joints - previous)))
@@ -128,41 +239,4 @@ def _failed(solved: dict[int, FloatArray], k: int, dof: int, reason: str) -> Pat
     return PathIKResult(False, np.array(before).reshape(-1, dof), k, reason)
 
 
-def _interpolated(keys: np.ndarray, key_joints: FloatArray, n: int) -> FloatArray:
-    """Joints at every waypoint 0..n-1, linear between the keys' solutions."""
-    at = np.arange(n, dtype=float)
-    return np.column_stack(
-        [np.interp(at, keys, key_joints[:, j]) for j in range(key_joints.shape[1])]
-    )
-
-
-def _worst_off_path(
-    fk: Callable[[FloatArray], pin.SE3],
-    joints: FloatArray,
-    positions: FloatArray,
-    rotations: FloatArray,
-    keys: np.ndarray,
-    position_only: bool,
-    tolerance: tuple[float, float],
-) -> list[int]:
-    """Per segment between keys with a waypoint outside the tolerance, the worst waypoint."""
-    between = np.setdiff1d(np.arange(len(joints)), keys)
-    if between.size == 0:
-        return []
-    reached = np.array([fk(q).homogeneous for q in joints[between]])  # one array per pose
-    gap = reached[:, :3, 3] - positions[between]
-    # worst first: the position error in units of its tolerance, or the rotation's
-    score = np.sqrt(np.einsum("ij,ij->i", gap, gap)) / tolerance[0]
-    if not position_only:
-        relative = reached[:, :3, :3].transpose(0, 2, 1) @ rotations[between]
-        cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-        score = np.maximum(score, np.arccos(cos) / tolerance[1])
-    segment = np.searchsorted(keys, between)  # waypoints between keys[s - 1] and keys[s]
-    worst: dict[int, tuple[float, int]] = {}
-    for s, value, k in zip(segment.tolist(), score.tolist(), between.tolist(), strict=True):
-        if value > 1.0 and value > worst.get(s, (0.0, -1))[0]:
-            worst[s] = (value, k)
-    return [k for _, k in worst.values()]
-
-
-__all__ = ["PATH_TOLERANCE", "solve_keyed_path"]
+__all__ = ["INITIAL_KEY_SPACING", "PATH_TOLERANCE", "solve_keyed_path"]
