@@ -12,9 +12,9 @@ from robobasis.adapters.ur5.analytic_ik import (
     _BASE_LINK_T_DH,
     UR5_GEOMETRY,
     URAnalyticIK,
-    nearest_within_limits,
     ur_ik_branches,
 )
+from robobasis.core.kinematics.closed_form import nearest_within_limits
 from robobasis.core.kinematics.dh import dh_forward_kinematics
 from robobasis.core.kinematics.ik import IKResult, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel

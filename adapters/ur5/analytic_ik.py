@@ -13,17 +13,10 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.kinematics.frames import FloatArray, pose_errors
-from robobasis.core.kinematics.ik import (
-    REASON_CONVERGED,
-    REASON_UNREACHABLE,
-    IKOptions,
-    IKResult,
-    LevenbergMarquardtIK,
-)
+from robobasis.core.kinematics.closed_form import TWO_PI, ClosedFormIK
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.ik import IKOptions
 from robobasis.core.kinematics.model import RobotModel
-
-TWO_PI = 2 * math.pi
 
 
 class URGeometry(NamedTuple):
@@ -42,7 +35,7 @@ UR5_GEOMETRY = URGeometry(d1=0.089159, a2=-0.425, a3=-0.39225, d4=0.10915, d5=0.
 _BASE_LINK_T_DH = pin.SE3(np.diag([-1.0, -1.0, 1.0]), np.zeros(3))
 
 
-def _branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[float, ...]]:
+def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[float, ...]]:
     """Closed-form solutions of a DH-frame tool pose T (up to eight; angles unwrapped).
 
     Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
@@ -97,44 +90,13 @@ def ur_ik_branches(T: FloatArray, g: URGeometry, q6_hint: float = 0.0) -> FloatA
     Branches that do not exist (target out of reach for them) are left out; at a wrist
     singularity (sin q5 = 0) joint 6 takes q6_hint, the seed's value.
     """
-    rows = _branches(T, g, q6_hint)
+    rows = _ur_branches(T, g, q6_hint)
     if not rows:
         return np.zeros((0, 6))
     return np.mod(np.array(rows) + math.pi, TWO_PI) - math.pi
 
 
-def nearest_within_limits(
-    branches: list[tuple[float, ...]] | FloatArray,
-    seed: FloatArray,
-    lower: FloatArray,
-    upper: FloatArray,
-) -> FloatArray | None:
-    """The branch closest to the seed once each joint is shifted by the multiple of 2 pi
-    nearest the seed that keeps it inside its limits; None when no branch fits them."""
-    seed_l, lo_l, hi_l = seed.tolist(), lower.tolist(), upper.tolist()
-    rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
-    best: list[float] | None = None
-    best_d = math.inf
-    for row in rows:
-        shifted = []
-        d = 0.0
-        for q, s, lo, hi in zip(row, seed_l, lo_l, hi_l, strict=True):
-            v = s + (q - s + math.pi) % TWO_PI - math.pi
-            if v > hi:
-                v -= TWO_PI
-            elif v < lo:
-                v += TWO_PI
-            if not lo <= v <= hi:
-                break
-            shifted.append(v)
-            d += (v - s) * (v - s)
-        else:
-            if d < best_d:
-                best, best_d = shifted, d
-    return None if best is None else np.array(best)
-
-
-class URAnalyticIK(LevenbergMarquardtIK):
+class URAnalyticIK(ClosedFormIK):
     """Closed-form pose IK for a UR arm; the numeric solver handles what it cannot."""
 
     def __init__(
@@ -146,41 +108,6 @@ class URAnalyticIK(LevenbergMarquardtIK):
         super().__init__(model, options)
         self.geometry = geometry
 
-    def _solve_pose(
-        self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
-    ) -> IKResult:
-        # The template's guard measures the result by FK: that is the one accuracy check.
+    def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
         dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
-        lim = self.model.limits
-        branches = _branches(dh_target, self.geometry, float(seed[5]))
-        q = nearest_within_limits(branches, seed, lim.lower, lim.upper)
-        if q is not None:
-            return IKResult(True, q, 0.0, 0.0, 1, 0, REASON_CONVERGED)
-        reason = (
-            f"{REASON_UNREACHABLE}: all {len(branches)} solutions leave the joint limits"
-            if branches
-            else f"{REASON_UNREACHABLE}: out of reach"
-        )
-        return IKResult(False, seed, math.inf, math.inf, 1, 0, reason)
-
-    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
-        # Along a path: the closed-form branch nearest the last solution (the continuous
-        # one; 35 us against 90-130 for the numeric step), measured by FK here since a
-        # path's keys skip the template's guard; the numeric step when that is no solution
-        # (position only, no branch inside the limits).
-        if not position_only:
-            lim, opts = self.model.limits, self.options
-            dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
-            qk = nearest_within_limits(
-                _branches(dh_target, self.geometry, float(q[5])), q, lim.lower, lim.upper
-            )
-            if qk is not None:
-                position_error, rotation_error = pose_errors(self.model.fk(qk), target)
-                if (
-                    position_error <= opts.position_tolerance
-                    and rotation_error <= opts.rotation_tolerance
-                ):
-                    return IKResult(
-                        True, qk, position_error, rotation_error, 1, 0, REASON_CONVERGED
-                    )
-        return super()._path_step(target, q, position_only)
+        return _ur_branches(dh_target, self.geometry, float(seed[5]))

@@ -21,6 +21,7 @@ from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray, se3_from_pose
 from robobasis.core.kinematics.ik import IKOptions, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.spherical_wrist import SphericalWristIK
 from robobasis.schemas.dh import DHTable
 from robobasis.schemas.pose import Pose
 
@@ -198,3 +199,14 @@ class DHAdapter(RobotAdapter):
 
     def home_configuration(self, model: RobotModel) -> FloatArray:
         return super().home_configuration(model) if self._home is None else self._home.copy()
+
+    def make_ik_solver(self, model: RobotModel, options: IKOptions | None = None) -> IKSolver:
+        """The spherical-wrist closed form when the table has that structure (six-axis
+        industrial arms) and the model keeps the table's frames; else the numeric solver."""
+        table = self.table
+        if (model.base_frame, model.tool_frame) == (table.base_frame, table.tool_frame):
+            try:
+                return SphericalWristIK(model, table, options)
+            except ModelError:
+                pass  # another structure: the numeric solver handles any arm
+        return super().make_ik_solver(model, options)

@@ -54,10 +54,11 @@ def dh_forward_kinematics(table: DHTable, q: ArrayLike) -> FloatArray:
     out = np.eye(4)
     for joint, value in zip(table.joints, values, strict=True):
         out = out @ dh_link_transform(joint, float(value), table.convention)
-    return out @ _tool_offset(table)
+    return out @ dh_tool_offset(table)
 
 
-def _tool_offset(table: DHTable) -> FloatArray:
+def dh_tool_offset(table: DHTable) -> FloatArray:
+    """4 x 4 transform from the last DH frame to the table's tool frame."""
     offset = table.tool_offset
     return np.asarray(se3(offset.position, offset.quaternion_xyzw).homogeneous)
 
@@ -86,8 +87,8 @@ def _joint_origin(table: DHTable, i: int) -> FloatArray:
 def _tool_origin(table: DHTable) -> FloatArray:
     last = table.joints[-1]
     if table.convention == "standard":
-        return _trans(last.a, 0, last.d) @ _rot_x(last.alpha) @ _tool_offset(table)
-    return _tool_offset(table)
+        return _trans(last.a, 0, last.d) @ _rot_x(last.alpha) @ dh_tool_offset(table)
+    return dh_tool_offset(table)
 
 
 def _link_path(table: DHTable, i: int) -> list[FloatArray]:

@@ -1,0 +1,102 @@
+"""IK solvers with a closed form: every branch of a pose at once, the one nearest the seed
+inside the limits, the numeric solver for what the closed form does not cover.
+
+A subclass gives the branches of a pose (`_branches`); the template picks among them for a
+single solve (`solve_pose`, whose guard then measures the result by FK) and along a path
+(`solve_path` and the keyed path, stepped by the branch nearest the last solution: the
+continuous one). Position-only targets go to the numeric solver.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import abstractmethod
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.kinematics.frames import FloatArray, pose_errors
+from robobasis.core.kinematics.ik import (
+    REASON_CONVERGED,
+    REASON_UNREACHABLE,
+    IKResult,
+    LevenbergMarquardtIK,
+)
+
+TWO_PI = 2 * math.pi
+
+
+def nearest_within_limits(
+    branches: list[tuple[float, ...]] | FloatArray,
+    seed: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> FloatArray | None:
+    """The branch closest to the seed once each joint is shifted by the multiple of 2 pi
+    nearest the seed that keeps it inside its limits; None when no branch fits them."""
+    seed_l, lo_l, hi_l = seed.tolist(), lower.tolist(), upper.tolist()
+    rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
+    best: list[float] | None = None
+    best_d = math.inf
+    for row in rows:
+        shifted = []
+        d = 0.0
+        for q, s, lo, hi in zip(row, seed_l, lo_l, hi_l, strict=True):
+            v = s + (q - s + math.pi) % TWO_PI - math.pi
+            if v > hi:
+                v -= TWO_PI
+            elif v < lo:
+                v += TWO_PI
+            if not lo <= v <= hi:
+                break
+            shifted.append(v)
+            d += (v - s) * (v - s)
+        else:
+            if d < best_d:
+                best, best_d = shifted, d
+    return None if best is None else np.array(best)
+
+
+class ClosedFormIK(LevenbergMarquardtIK):
+    """Pose IK from a closed form (see the module); the numeric solver for positions."""
+
+    @abstractmethod
+    def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
+        """Every solution of target (base frame), in any multiple of 2 pi; seed breaks the
+        ties a singularity leaves."""
+
+    def _solve_pose(
+        self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
+    ) -> IKResult:
+        # The template's guard measures the result by FK: that is the one accuracy check.
+        lim = self.model.limits
+        branches = self._branches(target, seed)
+        q = nearest_within_limits(branches, seed, lim.lower, lim.upper)
+        if q is not None:
+            return IKResult(True, q, 0.0, 0.0, 1, 0, REASON_CONVERGED)
+        reason = (
+            f"{REASON_UNREACHABLE}: all {len(branches)} solutions leave the joint limits"
+            if branches
+            else f"{REASON_UNREACHABLE}: out of reach"
+        )
+        return IKResult(False, seed, math.inf, math.inf, 1, 0, reason)
+
+    def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
+        # Along a path: the branch nearest the last solution, measured by FK here since a
+        # path's keys skip the template's guard (35-50 us against 90-130 for the numeric
+        # step); the numeric step when that is no solution.
+        if not position_only:
+            lim, opts = self.model.limits, self.options
+            qk = nearest_within_limits(self._branches(target, q), q, lim.lower, lim.upper)
+            if qk is not None:
+                position_error, rotation_error = pose_errors(self.model.fk(qk), target)
+                if (
+                    position_error <= opts.position_tolerance
+                    and rotation_error <= opts.rotation_tolerance
+                ):
+                    return IKResult(
+                        True, qk, position_error, rotation_error, 1, 0, REASON_CONVERGED
+                    )
+        return super()._path_step(target, q, position_only)
+
+
+__all__ = ["ClosedFormIK", "nearest_within_limits"]

@@ -1,0 +1,216 @@
+"""Closed-form IK of a 6-joint arm with a spherical wrist, from its standard DH table.
+
+Industrial six-axis arms (the HP3JC among them) have the S-L-U-R-B-T structure Pieper
+showed to be solvable in closed form: the last three axes meet at the wrist centre, so the
+first three joints place the wrist centre and the last three orient the tool.
+
+Structure required (`spherical_wrist_geometry` says which row breaks it):
+  joint 1 turns about the base z axis with its x axis in the arm's plane (alpha1 = +-90 deg,
+  d2 + d3 the only offset out of the plane), joints 2 and 3 parallel (alpha2 = 0), joint 4's
+  axis through the wrist centre (alpha3 = +-90 deg), and a spherical wrist: a4 = a5 = d5 = 0,
+  alpha4 = -alpha5 = +-90 deg, alpha6 = 0.
+
+Up to eight branches: shoulder front or back, elbow up or down, wrist flipped or not. At a
+wrist singularity (joints 4 and 6 aligned) joint 4 keeps the seed's value.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.kinematics.closed_form import ClosedFormIK
+from robobasis.core.kinematics.dh import dh_forward_kinematics, dh_tool_offset
+from robobasis.core.kinematics.errors import ModelError
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.ik import IKOptions
+from robobasis.core.kinematics.model import RobotModel
+from robobasis.schemas.dh import DHTable
+
+_RIGHT = math.pi / 2
+_EPS = 1e-9
+
+
+class WristGeometry(NamedTuple):
+    """What the closed form needs from a DH table (SI units, radians)."""
+
+    d1: float
+    a1: float
+    alpha1: float
+    out_of_plane: float
+    """d2 + d3: the wrist centre's offset along joint 2's axis."""
+    a2: float
+    a3: float
+    d4: float
+    alpha3: float
+    d6: float
+    alpha4: float
+    offsets: tuple[float, ...]
+    """theta offsets of the six rows."""
+    flange_from_tool: FloatArray
+    """4 x 4 inverse of the tool offset after the last row."""
+    turn3: FloatArray
+    """Rx(alpha3), joint 3's twist."""
+
+
+def spherical_wrist_geometry(table: DHTable) -> WristGeometry:
+    """The table's geometry, or ModelError naming the row that breaks the structure."""
+    if table.convention != "standard" or len(table.joints) != 6:
+        raise ModelError("the spherical-wrist closed form needs a 6-row standard DH table")
+    j = table.joints
+
+    def require(ok: bool, what: str) -> None:
+        if not ok:
+            raise ModelError(f"no spherical-wrist closed form for this table: {what}")
+
+    def right(angle: float) -> bool:
+        return abs(abs(angle) - _RIGHT) < _EPS
+
+    require(right(j[0].alpha), "alpha1 must be +-90 deg")
+    require(abs(j[1].alpha) < _EPS, "joints 2 and 3 must be parallel (alpha2 = 0)")
+    require(right(j[2].alpha), "alpha3 must be +-90 deg")
+    require(
+        abs(j[3].a) < _EPS and abs(j[4].a) < _EPS and abs(j[4].d) < _EPS,
+        "the wrist is not spherical (a4, a5 and d5 must be 0)",
+    )
+    require(
+        right(j[3].alpha) and abs(j[3].alpha + j[4].alpha) < _EPS and abs(j[5].alpha) < _EPS,
+        "the wrist axes must be alpha4 = -alpha5 = +-90 deg, alpha6 = 0",
+    )
+    require(abs(j[5].a) < _EPS, "a6 must be 0")
+    return WristGeometry(
+        d1=j[0].d,
+        a1=j[0].a,
+        alpha1=j[0].alpha,
+        out_of_plane=j[1].d + j[2].d,
+        a2=j[1].a,
+        a3=j[2].a,
+        d4=j[3].d,
+        alpha3=j[2].alpha,
+        d6=j[5].d,
+        alpha4=j[3].alpha,
+        offsets=tuple(joint.theta_offset for joint in j),
+        flange_from_tool=np.asarray(np.linalg.inv(dh_tool_offset(table)), dtype=np.float64),
+        turn3=_rot_x(j[2].alpha),
+    )
+
+
+def _rot_z(angle: float) -> FloatArray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _rot_x(angle: float) -> FloatArray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def spherical_wrist_branches(
+    pose: FloatArray, g: WristGeometry, q4_hint: float = 0.0
+) -> list[tuple[float, ...]]:
+    """Every closed-form solution (joint values, offsets removed, not wrapped) of a 4 x 4
+    tool pose in the DH base frame; none when it is out of reach."""
+    flange = pose @ g.flange_from_tool
+    R06, p = flange[:3, :3], flange[:3, 3]
+    wrist = p - g.d6 * R06[:, 2]  # the last row moves d6 along joint 6's axis
+    wx, wy, _ = wrist.tolist()
+    rho = math.hypot(wx, wy)
+    # joint 2's axis is joint 1's z turned by alpha1: the wrist centre sits d2 + d3 along it
+    k = g.out_of_plane / -math.sin(g.alpha1)
+    if rho < abs(k) - _EPS or rho < _EPS:
+        return []
+    psi = math.atan2(wy, wx)
+    lean = math.asin(max(-1.0, min(1.0, k / rho)))
+    # u: from joint 3's origin to the wrist centre, in joint 3's frame before its rotation
+    u = (g.a3, -g.d4 * math.sin(g.alpha3))
+    u_len, beta = math.hypot(*u), math.atan2(u[1], u[0])
+    out: list[tuple[float, ...]] = []
+    for t1 in (psi - lean, psi - (math.pi - lean)):
+        theta1 = t1
+        R01 = _rot_z(theta1) @ _rot_x(g.alpha1)
+        o1 = np.array([g.a1 * math.cos(theta1), g.a1 * math.sin(theta1), g.d1])
+        x, y, _ = (R01.T @ (wrist - o1)).tolist()
+        cos3 = (x * x + y * y - g.a2 * g.a2 - u_len * u_len) / (2 * g.a2 * u_len)
+        if abs(cos3) > 1 + 1e-12:
+            continue
+        elbow = math.acos(max(-1.0, min(1.0, cos3)))
+        for theta3 in (elbow - beta, -elbow - beta):
+            c3, s3 = math.cos(theta3), math.sin(theta3)
+            vx = g.a2 + c3 * u[0] - s3 * u[1]
+            vy = s3 * u[0] + c3 * u[1]
+            theta2 = math.atan2(y, x) - math.atan2(vy, vx)
+            R03 = R01 @ _rot_z(theta2 + theta3) @ g.turn3  # alpha2 = 0: one axis for both
+            out.extend(_wrist(R03.T @ R06, g, (theta1, theta2, theta3), q4_hint))
+    return out
+
+
+def _wrist(
+    R36: FloatArray, g: WristGeometry, arm: tuple[float, float, float], q4_hint: float
+) -> list[tuple[float, ...]]:
+    """The wrist's two solutions: R36 = Rz(t4) Rx(a4) Rz(t5) Rx(-a4) Rz(t6), which is
+    Rz(t4) Ry(-sign(a4) t5) Rz(t6), a z-y-z Euler decomposition."""
+    sign = 1.0 if g.alpha4 > 0 else -1.0
+    sin_b = math.hypot(R36[0, 2], R36[1, 2])
+    cos_b = R36[2, 2]
+    t1, t2, t3 = arm
+    off = g.offsets
+    solutions = []
+    if sin_b < 1e-9:  # joints 4 and 6 aligned: keep joint 4, joint 6 takes the rest
+        t4 = q4_hint + off[3]
+        b = 0.0 if cos_b > 0 else math.pi
+        turn = math.atan2(R36[1, 0], R36[0, 0])
+        # b = 0: R36 = Rz(t4 + t6); b = pi: R36 = Rz(t4 - t6) Ry(pi), whose x column is
+        # -(cos, sin) of t4 - t6
+        t6 = turn - t4 if cos_b > 0 else t4 + math.pi - turn
+        solutions.append((t4, -sign * b, t6))
+    else:
+        for b in (math.atan2(sin_b, cos_b), math.atan2(-sin_b, cos_b)):
+            sb = math.sin(b)
+            t4 = math.atan2(R36[1, 2] / sb, R36[0, 2] / sb)
+            t6 = math.atan2(R36[2, 1] / sb, -R36[2, 0] / sb)
+            solutions.append((t4, -sign * b, t6))
+    return [
+        (t1 - off[0], t2 - off[1], t3 - off[2], t4 - off[3], t5 - off[4], t6 - off[5])
+        for t4, t5, t6 in solutions
+    ]
+
+
+class SphericalWristIK(ClosedFormIK):
+    """Closed-form pose IK of a DH arm with a spherical wrist (see the module), for the
+    model built from the table (its base and tool frames being the table's)."""
+
+    SELF_CHECKS = 8
+    """Configurations at which construction checks the closed form against the model."""
+
+    def __init__(self, model: RobotModel, table: DHTable, options: IKOptions | None = None) -> None:
+        super().__init__(model, options)
+        self.geometry = spherical_wrist_geometry(table)
+        self._check(table)
+
+    def _check(self, table: DHTable) -> None:
+        """ModelError unless, at random configurations, the table's FK is the model's and
+        one branch of it is that configuration (a table that only looks like the
+        structure, or a model built otherwise, is refused here, not at a solve)."""
+        rng = np.random.default_rng(0)
+        for _ in range(self.SELF_CHECKS):
+            q = self.model.random_configuration(rng)
+            pose = dh_forward_kinematics(table, q)
+            if not np.allclose(pose, self.model.fk(q).homogeneous, atol=1e-9):
+                raise ModelError(f"{self.model.name}: the model is not its DH table's")
+            rows = np.array(spherical_wrist_branches(pose, self.geometry, float(q[3])))
+            gaps = np.abs((rows - q + math.pi) % (2 * math.pi) - math.pi).max(axis=1)
+            if rows.size == 0 or gaps.min() > 1e-6:
+                raise ModelError(f"{self.model.name}: the spherical-wrist closed form misses")
+
+    def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
+        return spherical_wrist_branches(target.homogeneous, self.geometry, float(seed[3]))
+
+
+__all__ = [
+    "SphericalWristIK",
+    "WristGeometry",
+    "spherical_wrist_branches",
+    "spherical_wrist_geometry",
+]
