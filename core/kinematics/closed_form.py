@@ -48,8 +48,10 @@ def nearest_within_limits(
                 v += TWO_PI
             if not lo <= v <= hi:
                 break
-            shifted.append(v)
             d += (v - s) * (v - s)
+            if d >= best_d:  # no nearer than the best so far: the rest cannot help
+                break
+            shifted.append(v)
         else:
             if d < best_d:
                 best, best_d = shifted, d

@@ -247,12 +247,13 @@ class IKSolver(ABC):
         preferred = None if posture is None else self.model.joint_vector(posture)
         p = np.asarray(position, dtype=float).reshape(-1)
         bad = None
-        if p.shape != (3,) or not np.isfinite(p).all():
+        # a NaN or an infinity makes the sum, or the rotation's error, NaN (not <= anything)
+        if p.shape != (3,) or not math.isfinite(sum(p.tolist())):
             bad = f"position must be 3 finite numbers, got {p.tolist()}"
         elif rotation is not None:
             R = np.asarray(rotation, dtype=float)
             # np.allclose costs ~15 us; this check is the IK hot path of a path follower.
-            if not np.isfinite(R).all() or np.abs(R.T @ R - _EYE3).max() > 1e-6:
+            if R.shape != (3, 3) or not float(np.abs(R.T @ R - _EYE3).max()) <= 1e-6:
                 bad = "orientation is not a rotation (check that the quaternion is unit and finite)"
         # A seed outside the limits is moved inside: it is a starting guess, not a command.
         q0 = np.minimum(np.maximum(q0, lim.lower), lim.upper)

@@ -112,10 +112,10 @@ def spherical_wrist_branches(
 ) -> list[tuple[float, ...]]:
     """Every closed-form solution (joint values, offsets removed, not wrapped) of a 4 x 4
     tool pose in the DH base frame; none when it is out of reach."""
-    flange = pose @ g.flange_from_tool
-    R06, p = flange[:3, :3], flange[:3, 3]
-    wrist = p - g.d6 * R06[:, 2]  # the last row moves d6 along joint 6's axis
-    wx, wy, _ = wrist.tolist()
+    flange = (pose @ g.flange_from_tool).tolist()
+    R = [row[:3] for row in flange[:3]]  # R06, as lists: scalar arithmetic from here on
+    # the last row moves d6 along joint 6's axis
+    wx, wy, wz = (flange[i][3] - g.d6 * R[i][2] for i in range(3))
     rho = math.hypot(wx, wy)
     # joint 2's axis is joint 1's z turned by alpha1: the wrist centre sits d2 + d3 along it
     k = g.out_of_plane / -math.sin(g.alpha1)
@@ -127,54 +127,76 @@ def spherical_wrist_branches(
     u = (g.a3, -g.d4 * math.sin(g.alpha3))
     u_len, beta = math.hypot(*u), math.atan2(u[1], u[0])
     out: list[tuple[float, ...]] = []
-    for t1 in (psi - lean, psi - (math.pi - lean)):
-        theta1 = t1
-        R01 = _rot_z(theta1) @ _rot_x(g.alpha1)
-        o1 = np.array([g.a1 * math.cos(theta1), g.a1 * math.sin(theta1), g.d1])
-        x, y, _ = (R01.T @ (wrist - o1)).tolist()
+    off = g.offsets
+    ca1, sa1 = math.cos(g.alpha1), math.sin(g.alpha1)
+    ca3, sa3 = math.cos(g.alpha3), math.sin(g.alpha3)
+    for theta1 in (psi - lean, psi - (math.pi - lean)):
+        c1, s1 = math.cos(theta1), math.sin(theta1)
+        # the columns of R01 = Rz(theta1) Rx(alpha1)
+        x1, y1, z1 = (c1, s1, 0.0), (-s1 * ca1, c1 * ca1, sa1), (s1 * sa1, -c1 * sa1, ca1)
+        dx, dy, dz = wx - g.a1 * c1, wy - g.a1 * s1, wz - g.d1
+        x = x1[0] * dx + x1[1] * dy
+        y = y1[0] * dx + y1[1] * dy + y1[2] * dz
         cos3 = (x * x + y * y - g.a2 * g.a2 - u_len * u_len) / (2 * g.a2 * u_len)
         if abs(cos3) > 1 + 1e-12:
             continue
+        # B = R01^T R06: row i is R01's column i dotted with R06's columns
+        B = [
+            [a[0] * R[0][j] + a[1] * R[1][j] + a[2] * R[2][j] for j in range(3)]
+            for a in (x1, y1, z1)
+        ]
         elbow = math.acos(max(-1.0, min(1.0, cos3)))
         for theta3 in (elbow - beta, -elbow - beta):
             c3, s3 = math.cos(theta3), math.sin(theta3)
             vx = g.a2 + c3 * u[0] - s3 * u[1]
             vy = s3 * u[0] + c3 * u[1]
             theta2 = math.atan2(y, x) - math.atan2(vy, vx)
-            R03 = R01 @ _rot_z(theta2 + theta3) @ g.turn3  # alpha2 = 0: one axis for both
-            out.extend(_wrist(R03.T @ R06, g, (theta1, theta2, theta3), q4_hint))
+            # R36 = A^T B with A = Rz(theta2 + theta3) Rx(alpha3) (alpha2 = 0: one axis):
+            # its entries that the wrist needs, row i being A's column i dotted with B's
+            c23, s23 = math.cos(theta2 + theta3), math.sin(theta2 + theta3)
+            a0 = (c23, s23, 0.0)
+            a1 = (-s23 * ca3, c23 * ca3, sa3)
+            a2 = (s23 * sa3, -c23 * sa3, ca3)
+
+            wrist = _wrist(
+                tuple(_dot(a, B, j) for a, j in ((a0, 2), (a1, 2), (a2, 2), (a2, 0), (a2, 1))),
+                math.atan2(_dot(a1, B, 0), _dot(a0, B, 0)),
+                g,
+                q4_hint,
+            )
+            arm = (theta1 - off[0], theta2 - off[1], theta3 - off[2])
+            out.extend((*arm, t4 - off[3], t5 - off[4], t6 - off[5]) for t4, t5, t6 in wrist)
     return out
 
 
+def _dot(a: tuple[float, float, float], B: list[list[float]], j: int) -> float:
+    """a . column j of B."""
+    return a[0] * B[0][j] + a[1] * B[1][j] + a[2] * B[2][j]
+
+
 def _wrist(
-    R36: FloatArray, g: WristGeometry, arm: tuple[float, float, float], q4_hint: float
-) -> list[tuple[float, ...]]:
-    """The wrist's two solutions: R36 = Rz(t4) Rx(a4) Rz(t5) Rx(-a4) Rz(t6), which is
-    Rz(t4) Ry(-sign(a4) t5) Rz(t6), a z-y-z Euler decomposition."""
+    r: tuple[float, ...],
+    turn: float,
+    g: WristGeometry,
+    q4_hint: float,
+) -> list[tuple[float, float, float]]:
+    """The wrist's two solutions (DH angles): R36 = Rz(t4) Rx(a4) Rz(t5) Rx(-a4) Rz(t6),
+    which is Rz(t4) Ry(-sign(a4) t5) Rz(t6), a z-y-z Euler decomposition. r: R36's entries
+    (0,2), (1,2), (2,2), (2,0), (2,1); turn: atan2 of its (1,0) and (0,0) entries."""
+    r02, r12, r22, r20, r21 = r
     sign = 1.0 if g.alpha4 > 0 else -1.0
-    sin_b = math.hypot(R36[0, 2], R36[1, 2])
-    cos_b = R36[2, 2]
-    t1, t2, t3 = arm
-    off = g.offsets
-    solutions = []
+    sin_b = math.hypot(r02, r12)
     if sin_b < 1e-9:  # joints 4 and 6 aligned: keep joint 4, joint 6 takes the rest
-        t4 = q4_hint + off[3]
-        b = 0.0 if cos_b > 0 else math.pi
-        turn = math.atan2(R36[1, 0], R36[0, 0])
+        t4 = q4_hint + g.offsets[3]
         # b = 0: R36 = Rz(t4 + t6); b = pi: R36 = Rz(t4 - t6) Ry(pi), whose x column is
         # -(cos, sin) of t4 - t6
-        t6 = turn - t4 if cos_b > 0 else t4 + math.pi - turn
-        solutions.append((t4, -sign * b, t6))
-    else:
-        for b in (math.atan2(sin_b, cos_b), math.atan2(-sin_b, cos_b)):
-            sb = math.sin(b)
-            t4 = math.atan2(R36[1, 2] / sb, R36[0, 2] / sb)
-            t6 = math.atan2(R36[2, 1] / sb, -R36[2, 0] / sb)
-            solutions.append((t4, -sign * b, t6))
-    return [
-        (t1 - off[0], t2 - off[1], t3 - off[2], t4 - off[3], t5 - off[4], t6 - off[5])
-        for t4, t5, t6 in solutions
-    ]
+        if r22 > 0:
+            return [(t4, 0.0, turn - t4)]
+        return [(t4, -sign * math.pi, t4 + math.pi - turn)]
+    b = math.atan2(sin_b, r22)
+    t4, t6 = math.atan2(r12, r02), math.atan2(r21, -r20)
+    # the other: -b, with t4 and t6 half a turn on (sin b changes sign)
+    return [(t4, -sign * b, t6), (t4 + math.pi, sign * b, t6 + math.pi)]
 
 
 class SphericalWristIK(ClosedFormIK):
