@@ -22,6 +22,8 @@ from robobasis.core.kinematics.spherical_wrist import (
 )
 from robobasis.schemas.dh import DHTable
 
+from ._closed_form import assert_agrees_with_the_numeric_solver
+
 PUMA = Path(__file__).parent.parent / "docs" / "puma560.dh.toml"
 
 
@@ -87,16 +89,9 @@ def test_the_adapters_use_it_and_agree_with_the_numeric_solver(
 ) -> None:
     """A DH adapter with a spherical wrist supplies SphericalWristIK; it and the numeric
     solver both solve 50 random poses, to the same joints when seeded next to them."""
-    model = arm.model()
-    closed = arm.make_ik_solver(model)
+    closed = arm.make_ik_solver(arm.model())
     assert isinstance(closed, SphericalWristIK)
-    numeric = LevenbergMarquardtIK(model)
-    for _ in range(50):
-        q = model.random_configuration(rng)
-        target = model.fk(q)
-        a, b = closed.solve_pose(target, q + 0.01), numeric.solve_pose(target, q + 0.01)
-        assert a.success and b.success
-        assert np.allclose(a.joints, q, atol=1e-6) and np.allclose(b.joints, q, atol=1e-3)
+    assert_agrees_with_the_numeric_solver(closed, rng, poses=50)
 
 
 def test_out_of_reach_and_outside_the_limits_name_the_reason() -> None:

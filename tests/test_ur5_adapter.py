@@ -14,11 +14,12 @@ from robobasis.adapters.ur5.analytic_ik import (
     URAnalyticIK,
     ur_ik_branches,
 )
-from robobasis.core.kinematics.closed_form import nearest_within_limits
 from robobasis.core.kinematics.dh import dh_forward_kinematics
 from robobasis.core.kinematics.ik import IKResult, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
+
+from ._closed_form import assert_agrees_with_the_numeric_solver
 
 
 def _ur5_dh() -> DHTable:
@@ -67,34 +68,14 @@ def test_every_branch_reaches_the_pose(ur5_model: RobotModel, rng: np.random.Gen
     assert max(counts) == 8
 
 
-def test_nearest_branch_respects_the_limits() -> None:
-    """Branches are shifted by 2 pi toward the seed, and one leaving a limit is skipped."""
-    branches = np.array([[3.0, 0, 0, 0, 0, 0], [0.5, 0, 0, 0, 0, 0]])
-    lower, upper = -np.ones(6) * 3.5, np.ones(6) * 3.5
-    seed = np.array([-3.2, 0, 0, 0, 0, 0])
-    # 3.0 - 2 pi = -3.28 is nearest the seed and inside [-3.5, 3.5]
-    nearest = nearest_within_limits(branches, seed, lower, upper)
-    assert nearest is not None and np.isclose(nearest[0], 3.0 - 2 * np.pi)
-    upper[0] = 0.4
-    lower[0] = -0.4
-    assert nearest_within_limits(branches, seed, lower, upper) is None
-
-
 def test_closed_form_is_used_and_agrees_with_the_numeric_solver(rng: np.random.Generator) -> None:
     """The adapter supplies URAnalyticIK; both solvers find the branch next to the seed
     (branches lie >= 0.1 rad apart; near the stretched elbow the numeric solver meets the
     1e-6 m tolerance up to ~1e-4 rad in joint space)."""
     adapter = UR5Adapter()
-    model = adapter.model()
-    closed = adapter.make_ik_solver(model)
-    numeric = LevenbergMarquardtIK(model)
+    closed = adapter.make_ik_solver(adapter.model())
     assert isinstance(closed, URAnalyticIK)
-    for _ in range(20):
-        q = model.random_configuration(rng)
-        target = model.fk(q)
-        a, b = closed.solve_pose(target, q + 0.01), numeric.solve_pose(target, q + 0.01)
-        assert a.success and b.success
-        assert np.allclose(a.joints, q, atol=1e-6) and np.allclose(b.joints, q, atol=1e-3)
+    assert_agrees_with_the_numeric_solver(closed, rng, poses=20)
 
 
 def test_a_path_is_followed_in_closed_form_on_the_continuous_branch(

@@ -1,0 +1,23 @@
+"""A check shared by the closed-form IK tests."""
+
+from __future__ import annotations
+
+import numpy as np
+from robobasis.core.kinematics.ik import IKSolver, LevenbergMarquardtIK
+
+
+def assert_agrees_with_the_numeric_solver(
+    closed: IKSolver, rng: np.random.Generator, poses: int
+) -> None:
+    """The closed form and the numeric solver both solve random poses, seeded 0.01 rad
+    from the configuration, to that configuration (the closed form to 1e-6 rad; the
+    numeric one meets the 1e-6 m tolerance up to ~1e-4 rad in joint space near a
+    stretched elbow, so 1e-3)."""
+    model = closed.model
+    numeric = LevenbergMarquardtIK(model)
+    for _ in range(poses):
+        q = model.random_configuration(rng)
+        target = model.fk(q)
+        a, b = closed.solve_pose(target, q + 0.01), numeric.solve_pose(target, q + 0.01)
+        assert a.success and b.success
+        assert np.allclose(a.joints, q, atol=1e-6) and np.allclose(b.joints, q, atol=1e-3)

@@ -1,0 +1,43 @@
+"""The closed-form IK template: the branch nearest the seed, shifted into the limits."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+from robobasis.core.kinematics.closed_form import nearest_within_limits
+
+
+def test_nearest_branch_respects_the_limits() -> None:
+    """Branches are shifted by 2 pi toward the seed, and one leaving a limit is skipped."""
+    branches = np.array([[3.0, 0, 0, 0, 0, 0], [0.5, 0, 0, 0, 0, 0]])
+    lower, upper = -np.ones(6) * 3.5, np.ones(6) * 3.5
+    seed = np.array([-3.2, 0, 0, 0, 0, 0])
+    # 3.0 - 2 pi = -3.28 is nearest the seed and inside [-3.5, 3.5]
+    nearest = nearest_within_limits(branches, seed, lower, upper)
+    assert nearest is not None and np.isclose(nearest[0], 3.0 - 2 * np.pi)
+    upper[0] = 0.4
+    lower[0] = -0.4
+    assert nearest_within_limits(branches, seed, lower, upper) is None
+
+
+def test_the_nearest_branch_is_the_brute_force_s(rng: np.random.Generator) -> None:
+    """Over random branches and limits wider than a turn, the pick equals trying every
+    2 pi shift of every joint of every branch (the oracle), or None for both."""
+    for _ in range(300):
+        lower = -rng.uniform(1.0, 7.0, 3)
+        upper = rng.uniform(1.0, 7.0, 3)
+        seed = rng.uniform(lower, upper)
+        branches = rng.uniform(-math.pi, math.pi, (int(rng.integers(0, 8)), 3))
+        best, best_d = None, math.inf
+        for row in branches:
+            for shifts in itertools.product((-2, -1, 0, 1, 2), repeat=3):
+                v = row + 2 * math.pi * np.array(shifts)
+                d = float(((v - seed) ** 2).sum())
+                if ((v >= lower) & (v <= upper)).all() and d < best_d:
+                    best, best_d = v, d
+        found = nearest_within_limits(branches, seed, lower, upper)
+        assert (found is None) == (best is None)
+        if best is not None:
+            assert found is not None and np.allclose(found, best, atol=1e-12)
