@@ -32,8 +32,6 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
 
 _AXES = np.arange(3)
 
-RACE_ITERATIONS = 3
-"""Iterations both yaw starts of a cube fit take side by side before the better one goes on."""
 ITERATIONS = 15
 """Levenberg-Marquardt iterations of a cube fit in all."""
 SETTLED_STEP = 1e-5
@@ -99,14 +97,6 @@ class _CubeFits:
         self.settled = np.zeros(len(params), dtype=bool)
         """k: whether the fit stopped refining (a step under SETTLED_STEP, or no gain)."""
 
-    def only(self, i: int) -> _CubeFits:
-        """Fit i alone, as it stands."""
-        one = object.__new__(_CubeFits)
-        one.points, one.half, one.frame = self.points, self.half, self.frame
-        for name in ("params", "r", "J", "cost", "mu", "settled"):
-            setattr(one, name, getattr(self, name)[i : i + 1])
-        return one
-
     def iterate(self, iterations: int) -> None:
         """Up to `iterations` steps, fewer once every fit has settled."""
         params, r, J, cost, mu, settled = (
@@ -159,7 +149,10 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     """Centre of a cube of known side standing upright (one axis along `up`, camera frame):
     Levenberg-Marquardt on the box's signed distance over the centre and the yaw, from two
     yaws 45 degrees apart (the points' spread gives the yaw modulo 90 degrees, not which of
-    the two diagonals it is); after RACE_ITERATIONS the better start goes on alone."""
+    the two diagonals it is), both stepped at once to the end: the lower cost wins. (Picking
+    the better start after a few iterations saved a third of the time but ended some fits in
+    another minimum, up to 2.5 mm away, as often for the worse as for the better; the demo's
+    largest UR5 error went from 2.29 to 2.99 mm.)"""
     half = side / 2
     centroid = points.mean(axis=0)
     view = centroid / np.linalg.norm(centroid)
@@ -176,7 +169,6 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     starts[:, :3] = centroid + half * view
     starts[:, 3] = (yaw0, yaw0 + math.pi / 4)
     fits = _CubeFits(starts, points, half, frame)
-    fits.iterate(RACE_ITERATIONS)
-    best = fits.only(int(np.argmin(fits.cost)))
-    best.iterate(ITERATIONS - RACE_ITERATIONS)
-    return best.params[0, :3], math.sqrt(float(best.cost[0]) / len(points))
+    fits.iterate(ITERATIONS)
+    best = int(np.argmin(fits.cost))
+    return fits.params[best, :3], math.sqrt(float(fits.cost[best]) / len(points))
