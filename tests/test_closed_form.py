@@ -41,3 +41,17 @@ def test_the_nearest_branch_is_the_brute_force_s(rng: np.random.Generator) -> No
         assert (found is None) == (best is None)
         if best is not None:
             assert found is not None and np.allclose(found, best, atol=1e-12)
+
+
+def test_half_a_turn_from_the_seed_turns_the_negative_way() -> None:
+    """A joint exactly half a turn from the seed, whichever side of pi its rounding puts it,
+    turns the negative way (the HP3JC's wrist at Table 5.1's first pose: +pi and -pi from
+    home are equally near, and the demonstration's path depends on which)."""
+    lower, upper = np.full(2, -4.0), np.full(2, 4.0)
+    seed = np.zeros(2)
+    for value in (math.pi, math.pi - 1e-12, -math.pi, -math.pi + 1e-12):
+        found = nearest_within_limits([(value, 0.5)], seed, lower, upper)
+        assert found is not None and np.isclose(found[0], -math.pi, atol=1e-9)
+    # the positive way where the negative one would leave the limits
+    found = nearest_within_limits([(math.pi, 0.5)], seed, np.array([-3.0, -4.0]), upper)
+    assert found is not None and np.isclose(found[0], math.pi)

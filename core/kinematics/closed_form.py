@@ -23,6 +23,8 @@ from robobasis.core.kinematics.ik import (
 )
 
 TWO_PI = 2 * math.pi
+HALF_TURN_TIE = 1e-9
+"""How near half a turn (rad) a joint's two ways to a branch count as equally near."""
 
 
 def nearest_within_limits(
@@ -32,7 +34,10 @@ def nearest_within_limits(
     upper: FloatArray,
 ) -> FloatArray | None:
     """The branch closest to the seed once each joint is shifted by the multiple of 2 pi
-    nearest the seed that keeps it inside its limits; None when no branch fits them."""
+    nearest the seed that keeps it inside its limits; None when no branch fits them.
+
+    A joint half a turn from the seed (within HALF_TURN_TIE) could turn either way at the
+    same distance: it turns the negative way, whatever the rounding of its value says."""
     seed_l, lo_l, hi_l = seed.tolist(), lower.tolist(), upper.tolist()
     rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
     best: list[float] | None = None
@@ -42,6 +47,8 @@ def nearest_within_limits(
         d = 0.0
         for q, s, lo, hi in zip(row, seed_l, lo_l, hi_l, strict=True):
             v = s + (q - s + math.pi) % TWO_PI - math.pi
+            if v - s > math.pi - HALF_TURN_TIE:
+                v -= TWO_PI
             if v > hi:
                 v -= TWO_PI
             elif v < lo:
@@ -101,4 +108,4 @@ class ClosedFormIK(LevenbergMarquardtIK):
         return super()._path_step(target, q, position_only)
 
 
-__all__ = ["ClosedFormIK", "nearest_within_limits"]
+__all__ = ["HALF_TURN_TIE", "ClosedFormIK", "nearest_within_limits"]
