@@ -46,8 +46,7 @@ def _box_distances(
 ) -> tuple[FloatArray, FloatArray]:
     """Signed distances (k x n) of the points to k upright boxes (params k x 4: centre c,
     yaw about up; frame: 3 x 3, columns x0, y0 = up x x0, up: the box's axes at yaw 0),
-    and their Jacobians
-    (k x n x 4) with respect to (c, yaw).
+    and their Jacobians (k x n x 4) with respect to (c, yaw).
 
     Written for ~150 points, where numpy's per-call cost dominates: the k fits share every
     call, no boolean indexing, one where() per branch of the distance."""
