@@ -20,12 +20,15 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field
 from robobasis.core.kinematics.frames import FloatArray, pose_errors
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.seed_table import seed_table
 
 REASON_CONVERGED = "converged"
 REASON_UNREACHABLE = "unreachable"
 REASON_INVALID = "invalid target"
 
 # Squared task error below which the posture pull starts (about 3 cm or 0.03 rad).
+TABLE_RESTARTS = 4
+"""Restarts from the seed table's configurations nearest the target, before the others."""
 _POSTURE_ZONE = 1e-3
 _EYE3 = np.eye(3)
 
@@ -304,13 +307,21 @@ class LevenbergMarquardtIK(IKSolver):
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
     ) -> IKResult:
         root_target = self.model.root_T_base * target
-        return self._restarts(lambda q0: self._attempt_pose(root_target, q0, posture), seed)
+        return self._restarts(
+            lambda q0: self._attempt_pose(root_target, q0, posture),
+            seed,
+            lambda: seed_table(self.model).nearest(target, TABLE_RESTARTS),
+        )
 
     def _solve_position(
         self, position: FloatArray, seed: FloatArray, posture: FloatArray | None
     ) -> IKResult:
         root_position = self.model.root_T_base.act(np.asarray(position, dtype=float))
-        return self._restarts(lambda q0: self._attempt_position(root_position, q0, posture), seed)
+        return self._restarts(
+            lambda q0: self._attempt_position(root_position, q0, posture),
+            seed,
+            lambda: seed_table(self.model).nearest(position, TABLE_RESTARTS),
+        )
 
     def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
         # Next to the last solution one attempt nearly always converges in 1-2 iterations;
@@ -324,12 +335,17 @@ class LevenbergMarquardtIK(IKSolver):
             return IKResult(True, qk, 0.0, 0.0, its, 0, REASON_CONVERGED)
         return super()._path_step(target, q, position_only)
 
-    def _restarts(self, attempt: _Attempt, seed: FloatArray) -> IKResult:
+    def _restarts(
+        self, attempt: _Attempt, seed: FloatArray, nearest: Callable[[], FloatArray]
+    ) -> IKResult:
+        """Attempts from the seed, then (nearest(), asked for on the first restart) the seed
+        table's configurations nearest the target, then mid-range, then random ones."""
         opts = self.options
-        rng: np.random.Generator | None = None  # made on the first restart: it costs ~15 us
+        rng: np.random.Generator | None = None  # made when needed: it costs ~15 us
         start = time.perf_counter()
         best_q, best_err = seed, math.inf
         iterations = 0
+        starts: list[FloatArray] = []
         q0 = seed
         for n in range(opts.max_attempts):
             q, err, its, ok = attempt(q0)
@@ -342,8 +358,12 @@ class LevenbergMarquardtIK(IKSolver):
                 break
             if n == 0:
                 # Mid-range, far from every limit, converges more often than a random start
-                # (measured on baxter: 0.75 restarts per solve instead of 1.27, p95 -40 %).
-                q0 = (self.model.limits.lower + self.model.limits.upper) / 2
+                # (measured on baxter: 0.75 restarts per solve instead of 1.27, p95 -40 %);
+                # next to the target, more often still (core/kinematics/seed_table.py).
+                lim = self.model.limits
+                starts = [*nearest(), (lim.lower + lim.upper) / 2][::-1]
+            if starts:
+                q0 = starts.pop()
                 continue
             if rng is None:
                 rng = np.random.default_rng(opts.random_seed)

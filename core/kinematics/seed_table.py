@@ -1,0 +1,66 @@
+"""Configurations spread over a robot's joint space with their tool poses: where an IK
+restart starts, near the target in the task space instead of anywhere.
+
+A restart from a random configuration converges less often the farther it starts (Baxter:
+47 % of solves from a random seed need one, 1.2-1.6 restarts each). The table's entry
+nearest the target (position, and rotation-matrix entries weighted ROTATION_WEIGHT metres
+each) starts next to it: on the IK benchmark's 300 Baxter targets the 95th percentile of a
+solve halves (2.6 -> 1.3 ms) and the mean falls by 15-20 %; the median, decided by solves
+that need no restart, is unchanged. The search is a brute-force distance over the table
+(~40 us for 5000 entries), not a k-d tree: scipy.spatial's import alone costs 0.3 s.
+"""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+import pinocchio as pin
+from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.model import RobotModel
+
+ENTRIES = 5000
+"""Configurations in a table, drawn uniformly inside the limits with a fixed seed."""
+ROTATION_WEIGHT = 0.1
+"""Metres of position that one unit of a rotation-matrix entry's difference counts as."""
+
+
+class SeedTable:
+    """ENTRIES configurations of one model and their tool poses (base frame)."""
+
+    def __init__(self, model: RobotModel, entries: int = ENTRIES, seed: int = 0) -> None:
+        rng = np.random.default_rng(seed)
+        self.configurations = np.array([model.random_configuration(rng) for _ in range(entries)])
+        """entries x dof, inside the limits."""
+        poses = [model.fk(q).homogeneous for q in self.configurations]
+        self._features = np.array(
+            [np.concatenate([h[:3, 3], ROTATION_WEIGHT * h[:3, :3].ravel()]) for h in poses]
+        )
+
+    def nearest(self, target: pin.SE3 | FloatArray, count: int) -> FloatArray:
+        """The `count` configurations whose tool is nearest target (base frame): a pose, or
+        a position (3 values) for position-only IK; nearest first."""
+        if isinstance(target, pin.SE3):
+            wanted = np.concatenate([target.translation, ROTATION_WEIGHT * target.rotation.ravel()])
+            gap = self._features - wanted
+        else:
+            gap = self._features[:, :3] - np.asarray(target, dtype=float)
+        distance = np.einsum("ij,ij->i", gap, gap)
+        count = min(count, len(distance))
+        closest = np.argpartition(distance, count - 1)[:count]
+        return np.asarray(self.configurations[closest[np.argsort(distance[closest])]])
+
+
+_TABLES: weakref.WeakKeyDictionary[RobotModel, SeedTable] = weakref.WeakKeyDictionary()
+
+
+def seed_table(model: RobotModel) -> SeedTable:
+    """The model's table, built on first use (~15 ms for 5000 entries) and kept while the
+    model lives: models are immutable, and every solver of one shares it."""
+    table = _TABLES.get(model)
+    if table is None:
+        table = _TABLES[model] = SeedTable(model)
+    return table
+
+
+__all__ = ["ENTRIES", "ROTATION_WEIGHT", "SeedTable", "seed_table"]

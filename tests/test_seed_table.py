@@ -1,0 +1,65 @@
+"""The seed table: the configurations nearest a target in the task space, and IK restarts
+from them instead of from anywhere."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from robobasis.benchmarks.ik import IndependentFK
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.kinematics import ik as ik_module
+from robobasis.core.kinematics.seed_table import ROTATION_WEIGHT, SeedTable, seed_table
+
+
+def test_the_nearest_entries_are_nearest_on_a_separate_model(registry: RobotRegistry) -> None:
+    """For poses and positions, the entries returned are, nearest first, the table's
+    nearest by tool pose as a separately built Pinocchio model computes it, and inside the
+    limits."""
+    model = registry.robot("baxter").model
+    table = SeedTable(model, entries=400, seed=3)
+    check = IndependentFK(model)
+    poses = [check.pose(q) for q in table.configurations]
+    rng = np.random.default_rng(9)
+    for _ in range(5):
+        target = check.pose(model.random_configuration(rng))
+        pose_gap = [
+            np.sum((p.translation - target.translation) ** 2)
+            + ROTATION_WEIGHT**2 * np.sum((p.rotation - target.rotation) ** 2)
+            for p in poses
+        ]
+        position_gap = [np.sum((p.translation - target.translation) ** 2) for p in poses]
+        for wanted, gaps in ((target, pose_gap), (target.translation, position_gap)):
+            found = table.nearest(wanted, 4)
+            expected = table.configurations[np.argsort(gaps)[:4]]
+            assert np.allclose(found, expected)
+            assert all(model.within_limits(q) for q in found)
+
+
+def test_every_solver_of_a_model_shares_its_table(registry: RobotRegistry) -> None:
+    """seed_table builds a model's table once."""
+    model = registry.robot("baxter").model
+    assert seed_table(model) is seed_table(model)
+
+
+def test_restarts_near_the_target_take_fewer_attempts(
+    registry: RobotRegistry, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """60 Baxter poses from random seeds: all solved with the table's restarts, in fewer
+    attempts in all than with the table left out (mid-range, then random restarts)."""
+    robot = registry.robot("baxter")
+    model, solver = robot.model, robot.ik
+    rng = np.random.default_rng(4)
+    problems = [
+        (model.fk(model.random_configuration(rng)), model.random_configuration(rng))
+        for _ in range(60)
+    ]
+
+    def attempts() -> int:
+        results = [solver.solve_pose(target, seed) for target, seed in problems]
+        assert all(r.success for r in results)
+        return sum(r.restarts + 1 for r in results)
+
+    with_table = attempts()
+    monkeypatch.setattr(ik_module, "TABLE_RESTARTS", 0)
+    without = attempts()
+    assert with_table < without
