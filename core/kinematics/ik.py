@@ -26,9 +26,10 @@ REASON_CONVERGED = "converged"
 REASON_UNREACHABLE = "unreachable"
 REASON_INVALID = "invalid target"
 
-# Squared task error below which the posture pull starts (about 3 cm or 0.03 rad).
 TABLE_RESTARTS = 4
 """Restarts from the seed table's configurations nearest the target, before the others."""
+
+# Squared task error below which the posture pull starts (about 3 cm or 0.03 rad).
 _POSTURE_ZONE = 1e-3
 _EYE3 = np.eye(3)
 
