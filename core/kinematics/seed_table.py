@@ -29,12 +29,13 @@ class SeedTable:
     """ENTRIES configurations of one model and their tool poses (base frame)."""
 
     def __init__(self, model: RobotModel, entries: int = ENTRIES, seed: int = 0) -> None:
+        lim = model.limits
         rng = np.random.default_rng(seed)
-        self.configurations = np.array([model.random_configuration(rng) for _ in range(entries)])
-        """entries x dof, inside the limits."""
-        poses = [model.fk(q).homogeneous for q in self.configurations]
-        self._features = np.array(
-            [np.concatenate([h[:3, 3], ROTATION_WEIGHT * h[:3, :3].ravel()]) for h in poses]
+        self.configurations = rng.uniform(lim.lower, lim.upper, (entries, model.dof))
+        """entries x dof, drawn uniformly inside the limits."""
+        poses = np.array([model.fk(q).homogeneous for q in self.configurations])
+        self._features = np.hstack(
+            [poses[:, :3, 3], ROTATION_WEIGHT * poses[:, :3, :3].reshape(entries, 9)]
         )
 
     def nearest(self, target: pin.SE3 | FloatArray, count: int) -> FloatArray:
@@ -55,7 +56,7 @@ _TABLES: weakref.WeakKeyDictionary[RobotModel, SeedTable] = weakref.WeakKeyDicti
 
 
 def seed_table(model: RobotModel) -> SeedTable:
-    """The model's table, built on first use (~15 ms for 5000 entries) and kept while the
+    """The model's table, built on first use (~10 ms for 5000 entries) and kept while the
     model lives: models are immutable, and every solver of one shares it."""
     table = _TABLES.get(model)
     if table is None:
