@@ -92,6 +92,20 @@ def test_no_match_and_several_blobs(scene) -> None:  # type: ignore[no-untyped-d
         p.removeBody(second, physicsClientId=client)
 
 
+def test_a_frame_of_float_or_strided_colors_is_read_as_its_uint8_twin(scene) -> None:  # type: ignore[no-untyped-def]
+    """The same frame with its colors as floats, or in a Fortran-ordered array, gives the
+    same detection, bit for bit."""
+    client, cube, _ = scene
+    move_object(client, cube, _cube(0.5, 0.1, 0.3))
+    frame = render(client, CAMERA, noise=DepthNoise(seed=2))
+    found = detect_in_frame(frame, hue_range("red"), shape="cube", size=0.05)
+    assert found.centre is not None
+    for rgb in (frame.rgb.astype(float), np.asfortranarray(frame.rgb)):
+        twin = RGBDFrame(rgb, frame.depth, frame.intrinsics, frame.camera_pose)
+        again = detect_in_frame(twin, hue_range("red"), shape="cube", size=0.05)
+        assert again.centre is not None and np.array_equal(again.centre, found.centre)
+
+
 def test_red_hue_wraps_around_zero() -> None:
     """OpenCV's hue scale (0-180) and the wrap through 0 degrees are handled."""
     rgb = np.array([[[230, 10, 40], [230, 40, 10], [10, 230, 10]]], dtype=np.uint8)

@@ -5,7 +5,7 @@ A restart from a random configuration converges less often the farther it starts
 47 % of solves from a random seed need one, 1.2-1.6 restarts each). The table's entry
 nearest the target (position, and rotation-matrix entries weighted ROTATION_WEIGHT metres
 each) starts next to it: on the IK benchmark's 300 Baxter targets the 95th percentile of a
-solve halves (2.6 -> 1.3 ms) and the mean falls by 15-20 %; the median, decided by solves
+solve halves (1.58 -> 0.82 ms) and the mean falls by 15-20 %; the median, decided by solves
 that need no restart, is unchanged. The search is a brute-force distance over the table
 (~40 us for 5000 entries), not a k-d tree: scipy.spatial's import alone costs 0.3 s.
 """

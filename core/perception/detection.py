@@ -41,10 +41,16 @@ def hsv_mask(
     shape = colors.shape[:-1]
     if colors.size == 0:
         return np.zeros(shape, dtype=bool)
+    image = _as_u8(colors.reshape(-1, 1, 3) if colors.ndim != 3 else colors)
+    return np.asarray(_hsv_mask_u8(image, hue, saturation, value) > 0).reshape(shape)
+
+
+def _as_u8(colors: np.ndarray) -> np.ndarray:
+    """The colors as the contiguous uint8 array OpenCV reads (rounded and clipped into
+    0..255 if they are not uint8 already; no copy when they are)."""
     if colors.dtype != np.uint8:
         colors = np.clip(np.rint(colors), 0, 255).astype(np.uint8)
-    image = colors.reshape(-1, 1, 3) if colors.ndim != 3 else colors
-    return np.asarray(_hsv_mask_u8(image, hue, saturation, value) > 0).reshape(shape)
+    return np.ascontiguousarray(colors)
 
 
 def _hsv_mask_u8(
@@ -177,7 +183,7 @@ def detect_in_frame(
     """The largest blob of the color, its 3-D points and centre (camera frame)."""
     import cv2
 
-    color = _hsv_mask_u8(frame.rgb, hue, saturation, value)
+    color = _hsv_mask_u8(_as_u8(frame.rgb), hue, saturation, value)
     c0, r0, width, height = cv2.boundingRect(color)
     if width == 0:
         return FrameDetection([], None, None, 0, None)
