@@ -51,8 +51,6 @@ class WristGeometry(NamedTuple):
     """theta offsets of the six rows."""
     flange_from_tool: FloatArray
     """4 x 4 inverse of the tool offset after the last row."""
-    turn3: FloatArray
-    """Rx(alpha3), joint 3's twist."""
 
 
 def spherical_wrist_geometry(table: DHTable) -> WristGeometry:
@@ -93,18 +91,7 @@ def spherical_wrist_geometry(table: DHTable) -> WristGeometry:
         alpha4=j[3].alpha,
         offsets=tuple(joint.theta_offset for joint in j),
         flange_from_tool=np.asarray(np.linalg.inv(dh_tool_offset(table)), dtype=np.float64),
-        turn3=_rot_x(j[2].alpha),
     )
-
-
-def _rot_z(angle: float) -> FloatArray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rot_x(angle: float) -> FloatArray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def spherical_wrist_branches(
