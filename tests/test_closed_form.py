@@ -6,6 +6,10 @@ import itertools
 import math
 
 import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.adapters.ur5 import UR5Adapter
+from robobasis.adapters.ur5.analytic_ik import URAnalyticIK
 from robobasis.core.kinematics.closed_form import nearest_within_limits
 
 
@@ -55,3 +59,28 @@ def test_half_a_turn_from_the_seed_turns_the_negative_way() -> None:
     # the positive way where the negative one would leave the limits
     found = nearest_within_limits([(math.pi, 0.5)], seed, np.array([-3.0, -4.0]), upper)
     assert found is not None and np.isclose(found[0], math.pi)
+
+
+def test_a_wrong_closed_form_never_reaches_a_path_or_a_pose(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A closed form that returns a wrong branch (every joint off by 0.05 rad) is caught by
+    FK: a path's steps fall back to the numeric solver and still meet the path, and a single
+    solve is reported unreachable instead of succeeding."""
+    adapter = UR5Adapter()
+    model = adapter.model()
+    solver = adapter.make_ik_solver(model)
+    assert isinstance(solver, URAnalyticIK)
+    right = URAnalyticIK._branches
+
+    def wrong(self: URAnalyticIK, target: pin.SE3, seed: np.ndarray) -> list[tuple[float, ...]]:
+        return [tuple(v + 0.05 for v in row) for row in right(self, target, seed)]
+
+    monkeypatch.setattr(URAnalyticIK, "_branches", wrong)
+    home = adapter.home_configuration(model)
+    path = home + np.linspace(0, 0.3, 20)[:, None]
+    targets = [model.fk(q) for q in path]
+    result = solver.solve_path(targets, path[0])
+    assert result.success and np.allclose(result.joints, path, atol=1e-4)
+    single = solver.solve_pose(targets[5], path[4])
+    assert not single.success
