@@ -7,6 +7,7 @@ time per process, medians; the ratio is the target's (<= 1.5).
 
 from __future__ import annotations
 
+import os
 import statistics
 import subprocess
 import sys
@@ -19,15 +20,17 @@ FLOOR = [sys.executable, "-c", "import numpy, pinocchio"]
 FK = [sys.executable, "-m", "robobasis", "fk", "ur5", "0", "0", "0", "0", "0", "0"]
 
 
-def _seconds(command: list[str]) -> float:
+def _seconds(command: list[str], env: dict[str, str] | None = None) -> float:
     t0 = time.perf_counter()
-    subprocess.run(command, check=True, capture_output=True)
+    subprocess.run(command, check=True, capture_output=True, env=env)
     return time.perf_counter() - t0
 
 
 def run(rounds: int = 7) -> dict[str, Any]:
     """The report: median seconds of both processes and their ratio."""
-    _seconds(FK)  # compiled bytecode and the disk cache warm, as for a user's second call
+    # bytecode compiled (written even where PYTHONDONTWRITEBYTECODE is set, as pip compiles
+    # an install) and the disk cache warm, as for a user's second call
+    _seconds(FK, {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"})
     floor, fk = [], []
     for _ in range(rounds):
         floor.append(_seconds(FLOOR))

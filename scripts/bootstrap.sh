@@ -24,7 +24,10 @@ if [ ! -f "$stamp" ]; then
         tail -n 40 "$log" >&2
         exit 1
     fi
-    "$VENV/bin/python" -c "import robobasis" 
+    # byte-compiled as pip compiles a normal install: an editable one is compiled at import,
+    # on every command where PYTHONDONTWRITEBYTECODE is set (0.1 s of each CLI call)
+    "$VENV/bin/python" -I -m compileall -q "$("$VENV/bin/python" -I -c \
+        'import pathlib, robobasis; print(pathlib.Path(robobasis.__file__).parent)')" > /dev/null
     rm -f "$VENV"/.robobasis-install-*
     touch "$stamp"
 fi

@@ -60,7 +60,8 @@ def test_heavy_modules_wait_until_they_are_used() -> None:
     """Answering `robobasis fk ur5` leaves out what only other commands need: scipy (DMPs,
     clustering, planning), yourdfpy and trimesh (the HP3JC's URDF from its DH table), pybullet
     (simulation), OpenCV (cameras), MeshCat and its IPython (the live view),
-    fast-simplification (replays); and it builds no other robot's model."""
+    fast-simplification (replays), PyYAML (task files), the behaviors, the simulated cell and
+    the pybullet executor; and it builds no other robot's model."""
     import subprocess
     import sys
 
@@ -73,11 +74,15 @@ def test_heavy_modules_wait_until_they_are_used() -> None:
         "meshcat",
         "IPython",
         "fast_simplification",
+        "yaml",
+        "robobasis.core.framework.behaviors_registry",
+        "robobasis.core.framework.cell",
+        "robobasis.core.execution.pybullet_executor",
     )
     probe = (
         "import sys; from robobasis.cli import main; main(['fk', 'ur5', '0', '0', '0', '0', "
-        f"'0', '0']); print(sorted(m for m in {heavy!r} "
-        "if m in sys.modules))\n"
+        f"'0', '0']); print(sorted(m for m in sys.modules if m in {heavy!r} "
+        "or m.startswith('robobasis.behaviors.')))\n"
         "from robobasis.core.framework.registry import RobotRegistry\n"
         "registry = RobotRegistry.load(None); registry.robot('ur5')\n"
         "print(sorted(n for n, a in registry.plugins.adapters.items() if a._model is not None))"

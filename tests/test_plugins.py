@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 import pytest
-from robobasis.core.framework.plugins import load_plugins
+from robobasis.core.framework.plugins import ENTRY_POINT_GROUPS, load_plugins
 from robobasis.schemas.plugins_config import PluginSources
 
 GOOD = """
@@ -83,11 +83,11 @@ def test_broken_entry_point_does_not_stop_the_others(monkeypatch: pytest.MonkeyP
     own loader would stop there, ours goes on."""
     real = importlib.metadata.entry_points
 
-    def entry_points(group: str):  # type: ignore[no-untyped-def]
-        if group != "robobasis.adapters":
-            return real(group=group)
+    def entry_points() -> importlib.metadata.EntryPoints:
+        group = "robobasis.adapters"
         broken = importlib.metadata.EntryPoint("aaa_broken", "no_such_robot_pkg.adapter", group)
-        return [broken, *real(group=group)]
+        ours = [ep for g in ENTRY_POINT_GROUPS for ep in real().select(group=g)]
+        return importlib.metadata.EntryPoints([broken, *ours])
 
     monkeypatch.setattr("importlib.metadata.entry_points", entry_points)
     loaded = load_plugins()

@@ -352,3 +352,30 @@ def test_contract_of_an_unknown_adapter_is_one_line(
     (line,) = capsys.readouterr().err.splitlines()
     assert line.startswith("robobasis contract: error: unknown adapter 'nosuch'; available: ")
     assert "; plugins that did not load: arm.py (import failed: ImportError: no driver" in line
+
+
+def test_a_failing_behavior_plugin_is_reported_once_behaviors_are_collected(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Behaviors are collected on first use (a command about robots imports none); a plugin
+    whose robobasis_behaviors raises is then a failure, and `robobasis robots` lists it."""
+    from robobasis.core.framework.registry import RobotRegistry
+
+    from robobasis.cli import main
+
+    _plugin_file(
+        tmp_path, "@hookimpl\ndef robobasis_behaviors():\n    raise RuntimeError('no gripper')\n"
+    )
+    config = tmp_path / "plugins.toml"
+    config.write_text('[plugins]\nfiles = ["arm.py"]\n\n[robots.ur5]\nadapter = "ur5"\n')
+    registry = RobotRegistry.load(config)
+    registry.robot("ur5")
+    plugin = f"file:{tmp_path / 'arm.py'}"
+    assert [f for f in registry.failures if f.name == plugin] == []
+    assert "reach" in registry.behaviors.names
+    (failure,) = [f for f in registry.failures if f.name == plugin]
+    assert failure.reason.startswith("robobasis_behaviors() raised RuntimeError: no gripper")
+    monkeypatch.chdir(tmp_path)
+    assert main(["robots"]) == 0
+    listed = f"FAILED {plugin} (plugins.toml file {tmp_path / 'arm.py'}): robobasis_behaviors()"
+    assert f"{listed} raised RuntimeError: no gripper" in capsys.readouterr().out

@@ -8,7 +8,6 @@ from robobasis.core.execution.executor import (
     ExecutorFactory,
     KinematicExecutor,
 )
-from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.framework.hookspecs import hookimpl
 from robobasis.core.kinematics.model import RobotModel
 
@@ -22,6 +21,8 @@ def kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
 def pybullet(model: RobotModel, context: ExecutorContext) -> Executor:
     """The physics executor at the robot's base pose; options: time_step, settle_time,
     settle_tolerance, tool_sample_every, contact_check_every, period_deadline."""
+    from robobasis.core.execution.pybullet_executor import PybulletExecutor  # physics: here
+
     return PybulletExecutor(model, world_T_base=context.world_T_base, **context.options)
 
 

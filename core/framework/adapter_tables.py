@@ -9,10 +9,8 @@ import tomllib
 from collections.abc import Callable
 from pathlib import Path
 
-import yaml
 from pydantic import ValidationError
 from robobasis.core.errors import ConfigError
-from robobasis.core.fileio import yaml_safe
 from robobasis.core.fileio.messages import format_validation_error
 from robobasis.core.fileio.reading import read_text
 from robobasis.core.framework.adapter import DHAdapter, RobotAdapter, UrdfAdapter
@@ -58,6 +56,9 @@ def _urdf_locator(urdf: str, base_dir: Path) -> Path | Callable[[], Path]:
 
 
 def _read_dh_table(path: Path) -> DHTable:
+    import yaml  # here: a DH table file is rare, and PyYAML costs 15 ms to import
+    from robobasis.core.fileio import yaml_safe
+
     text = read_text(path)
     try:
         if path.suffix == ".toml":

@@ -26,7 +26,7 @@ from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 from types import ModuleType
-from typing import Any, NamedTuple, TypeVar
+from typing import TYPE_CHECKING, Any, NamedTuple, TypeVar
 
 import pluggy
 from robobasis.core.errors import RobobasisError
@@ -35,8 +35,12 @@ from robobasis.core.framework import _builtin_executors, hookspecs
 from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.adapter_checks import registration_problems
 from robobasis.core.framework.adapter_tables import TableAdapters, adapter_from_table
-from robobasis.core.framework.behavior import Behavior
 from robobasis.schemas.plugins_config import AdapterTable, PluginSources
+
+if TYPE_CHECKING:  # imported when behaviors are collected: loading the robots needs none
+    from robobasis.core.framework.behavior import Behavior
+
+    DeferredBehaviors = Callable[[], tuple[dict[str, Behavior[Any, Any]], list["PluginFailure"]]]
 
 ENTRY_POINT_GROUP = "robobasis.adapters"
 BEHAVIOR_ENTRY_POINT_GROUP = "robobasis.behaviors"
@@ -70,6 +74,10 @@ class LoadedPlugins(NamedTuple):
     """Where each item came from, by "adapter:NAME", "behavior:NAME" or "executor:NAME"
     (e.g. 'plugins.toml file /work/cell/kr6.py'): plugins are Python code that robobasis
     imports, so `robobasis robots` says whose code each robot runs."""
+    deferred_behaviors: DeferredBehaviors | None = None
+    """Loaded with defer_behaviors: collects the behaviors (once; later calls return the
+    same) and the failures that collecting them found; `behaviors` is then empty. None: they
+    are in `behaviors`."""
 
 
 def _describe(exc: BaseException) -> str:
@@ -155,6 +163,8 @@ def _validated_adapters(provided: object) -> tuple[list[RobotAdapter], list[str]
 def _validated_behaviors(
     provided: object,
 ) -> tuple[list[Behavior[Any, Any]], list[str]]:
+    from robobasis.core.framework.behavior import Behavior
+
     if not isinstance(provided, list | tuple):
         return [], [
             f"robobasis_behaviors() must return a list of Behavior, got {type(provided).__name__}"
@@ -292,6 +302,7 @@ class _Loader:
         """Names of robobasis's own plugins."""
         self.origins: dict[str, str] = {}
         self.deadline = PluginSources().import_deadline
+        self._behaviors: tuple[dict[str, Behavior[Any, Any]], list[PluginFailure]] | None = None
 
     def register(self, plugin: object, name: str, source: str) -> None:
         if name not in self.builtin:
@@ -307,8 +318,10 @@ class _Loader:
         self.failures.append(PluginFailure(name, source, reason))
 
     def entry_points(self, disabled: list[str]) -> None:
+        found = importlib.metadata.entry_points()  # one scan of the installed distributions
+        names: dict[int, str] = {}  # by distribution: reading a name parses its metadata
         for group in ENTRY_POINT_GROUPS:
-            for ep in importlib.metadata.entry_points(group=group):
+            for ep in found.select(group=group):
                 if ep.name in disabled or self.manager.has_plugin(ep.name):
                     continue
                 source = f"entry point {group}:{ep.name} = {ep.value}"
@@ -317,8 +330,10 @@ class _Loader:
                 except Exception as exc:
                     self.fail(ep.name, source, f"import failed: {_describe(exc)}")
                     continue
-                if ep.dist is not None and ep.dist.name == BUILTIN_DISTRIBUTION:
-                    self.builtin.add(ep.name)
+                if ep.dist is not None:
+                    name = names.setdefault(id(ep.dist), ep.dist.name)
+                    if name == BUILTIN_DISTRIBUTION:
+                        self.builtin.add(ep.name)
                 self.register(plugin, ep.name, source)
 
     def modules(self, names: list[str], base_dir: Path | None) -> None:
@@ -360,9 +375,28 @@ class _Loader:
         if adapters:
             self.register(TableAdapters(adapters), "adapters", f"{label} [adapters]")
 
-    def provided(self, check_adapters: bool = True) -> LoadedPlugins:
+    def behaviors(self) -> tuple[dict[str, Behavior[Any, Any]], list[PluginFailure]]:
+        """The behaviors the plugins provide, collected on the first call, and the failures
+        collecting them added to `failures`."""
+        if self._behaviors is None:
+            before = len(self.failures)
+            behaviors = _collect(
+                self.manager.hook.robobasis_behaviors,
+                _validated_behaviors,
+                lambda b: b.name,
+                "behavior",
+                self.sources,
+                self.failures,
+                self.builtin,
+                self.origins,
+            )
+            self._behaviors = behaviors, self.failures[before:]
+        return self._behaviors
+
+    def provided(self, check_adapters: bool = True, defer_behaviors: bool = False) -> LoadedPlugins:
         """What the registered plugins provide, each hook implementation called on its own;
-        without check_adapters the adapters are returned unchecked (their models unbuilt)."""
+        without check_adapters the adapters are returned unchecked (their models unbuilt),
+        with defer_behaviors the behaviors are left to `deferred_behaviors`."""
         hook = self.manager.hook
         found = _collect(
             hook.robobasis_adapters,
@@ -375,16 +409,7 @@ class _Loader:
             self.origins,
         )
         adapters = _checked(found, self.failures) if check_adapters else found
-        behaviors = _collect(
-            hook.robobasis_behaviors,
-            _validated_behaviors,
-            lambda b: b.name,
-            "behavior",
-            self.sources,
-            self.failures,
-            self.builtin,
-            self.origins,
-        )
+        behaviors: dict[str, Behavior[Any, Any]] = {} if defer_behaviors else self.behaviors()[0]
         executors = _collect(
             hook.robobasis_executors,
             _validated_executors,
@@ -402,6 +427,7 @@ class _Loader:
             dict(executors.values()),
             self.failures,
             self.origins,
+            self.behaviors if defer_behaviors else None,
         )
 
 
@@ -414,6 +440,7 @@ def load_plugins(
     adapter_tables: dict[str, AdapterTable] | None = None,
     label: str = "plugins.toml",
     check_adapters: bool = True,
+    defer_behaviors: bool = False,
 ) -> LoadedPlugins:
     """Load every plugin; failures are collected, never raised.
 
@@ -423,7 +450,8 @@ def load_plugins(
     name, the first loaded keeps it (LOAD_ORDER). check_adapters=False leaves the
     registration checks (which build every adapter's model) to the caller: RobotRegistry
     runs them for the robots a command uses, so that a question about one robot does not
-    build the others.
+    build the others. defer_behaviors=True leaves collecting the behaviors (which imports
+    them) to `deferred_behaviors()`, for the same reason.
     """
     sources = sources or PluginSources()
     loader = _Loader()
@@ -437,4 +465,4 @@ def load_plugins(
     loader.tables(adapter_tables or {}, base_dir or Path.cwd(), label)
     for i, plugin in enumerate(extra or []):
         loader.register(plugin, getattr(plugin, "__name__", f"extra_{i}"), "registered directly")
-    return loader.provided(check_adapters)
+    return loader.provided(check_adapters, defer_behaviors)

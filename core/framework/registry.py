@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from robobasis.core.errors import PluginError, RobobasisError, UnknownNameError
 from robobasis.core.execution.executor import Executor, ExecutorContext
 from robobasis.core.framework.adapter import RobotAdapter
-from robobasis.core.framework.behaviors_registry import Behaviors
 from robobasis.core.framework.config import load_config
 from robobasis.core.framework.plugins import (
     LoadedPlugins,
@@ -18,6 +18,9 @@ from robobasis.core.framework.plugins import (
 )
 from robobasis.core.framework.robot import Robot
 from robobasis.schemas.plugins_config import PluginsConfig, RobotConfig
+
+if TYPE_CHECKING:
+    from robobasis.core.framework.behaviors_registry import Behaviors
 
 
 class RobotRegistry:
@@ -45,8 +48,7 @@ class RobotRegistry:
         self._unchecked = set(unchecked)
         self.failures: list[PluginFailure] = list(plugins.failures)
         self._robots: dict[str, Robot] = {}
-        self.behaviors = Behaviors(plugins.behaviors, plugins.manager)
-        """The registered behaviors (built-in and from plugins)."""
+        self._behaviors: Behaviors | None = None
         self._robot_configs: dict[str, RobotConfig] = dict(config.robots) or {
             name: RobotConfig(adapter=name) for name in plugins.adapters
         }
@@ -90,8 +92,23 @@ class RobotRegistry:
             adapter_tables=config.adapters,
             label=label,
             check_adapters=False,
+            defer_behaviors=True,
         )
         return cls(config, plugins, label, unchecked=plugins.adapters)
+
+    @property
+    def behaviors(self) -> Behaviors:
+        """The registered behaviors (built-in and from plugins), collected on first use (a
+        command about robots alone imports none); collecting failures are added then."""
+        from robobasis.core.framework.behaviors_registry import Behaviors
+
+        if self._behaviors is None:
+            behaviors = self.plugins.behaviors
+            if self.plugins.deferred_behaviors is not None:
+                behaviors, failures = self.plugins.deferred_behaviors()
+                self.failures.extend(failures)
+            self._behaviors = Behaviors(behaviors, self.plugins.manager)
+        return self._behaviors
 
     @property
     def unconfigured(self) -> list[str]:
@@ -193,7 +210,9 @@ class RobotRegistry:
 
     def available(self) -> list[Robot]:
         """Every robot that builds; the others are added to `failures`, and so is every
-        adapter that fails its checks (configured or not)."""
+        adapter that fails its checks (configured or not) and every behavior plugin that
+        fails."""
+        self.behaviors  # noqa: B018 - collected for their failures
         for adapter in sorted(self._unchecked):
             self._check(adapter)
         out = []

@@ -7,7 +7,7 @@ solver, its base pose in the world and its home configuration, all checked when 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
@@ -20,9 +20,7 @@ from robobasis.core.execution.executor import (
     ExecutorFactory,
     KinematicExecutor,
 )
-from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.framework.adapter import RobotAdapter
-from robobasis.core.framework.cell import SimulatedCell
 from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.core.kinematics.ik import IKSolver
@@ -42,8 +40,12 @@ from robobasis.core.planning.obstacles import (
     world_obstacles,
 )
 from robobasis.schemas.plugins_config import RobotConfig
-from robobasis.schemas.scene import Scene
 from robobasis.schemas.world import EMPTY_WORLD, World
+
+if TYPE_CHECKING:  # the simulated cell is imported where a scene is used (robot.py is on
+    # every command's path, a scene only on a simulated task's)
+    from robobasis.core.framework.cell import SimulatedCell
+    from robobasis.schemas.scene import Scene
 
 
 def _kinematic(model: RobotModel, context: ExecutorContext) -> Executor:
@@ -158,6 +160,8 @@ class Robot:
     def in_scene(self, scene: Scene) -> Robot:
         """The same robot, unconnected, with the scene built in its simulation at connect
         (`cell`); it needs an executor with a simulation (pybullet)."""
+        from robobasis.core.execution.pybullet_executor import PybulletExecutor
+
         if not isinstance(self.executor, PybulletExecutor):
             raise ConfigError(
                 f"robot '{self.name}': a simulated scene needs the pybullet executor, and this "
@@ -172,6 +176,9 @@ class Robot:
     def cell(self) -> SimulatedCell | None:
         """The scene in this robot's simulation while it is connected; None without a scene
         or a connection. A new simulation (after a fault) gets the scene as it started."""
+        from robobasis.core.execution.pybullet_executor import PybulletExecutor
+        from robobasis.core.framework.cell import SimulatedCell
+
         executor = self.executor
         if (
             self.scene is None
@@ -187,6 +194,8 @@ class Robot:
     def built_cell(self) -> SimulatedCell | None:
         """The cell if a behavior has built it in the current simulation, else None (what an
         observer reads: building it would add the scene's bodies to the simulation)."""
+        from robobasis.core.execution.pybullet_executor import PybulletExecutor
+
         executor = self.executor
         if self._cell is None or not isinstance(executor, PybulletExecutor):
             return None

@@ -27,6 +27,14 @@ def example_robot_data_share() -> Path:
             "example-robot-data is not installed; install it with "
             "`pip install example-robot-data` (it ships the UR5 and Baxter URDFs)"
         ) from exc
+    usual = Path(str(dist.locate_file("cmeel.prefix/share")))  # where its wheels put it
+    if (usual / "example-robot-data" / "robots").is_dir():
+        return usual
+    return _share_from_file_list(dist)
+
+
+def _share_from_file_list(dist: importlib.metadata.Distribution) -> Path:
+    """The share folder, from the distribution's file list (1000 entries: 20 ms)."""
     for file in dist.files or ():
         parts = Path(str(file)).parts
         if "example-robot-data" in parts and parts[-1].endswith(".urdf"):
