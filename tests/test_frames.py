@@ -49,3 +49,19 @@ def test_pose_errors() -> None:
     b = pin.SE3(pin.exp3(np.array([0.3, 0, 0])), np.array([0.0, 0.4, 0.0]))
     position_error, rotation_error = pose_errors(a, b)
     assert math.isclose(position_error, 0.4) and math.isclose(rotation_error, 0.3)
+
+
+def test_pose_errors_of_turned_poses_are_measured_in_the_world(rng: np.random.Generator) -> None:
+    """Both errors of any two poses: the distance between their origins and the angle
+    between their orientations (scipy's rotation as the oracle), however each is turned."""
+    from scipy.spatial.transform import Rotation
+
+    for _ in range(50):
+        a, b = pin.SE3.Random(), pin.SE3.Random()
+        a.translation = rng.uniform(-2, 2, 3)
+        position_error, rotation_error = pose_errors(a, b)
+        assert math.isclose(
+            position_error, float(np.linalg.norm(a.translation - b.translation)), rel_tol=1e-12
+        )
+        angle = Rotation.from_matrix(a.rotation.T @ b.rotation).magnitude()
+        assert math.isclose(rotation_error, angle, rel_tol=1e-9, abs_tol=1e-12)

@@ -152,6 +152,24 @@ def test_limit_violations_name_joint_value_and_bound(hp3jc_model: RobotModel) ->
     assert hp3jc_model.limit_violations(q) == ["joint_l = 3 > 1.91986"]
 
 
+def test_within_limits_is_numpys_comparison(model: RobotModel, rng: np.random.Generator) -> None:
+    """One configuration (compared as Python floats) gets numpy's verdict: at and beyond
+    each bound, with a tolerance, and with a NaN or an infinity at any joint."""
+    lim = model.limits
+    cases = [lim.lower.copy(), lim.upper.copy(), (lim.lower + lim.upper) / 2]
+    for i in range(model.dof):
+        for value in (lim.lower[i] - 1e-12, lim.upper[i] + 1e-12, np.nan, np.inf, -np.inf):
+            q = (lim.lower + lim.upper) / 2
+            q[i] = value
+            cases.append(q)
+    cases += list(rng.uniform(lim.lower - 0.05, lim.upper + 0.05, (200, model.dof)))
+    for q in cases:
+        for tolerance in (0.0, 0.01):
+            oracle = bool(np.all(q >= lim.lower - tolerance) and np.all(q <= lim.upper + tolerance))
+            assert model.within_limits(q, tolerance) is oracle
+            assert model.within_limits(q.tolist(), tolerance) is oracle
+
+
 def test_joint_limits_are_read_only(ur5_model: RobotModel) -> None:
     """Writing into a model's limits raises instead of changing every robot of the adapter."""
     with pytest.raises(ValueError, match="read-only"):

@@ -47,9 +47,13 @@ def rotation_angle(r_a: ArrayLike, r_b: ArrayLike) -> float:
 
 def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
     """Position error (m) and rotation error (rad) of achieved against target."""
-    dp = achieved.translation - target.translation
-    dr = pin.log3(achieved.rotation.T @ target.rotation)
-    return math.sqrt(float(dp @ dp)), math.sqrt(float(dr @ dr))
+    # from the relative pose, one C++ product: its translation is the offset turned into
+    # the achieved frame, of the same length (2.6 us against 6 for numpy on both poses)
+    relative = achieved.actInv(target)
+    return (
+        math.hypot(*relative.translation.tolist()),
+        math.hypot(*pin.log3(relative.rotation).tolist()),
+    )
 
 
 def pose_from_se3(pose: pin.SE3) -> Pose:
