@@ -33,6 +33,7 @@ class URGeometry(NamedTuple):
 UR5_GEOMETRY = URGeometry(d1=0.089159, a2=-0.425, a3=-0.39225, d4=0.10915, d5=0.09465, d6=0.0823)
 # base_link = Rz(pi) * DH base
 _BASE_LINK_T_DH = pin.SE3(np.diag([-1.0, -1.0, 1.0]), np.zeros(3))
+_DH_T_BASE_LINK = _BASE_LINK_T_DH.inverse()
 
 
 def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[float, ...]]:
@@ -40,8 +41,7 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
 
     Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
     """
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = T[:3, :3].tolist()
-    px, py, pz = T[:3, 3].tolist()
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = T.tolist()
     # Wrist centre (origin of DH frame 5) and the shoulder angle q1 (two branches).
     wx, wy = px - g.d6 * r02, py - g.d6 * r12
     r = math.hypot(wx, wy)
@@ -109,5 +109,5 @@ class URAnalyticIK(ClosedFormIK):
         self.geometry = geometry
 
     def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
-        dh_target = (_BASE_LINK_T_DH.inverse() * target).homogeneous
+        dh_target = (_DH_T_BASE_LINK * target).homogeneous
         return _ur_branches(dh_target, self.geometry, float(seed[5]))

@@ -99,10 +99,13 @@ def spherical_wrist_branches(
 ) -> list[tuple[float, ...]]:
     """Every closed-form solution (joint values, offsets removed, not wrapped) of a 4 x 4
     tool pose in the DH base frame; none when it is out of reach."""
-    flange = (pose @ g.flange_from_tool).tolist()
-    R = [row[:3] for row in flange[:3]]  # R06, as lists: scalar arithmetic from here on
+    # R06 and the flange position as Python floats: scalar arithmetic from here on (on a
+    # few dozen numbers, numpy's per-call cost is more than the arithmetic)
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = (
+        pose @ g.flange_from_tool
+    ).tolist()
     # the last row moves d6 along joint 6's axis
-    wx, wy, wz = (flange[i][3] - g.d6 * R[i][2] for i in range(3))
+    wx, wy, wz = px - g.d6 * r02, py - g.d6 * r12, pz - g.d6 * r22
     rho = math.hypot(wx, wy)
     # joint 2's axis is joint 1's z turned by alpha1: the wrist centre sits d2 + d3 along it
     k = g.out_of_plane / -math.sin(g.alpha1)
@@ -119,19 +122,23 @@ def spherical_wrist_branches(
     ca3, sa3 = math.cos(g.alpha3), math.sin(g.alpha3)
     for theta1 in (psi - lean, psi - (math.pi - lean)):
         c1, s1 = math.cos(theta1), math.sin(theta1)
-        # the columns of R01 = Rz(theta1) Rx(alpha1)
-        x1, y1, z1 = (c1, s1, 0.0), (-s1 * ca1, c1 * ca1, sa1), (s1 * sa1, -c1 * sa1, ca1)
+        # the columns of R01 = Rz(theta1) Rx(alpha1): x1, y1, z1
+        y1x, y1y, y1z = -s1 * ca1, c1 * ca1, sa1
+        z1x, z1y, z1z = s1 * sa1, -c1 * sa1, ca1
         dx, dy, dz = wx - g.a1 * c1, wy - g.a1 * s1, wz - g.d1
-        x = x1[0] * dx + x1[1] * dy
-        y = y1[0] * dx + y1[1] * dy + y1[2] * dz
+        x = c1 * dx + s1 * dy
+        y = y1x * dx + y1y * dy + y1z * dz
         cos3 = (x * x + y * y - g.a2 * g.a2 - u_len * u_len) / (2 * g.a2 * u_len)
         if abs(cos3) > 1 + 1e-12:
             continue
         # B = R01^T R06: row i is R01's column i dotted with R06's columns
-        B = [
-            [a[0] * R[0][j] + a[1] * R[1][j] + a[2] * R[2][j] for j in range(3)]
-            for a in (x1, y1, z1)
-        ]
+        b00, b01, b02 = c1 * r00 + s1 * r10, c1 * r01 + s1 * r11, c1 * r02 + s1 * r12
+        b10 = y1x * r00 + y1y * r10 + y1z * r20
+        b11 = y1x * r01 + y1y * r11 + y1z * r21
+        b12 = y1x * r02 + y1y * r12 + y1z * r22
+        b20 = z1x * r00 + z1y * r10 + z1z * r20
+        b21 = z1x * r01 + z1y * r11 + z1z * r21
+        b22 = z1x * r02 + z1y * r12 + z1z * r22
         elbow = math.acos(max(-1.0, min(1.0, cos3)))
         for theta3 in (elbow - beta, -elbow - beta):
             c3, s3 = math.cos(theta3), math.sin(theta3)
@@ -139,26 +146,26 @@ def spherical_wrist_branches(
             vy = s3 * u[0] + c3 * u[1]
             theta2 = math.atan2(y, x) - math.atan2(vy, vx)
             # R36 = A^T B with A = Rz(theta2 + theta3) Rx(alpha3) (alpha2 = 0: one axis):
-            # its entries that the wrist needs, row i being A's column i dotted with B's
+            # the entries the wrist needs, entry (i, j) being A's column i dotted with B's
+            # column j; A's columns are (c, s, 0), (-s ca3, c ca3, sa3), (s sa3, -c sa3, ca3)
             c23, s23 = math.cos(theta2 + theta3), math.sin(theta2 + theta3)
-            a0 = (c23, s23, 0.0)
-            a1 = (-s23 * ca3, c23 * ca3, sa3)
-            a2 = (s23 * sa3, -c23 * sa3, ca3)
-
+            e0, e1 = -s23 * ca3, c23 * ca3
+            f0, f1 = s23 * sa3, -c23 * sa3
             wrist = _wrist(
-                tuple(_dot(a, B, j) for a, j in ((a0, 2), (a1, 2), (a2, 2), (a2, 0), (a2, 1))),
-                math.atan2(_dot(a1, B, 0), _dot(a0, B, 0)),
+                (
+                    c23 * b02 + s23 * b12,
+                    e0 * b02 + e1 * b12 + sa3 * b22,
+                    f0 * b02 + f1 * b12 + ca3 * b22,
+                    f0 * b00 + f1 * b10 + ca3 * b20,
+                    f0 * b01 + f1 * b11 + ca3 * b21,
+                ),
+                math.atan2(e0 * b00 + e1 * b10 + sa3 * b20, c23 * b00 + s23 * b10),
                 g,
                 q4_hint,
             )
             arm = (theta1 - off[0], theta2 - off[1], theta3 - off[2])
             out.extend((*arm, t4 - off[3], t5 - off[4], t6 - off[5]) for t4, t5, t6 in wrist)
     return out
-
-
-def _dot(a: tuple[float, float, float], B: list[list[float]], j: int) -> float:
-    """a . column j of B."""
-    return a[0] * B[0][j] + a[1] * B[1][j] + a[2] * B[2][j]
 
 
 def _wrist(
