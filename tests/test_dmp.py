@@ -165,3 +165,38 @@ def test_a_converged_rollout_has_come_to_rest(formulation: str) -> None:
     assert r.converged
     assert np.linalg.norm(r.positions[-1] - (dmp.goal + 0.05)) < 1e-5
     assert np.linalg.norm(r.velocities[-1]) * dmp.duration < 1e-5
+
+
+def test_the_basis_in_blocks_is_the_one_piece_formula(dmp: PositionDMP) -> None:
+    """basis() (computed a block of phases at a time) and forcing() are the kernels'
+    formula over every phase at once, to the bit, for a count that leaves a partial block."""
+    from robobasis.core.learning.dmp import _BLOCK_ROWS, _centers, _widths, basis, forcing
+
+    params = dmp.parameters
+    s = np.exp(-params.alpha * np.linspace(0.0, 3.0, 5 * _BLOCK_ROWS + 17))
+    psi = np.exp(-_widths(params) * (s[:, None] - _centers(params)) ** 2)
+    expected = psi * (s / np.maximum(psi.sum(axis=1), 1e-300))[:, None]
+    assert np.array_equal(basis(params, s), expected)
+    np.testing.assert_allclose(
+        forcing(params, s, dmp.weights), expected @ dmp.weights, rtol=0, atol=1e-15
+    )
+
+
+def test_an_extended_rollout_is_one_filter_run() -> None:
+    """A rollout that runs on past twice the demonstration's duration (its filter continued
+    from its state for each extension) is one filter run over all of its steps."""
+    import math
+
+    from robobasis.core.learning.dmp import _filter_coefficients
+    from scipy.signal import lfilter
+
+    dmp = PositionDMP.fit(T, X)
+    goal = X[-1] + 0.1
+    r = dmp.rollout(goal=goal, dt=DT, goal_threshold=1e-7)
+    assert len(r.times) > 2 * len(T)
+    b_x, b_v, a = _filter_coefficients(math.sqrt(dmp.parameters.stiffness) / dmp.duration, DT)
+    reference = dmp._reference(r.times + DT / 2, dmp.duration, dmp.start, goal) - dmp.start
+    np.testing.assert_allclose(
+        r.positions, lfilter(b_x, a, reference, axis=0) + dmp.start, rtol=0, atol=1e-14
+    )
+    np.testing.assert_allclose(r.velocities, lfilter(b_v, a, reference, axis=0), rtol=0, atol=1e-14)

@@ -29,6 +29,7 @@ exponential map; never independent DMPs on the quaternion's components.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import NamedTuple
 
 import numpy as np
@@ -58,10 +59,37 @@ def _widths(params: DMPParameters) -> FloatArray:
     return params.width / np.append(gaps, gaps[-1]) ** 2
 
 
+_BLOCK_ROWS = 256
+"""Phases evaluated together: 256 x 50 kernels keep each temporary array under 128 KiB,
+which the allocator reuses; a whole rollout's (4000 x 50) is fresh memory every time, and
+its page faults cost more than the arithmetic (2x on this project's machine)."""
+
+
+def _basis_blocks(params: DMPParameters, s: FloatArray) -> Iterator[tuple[slice, FloatArray]]:
+    """The rows of `basis`, _BLOCK_ROWS phases at a time (each row depends on its phase
+    only, so they are the same numbers as in one piece)."""
+    widths, centers = _widths(params), _centers(params)
+    for start in range(0, len(s), _BLOCK_ROWS):
+        rows = slice(start, start + _BLOCK_ROWS)
+        phase = s[rows]
+        psi = np.exp(-widths * (phase[:, None] - centers) ** 2)
+        yield rows, psi * (phase / np.maximum(psi.sum(axis=1), 1e-300))[:, None]
+
+
 def basis(params: DMPParameters, s: FloatArray) -> FloatArray:
     """Normalised kernels times the phase (N x n_kernels): f(s) = basis(params, s) @ w."""
-    psi = np.exp(-_widths(params) * (s[:, None] - _centers(params)) ** 2)
-    return np.asarray(psi * (s / np.maximum(psi.sum(axis=1), 1e-300))[:, None])
+    out = np.empty((len(s), params.n_kernels))
+    for rows, block in _basis_blocks(params, s):
+        out[rows] = block
+    return out
+
+
+def forcing(params: DMPParameters, s: FloatArray, weights: FloatArray) -> FloatArray:
+    """f(s) = basis(params, s) @ weights (N x dims), without the N x n_kernels matrix."""
+    out = np.empty((len(s), weights.shape[1]))
+    for rows, block in _basis_blocks(params, s):
+        out[rows] = block @ weights
+    return out
 
 
 class Rollout(NamedTuple):
@@ -185,14 +213,14 @@ class PositionDMP(_Primitive):
         """r(t): the input of the critically damped filter x'' + 2w x' + w^2 x = w^2 r."""
         params = self.parameters
         s = np.exp(-params.alpha * t / tau)
-        forcing = basis(params, s) @ self.weights
+        f = forcing(params, s, self.weights)
         if params.formulation == "hoffmann":
-            return np.asarray(goal - (goal - start) * s[:, None] + forcing)
+            return np.asarray(goal - (goal - start) * s[:, None] + f)
         # a displacement dimension was fitted with exactly g - x0 of the demonstration; a
         # loop with its extent, which it keeps
         displaced = self.amplitude == self.goal - self.start
         amplitude = np.where(displaced, goal - start, self.amplitude)
-        return np.asarray(goal + amplitude * forcing / params.stiffness)
+        return np.asarray(goal + amplitude * f / params.stiffness)
 
     def rollout(
         self,
@@ -227,22 +255,31 @@ class PositionDMP(_Primitive):
         b_x, b_v, a = _filter_coefficients(omega, step)
         n = math.ceil(T / step) + 1
         limit = math.ceil(max_duration * T / step) + 1
+        # Output k depends on inputs before k; the filter starts at rest at x0, and each
+        # extension (twice as long, until it has converged) continues from its state.
+        rest = np.zeros((len(a) - 1, self.dims))
+        state_y, state_v = rest, rest
+        y_parts: list[FloatArray] = []
+        v_parts: list[FloatArray] = []
+        done_to = 0
         while True:
-            t: FloatArray = np.arange(n, dtype=float) * step
-            r = self._reference(t + step / 2, T, x0, g) - x0  # deviation form: rest at 0
-            # Output k depends on inputs before k; the filter starts at rest at x0.
-            y = lfilter(b_x, a, r, axis=0)
-            v = lfilter(b_v, a, r, axis=0)
+            t_new = np.arange(done_to, n, dtype=float) * step
+            r = self._reference(t_new + step / 2, T, x0, g) - x0  # deviation form: rest at 0
+            y_new, state_y = lfilter(b_x, a, r, axis=0, zi=state_y)
+            v_new, state_v = lfilter(b_v, a, r, axis=0, zi=state_v)
+            y_parts.append(y_new)
+            v_parts.append(v_new)
+            done_to = n
             done = bool(
-                np.linalg.norm(y[-1] + x0 - g) < goal_threshold
-                and np.linalg.norm(v[-1]) * T < goal_threshold
+                np.linalg.norm(y_new[-1] + x0 - g) < goal_threshold
+                and np.linalg.norm(v_new[-1]) * T < goal_threshold
             )
             if done or n >= limit:
                 break
             n = min(limit, 2 * n)
+        t: FloatArray = np.arange(n, dtype=float) * step
+        y, v = np.concatenate(y_parts), np.concatenate(v_parts)
         positions = y + x0
-        r_now = self._reference(t, T, x0, g)
-        accelerations = omega * omega * (r_now - positions) - 2 * omega * v
         if done:  # trim the tail once the threshold holds from there on
             inside = (np.linalg.norm(positions - g, axis=1) < goal_threshold) & (
                 np.linalg.norm(v, axis=1) * T < goal_threshold
@@ -250,7 +287,9 @@ class PositionDMP(_Primitive):
             last_out = np.flatnonzero(~inside)
             end = int(last_out[-1]) + 2 if last_out.size else 1
             end = max(end, math.ceil(T / step) + 1)
-            t, positions, v, accelerations = t[:end], positions[:end], v[:end], accelerations[:end]
+            t, positions, v = t[:end], positions[:end], v[:end]
+        r_now = self._reference(t, T, x0, g)
+        accelerations = omega * omega * (r_now - positions) - 2 * omega * v
         return Rollout(t, positions, v, accelerations, bool(done))
 
 
@@ -314,14 +353,14 @@ class OrientationDMP(_Primitive):
         n_demo = math.ceil(T / step) + 1
         limit = math.ceil(max_duration * T / step) + 1
         t_all: FloatArray = np.arange(limit, dtype=float) * step
-        forcing = basis(params, np.exp(-params.alpha * t_all / T)) @ self.weights
         s_all = np.exp(-params.alpha * t_all / T)
+        f_all = forcing(params, s_all, self.weights)
         eta = np.zeros(3)  # tau * angular velocity
         rotations, rates = [R.copy()], [np.zeros(3)]
         converged = False
         for k in range(limit - 1):
             e = pin.log3(G @ R.T)
-            eta = eta + step / T * (K * e - D * eta - K * e0 * s_all[k] + K * forcing[k])
+            eta = eta + step / T * (K * e - D * eta - K * e0 * s_all[k] + K * f_all[k])
             R = pin.exp3(eta * step / T) @ R
             rotations.append(R.copy())
             rates.append(eta / T)
@@ -341,4 +380,5 @@ __all__ = [
     "Rollout",
     "basis",
     "damping",
+    "forcing",
 ]
