@@ -2,7 +2,9 @@
 `python -c "import numpy, pinocchio"`, the floor any robobasis command stands on.
 
 Protocol: `rounds` runs of each, alternated so that both see the same machine load; wall
-time per process, medians; the ratio is the target's (<= 1.5).
+time per process, medians; the ratio is the target's (<= 1.5). Beside them, the floor of
+every command that reads plugins.toml: numpy and pinocchio with pydantic and the file's
+models (robobasis.schemas.plugins_config), which validate it.
 """
 
 from __future__ import annotations
@@ -18,6 +20,11 @@ from .ik import machine
 
 FLOOR = [sys.executable, "-c", "import numpy, pinocchio"]
 FK = [sys.executable, "-m", "robobasis", "fk", "ur5", "0", "0", "0", "0", "0", "0"]
+CONFIG_FLOOR = [
+    sys.executable,
+    "-c",
+    "import numpy, pinocchio, robobasis.schemas.plugins_config",
+]
 
 
 def _seconds(command: list[str], env: dict[str, str] | None = None) -> float:
@@ -31,10 +38,11 @@ def run(rounds: int = 7) -> dict[str, Any]:
     # bytecode compiled (written even where PYTHONDONTWRITEBYTECODE is set, as pip compiles
     # an install) and the disk cache warm, as for a user's second call
     _seconds(FK, {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"})
-    floor, fk = [], []
+    floor, fk, config_floor = [], [], []
     for _ in range(rounds):
         floor.append(_seconds(FLOOR))
         fk.append(_seconds(FK))
+        config_floor.append(_seconds(CONFIG_FLOOR))
     return {
         "benchmark": "startup",
         "machine": machine(),
@@ -45,6 +53,8 @@ def run(rounds: int = 7) -> dict[str, Any]:
                 "numpy_pinocchio_import_s": statistics.median(floor),
                 "ratio": statistics.median(fk) / statistics.median(floor),
                 "target_ratio": 1.5,
+                "config_models_import_s": statistics.median(config_floor),
+                "config_models_ratio": statistics.median(config_floor) / statistics.median(floor),
             }
         ],
     }
