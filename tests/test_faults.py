@@ -290,3 +290,64 @@ def test_a_ctrl_c_as_a_motion_ends_is_not_lost(registry: RobotRegistry) -> None:
         executor.execute(time_parameterize(path, model.limits))
     assert executor.connected and np.allclose(executor.state().positions, path[-1])
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def _ctrl_c(go: threading.Event, delay: float, sent: threading.Event) -> None:
+    """SIGINT to this process delay seconds after go, then sent."""
+    go.wait()
+    time.sleep(delay)
+    os.kill(os.getpid(), signal.SIGINT)
+    sent.set()
+
+
+def test_ctrl_c_between_motions_leaves_the_simulation_stoppable(simulated: Any) -> None:
+    """Ctrl-C landing at any moment of the requests to the simulation (state reads between
+    motions) interrupts with KeyboardInterrupt once the reply is in: the pipe is never left
+    mid-message, so the same simulation answers afterwards and the robot can still be held
+    (an interrupt between a reply's bytes cost the simulation: the main job's Ctrl-C test
+    then ended in 'the simulation of hp3jc is not running')."""
+    import random
+
+    executor = simulated.executor
+    pid = executor.simulation.pid
+    before = signal.getsignal(signal.SIGINT)
+    rng = random.Random(0)
+    during_reads = 0
+    for _ in range(150):
+        go, sent = threading.Event(), threading.Event()
+        presser = threading.Thread(target=_ctrl_c, args=(go, rng.uniform(0.0, 0.002), sent))
+        presser.start()
+        read = False
+        try:
+            go.set()
+            for _ in range(20):
+                executor.state()
+            read = True
+            sent.wait()  # a Ctrl-C that came after the reads lands here, or in the sleep
+            time.sleep(0.05)
+        except KeyboardInterrupt:
+            during_reads += not read
+        presser.join()
+        executor.state()  # answers: the pipe is in step
+    assert during_reads >= 100  # most Ctrl-Cs came in the middle of the requests
+    assert executor.simulation.pid == pid and executor.connected
+    executor.stop()
+    assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_disconnect_whose_stop_fails_still_releases(registry: RobotRegistry) -> None:
+    """disconnect() with a stop that fails raises that failure, but the executor is released:
+    connect starts afresh (a run's cleanup must not leave it half connected)."""
+
+    class Unstoppable(KinematicExecutor):
+        def _stop(self) -> None:
+            raise ExecutorFault("the connection is lost", None)
+
+    robot = registry.robot("ur5")
+    executor = Unstoppable(robot.model)
+    executor.connect(robot.home)
+    with pytest.raises(ExecutorFault, match="the connection is lost"):
+        executor.disconnect()
+    assert not executor.connected
+    executor.connect(robot.home)
+    assert executor.connected

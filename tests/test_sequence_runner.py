@@ -396,3 +396,37 @@ def test_a_robot_the_file_leaves_alone_sees_the_file_s_others(tmp_path: Path) ->
     blocked = next(s for s in result.steps if s.id == "blocked")
     assert (blocked.status, blocked.reason) == ("refused", "collision")
     assert "/ hp3jc." in str(blocked.outcome["message"])  # type: ignore[index]
+
+
+def test_a_robot_that_cannot_be_stopped_leaves_the_others_stopped(
+    tmp_path: Path, registry: RobotRegistry, connected: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C in a run of two robots, one of whose stop fails (its connection lost): the
+    other is still stopped, the run ends interrupted, and the results say which stop failed."""
+    from robobasis.core.execution.errors import ExecutorFault
+    from robobasis.core.execution.executor import KinematicExecutor
+
+    connected("ur5")
+    connected("hp3jc")
+    stopped: list[str] = []
+    original_stop = KinematicExecutor.stop
+
+    def stop(self: KinematicExecutor) -> None:
+        if self.model.name == "hp3jc":
+            raise ExecutorFault("the simulation of hp3jc is not running", None)
+        stopped.append(self.model.name)
+        original_stop(self)
+
+    def interrupted(self, robot, world, inputs):  # type: ignore[no-untyped-def]
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(KinematicExecutor, "stop", stop)
+    monkeypatch.setattr(Reach, "_run", interrupted)
+    task = "robot: hp3jc\nsteps:\n  - behavior: home\n    robot: ur5\n  - behavior: reach\n"
+    task += "    input: {target_position: [0.3, 0.0, 0.2]}\n"
+    result = run_sequence(_file(tmp_path, task), registry, progress=lambda _: None)
+    assert result.status == "interrupted"
+    assert "ur5" in stopped
+    assert result.reason == (
+        "interrupted (Ctrl-C); stopping failed: the simulation of hp3jc is not running"
+    )

@@ -155,10 +155,17 @@ class Executor(ABC):
         self._positions, self._time, self._connected = q.copy(), 0.0, True
 
     def disconnect(self) -> None:
-        """Stop and release the executor; safe to call when not connected."""
+        """Stop and release the executor; safe to call when not connected. A stop that
+        fails (the connection lost) is raised once the executor is released: connect starts
+        afresh either way."""
         if self._connected:
-            self.stop()
-            self._disconnect()
+            try:
+                self.stop()
+            finally:
+                try:
+                    self._disconnect()
+                finally:
+                    self._connected = False
         self._connected = False
 
     def state(self) -> JointState:

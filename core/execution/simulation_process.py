@@ -14,11 +14,14 @@ threads or locks.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
+import signal
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from types import FrameType
 from typing import Any
 
 import pinocchio as pin
@@ -55,6 +58,32 @@ def _forget_parents_forkserver() -> None:
 
 
 os.register_at_fork(after_in_child=_forget_parents_forkserver)
+
+
+@contextlib.contextmanager
+def _ctrl_c_deferred() -> Iterator[None]:
+    """Ctrl-C held back until the block ends, then handled as it would have been. A request
+    and its reply are one message each way: a KeyboardInterrupt between the bytes of one
+    left the pipe unreadable, the simulation lost and the robot no longer stoppable (found
+    by Ctrl-C between two motions of the main job). Signals reach the main thread only, so
+    only there is there anything to hold back."""
+    # (a handler installed outside Python, getsignal None, is not ours to stand in for)
+    if threading.current_thread() is not threading.main_thread() or (
+        signal.getsignal(signal.SIGINT) is None
+    ):
+        yield
+        return
+    caught: list[FrameType | None] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(frame))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if caught:
+            if callable(previous):  # KeyboardInterrupt, or the executor's stop request
+                previous(signal.SIGINT, caught[0])
+            elif previous == signal.SIG_DFL:
+                signal.raise_signal(signal.SIGINT)
 
 
 class SimulationLost(ExecutorError):
@@ -106,7 +135,7 @@ class SimulationProcess:
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Any:
         """The child's SimulationServer.method(*args, **kwargs), within deadline seconds."""
-        with self._lock:
+        with self._lock, _ctrl_c_deferred():
             if not self._process.is_alive():
                 raise SimulationLost(f"the simulation of {self.model.name} is not running")
             self._sequence += 1

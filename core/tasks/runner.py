@@ -12,6 +12,7 @@ written atomically as JSON.
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
@@ -30,6 +31,8 @@ from robobasis.core.tasks.sequence import LoadedSequence, file_inputs_relative_t
 from robobasis.core.tasks.validation import prepare
 from robobasis.schemas.outcome import BehaviorOutcome
 from robobasis.schemas.sequence import Retry, Step
+
+_log = logging.getLogger(__name__)
 
 
 class StepRecord(BaseModel):
@@ -224,13 +227,40 @@ def run_sequence(
         )
         run.observer.run_started(loaded, robots)
         try:
-            return _finish(path, results, journal, robots, name, loaded, run)
+            result = _finish(path, results, journal, robots, name, loaded, run)
         finally:
             run.observer.run_finished()
-    finally:
-        for robot in robots.values():
-            if robot is not registry.robot(robot.name):  # the file's own copies
-                robot.executor.disconnect()
+    except BaseException:  # what went wrong is raised; a robot that cannot be released, said
+        for failure in _each(robots, lambda robot: _release(robot, registry)):
+            _log.warning("releasing a robot after the run failed: %s", failure)
+        raise
+    failures = _each(robots, lambda robot: _release(robot, registry))
+    if failures:
+        raise failures[0]
+    return result
+
+
+def _release(robot: Robot, registry: RobotRegistry) -> None:
+    """Disconnect the file's own copy of a robot (the registry's stay connected)."""
+    if robot is not registry.robot(robot.name):
+        robot.executor.disconnect()
+
+
+def _each(robots: dict[str, Robot], action: Callable[[Robot], None]) -> list[Exception]:
+    """action on every robot, the others still served when one fails; the failures."""
+    failures = []
+    for robot in robots.values():
+        try:
+            action(robot)
+        except Exception as exc:
+            failures.append(exc)
+    return failures
+
+
+def _stop_all(robots: dict[str, Robot]) -> str:
+    """Stop every robot, even when one cannot be; '' or what failed, for the results."""
+    failures = _each(robots, lambda robot: robot.executor.stop())
+    return "".join(f"; stopping failed: {exc}" for exc in failures)
 
 
 def _finish(
@@ -251,17 +281,14 @@ def _finish(
         for index, step in enumerate(loaded.sequence.steps):
             reason = run.step(index, step)
             if reason is not None:
-                for robot in robots.values():
-                    robot.executor.stop()
-                stopped_at, why = loaded.step_label(index), reason
+                stopped_at, why = loaded.step_label(index), reason + _stop_all(robots)
                 break
         if run.failed:
             status = "interrupted" if run.stopped else "failed"
     except KeyboardInterrupt:
-        for robot in robots.values():
-            robot.executor.stop()
+        failed = _stop_all(robots)
         status, stopped_at = "interrupted", loaded.step_label(index)
-        why = "interrupted (Ctrl-C); every robot stopped"
+        why = f"interrupted (Ctrl-C){failed or '; every robot stopped'}"
     result = RunResult(
         file=str(path),
         robot=name,
