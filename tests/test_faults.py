@@ -292,47 +292,73 @@ def test_a_ctrl_c_as_a_motion_ends_is_not_lost(registry: RobotRegistry) -> None:
     assert signal.getsignal(signal.SIGINT) is before
 
 
-def _ctrl_c(go: threading.Event, delay: float, sent: threading.Event) -> None:
-    """SIGINT to this process delay seconds after go, then sent."""
+def _press(number: int, go: threading.Event, delay: float, sent: threading.Event) -> None:
+    """Signal `number` to this process delay seconds after go, then sent."""
     go.wait()
     time.sleep(delay)
-    os.kill(os.getpid(), signal.SIGINT)
+    os.kill(os.getpid(), number)
     sent.set()
 
 
-def test_ctrl_c_between_motions_leaves_the_simulation_stoppable(simulated: Any) -> None:
-    """Ctrl-C landing at any moment of the requests to the simulation (state reads between
-    motions) interrupts with KeyboardInterrupt once the reply is in: the pipe is never left
-    mid-message, so the same simulation answers afterwards and the robot can still be held
-    (an interrupt between a reply's bytes cost the simulation: the main job's Ctrl-C test
-    then ended in 'the simulation of hp3jc is not running')."""
+class _Terminated(Exception):
+    """What the SIGTERM handler below raises (robobasis view's exits)."""
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    raise _Terminated
+
+
+@pytest.mark.parametrize(
+    ("number", "handler", "interrupt"),
+    [(signal.SIGINT, None, KeyboardInterrupt), (signal.SIGTERM, _terminate, _Terminated)],
+    ids=["ctrl-c", "sigterm-handled"],
+)
+def test_an_interrupt_between_motions_leaves_the_simulation_stoppable(
+    simulated: Any,
+    number: int,
+    handler: Any,
+    interrupt: type[BaseException],
+) -> None:
+    """Ctrl-C (or a SIGTERM that a handler turns into an exception, as `robobasis view`
+    does) landing at any moment of the requests to the simulation (state reads between
+    motions) interrupts once the reply is in: the pipe is never left mid-message, so the same
+    simulation answers afterwards and the robot can still be held (an interrupt between a
+    reply's bytes cost the simulation: the main job's Ctrl-C test then ended in 'the
+    simulation of hp3jc is not running')."""
     import random
 
+    original = signal.signal(number, handler) if handler is not None else None
+    installed = signal.getsignal(number)
     executor = simulated.executor
     pid = executor.simulation.pid
-    before = signal.getsignal(signal.SIGINT)
     rng = random.Random(0)
     during_reads = 0
-    for _ in range(150):
-        go, sent = threading.Event(), threading.Event()
-        presser = threading.Thread(target=_ctrl_c, args=(go, rng.uniform(0.0, 0.002), sent))
-        presser.start()
-        read = False
-        try:
-            go.set()
-            for _ in range(20):
-                executor.state()
-            read = True
-            sent.wait()  # a Ctrl-C that came after the reads lands here, or in the sleep
-            time.sleep(0.05)
-        except KeyboardInterrupt:
-            during_reads += not read
-        presser.join()
-        executor.state()  # answers: the pipe is in step
-    assert during_reads >= 100  # most Ctrl-Cs came in the middle of the requests
+    try:
+        for _ in range(150):
+            go, sent = threading.Event(), threading.Event()
+            presser = threading.Thread(
+                target=_press, args=(number, go, rng.uniform(0.0, 0.002), sent)
+            )
+            presser.start()
+            read = False
+            try:
+                go.set()
+                for _ in range(20):
+                    executor.state()
+                read = True
+                sent.wait()  # a signal that came after the reads lands here, or in the sleep
+                time.sleep(0.05)
+            except interrupt:
+                during_reads += not read
+            presser.join()
+            executor.state()  # answers: the pipe is in step
+        assert signal.getsignal(number) is installed  # back after every request
+    finally:
+        if original is not None:
+            signal.signal(number, original)
+    assert during_reads >= 100  # most came in the middle of the requests
     assert executor.simulation.pid == pid and executor.connected
     executor.stop()
-    assert signal.getsignal(signal.SIGINT) is before
 
 
 def test_a_disconnect_whose_stop_fails_still_releases(registry: RobotRegistry) -> None:

@@ -60,30 +60,34 @@ def _forget_parents_forkserver() -> None:
 os.register_at_fork(after_in_child=_forget_parents_forkserver)
 
 
+INTERRUPTS = (signal.SIGINT, signal.SIGTERM)
+"""Signals whose Python handlers wait for the end of a request (`_interrupts_deferred`)."""
+
+
 @contextlib.contextmanager
-def _ctrl_c_deferred() -> Iterator[None]:
-    """Ctrl-C held back until the block ends, then handled as it would have been. A request
-    and its reply are one message each way: a KeyboardInterrupt between the bytes of one
-    left the pipe unreadable, the simulation lost and the robot no longer stoppable (found
-    by Ctrl-C between two motions of the main job). Signals reach the main thread only, so
-    only there is there anything to hold back."""
-    # (a handler installed outside Python, getsignal None, is not ours to stand in for)
-    if threading.current_thread() is not threading.main_thread() or (
-        signal.getsignal(signal.SIGINT) is None
-    ):
+def _interrupts_deferred() -> Iterator[None]:
+    """Ctrl-C (and a SIGTERM that a command turns into an exit) held back until the block
+    ends, then handled as it would have been. A request and its reply are one message each
+    way: a KeyboardInterrupt between the bytes of one left the pipe unreadable, the
+    simulation lost and the robot no longer stoppable (found by Ctrl-C between two motions
+    of the main job). Only Python handlers raise mid-read, and only in the main thread."""
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    caught: list[FrameType | None] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(frame))
+    handlers = {int(s): h for s in INTERRUPTS if callable(h := signal.getsignal(s))}
+    if not handlers:
+        yield
+        return
+    caught: list[tuple[int, FrameType | None]] = []
+    for number in handlers:
+        signal.signal(number, lambda signum, frame: caught.append((signum, frame)))
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-        if caught:
-            if callable(previous):  # KeyboardInterrupt, or the executor's stop request
-                previous(signal.SIGINT, caught[0])
-            elif previous == signal.SIG_DFL:
-                signal.raise_signal(signal.SIGINT)
+        for number, handler in handlers.items():
+            signal.signal(number, handler)
+        for signum, frame in caught:  # KeyboardInterrupt, or the executor's stop request
+            handlers[signum](signum, frame)
 
 
 class SimulationLost(ExecutorError):
@@ -135,7 +139,7 @@ class SimulationProcess:
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Any:
         """The child's SimulationServer.method(*args, **kwargs), within deadline seconds."""
-        with self._lock, _ctrl_c_deferred():
+        with self._lock, _interrupts_deferred():
             if not self._process.is_alive():
                 raise SimulationLost(f"the simulation of {self.model.name} is not running")
             self._sequence += 1
