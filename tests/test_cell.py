@@ -23,18 +23,32 @@ def ur5(ur5_in_scene: Robot, registry: RobotRegistry) -> Robot:
     return ur5_in_scene
 
 
-def _seen(cell: SimulatedCell, color: str, shape: str, size: float) -> np.ndarray | None:
-    """Where the camera sees the object of that color (world), by its true pose."""
-    found = detect_in_frame(cell.capture(), hue_range(color), shape=shape, size=size)  # type: ignore[arg-type]
-    if found.centre is None:
-        return None
+FRAMES = 10
+"""Frames a position is seen in: one frame's depth noise moves a cube's fitted centre by
+1-5 mm here (a 2.2 mm bias and the noise; 40 frames measured at each of three places), so
+a single frame decided a 3 mm check by which noise draw it got, that is by how many frames
+the tests before it had taken (alone, the placing test failed); the mean of 10 is within
+1.9-2.9 mm."""
+
+
+def _seen(
+    cell: SimulatedCell, color: str, shape: str, size: float, frames: int = FRAMES
+) -> np.ndarray | None:
+    """Where the camera sees the object of that color (world, by its true pose): the mean
+    over `frames` frames; None if a frame does not show it."""
     assert cell.camera_pose is not None
-    return np.asarray(cell.camera_pose.act(found.centre))
+    seen = []
+    for _ in range(frames):
+        found = detect_in_frame(cell.capture(), hue_range(color), shape=shape, size=size)  # type: ignore[arg-type]
+        if found.centre is None:
+            return None
+        seen.append(cell.camera_pose.act(found.centre))
+    return np.asarray(np.mean(seen, axis=0))
 
 
 def test_the_camera_sees_the_cube_where_the_scene_put_it(ur5: Robot) -> None:
-    """The camera's frame, mapped by the camera's true pose, puts the cube within 3 mm of the
-    scene's cube centre (rendered by pybullet, fitted by the detector)."""
+    """The camera's frames, mapped by the camera's true pose, put the cube within 3 mm of the
+    scene's cube centre (rendered by pybullet, fitted by the detector; FRAMES frames)."""
     assert ur5.cell is not None
     seen = _seen(ur5.cell, "yellow", "cube", 0.05)
     assert seen is not None
@@ -68,7 +82,7 @@ def test_the_marker_shows_where_it_is_put_and_hides(ur5: Robot) -> None:
     seen = _seen(cell, "green", "sphere", 0.02)
     assert seen is not None and np.linalg.norm(seen - [0.30, 0.10, 0.20]) < 3e-3
     cell.hide_marker()
-    assert _seen(cell, "green", "sphere", 0.02) is None
+    assert _seen(cell, "green", "sphere", 0.02, frames=1) is None
 
 
 def test_a_new_simulation_gets_the_scene_as_it_started(registry: RobotRegistry) -> None:
