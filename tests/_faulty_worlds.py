@@ -61,3 +61,17 @@ class RunawayWorld(PybulletWorld):
             v = v.copy()
             v[1] = 10 * self.model.limits.velocity[1]
         return q, v
+
+
+class DivergingWorld(PybulletWorld):
+    """After 30 readings, the second joint is measured as NaN (a simulation that diverged)."""
+
+    readings = 0
+
+    def joints(self) -> tuple[FloatArray, FloatArray]:
+        q, v = super().joints()
+        self.readings += 1
+        if self.readings > 30:
+            q = q.copy()
+            q[1] = float("nan")
+        return q, v

@@ -18,7 +18,7 @@ from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.framework.registry import RobotRegistry
 
-from ._faulty_worlds import DroppingWorld, HangingWorld, RunawayWorld, SlowWorld
+from ._faulty_worlds import DivergingWorld, DroppingWorld, HangingWorld, RunawayWorld, SlowWorld
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
 
@@ -185,6 +185,16 @@ def test_a_runaway_joint_stops_the_motion(simulated: Any) -> None:
 
 
 FAR = {"target_position": [0.30, -0.25, 0.35], "orientation": [1, 0, 0, 0], "speed_scale": 0.2}
+
+
+def test_a_joint_measured_as_nan_stops_the_motion(simulated: Any) -> None:
+    """A joint measured as NaN (a diverged simulation) fails the controller's limit check,
+    which names it, instead of passing every comparison."""
+    _faulty(simulated, DivergingWorld)
+    out = Reach().run(simulated, None, TARGET)
+    assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
+    assert "joints left their limits" in out.message
+    assert "joint_l = nan, not a position" in out.message
 
 
 def test_stop_from_another_thread_ends_a_simulated_motion(simulated: Any) -> None:

@@ -168,6 +168,7 @@ def test_within_limits_is_numpys_comparison(model: RobotModel, rng: np.random.Ge
             oracle = bool(np.all(q >= lim.lower - tolerance) and np.all(q <= lim.upper + tolerance))
             assert model.within_limits(q, tolerance) is oracle
             assert model.within_limits(q.tolist(), tolerance) is oracle
+        assert model.within_limits(q) is not bool(model.limit_violations(q))  # they agree
 
 
 def test_joint_limits_are_read_only(ur5_model: RobotModel) -> None:

@@ -57,12 +57,11 @@ class SimulationServer:
         self.world = world_class(model, world_T_base, time_step=time_step)
         self.resting: set[tuple[str, str]] = set()
         lim = model.limits
-        self._bounds = (
-            lim.lower - LIMIT_SLACK,
-            lim.upper + LIMIT_SLACK,
-            RUNAWAY_SPEED * lim.velocity,
-        )
-        """Measured joints outside (lowest, highest), or faster than fastest, are a fault."""
+        lowest, highest = (lim.lower - LIMIT_SLACK).tolist(), (lim.upper + LIMIT_SLACK).tolist()
+        self._bounds = list(zip(lowest, highest, strict=True))
+        """Measured joints outside (lowest, highest) are a fault (or not a number)."""
+        self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
+        """Measured joint speeds above these are a fault (or not a number)."""
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         return self.world.joints()
@@ -105,7 +104,7 @@ class SimulationServer:
         dt = world.time_step
         qs, vs, tool_errors = [], [], []
         fault = None
-        lowest, highest, fastest = self._bounds
+        bounds, fastest = self._bounds, self._fastest
         for row in range(len(desired)):
             k = first_step + row
             t = (k + 1) * dt
@@ -118,12 +117,13 @@ class SimulationServer:
                 commanded = (world.world_T_base * model.fk(desired[row])).translation
                 actual = world.tool_pose().translation
                 tool_errors.append(float(np.linalg.norm(actual - commanded)))
-            if (q < lowest).any() or (q > highest).any():
+            # as Python floats (4 us a step less than numpy's reductions); the comparisons
+            # are written so that a NaN, a diverged simulation, fails them
+            if not all(lo <= x <= hi for x, (lo, hi) in zip(q.tolist(), bounds, strict=True)):
                 fault = f"joints left their limits during the motion at t = {t:.3f} s: " + (
                     "; ".join(model.limit_violations(q))
                 )
-            elif (runaway := np.abs(v) > fastest).any():
-                j = int(np.argmax(runaway))
+            elif (j := _first_above(v.tolist(), fastest)) is not None:
                 fault = (
                     f"{model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
                     f"{lim.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped"
@@ -163,6 +163,14 @@ class SimulationServer:
 
     def close(self) -> None:
         self.world.close()
+
+
+def _first_above(speeds: list[float], fastest: list[float]) -> int | None:
+    """The first joint faster than its bound (or not a number), else None."""
+    for j, (speed, bound) in enumerate(zip(speeds, fastest, strict=True)):
+        if not abs(speed) <= bound:
+            return j
+    return None
 
 
 def serve(

@@ -137,9 +137,13 @@ class PybulletExecutor(Executor):
                 self.contact_check_every,
                 during=f"control period {first // period} (t = {times[0]:.3f} s)",
             )
+            # the last joints known: a diverged simulation's NaN row ends the period (a
+            # fault) and is no position to report the robot at
+            finite = np.flatnonzero(np.isfinite(result.positions).all(axis=1))
+            if len(finite):
+                self._measured = result.positions[finite[-1]]
+                self._traced((first + finite[-1] + 1) * dt, self._measured)
             if len(result.positions):
-                self._measured = result.positions[-1]
-                self._traced((first + len(result.positions)) * dt, self._measured)
                 deviation = np.abs(result.positions - desired[: len(result.positions)])
                 errors.extend(np.max(deviation, axis=1).tolist())
             tool_errors.extend(result.tool_errors)

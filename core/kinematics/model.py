@@ -304,7 +304,8 @@ class RobotModel:
         return bool((arr >= lim.lower - tolerance).all() and (arr <= lim.upper + tolerance).all())
 
     def limit_violations(self, q: ArrayLike) -> list[str]:
-        """One line per joint of q outside its limits, e.g. 'elbow_joint = 3.5 > 3.1416'."""
+        """One line per joint of q outside its limits, e.g. 'elbow_joint = 3.5 > 3.1416'
+        (a NaN is outside every limit, as `within_limits` has it)."""
         arr = np.asarray(q, dtype=float)
         lim = self.limits
         out = []
@@ -313,6 +314,8 @@ class RobotModel:
                 out.append(f"{jname} = {arr[i]:.6g} < {lim.lower[i]:.6g}")
             elif arr[i] > lim.upper[i]:
                 out.append(f"{jname} = {arr[i]:.6g} > {lim.upper[i]:.6g}")
+            elif math.isnan(arr[i]):
+                out.append(f"{jname} = nan, not a position")
         return out
 
     def random_configuration(self, rng: np.random.Generator) -> FloatArray:
