@@ -49,29 +49,32 @@ class HangingWorld(_Counting):
             time.sleep(3600)
 
 
-class RunawayWorld(PybulletWorld):
-    """After 30 readings, the second joint is measured at ten times its velocity limit."""
+class _Misreading(PybulletWorld):
+    """Measures right for 30 readings, then `misread` what it measures."""
 
     readings = 0
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         q, v = super().joints()
         self.readings += 1
-        if self.readings > 30:
-            v = v.copy()
-            v[1] = 10 * self.model.limits.velocity[1]
+        return self.misread(q.copy(), v.copy()) if self.readings > 30 else (q, v)
+
+    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The reading reported instead of q, v (copies, free to change)."""
         return q, v
 
 
-class DivergingWorld(PybulletWorld):
+class RunawayWorld(_Misreading):
+    """After 30 readings, the second joint is measured at ten times its velocity limit."""
+
+    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        v[1] = 10 * self.model.limits.velocity[1]
+        return q, v
+
+
+class DivergingWorld(_Misreading):
     """After 30 readings, the second joint is measured as NaN (a simulation that diverged)."""
 
-    readings = 0
-
-    def joints(self) -> tuple[FloatArray, FloatArray]:
-        q, v = super().joints()
-        self.readings += 1
-        if self.readings > 30:
-            q = q.copy()
-            q[1] = float("nan")
+    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        q[1] = float("nan")
         return q, v
