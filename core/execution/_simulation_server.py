@@ -56,11 +56,7 @@ class SimulationServer:
         self.model = model
         self.world = world_class(model, world_T_base, time_step=time_step)
         self.resting: set[tuple[str, str]] = set()
-        lim = model.limits
-        lowest, highest = (lim.lower - LIMIT_SLACK).tolist(), (lim.upper + LIMIT_SLACK).tolist()
-        self._bounds = list(zip(lowest, highest, strict=True))
-        """Measured joints outside (lowest, highest) are a fault (or not a number)."""
-        self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
+        self._fastest = (RUNAWAY_SPEED * model.limits.velocity).tolist()
         """Measured joint speeds above these are a fault (or not a number)."""
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
@@ -104,7 +100,7 @@ class SimulationServer:
         dt = world.time_step
         qs, vs, tool_errors = [], [], []
         fault = None
-        bounds, fastest = self._bounds, self._fastest
+        fastest = self._fastest
         for row in range(len(desired)):
             k = first_step + row
             t = (k + 1) * dt
@@ -117,9 +113,9 @@ class SimulationServer:
                 commanded = (world.world_T_base * model.fk(desired[row])).translation
                 actual = world.tool_pose().translation
                 tool_errors.append(float(np.linalg.norm(actual - commanded)))
-            # as Python floats (4 us a step less than numpy's reductions); the comparisons
-            # are written so that a NaN, a diverged simulation, fails them
-            if not all(lo <= x <= hi for x, (lo, hi) in zip(q.tolist(), bounds, strict=True)):
+            # both checks compare Python floats (4 us a step less than numpy's reductions),
+            # written so that a NaN, a diverged simulation, fails them
+            if not model.within_limits(q, LIMIT_SLACK):
                 fault = f"joints left their limits during the motion at t = {t:.3f} s: " + (
                     "; ".join(model.limit_violations(q))
                 )
