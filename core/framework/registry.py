@@ -100,9 +100,9 @@ class RobotRegistry:
     def behaviors(self) -> Behaviors:
         """The registered behaviors (built-in and from plugins), collected on first use (a
         command about robots alone imports none); collecting failures are added then."""
-        from robobasis.core.framework.behaviors_registry import Behaviors
-
         if self._behaviors is None:
+            from robobasis.core.framework.behaviors_registry import Behaviors
+
             behaviors = self.plugins.behaviors
             if self.plugins.deferred_behaviors is not None:
                 behaviors, failures = self.plugins.deferred_behaviors()
