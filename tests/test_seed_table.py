@@ -35,6 +35,19 @@ def test_the_nearest_entries_are_nearest_on_a_separate_model(registry: RobotRegi
             assert all(model.within_limits(q) for q in found)
 
 
+def test_the_table_is_not_the_stream_of_a_small_integer_seed(registry: RobotRegistry) -> None:
+    """No table configuration is one that default_rng(0..99) draws first: a benchmark or a
+    test drawing its targets that way would find them in the table, solved in 1 iteration."""
+    model = registry.robot("baxter").model
+    table = seed_table(model).configurations
+    for seed in range(100):
+        drawn = np.random.default_rng(seed).uniform(
+            model.limits.lower, model.limits.upper, (50, model.dof)
+        )
+        gaps = np.abs(table[:, None, :] - drawn[None, :, :]).max(axis=2)
+        assert gaps.min() > 1e-6, f"seed {seed}"
+
+
 def test_every_solver_of_a_model_shares_its_table(registry: RobotRegistry) -> None:
     """seed_table builds a model's table once."""
     model = registry.robot("baxter").model

@@ -4,10 +4,11 @@ restart starts, near the target in the task space instead of anywhere.
 A restart from a random configuration converges less often the farther it starts (Baxter:
 47 % of solves from a random seed need one, 1.2-1.6 restarts each). The table's entry
 nearest the target (position, and rotation-matrix entries weighted ROTATION_WEIGHT metres
-each) starts next to it: on the IK benchmark's 300 Baxter targets the 95th percentile of a
-solve halves (1.58 -> 0.82 ms) and the mean falls by 15-20 %; the median, decided by solves
-that need no restart, is unchanged. The search is a brute-force distance over the table
-(~40 us for 5000 entries), not a k-d tree: scipy.spatial's import alone costs 0.3 s.
+each) starts next to it: 77 % of Baxter attempts from it converge, in 5-6 iterations. On
+nine sets of 300 Baxter targets (seeds 0-7 and 11) no solve failed, and the 95th
+percentile was 0.80-0.97 ms (with a weight of 0.1: 0.9-1.05 ms, and one target of seed 7
+unsolved). The search is a brute-force distance over the table (~40 us for 5000 entries),
+not a k-d tree: scipy.spatial's import alone costs 0.3 s.
 """
 
 from __future__ import annotations
@@ -21,14 +22,18 @@ from robobasis.core.kinematics.model import RobotModel
 
 ENTRIES = 5000
 """Configurations in a table, drawn uniformly inside the limits with a fixed seed."""
-ROTATION_WEIGHT = 0.1
+ROTATION_WEIGHT = 0.5
 """Metres of position that one unit of a rotation-matrix entry's difference counts as."""
+TABLE_SEED = 0x5EED7AB1E
+"""The generator seed of the table's configurations. Not a small integer: a table drawn
+with default_rng(0) held, row for row, the configurations a caller (the IK benchmark, a
+test) draws with default_rng(0), and its restarts then met such targets in one iteration."""
 
 
 class SeedTable:
     """ENTRIES configurations of one model and their tool poses (base frame)."""
 
-    def __init__(self, model: RobotModel, entries: int = ENTRIES, seed: int = 0) -> None:
+    def __init__(self, model: RobotModel, entries: int = ENTRIES, seed: int = TABLE_SEED) -> None:
         lim = model.limits
         rng = np.random.default_rng(seed)
         self.configurations = rng.uniform(lim.lower, lim.upper, (entries, model.dof))
@@ -64,4 +69,4 @@ def seed_table(model: RobotModel) -> SeedTable:
     return table
 
 
-__all__ = ["ENTRIES", "ROTATION_WEIGHT", "SeedTable", "seed_table"]
+__all__ = ["ENTRIES", "ROTATION_WEIGHT", "TABLE_SEED", "SeedTable", "seed_table"]
