@@ -103,6 +103,33 @@ def test_non_rotation_orientation_is_invalid(ur5_model: RobotModel) -> None:
     assert result.reason.startswith("invalid target: orientation is not a rotation")
 
 
+def test_reflection_and_nan_orientations_are_invalid(ur5_model: RobotModel) -> None:
+    """An orthonormal matrix with determinant -1 (a mirror) and a NaN entry are no rotation."""
+    mirror = np.diag([1.0, 1.0, -1.0])
+    nan = np.eye(3)
+    nan[1, 2] = np.nan
+    for rotation in (mirror, nan, -np.eye(3)):
+        target = pin.SE3(np.eye(3), np.array([0.3, 0.1, 0.3]))
+        target.rotation = rotation
+        result = LevenbergMarquardtIK(ur5_model).solve_pose(target)
+        assert result.reason.startswith("invalid target: orientation is not a rotation")
+        assert not result.success
+
+
+def test_rotation_rounded_within_the_tolerance_is_accepted(
+    ur5_model: RobotModel, rng: np.random.Generator
+) -> None:
+    """A rotation whose entries carry 1e-8 of rounding (a pose read from a file) is solved."""
+    q = ur5_model.random_configuration(rng)
+    target = ur5_model.fk(q)
+    rounded = pin.SE3(target)
+    rounded.rotation = target.rotation + rng.uniform(-1e-8, 1e-8, (3, 3))
+    result = LevenbergMarquardtIK(ur5_model, IKOptions(rotation_tolerance=1e-6)).solve_pose(
+        rounded, q
+    )
+    assert not result.reason.startswith("invalid target")
+
+
 def test_same_call_gives_the_same_answer(
     baxter_model: RobotModel, rng: np.random.Generator
 ) -> None:

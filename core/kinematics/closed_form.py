@@ -38,21 +38,24 @@ def nearest_within_limits(
 
     A joint half a turn from the seed (within HALF_TURN_TIE) could turn either way at the
     same distance: it turns the negative way, whatever the rounding of its value says."""
-    seed_l, lo_l, hi_l = seed.tolist(), lower.tolist(), upper.tolist()
+    # Python floats, the constants and each joint's (seed, lower, upper) bound once: the
+    # loop runs up to 8 x 7 times per solve (16 -> 12 us on 8 UR5 branches).
+    joints = list(zip(seed.tolist(), lower.tolist(), upper.tolist(), strict=True))
     rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
+    pi, two_pi, tie = math.pi, TWO_PI, math.pi - HALF_TURN_TIE
     best: list[float] | None = None
     best_d = math.inf
     for row in rows:
         shifted = []
         d = 0.0
-        for q, s, lo, hi in zip(row, seed_l, lo_l, hi_l, strict=True):
-            v = s + (q - s + math.pi) % TWO_PI - math.pi
-            if v - s > math.pi - HALF_TURN_TIE:
-                v -= TWO_PI
+        for q, (s, lo, hi) in zip(row, joints, strict=True):
+            v = s + (q - s + pi) % two_pi - pi
+            if v - s > tie:
+                v -= two_pi
             if v > hi:
-                v -= TWO_PI
+                v -= two_pi
             elif v < lo:
-                v += TWO_PI
+                v += two_pi
             if not lo <= v <= hi:
                 break
             d += (v - s) * (v - s)

@@ -8,11 +8,12 @@ target was met within the tolerances. An unreachable target is an ordinary faile
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -31,7 +32,8 @@ TABLE_RESTARTS = 4
 
 # Squared task error below which the posture pull starts (about 3 cm or 0.03 rad).
 _POSTURE_ZONE = 1e-3
-_EYE3 = np.eye(3)
+ORTHONORMAL_TOLERANCE = 1e-6
+"""Largest deviation of R R^T from the identity that a target's orientation may have."""
 
 # One attempt from a start configuration: (joints, squared error, iterations, converged).
 _Attempt = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], float, int, bool]]
@@ -246,9 +248,11 @@ class IKSolver(ABC):
         posture: ArrayLike | None,
         rotation: ArrayLike | None,
     ) -> tuple[FloatArray, FloatArray | None] | IKResult:
-        lim = self.model.limits
-        q0 = (lim.lower + lim.upper) / 2 if seed is None else self.model.joint_vector(seed)
-        preferred = None if posture is None else self.model.joint_vector(posture)
+        # Python floats throughout: on 3 x 3 and 7-value arrays each numpy call costs more
+        # than its arithmetic, and this is the entry of every solve.
+        model = self.model
+        q0 = model.joint_vector(self._mid_range if seed is None else seed)
+        preferred = None if posture is None else model.joint_vector(posture)
         p = np.asarray(position, dtype=float).reshape(-1)
         bad = None
         # a NaN or an infinity makes the sum, or the rotation's error, NaN (not <= anything)
@@ -256,20 +260,31 @@ class IKSolver(ABC):
             bad = f"position must be 3 finite numbers, got {p.tolist()}"
         elif rotation is not None:
             R = np.asarray(rotation, dtype=float)
-            # np.allclose costs ~15 us; this check is the IK hot path of a path follower.
-            if R.shape != (3, 3) or not float(np.abs(R.T @ R - _EYE3).max()) <= 1e-6:
+            if R.shape != (3, 3) or not _is_rotation(R.tolist()):
                 bad = "orientation is not a rotation (check that the quaternion is unit and finite)"
         # A seed outside the limits is moved inside: it is a starting guess, not a command.
-        q0 = np.minimum(np.maximum(q0, lim.lower), lim.upper)
+        q0 = self._inside(q0)
         if bad is not None:
             return IKResult(False, q0, math.inf, math.inf, 0, 0, f"{REASON_INVALID}: {bad}")
-        if preferred is not None:
-            preferred = np.minimum(np.maximum(preferred, lim.lower), lim.upper)
-        return q0, preferred
+        return q0, None if preferred is None else self._inside(preferred)
+
+    def _inside(self, q: FloatArray) -> FloatArray:
+        """q moved inside the position limits (q itself when it is inside)."""
+        if self.model.within_limits(q):
+            return q
+        lim = self.model.limits
+        return np.minimum(np.maximum(q, lim.lower), lim.upper)
+
+    @property
+    def _mid_range(self) -> FloatArray:
+        lim = self.model.limits
+        return (lim.lower + lim.upper) / 2
 
     def _guard(self, result: IKResult, target: pin.SE3, *, position_only: bool) -> IKResult:
         """Re-measures the result against the target and enforces the limits contract."""
-        q = np.asarray(result.joints, dtype=float)
+        q = result.joints
+        if type(q) is not np.ndarray or q.dtype != np.float64:
+            q = np.asarray(q, dtype=float)
         success, reason = result.success, result.reason
         if not self.model.within_limits(q):
             # A solver bug must never reach a caller as an out-of-limit command.
@@ -280,17 +295,14 @@ class IKSolver(ABC):
         if position_only:
             rotation_error = 0.0
         slack = 1.0 + 1e-9
-        met = position_error <= self.options.position_tolerance * slack and (
-            rotation_error <= self.options.rotation_tolerance * slack
+        opts = self.options
+        met = position_error <= opts.position_tolerance * slack and (
+            rotation_error <= opts.rotation_tolerance * slack
         )
         if success and not met:
             success, reason = False, REASON_UNREACHABLE
-        return result._replace(
-            success=success,
-            joints=q,
-            position_error=position_error,
-            rotation_error=rotation_error,
-            reason=reason,
+        return IKResult(
+            success, q, position_error, rotation_error, result.iterations, result.restarts, reason
         )
 
 
@@ -307,7 +319,7 @@ class LevenbergMarquardtIK(IKSolver):
     def _solve_pose(
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
     ) -> IKResult:
-        root_target = self.model.root_T_base * target
+        root_target = self.model.in_root(target)
         return self._restarts(
             lambda q0: self._attempt_pose(root_target, q0, posture),
             seed,
@@ -331,7 +343,7 @@ class LevenbergMarquardtIK(IKSolver):
             position = self.model.root_T_base.act(np.asarray(target.translation))
             qk, _, its, ok = self._attempt_position(position, q, None)
         else:
-            qk, _, its, ok = self._attempt_pose(self.model.root_T_base * target, q, None)
+            qk, _, its, ok = self._attempt_pose(self.model.in_root(target), q, None)
         if ok:
             return IKResult(True, qk, 0.0, 0.0, its, 0, REASON_CONVERGED)
         return super()._path_step(target, q, position_only)
@@ -407,11 +419,15 @@ class LevenbergMarquardtIK(IKSolver):
         residual: _Residual,
         redundant: bool,
     ) -> tuple[FloatArray, float, int, bool]:
-        from scipy.linalg.lapack import dposv  # here, not at import: scipy.linalg costs 0.2-0.5 s
-
+        # The normal equations go to BLAS and LAPACK directly (dsyrk fills H = J^T J + lam I
+        # in one call, dposv solves it): each numpy expression costs ~1-2 us of overhead on
+        # 7 x 7 arrays, most of an iteration.
+        dsyrk, dposv = _lapack()
         opts = self.options
         lo, hi = self.model.limits.lower, self.model.limits.upper
+        bounds = self.model._position_limits
         eye = self._eye
+        damping, stall_limit, max_step = opts.damping, opts.stall_iterations, opts.max_step
         pull = posture if redundant and opts.posture_gain > 0 else None
         q = q.copy()
         best, since = math.inf, 0
@@ -424,20 +440,34 @@ class LevenbergMarquardtIK(IKSolver):
                 best, since = err2, 0
             else:
                 since += 1
-                if since >= opts.stall_iterations:
+                if since >= stall_limit:
                     return q, err2, it + 1, False
-            lam = opts.damping * err2 + 1e-6
-            H = J.T @ J + lam * eye
-            dq = dposv(H, J.T @ e)[1]
-            at_lo, at_hi = q <= lo, q >= hi
-            if (at_lo | at_hi).any():
-                blocked = (at_lo & (dq < 0)) | (at_hi & (dq > 0))
-                if blocked.any():
+            lam = damping * err2 + 1e-6
+            H = dsyrk(1.0, J, beta=lam, c=eye, trans=1)  # the upper triangle dposv reads
+            b = e @ J
+            dq = dposv(H, b)[1]
+            # Joints pinned at a limit with the step pushing outward, as Python floats (1-2
+            # us; numpy's masks cost ~8): they leave the system, so the others take up the
+            # motion. Zeroing a joint's row and column of H (diagonal lam) and its entry of b
+            # is the same system as zeroing its column of J.
+            blocked = [
+                i
+                for i, (v, step, (low, high)) in enumerate(
+                    zip(q.tolist(), dq.tolist(), bounds, strict=True)
+                )
+                if (v <= low and step < 0) or (v >= high and step > 0)
+            ]
+            if blocked:
+                if pull is not None:
                     J = J.copy()
-                    J[:, blocked] = 0.0
-                    H = J.T @ J + lam * eye
-                    dq = dposv(H, J.T @ e)[1]
-                    dq[blocked] = 0.0
+                for i in blocked:
+                    H[i, :] = 0.0
+                    H[:, i] = 0.0
+                    H[i, i] = lam
+                    b[i] = 0.0
+                    if pull is not None:
+                        J[:, i] = 0.0
+                dq = dposv(H, b)[1]
             if pull is not None and err2 < _POSTURE_ZONE:
                 # Null-space pull toward the preferred posture, once near the target: far
                 # away (heavy damping) the projection leaks into the task and stalls it.
@@ -447,11 +477,13 @@ class LevenbergMarquardtIK(IKSolver):
                 z_norm = math.sqrt(float(z @ z))
                 if z_norm > math.sqrt(err2):
                     z *= math.sqrt(err2) / z_norm
-                dq += z - dposv(H, J.T @ (J @ z))[1]
-            norm = math.sqrt(float(dq @ dq))
-            if norm > opts.max_step:
-                dq *= opts.max_step / norm
-            q = np.minimum(np.maximum(q + dq, lo), hi)
+                dq += z - dposv(H, (J @ z) @ J)[1]
+            norm = math.hypot(*dq.tolist())
+            if norm > max_step:
+                dq *= max_step / norm
+            q = q + dq
+            np.maximum(q, lo, out=q)
+            np.minimum(q, hi, out=q)
         return q, err2, opts.max_iterations, False
 
     @property
@@ -470,6 +502,15 @@ class LevenbergMarquardtIK(IKSolver):
             data = self.model.pin_model.createData()
             self.__dict__["_pin_data"] = data
         return data
+
+
+@functools.cache
+def _lapack() -> tuple[Callable[..., Any], Callable[..., Any]]:
+    """scipy's dsyrk and dposv, imported on first use: scipy.linalg costs 0.2-0.5 s."""
+    from scipy.linalg.blas import dsyrk
+    from scipy.linalg.lapack import dposv
+
+    return dsyrk, dposv
 
 
 def _pose_residual(
@@ -505,3 +546,21 @@ def _position_residual(
     err2 = float(e @ e)
     J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
     return e, J, err2, err2 <= tol2
+
+
+def _is_rotation(rows: list[list[float]]) -> bool:
+    """True when the 3 x 3 rows are orthonormal within ORTHONORMAL_TOLERANCE and right-handed
+    (a reflection is no orientation). NaN compares False, so a NaN entry is no rotation."""
+    a, b, c = rows
+    tol = ORTHONORMAL_TOLERANCE
+    pairs = ((a, a, 1.0), (b, b, 1.0), (c, c, 1.0), (a, b, 0.0), (a, c, 0.0), (b, c, 0.0))
+    for u, v, wanted in pairs:
+        if not abs(u[0] * v[0] + u[1] * v[1] + u[2] * v[2] - wanted) <= tol:
+            return False
+    # the determinant, a . (b x c): +1 for a rotation, -1 for a reflection
+    det = (
+        a[0] * (b[1] * c[2] - b[2] * c[1])
+        - a[1] * (b[0] * c[2] - b[2] * c[0])
+        + a[2] * (b[0] * c[1] - b[1] * c[0])
+    )
+    return det > 0.0

@@ -410,5 +410,10 @@ class RobotModel:
         """Constant pose of the base frame in the model's root frame."""
         return pin.SE3(self._root_T_base)
 
+    def in_root(self, base_T_pose: pin.SE3) -> pin.SE3:
+        """A pose given in the base frame, in the model's root frame (the frame Pinocchio's
+        placements are in): the same object when the base is the root."""
+        return base_T_pose if self._base_is_root else self._root_T_base * base_T_pose
+
     def __repr__(self) -> str:
         return f"RobotModel({self.name!r}, dof={self.dof}, {self.base_frame} -> {self.tool_frame})"
