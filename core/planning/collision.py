@@ -33,6 +33,8 @@ DEFAULT_PADDING = 0.005
 STEP_LEVELS = (0.04, 0.012, 0.004)
 """Joint steps (rad, the largest joint's) a free configuration is tried for, largest first:
 the margin of each pair is its relative rate times the step (never less than the padding)."""
+CLIMB_WAIT = 8
+"""Most checks a path waits, after failed tries, before it tries a larger step again."""
 ACM_SAMPLES = 1000
 """Random configurations that decide which self pairs always collide (MoveIt's sampling)."""
 
@@ -406,15 +408,26 @@ class CollisionChecker:
         moves = {"joint": dq.max(axis=1, initial=0.0), "point": dq @ self.geometry.reach}
         travelled = {kind: np.concatenate([[0.0], np.cumsum(m)]) for kind, m in moves.items()}
         u = 0.0  # where on the path: segment index + how far within it
-        level = 0  # the ladder's rung to try first: one above the last one that held
+        level = 0  # the rung that held last
+        # A check first tries the rung above the last that held, to climb back into larger
+        # steps where the clearance grows. Where the clearance stays, that try fails every
+        # time: after a failed try the next ones wait 1, 2, 4 ... up to CLIMB_WAIT checks.
+        wait, backoff = 0, 1
         while True:
             k = min(int(u), len(q) - 2) if len(q) > 1 else 0
             within = u - k
             sample = q[k] + (q[k + 1] - q[k]) * within if len(q) > 1 else q[0]
-            step = self.step(sample, max(level - 1, 0))
+            first = max(level - 1, 0) if wait == 0 else min(level, len(STEP_LEVELS) - 1)
+            step = self.step(sample, first)
             if step.contact is not None:
                 segment, inside = (0, 1.0) if u == 0.0 else (k + 1, within)
                 return PathCollision(step.contact, u / last, np.array(sample), segment, inside)
+            if wait:
+                wait -= 1
+            elif step.level > first:  # the climb failed
+                wait, backoff = backoff, min(2 * backoff, CLIMB_WAIT)
+            else:
+                backoff = 1
             level = step.level
             if u >= len(q) - 1:
                 return None
