@@ -370,7 +370,8 @@ class CollisionChecker:
 
     def step(self, q: ArrayLike, first: int = 0) -> Step:
         """How far a path may move from q before the next check. Rungs of the ladder from
-        `first` on are tried (a path starts one above the rung that held last)."""
+        `first` on are tried (a path starts one above the rung that held last, or at it while
+        it waits after a failed climb)."""
         for level in range(first, len(self._levels)):
             h, _, manager = self._levels[level]
             if not pin.computeCollisions(self.model.pin_model, self._pin_data, manager, q, True):
@@ -417,17 +418,19 @@ class CollisionChecker:
             k = min(int(u), len(q) - 2) if len(q) > 1 else 0
             within = u - k
             sample = q[k] + (q[k + 1] - q[k]) * within if len(q) > 1 else q[0]
-            first = max(level - 1, 0) if wait == 0 else min(level, len(STEP_LEVELS) - 1)
+            climbing = wait == 0 and level > 0
+            first = level - 1 if climbing else min(level, len(STEP_LEVELS) - 1)
             step = self.step(sample, first)
             if step.contact is not None:
                 segment, inside = (0, 1.0) if u == 0.0 else (k + 1, within)
                 return PathCollision(step.contact, u / last, np.array(sample), segment, inside)
-            if wait:
+            if climbing:
+                if step.level > first:  # the rung above did not hold
+                    wait, backoff = backoff, min(2 * backoff, CLIMB_WAIT)
+                else:
+                    backoff = 1
+            elif wait:
                 wait -= 1
-            elif step.level > first:  # the climb failed
-                wait, backoff = backoff, min(2 * backoff, CLIMB_WAIT)
-            else:
-                backoff = 1
             level = step.level
             if u >= len(q) - 1:
                 return None
