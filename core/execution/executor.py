@@ -158,15 +158,15 @@ class Executor(ABC):
         """Stop and release the executor; safe to call when not connected. A stop that
         fails (the connection lost) is raised once the executor is released: connect starts
         afresh either way."""
-        if self._connected:
+        if not self._connected:
+            return
+        try:
+            self.stop()
+        finally:
             try:
-                self.stop()
+                self._disconnect()
             finally:
-                try:
-                    self._disconnect()
-                finally:
-                    self._connected = False
-        self._connected = False
+                self._connected = False
 
     def state(self) -> JointState:
         """Current joints; raises ExecutorError before connect."""
