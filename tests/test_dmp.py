@@ -123,9 +123,10 @@ def _loop(scale: float) -> np.ndarray:
     scale; z moves 20 cm."""
     s = T / 2
     mj = 10 * s**3 - 15 * s**4 + 6 * s**5
-    return scale * np.column_stack(
+    loop = np.column_stack(
         [0.05 * np.sin(2 * np.pi * mj), 0.025 * (1 - np.cos(2 * np.pi * mj)), 0.2 * mj]
     )
+    return np.asarray(scale * loop, dtype=float)
 
 
 def test_ijspeert_goal_at_the_start_makes_no_motion() -> None:

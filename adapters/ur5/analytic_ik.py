@@ -93,7 +93,7 @@ def ur_ik_branches(T: FloatArray, g: URGeometry, q6_hint: float = 0.0) -> FloatA
     rows = _ur_branches(T, g, q6_hint)
     if not rows:
         return np.zeros((0, 6))
-    return np.mod(np.array(rows) + math.pi, TWO_PI) - math.pi
+    return np.asarray(np.mod(np.array(rows) + math.pi, TWO_PI) - math.pi, dtype=float)
 
 
 class URAnalyticIK(ClosedFormIK):

@@ -56,7 +56,7 @@ def _centers(params: DMPParameters) -> FloatArray:
 
 def _widths(params: DMPParameters) -> FloatArray:
     gaps = np.abs(np.diff(_centers(params)))
-    return params.width / np.append(gaps, gaps[-1]) ** 2
+    return np.asarray(params.width / np.append(gaps, gaps[-1]) ** 2, dtype=float)
 
 
 _BLOCK_ROWS = 256

@@ -196,7 +196,7 @@ def _main_color(piece: object) -> FloatArray:
         color = np.mean(visual.face_colors, axis=0)  # type: ignore[union-attr]
     if color is None:
         return np.array(DEFAULT_RGBA[:3])
-    return np.asarray(color, dtype=float)[:3] / 255.0
+    return np.asarray(np.asarray(color, dtype=float)[:3] / 255.0, dtype=float)
 
 
 def joint_placements(model: RobotModel, q: FloatArray) -> list[pin.SE3]:

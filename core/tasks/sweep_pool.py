@@ -15,6 +15,7 @@ leaves no orphans running points for minutes.
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import signal
 import sys
@@ -149,7 +150,7 @@ def _isolated(suspects: list[Point], args: tuple[Any, ...]) -> Iterator[dict[str
 
 def _pool(workers: int, args: tuple[Any, ...]) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(
-        max_workers=workers, initializer=_init_mortal_worker, initargs=(os.getpid(), *args)
+        max_workers=workers, initializer=functools.partial(_init_mortal_worker, os.getpid(), *args)
     )
 
 
