@@ -6,6 +6,8 @@ where a real one would: inside the simulation, out of the parent's reach.
 
 from __future__ import annotations
 
+import os
+import signal
 import time
 
 import pybullet as p
@@ -47,6 +49,14 @@ class HangingWorld(_Counting):
     def fault(self, call: int) -> None:
         if call == 50:
             time.sleep(3600)
+
+
+class FreezingWorld(_Counting):
+    """The simulation's process is frozen by the OS (SIGSTOP) before step 30."""
+
+    def fault(self, call: int) -> None:
+        if call == 30:
+            os.kill(os.getpid(), signal.SIGSTOP)
 
 
 class _Misreading(PybulletWorld):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 import os
 import signal
 import threading
@@ -18,7 +17,14 @@ from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.framework.registry import RobotRegistry
 
-from ._faulty_worlds import DivergingWorld, DroppingWorld, HangingWorld, RunawayWorld, SlowWorld
+from ._faulty_worlds import (
+    DivergingWorld,
+    DroppingWorld,
+    FreezingWorld,
+    HangingWorld,
+    RunawayWorld,
+    SlowWorld,
+)
 
 TARGET = {"target_position": [0.35, 0.05, 0.15], "orientation": [1, 0, 0, 0]}
 
@@ -102,24 +108,20 @@ def test_the_watchdog_ends_a_hung_step_within_its_deadline(simulated: Any) -> No
 def test_the_watchdog_ends_a_frozen_simulation_process(simulated: Any) -> None:
     """The simulation's process frozen by the OS (SIGSTOP) mid-motion: the watchdog kills it
     and the motion fails with executor_fault instead of waiting for it."""
-    simulation = simulated.executor.simulation
-    send, periods = simulation.call, itertools.count()
-
-    def freeze_at_the_third_period(method: str, *args: Any, **kwargs: Any) -> Any:
-        # at a known period, not after a wall-clock wait: a reach simulated faster than
-        # real time could end before a timer fires
-        if method == "track" and next(periods) == 3:
-            os.kill(simulation.pid, signal.SIGSTOP)
-        return send(method, *args, **kwargs)
-
-    simulation.call = freeze_at_the_third_period
+    # frozen at a known step, not after a wall-clock wait: a reach simulated faster than
+    # real time could end before a timer fires
+    _faulty(simulated, FreezingWorld).executor.period_deadline = 0.5
     out = Reach().run(simulated, None, TARGET)
     assert (out.status, out.reason) == ("failed", "executor_fault"), out.message
-    assert "deadline; it was killed" in out.message
+    assert "watchdog: during control period 2 (t = 0.020 s)" in out.message
+    assert "did not answer track within its 0.5 s deadline; it was killed" in out.message
+    assert not simulated.executor.connected
 
 
-def during_motion(executor: Any, action: Any, after: float = 0.1) -> threading.Thread:
-    """A thread that calls action() once the executor has been moving for `after` seconds."""
+def during_motion(executor: Any, action: Any, moved: float = 0.05) -> threading.Thread:
+    """A thread that calls action() once the executor's joints have moved `moved` rad from
+    where the motion started: a point of the motion, not a wall-clock delay (the simulation
+    runs tens of times faster than real time; a motion may be over in 0.1 s)."""
 
     def wait_then_act() -> None:
         deadline = time.monotonic() + 60.0
@@ -127,7 +129,11 @@ def during_motion(executor: Any, action: Any, after: float = 0.1) -> threading.T
             if time.monotonic() > deadline:
                 return
             time.sleep(0.001)
-        time.sleep(after)
+        start = executor.state().positions
+        while np.abs(executor.state().positions - start).max() < moved:
+            if not executor.moving or time.monotonic() > deadline:
+                return
+            time.sleep(0.0002)
         action()
 
     thread = threading.Thread(target=wait_then_act, daemon=True)
@@ -209,7 +215,7 @@ def test_stop_from_another_thread_ends_a_simulated_motion(simulated: Any) -> Non
         executor.stop()
         when["moving"] = executor.moving
 
-    stopper = during_motion(executor, stop, after=0.05)
+    stopper = during_motion(executor, stop)
     out = Reach().run(simulated, None, FAR)
     stopper.join()
     assert (out.status, out.reason) == ("failed", "stopped"), out.message
@@ -229,7 +235,7 @@ def test_stop_from_another_thread_ends_a_real_time_kinematic_motion(connected: A
     robot = connected("ur5")
     robot.executor.real_time = True
     start = robot.state().joints.copy()
-    stopper = during_motion(robot.executor, robot.executor.stop, after=0.2)
+    stopper = during_motion(robot.executor, robot.executor.stop)
     out = Reach().run(robot, None, FAR)
     stopper.join()
     assert (out.status, out.reason) == ("failed", "stopped"), out.message

@@ -1,18 +1,26 @@
 """The simulation's side of the supervised child process (see simulation_process.py).
 
-The child owns one PybulletWorld and answers one request at a time. The servo loop of a
-control period runs here, next to the physics, with the controller's own checks after every
-step (joint limits, runaway speed, unexpected contact): a fault ends the period at the step
-that found it, as a robot controller's servo loop would, instead of a period later.
+The child owns one PybulletWorld and answers one request at a time. The servo loop runs
+here, next to the physics, with the controller's own checks after every step (joint limits,
+runaway speed, unexpected contact): a fault ends the motion at the step that found it, as a
+robot controller's servo loop would, instead of a period later.
+
+A motion is one request whose reply streams: `track` and `settle` are generators, and the
+child sends what each control period measured as soon as the period ends (a "part"), then the
+end of the stream. The parent reads the parts as a heartbeat, each within the watchdog's
+deadline, and never waits on a round trip per period (a request cost ~0.3 ms here, longer
+than the ten steps of a period). Between periods the child reads the shared halt flag, which
+the parent raises to stop: the stream then ends at that period's boundary.
 """
 
 from __future__ import annotations
 
+import inspect
 import signal
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from multiprocessing.connection import Connection
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -30,9 +38,18 @@ BRAKE_TIME = 0.25
 """Longest simulated time (s) a stop spends bringing the joints to rest."""
 
 
+class HaltFlag(Protocol):
+    """A flag in memory shared with the parent (multiprocessing's RawValue): nonzero asks
+    the running stream to end at the next period's boundary."""
+
+    value: int
+
+
 class PeriodResult(NamedTuple):
     """What one control period of tracking measured."""
 
+    first_step: int
+    """The motion's step number of the period's first step."""
     positions: FloatArray
     """Measured joints after each step that ran, shape (steps, dof)."""
     velocities: FloatArray
@@ -52,12 +69,24 @@ class SimulationServer:
         world_T_base: pin.SE3,
         time_step: float,
         world_class: type[PybulletWorld],
+        halt: HaltFlag,
     ) -> None:
         self.model = model
         self.world = world_class(model, world_T_base, time_step=time_step)
+        self._halt = halt
         self.resting: set[tuple[str, str]] = set()
-        self._fastest = (RUNAWAY_SPEED * model.limits.velocity).tolist()
+        lim = model.limits
+        self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
         """Measured joint speeds above these are a fault (or not a number)."""
+        self._bounds = list(
+            zip(
+                (lim.lower - LIMIT_SLACK).tolist(),
+                (lim.upper + LIMIT_SLACK).tolist(),
+                self._fastest,
+                strict=True,
+            )
+        )
+        """(lowest position, highest position, fastest speed) of each joint, as floats."""
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         return self.world.joints()
@@ -88,22 +117,43 @@ class SimulationServer:
 
     def track(
         self,
+        desired: FloatArray,
+        velocity: FloatArray,
+        period: int,
+        tool_every: int,
+        contact_every: int,
+    ) -> Iterator[PeriodResult]:
+        """Servo along desired (steps, dof) with feed-forward velocity, one simulation step
+        per row, a result per `period` steps; ends early at a fault (the last result says
+        it) or when the halt flag is raised."""
+        for first in range(0, len(desired), period):
+            if self._halt.value:
+                return
+            result = self._period(
+                first,
+                desired[first : first + period],
+                velocity[first : first + period],
+                tool_every,
+                contact_every,
+            )
+            yield result
+            if result.fault is not None:
+                return
+
+    def _period(
+        self,
         first_step: int,
         desired: FloatArray,
         velocity: FloatArray,
         tool_every: int,
         contact_every: int,
     ) -> PeriodResult:
-        """Servo along desired (steps, dof) with feed-forward velocity, one simulation step
-        per row, the first being step number first_step of the motion."""
-        world, model, lim = self.world, self.model, self.model.limits
-        dt = world.time_step
+        world, model = self.world, self.model
         qs, vs, tool_errors = [], [], []
         fault = None
-        fastest = self._fastest
+        bounds = self._bounds
         for row in range(len(desired)):
             k = first_step + row
-            t = (k + 1) * dt
             world.command(desired[row], velocity[row])
             world.step()
             q, v = world.joints()
@@ -113,29 +163,62 @@ class SimulationServer:
                 commanded = (world.world_T_base * model.fk(desired[row])).translation
                 actual = world.tool_pose().translation
                 tool_errors.append(float(np.linalg.norm(actual - commanded)))
-            # both checks compare Python floats (4 us a step less than numpy's reductions),
-            # written so that a NaN, a diverged simulation, fails them
-            if not model.within_limits(q, LIMIT_SLACK):
-                fault = f"joints left their limits during the motion at t = {t:.3f} s: " + (
-                    "; ".join(model.limit_violations(q))
-                )
-            elif (j := _first_above(v.tolist(), fastest)) is not None:
-                fault = (
-                    f"{model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
-                    f"{lim.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped"
-                )
-            elif k % contact_every == 0:
-                touching = [c for c in world.unexpected_contacts() if c not in self.resting]
-                if touching:
-                    link, other = touching[0]
-                    fault = f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped"
+            # one pass over Python floats for both checks (a fifth of numpy's cost), written
+            # so that a NaN, a diverged simulation, fails them
+            for position, speed, (lowest, highest, fastest) in zip(
+                q.tolist(), v.tolist(), bounds, strict=True
+            ):
+                if not (lowest <= position <= highest and abs(speed) <= fastest):
+                    fault = self._fault(q, v, (k + 1) * world.time_step)
+                    break
+            else:
+                if k % contact_every == 0:
+                    fault = self._contact_fault((k + 1) * world.time_step)
             if fault is not None:
                 break
-        return PeriodResult(np.array(qs), np.array(vs), tool_errors, fault)
+        return PeriodResult(first_step, np.array(qs), np.array(vs), tool_errors, fault)
 
-    def settle(self, goal: FloatArray, max_steps: int, tolerance: float) -> tuple[int, bool]:
+    def _fault(self, q: FloatArray, v: FloatArray, t: float) -> str:
+        """What is wrong with the joints measured at t (one check failed)."""
+        model = self.model
+        if not model.within_limits(q, LIMIT_SLACK):
+            return f"joints left their limits during the motion at t = {t:.3f} s: " + (
+                "; ".join(model.limit_violations(q))
+            )
+        j = next(
+            j
+            for j, (speed, bound) in enumerate(zip(v.tolist(), self._fastest, strict=True))
+            if not abs(speed) <= bound
+        )
+        return (
+            f"{model.joint_names[j]} ran away at {abs(v[j]):.3f} rad/s (limit "
+            f"{model.limits.velocity[j]:.3f}) at t = {t:.3f} s; motion stopped"
+        )
+
+    def _contact_fault(self, t: float) -> str | None:
+        """The first unexpected contact at t, or None."""
+        touching = [c for c in self.world.unexpected_contacts() if c not in self.resting]
+        if not touching:
+            return None
+        link, other = touching[0]
+        return f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped"
+
+    def settle(
+        self, goal: FloatArray, max_steps: int, tolerance: float, period: int
+    ) -> Iterator[tuple[int, bool]]:
         """Hold goal for up to max_steps, until the joints are within tolerance of it and
-        slower than tolerance; returns (steps taken, settled)."""
+        slower than tolerance; yields (steps taken, settled) per period of steps, and ends
+        when settled or when the halt flag is raised."""
+        taken = 0
+        while taken < max_steps and not self._halt.value:
+            steps, settled = self._hold(goal, min(period, max_steps - taken), tolerance)
+            taken += steps
+            yield steps, settled
+            if settled:
+                return
+
+    def _hold(self, goal: FloatArray, max_steps: int, tolerance: float) -> tuple[int, bool]:
+        """Hold goal for up to max_steps, until settled; returns (steps taken, settled)."""
         world = self.world
         zero = np.zeros(self.model.dof)
         for steps in range(1, max_steps + 1):
@@ -152,7 +235,7 @@ class SimulationServer:
         which stay commanded."""
         world = self.world
         here, _ = world.joints()
-        self.settle(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
+        self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
         rest, _ = world.joints()
         world.command(rest, np.zeros(self.model.dof))
         return rest
@@ -161,30 +244,25 @@ class SimulationServer:
         self.world.close()
 
 
-def _first_above(speeds: list[float], fastest: list[float]) -> int | None:
-    """The first joint faster than its bound (or not a number), else None."""
-    for j, (speed, bound) in enumerate(zip(speeds, fastest, strict=True)):
-        if not abs(speed) <= bound:
-            return j
-    return None
-
-
 def serve(
     connection: Connection,
     model: RobotModel,
     world_T_base: pin.SE3,
     time_step: float,
     world_class: type[PybulletWorld],
+    halt: HaltFlag,
 ) -> None:
-    """The child's main loop: (sequence, method, args, kwargs) in, (sequence, ok, value) out."""
+    """The child's main loop: (sequence, method, args, kwargs) in; out (sequence, "ok",
+    value) or (sequence, "error", exception), after any number of (sequence, "part", item)
+    when the method is a generator (a stream)."""
     # Ctrl-C reaches the whole process group; the parent decides what it means
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        server = SimulationServer(model, world_T_base, time_step, world_class)
+        server = SimulationServer(model, world_T_base, time_step, world_class, halt)
     except BaseException as exc:
-        connection.send((0, False, _portable(exc)))
+        connection.send((0, "error", _portable(exc)))
         return
-    connection.send((0, True, None))
+    connection.send((0, "ok", None))
     try:
         while True:
             try:
@@ -195,9 +273,14 @@ def serve(
                 return
             sequence, method, args, kwargs = request
             try:
-                reply = (sequence, True, getattr(server, method)(*args, **kwargs))
+                value = getattr(server, method)(*args, **kwargs)
+                if inspect.isgenerator(value):
+                    for part in value:
+                        connection.send((sequence, "part", part))
+                    value = None
+                reply = (sequence, "ok", value)
             except Exception as exc:
-                reply = (sequence, False, _portable(exc))
+                reply = (sequence, "error", _portable(exc))
             connection.send(reply)
     finally:
         server.close()

@@ -5,13 +5,18 @@ position control ignores velocity limits), feeds target velocities, commands wit
 effort limits, compensates gravity as a robot controller does, and lets the robot settle at
 the end. It reports joint and tool tracking errors.
 
-The simulation runs in a supervised child process (simulation_process.py), one control period
-of steps per request: every request has a deadline, and a simulation that misses it is killed
-and the motion reported as an executor fault. Between periods the executor honours stop().
+The simulation runs in a supervised child process (simulation_process.py). A motion is one
+request whose reply streams a result per control period: each must arrive within the
+watchdog's deadline, and a simulation that misses it is killed and the motion reported as an
+executor fault. A stop raises the simulation's halt flag, which ends the motion at the
+child's next period boundary, however far ahead of the parent the child runs.
 """
 
 from __future__ import annotations
 
+import contextlib
+import threading
+from collections.abc import Callable, Generator
 from typing import Any, ClassVar
 
 import numpy as np
@@ -69,6 +74,9 @@ class PybulletExecutor(Executor):
         """The supervised simulation while connected: scene objects and renders go through
         its `run` and `pybullet` requests."""
         self._measured = np.zeros(model.dof)
+        self._latest: JointState | None = None
+        """During a motion, the joints measured at the end of the last period received: what
+        a state read from another thread answers."""
 
     @property
     def steps_per_period(self) -> int:
@@ -98,7 +106,17 @@ class PybulletExecutor(Executor):
         """Hold the joints measured now and let the motors bring the arm to rest there."""
         self._measured = self._call("brake", self.settle_tolerance, during="the stop")
 
+    def _request_stop(self, cause: str) -> None:
+        super()._request_stop(cause)
+        if self.simulation is not None:  # the child reads it between periods
+            self.simulation.halt()
+
     def _state(self) -> JointState:
+        if self.moving and threading.get_ident() != self._mover:
+            # the simulation is busy with the motion (a stream holds its turn): what it
+            # streamed last, or before the first period where the motion starts from
+            latest = self._latest
+            return latest or JointState(self._measured, np.zeros(self.model.dof), self._time)
         positions, velocities = self._call("joints", during="a state read")
         self._measured = positions
         return JointState(positions, velocities, self._time)
@@ -115,51 +133,44 @@ class PybulletExecutor(Executor):
                 f"watchdog: during {during}, {exc}; motion stopped", self._measured
             ) from exc
 
+    def _stream(
+        self, method: str, *args: Any, during: Callable[[int], str]
+    ) -> Generator[Any, None, None]:
+        """The parts of a streaming request, each within the watchdog's deadline; a missed
+        one is a fault that keeps the last joints measured and says during(parts received)."""
+        if self.simulation is None:
+            raise ExecutorError(f"the pybullet simulation of {self.model.name} is not running")
+        parts = 0
+        stream = self.simulation.stream(method, *args, deadline=self.period_deadline)
+        try:
+            with contextlib.closing(stream):  # it holds the simulation's turn until closed
+                for part in stream:
+                    yield part
+                    parts += 1
+        except SimulationLost as exc:
+            raise ExecutorFault(
+                f"watchdog: during {during(parts)}, {exc}; motion stopped",
+                self._measured,
+            ) from exc
+
     def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
-        dt, period = self.time_step, self.steps_per_period
+        dt = self.time_step
         n_motion = int(np.ceil(trajectory.duration / dt)) if trajectory.duration > 0 else 0
         goal = trajectory.positions[-1]
         errors: list[float] = []
         tool_errors: list[float] = []
         self._call("begin_motion", during="the start of the motion")
-        for first in range(0, n_motion, period):
-            self._check_stop(first * dt, self._measured)
-            # the period's steps end at times[1:]; times[0] is where it starts (for the velocity)
-            times = np.arange(first, min(first + period, n_motion) + 1) * dt
-            samples = trajectory.samples(times)
-            desired, velocity = samples[1:], np.diff(samples, axis=0) / dt
-            result: PeriodResult = self._call(
-                "track",
-                first,
-                desired,
-                velocity,
-                self.tool_sample_every,
-                self.contact_check_every,
-                during=f"control period {first // period} (t = {times[0]:.3f} s)",
-            )
-            # the last joints known: a diverged simulation's NaN row ends the period (a
-            # fault) and is no position to report the robot at
-            finite = np.flatnonzero(np.isfinite(result.positions).all(axis=1))
-            if len(finite):
-                self._measured = result.positions[finite[-1]]
-                self._traced((first + finite[-1] + 1) * dt, self._measured)
-            if len(result.positions):
-                deviation = np.abs(result.positions - desired[: len(result.positions)])
-                errors.extend(np.max(deviation, axis=1).tolist())
-            tool_errors.extend(result.tool_errors)
-            if result.fault is not None:
-                raise ExecutorFault(result.fault, self._measured)
-        settle_steps, settled = 0, False
-        while not settled and settle_steps < int(self.settle_time / dt):
-            self._check_stop(n_motion * dt, self._measured)
-            steps, settled = self._call(
-                "settle",
-                goal,
-                min(period, int(self.settle_time / dt) - settle_steps),
-                self.settle_tolerance,
-                during="settling",
-            )
-            settle_steps += steps
+        # every step's command at once: the child runs ahead while this process reads
+        samples = trajectory.samples(np.arange(n_motion + 1) * dt)
+        desired, velocity = samples[1:], np.diff(samples, axis=0) / dt
+        try:
+            end = self._track(desired, velocity, errors, tool_errors)
+            if end < n_motion:
+                self._halted()
+            self._check_stop(end * dt, self._measured)
+            settle_steps = self._settle(goal, n_motion * dt)
+        finally:
+            self._latest = None
         state = self._state()
         elapsed = (n_motion + settle_steps) * dt
         self._time += elapsed
@@ -173,3 +184,81 @@ class PybulletExecutor(Executor):
             max_tool_tracking_error=max(tool_errors, default=0.0),
             final_tool_error=float(np.linalg.norm(tool.translation - goal_tool.translation)),
         )
+
+    def _track(
+        self,
+        desired: FloatArray,
+        velocity: FloatArray,
+        errors: list[float],
+        tool_errors: list[float],
+    ) -> int:
+        """Servo along desired in the child, collecting the tracking errors; returns the
+        number of steps that ran (fewer than desired after a stop); raises at a fault."""
+        dt, period = self.time_step, self.steps_per_period
+        end = 0
+        stream = self._stream(
+            "track",
+            desired,
+            velocity,
+            period,
+            self.tool_sample_every,
+            self.contact_check_every,
+            during=lambda k: f"control period {k} (t = {k * period * dt:.3f} s)",
+        )
+        result: PeriodResult
+        # closed however the loop ends: a fault raised mid-stream must give the simulation's
+        # turn back at once (not when the garbage collector gets to it), or the stop that
+        # follows would wait for it forever
+        with contextlib.closing(stream):
+            for result in stream:
+                self._halt_if_stopping()
+                first, positions = result.first_step, result.positions
+                end = first + len(positions)
+                # the last joints known: a diverged simulation's NaN row ends the motion (a
+                # fault) and is no position to report the robot at
+                finite = np.flatnonzero(np.isfinite(positions).all(axis=1))
+                if len(finite):
+                    self._measured = positions[finite[-1]]
+                    velocities = result.velocities[finite[-1]]
+                    self._latest = JointState(self._measured, velocities, self._time)
+                    self._traced((first + finite[-1] + 1) * dt, self._measured)
+                if len(positions):
+                    deviation = np.abs(positions - desired[first:end])
+                    errors.extend(np.max(deviation, axis=1).tolist())
+                tool_errors.extend(result.tool_errors)
+                if result.fault is not None:
+                    raise ExecutorFault(result.fault, self._measured)
+        return end
+
+    def _settle(self, goal: FloatArray, t: float) -> int:
+        """Hold goal until the joints settle (at most settle_time); returns the steps taken."""
+        most = int(self.settle_time / self.time_step)
+        taken = 0
+        stream = self._stream(
+            "settle",
+            goal,
+            most,
+            self.settle_tolerance,
+            self.steps_per_period,
+            during=lambda k: "settling",
+        )
+        settled = False
+        with contextlib.closing(stream):
+            for steps, done in stream:
+                taken, settled = taken + steps, done
+                self._halt_if_stopping()
+        if not settled and taken < most:
+            self._halted()
+        self._check_stop(t + taken * self.time_step, self._measured)
+        return taken
+
+    def _halt_if_stopping(self) -> None:
+        """Raise the halt flag again if a stop came before the stream lowered it."""
+        if self._stop_requested.is_set() and self.simulation is not None:
+            self.simulation.halt()
+
+    def _halted(self) -> None:
+        """A stream that ended short was halted: by a stop, or by an interrupt signal whose
+        handler did not ask for one; either way the motion is over (`_check_stop` says so)."""
+        if not self._stop_requested.is_set():
+            self._request_stop("an interrupt signal")

@@ -20,9 +20,9 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator, Iterator
 from types import FrameType
-from typing import Any
+from typing import Any, Literal
 
 import pinocchio as pin
 from robobasis.core.execution._simulation_server import serve
@@ -65,12 +65,14 @@ INTERRUPTS = (signal.SIGINT, signal.SIGTERM)
 
 
 @contextlib.contextmanager
-def _interrupts_deferred() -> Iterator[None]:
+def _interrupts_deferred(on_interrupt: Callable[[], None]) -> Iterator[None]:
     """Ctrl-C (and a SIGTERM that a command turns into an exit) held back until the block
-    ends, then handled as it would have been. A request and its reply are one message each
-    way: a KeyboardInterrupt between the bytes of one left the pipe unreadable, the
-    simulation lost and the robot no longer stoppable (found by Ctrl-C between two motions
-    of the main job). Only Python handlers raise mid-read, and only in the main thread."""
+    ends, then handled as it would have been; on_interrupt() runs at once (it raises the
+    halt flag, so that a motion streaming meanwhile ends at its next period). A request and
+    its reply are one message each way: a KeyboardInterrupt between the bytes of one left
+    the pipe unreadable, the simulation lost and the robot no longer stoppable (found by
+    Ctrl-C between two motions of the main job). Only Python handlers raise mid-read, and
+    only in the main thread."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -79,8 +81,13 @@ def _interrupts_deferred() -> Iterator[None]:
         yield
         return
     caught: list[tuple[int, FrameType | None]] = []
+
+    def catch(signum: int, frame: FrameType | None) -> None:
+        on_interrupt()
+        caught.append((signum, frame))
+
     for number in handlers:
-        signal.signal(number, lambda signum, frame: caught.append((signum, frame)))
+        signal.signal(number, catch)
     try:
         yield
     finally:
@@ -94,10 +101,16 @@ class SimulationLost(ExecutorError):
     """The simulation's process missed a deadline or died; it is gone (killed if needed)."""
 
 
+Reply = tuple[Literal["ok", "part"], Any]
+"""A message of the child for the current request: its end ("ok", value) or, while it
+streams, one ("part", item)."""
+
+
 class SimulationProcess:
     """One robot's PybulletWorld in a supervised child process.
 
-    Requests are serialised: one at a time, from any thread."""
+    Requests are serialised: one at a time, from any thread (a stream holds its turn until
+    it ends or is closed)."""
 
     def __init__(
         self,
@@ -110,10 +123,13 @@ class SimulationProcess:
         self.model = model
         self._lock = threading.Lock()
         self._sequence = 0
+        self._halt = _context.RawValue("b", 0)
+        """Shared with the child: nonzero ends the stream running there at its next period
+        (a plain byte of shared memory, safe to set from a signal handler)."""
         self._connection, child = _context.Pipe()
         self._process = _context.Process(
             target=serve,
-            args=(child, model, world_T_base, time_step, world_class),
+            args=(child, model, world_T_base, time_step, world_class, self._halt),
             name=f"robobasis-simulation-{model.name}",
             daemon=True,
         )
@@ -139,16 +155,53 @@ class SimulationProcess:
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Any:
         """The child's SimulationServer.method(*args, **kwargs), within deadline seconds."""
-        with self._lock, _interrupts_deferred():
-            if not self._process.is_alive():
-                raise SimulationLost(f"the simulation of {self.model.name} is not running")
-            self._sequence += 1
+        with self._lock, _interrupts_deferred(self.halt):
+            self._send(method, args, kwargs)
+            kind, value = self._receive(self._sequence, method, deadline)
+            while kind == "part":  # a generator called as a request: its parts are dropped
+                kind, value = self._receive(self._sequence, method, deadline)
+            return value
+
+    def stream(
+        self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
+    ) -> Generator[Any, None, None]:
+        """The items of the child's generator SimulationServer.method(*args, **kwargs), each
+        within deadline seconds of the one before (the watchdog's heartbeat). The halt flag
+        is lowered as the stream starts; `halt()` ends it at the child's next period. The
+        stream holds the simulation's turn until it ends: a caller that may leave it early
+        closes it (contextlib.closing), which raises the halt flag (the child's items still
+        on their way are dropped by the next request)."""
+        with self._lock:
+            ended = False
             try:
-                self._connection.send((self._sequence, method, args, kwargs))
-            except (BrokenPipeError, OSError) as exc:
-                self.kill()
-                raise SimulationLost(f"the simulation of {self.model.name} is gone: {exc}") from exc
-            return self._receive(self._sequence, method, deadline)
+                with _interrupts_deferred(self.halt):
+                    self._halt.value = 0
+                    self._send(method, args, kwargs)
+                while True:
+                    with _interrupts_deferred(self.halt):
+                        kind, value = self._receive(self._sequence, method, deadline)
+                    if kind == "ok":
+                        ended = True
+                        return
+                    yield value
+            finally:
+                if not ended:
+                    self.halt()
+
+    def halt(self) -> None:
+        """Ask the stream running in the child to end at its next period (from any thread,
+        or a signal handler); the next stream lowers the flag again."""
+        self._halt.value = 1
+
+    def _send(self, method: str, args: tuple[Any, ...], kwargs: dict[str, Any]) -> None:
+        if not self._process.is_alive():
+            raise SimulationLost(f"the simulation of {self.model.name} is not running")
+        self._sequence += 1
+        try:
+            self._connection.send((self._sequence, method, args, kwargs))
+        except (BrokenPipeError, OSError) as exc:
+            self.kill()
+            raise SimulationLost(f"the simulation of {self.model.name} is gone: {exc}") from exc
 
     def run(self, function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         """function(client, *args, **kwargs) in the child, on its pybullet client: for scene
@@ -177,9 +230,10 @@ class SimulationProcess:
         self._process.join(5.0)
         self._connection.close()
 
-    def _receive(self, sequence: int, method: str, deadline: float) -> Any:
-        """The reply to request `sequence` (older replies, of a request whose caller gave up,
-        are dropped), or SimulationLost after killing the child at the deadline."""
+    def _receive(self, sequence: int, method: str, deadline: float) -> Reply:
+        """The next message for request `sequence` (those of older requests, whose caller
+        gave up, are dropped), or SimulationLost after killing the child at the deadline; an
+        exception the request raised in the child is raised here."""
         ends = time.monotonic() + deadline
         while True:
             left = ends - time.monotonic()
@@ -198,9 +252,9 @@ class SimulationProcess:
                     f"the simulation of {self.model.name} did not answer {method} within its "
                     f"{deadline:g} s deadline; it was killed"
                 )
-            number, ok, value = reply
+            number, kind, value = reply
             if number != sequence:
                 continue
-            if not ok:
+            if kind == "error":
                 raise value
-            return value
+            return kind, value

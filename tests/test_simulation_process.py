@@ -1,0 +1,85 @@
+"""The supervised simulation process: requests, streams, and the halt flag."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from robobasis.core.execution.simulation_process import SimulationProcess
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.framework.robot import Robot
+
+PERIOD = 10
+
+
+@pytest.fixture(scope="module")
+def ur5(registry: RobotRegistry) -> Robot:
+    return registry.robot("ur5")
+
+
+@pytest.fixture
+def simulation(ur5: Robot) -> Iterator[SimulationProcess]:
+    process = SimulationProcess(ur5.model, ur5.world_T_base, time_step=1e-3)
+    process.call("set_joints", ur5.home)
+    yield process
+    process.close()
+
+
+def _ramp(ur5: Robot, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """desired, velocity of a slow ramp of every joint away from home (0.3 rad/s)."""
+    t = np.arange(1, steps + 1)[:, None] * 1e-3
+    desired = ur5.home + 0.3 * t
+    return desired, np.full_like(desired, 0.3)
+
+
+def test_a_stream_sends_one_part_per_period_then_ends(
+    simulation: SimulationProcess, ur5: Robot
+) -> None:
+    """track streams a result per control period, numbered by its first step, and the
+    request then ends: the next request is answered (the pipe is in step)."""
+    desired, velocity = _ramp(ur5, 95)
+    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10, 10))
+    assert [part.first_step for part in parts] == list(range(0, 95, PERIOD))
+    assert [len(part.positions) for part in parts] == [10] * 9 + [5]
+    assert all(part.fault is None for part in parts)
+    q, _ = simulation.call("joints")
+    assert np.allclose(q, parts[-1].positions[-1])
+    assert np.abs(q - desired[-1]).max() < 0.01  # it tracked the ramp
+
+
+def test_closing_a_stream_halts_the_child_at_its_next_period(
+    simulation: SimulationProcess, ur5: Robot
+) -> None:
+    """A stream closed after its first part raises the halt flag: the child stops tracking
+    within a few periods of it (not at the end of the 2000 steps), and the next request gets
+    its own reply, not a part of the stream."""
+    desired, velocity = _ramp(ur5, 2000)
+    stream = simulation.stream("track", desired, velocity, PERIOD, 10, 10)
+    with contextlib.closing(stream):
+        first = next(stream)
+    assert first.first_step == 0
+    q, _ = simulation.call("joints")
+    steps_run = int(np.argmin(np.abs(desired - q).max(axis=1))) + 1
+    assert steps_run < 2000 // 4, f"the child ran {steps_run} of 2000 steps after the halt"
+    pose = simulation.call("tool_pose")
+    assert np.allclose(pose.translation, (ur5.world_T_base * ur5.model.fk(q)).translation)
+
+
+def test_the_halt_flag_ends_a_stream_early_and_the_next_stream_lowers_it(
+    simulation: SimulationProcess, ur5: Robot
+) -> None:
+    """halt() during a stream ends it early (its end arrives: the loop finishes on its own);
+    a new stream starts with the flag lowered and runs to its end."""
+    desired, velocity = _ramp(ur5, 2000)
+    received = 0
+    for _ in simulation.stream("track", desired, velocity, PERIOD, 10, 10):
+        received += 1
+        if received == 2:
+            simulation.halt()
+    assert 2 <= received < 2000 // PERIOD
+    back, still = _ramp(ur5, 30)
+    simulation.call("set_joints", ur5.home)
+    parts = list(simulation.stream("track", back, still, PERIOD, 10, 10))
+    assert len(parts) == 3
