@@ -4,8 +4,9 @@ Protocol: the UR5 moves from home by (0.6, -0.3, 0.4, 0.3, 0.5, 0.6) rad at half
 limits (one time-parameterized trajectory). The executor runs it as every behavior does:
 its simulation in a supervised child process that streams a result per 10 ms control period
 (the watchdog's heartbeat), gravity compensation and the controller's checks (limits,
-runaway, contacts) at every step, then settling. The plain loop is the same PybulletWorld's robot in this process, stepped by bare
-pybullet calls along the same trajectory (position control, stepSimulation, nothing else);
+runaway, contacts) at every step, then settling. The plain loop is the same PybulletWorld's
+robot in this process, stepped by bare pybullet calls along the same trajectory (position
+control, stepSimulation, nothing else);
 "with readings" adds the joint reading of every step that any controller needs. Times are
 per simulated step (the executor's include its settling steps), best of `rounds`; the ratio
 is the target's (<= 1.3).
