@@ -1,7 +1,8 @@
 """Planning and executing tool motions: the part reach, align and home share.
 
 A Cartesian path is a straight line sampled every 5 mm and 0.02 rad (orientation interpolated
-on SO(3)), or a learned skill's rollout from the current pose to the target. Either is
+on SO(3)), or a learned skill's rollout from the current pose to the target, thinned to an
+even stride whose chords stay within a quarter of the path tolerance. Either is
 followed by IK warm-started from sample to sample (robobasis.core.learning.transfer), so that
 the joint path is continuous; a joint step larger than MAX_JOINT_STEP means the IK switched
 branch (the path crosses a singularity or a limit) and the motion is refused before anything
@@ -21,6 +22,8 @@ from robobasis.core.execution.trajectory import JointTrajectory, time_parameteri
 from robobasis.core.framework.behavior import Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_se3
+from robobasis.core.kinematics.path_ik import PATH_TOLERANCE
+from robobasis.core.kinematics.polyline import strided
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
@@ -40,6 +43,13 @@ JOINT_STEP = 0.02
 """Largest joint change between samples of a joint-space path (rad)."""
 MAX_JOINT_STEP = 0.25
 """Largest joint change between Cartesian samples before it counts as a branch switch (rad)."""
+SKILL_CHORD_TOLERANCE = 0.25
+"""A skill's rollout keeps every m-th sample for the largest stride m whose chords stay
+within this fraction of the path tolerance of every sample (position and rotation): a
+rollout samples every few milliseconds (~1500 waypoints for the benchmark's 2 s skill),
+which is two to three times denser than following it needs (on that skill: strides 2 and 3
+on the UR5 and Baxter, the executed path within 72 and 64 um of a ten times denser rollout,
+against 71 and 57 um unthinned)."""
 
 
 class Plan(NamedTuple):
@@ -109,6 +119,13 @@ def plan_skill(
     positions[-1] = target_world.translation
     if not free_orientation:
         rotations[-1] = target_world.rotation
+    # evenly: the path IK's tangents at its keys come from the neighbouring waypoints
+    kept = strided(
+        rollout.times,
+        _chord_features(positions, rotations, free_orientation),
+        SKILL_CHORD_TOLERANCE,
+    )
+    positions, rotations = positions[kept], rotations[kept]
     plan = _follow(
         robot,
         start,
@@ -116,7 +133,19 @@ def plan_skill(
         None if free_orientation else rotations[1:],
         f"skill {skill.name}",
     )
-    return plan, rollout.times
+    return plan, rollout.times[kept]
+
+
+def _chord_features(
+    positions: FloatArray, rotations: FloatArray, free_orientation: bool
+) -> FloatArray:
+    """The path's samples in units of the path tolerance: positions, and the rotation
+    matrices' entries (an entry moves by at most the angle) unless the orientation is free."""
+    position_tolerance, rotation_tolerance = PATH_TOLERANCE
+    features = positions / position_tolerance
+    if free_orientation:
+        return features
+    return np.hstack([features, rotations.reshape(len(rotations), 9) / rotation_tolerance])
 
 
 def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from robobasis.core.kinematics.polyline import simplified
+from robobasis.core.kinematics.polyline import simplified, strided
 
 
 def _interpolated(times: np.ndarray, values: np.ndarray, at: np.ndarray) -> np.ndarray:
@@ -57,3 +57,32 @@ def test_level_by_level_keeps_what_the_recursion_keeps(rng: np.random.Generator)
         assert np.array_equal(
             simplified(times, values, tolerance), _recursive_rdp(times, values, tolerance)
         )
+
+
+def test_a_stride_keeps_every_mth_sample_for_the_largest_m_within_the_tolerance() -> None:
+    """strided keeps every m-th sample and the last, for the largest stride whose linear
+    interpolation (checked here by np.interp) stays within the tolerance, the next stride
+    not; a straight line takes the longest stride allowed."""
+    t = np.linspace(0.0, 2.0, 1001)
+    q = np.column_stack([np.sin(3 * t), np.cos(2 * t) * 0.5, t**2])
+
+    def error(keep: np.ndarray) -> float:
+        return float(np.max(np.abs(_interpolated(t[keep], q[keep], t) - q)))
+
+    keep = strided(t, q, 1e-4)
+    m = int(keep[1] - keep[0])
+    assert m > 1 and keep[-1] == len(t) - 1
+    assert np.array_equal(keep[:-1], np.arange(0, len(t) - 1, m))
+    assert error(keep) <= 1e-4
+    assert error(np.r_[np.arange(0, len(t) - 1, m + 1), len(t) - 1]) > 1e-4
+    line = np.column_stack([t, 2 * t])
+    assert np.array_equal(strided(t, line, 1e-9, longest=7)[:3], [0, 7, 14])
+
+
+def test_a_stride_of_too_few_samples_keeps_them_all() -> None:
+    """One or two samples, or a tolerance nothing meets, keep every sample."""
+    t = np.linspace(0.0, 1.0, 50)
+    q = np.sin(20 * t)[:, None]
+    assert np.array_equal(strided(t, q, 0.0), np.arange(50))
+    assert np.array_equal(strided(t[:2], q[:2], 1.0), [0, 1])
+    assert np.array_equal(strided(t[:1], q[:1], 1.0), [0])

@@ -1,6 +1,7 @@
 """Thinning a sampled curve: the samples that linear interpolation needs (Ramer-Douglas-
 Peucker). The replay keys the measured joints with it; a dense Cartesian path picks the
-waypoints its IK must solve with it."""
+waypoints its IK must solve with it. `strided` thins evenly instead, for a path whose
+later steps estimate tangents from neighbouring samples (evenly spaced in time)."""
 
 from __future__ import annotations
 
@@ -40,4 +41,27 @@ def simplified(times: FloatArray, positions: FloatArray, tolerance: float) -> np
     return np.flatnonzero(keep)
 
 
-__all__ = ["simplified"]
+def strided(
+    times: FloatArray, positions: FloatArray, tolerance: float, longest: int = 16
+) -> np.ndarray:
+    """Indices of every m-th sample and the last, for the largest stride m (up to longest)
+    whose linear interpolation in time stays within tolerance of every sample (a stride
+    is tried only after the one below it held: the first that fails ends the search)."""
+    n = len(times)
+    every = np.arange(n)
+    best = every
+    for m in range(2, longest + 1):
+        kept = np.r_[np.arange(0, n - 1, m), n - 1] if n > 1 else every
+        if len(kept) == len(best):  # no fewer samples: a longer stride changes nothing
+            break
+        segment = np.minimum(every // m, len(kept) - 2)
+        a, b = kept[segment], kept[segment + 1]
+        s = (times - times[a]) / (times[b] - times[a])
+        line = positions[a] + s[:, None] * (positions[b] - positions[a])
+        if np.max(np.abs(positions - line)) > tolerance:
+            break
+        best = kept
+    return best
+
+
+__all__ = ["simplified", "strided"]
