@@ -22,7 +22,7 @@ from robobasis.core.execution.trajectory import JointTrajectory, time_parameteri
 from robobasis.core.framework.behavior import Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_se3
-from robobasis.core.kinematics.path_ik import PATH_TOLERANCE
+from robobasis.core.kinematics.path_ik import in_tolerances
 from robobasis.core.kinematics.polyline import strided
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
@@ -122,7 +122,7 @@ def plan_skill(
     # evenly: the path IK's tangents at its keys come from the neighbouring waypoints
     kept = strided(
         rollout.times,
-        _chord_features(positions, rotations, free_orientation),
+        in_tolerances(positions, None if free_orientation else rotations),
         SKILL_CHORD_TOLERANCE,
     )
     positions, rotations = positions[kept], rotations[kept]
@@ -134,18 +134,6 @@ def plan_skill(
         f"skill {skill.name}",
     )
     return plan, rollout.times[kept]
-
-
-def _chord_features(
-    positions: FloatArray, rotations: FloatArray, free_orientation: bool
-) -> FloatArray:
-    """The path's samples in units of the path tolerance: positions, and the rotation
-    matrices' entries (an entry moves by at most the angle) unless the orientation is free."""
-    position_tolerance, rotation_tolerance = PATH_TOLERANCE
-    features = positions / position_tolerance
-    if free_orientation:
-        return features
-    return np.hstack([features, rotations.reshape(len(rotations), 9) / rotation_tolerance])
 
 
 def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:

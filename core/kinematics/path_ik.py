@@ -43,6 +43,20 @@ between keys is far closer to the path than the chord (measured on the benchmark
 35-38 keys in all on the UR5 and Baxter where straight lines between keys needed 138-141)."""
 
 
+def in_tolerances(
+    positions: FloatArray,
+    rotations: FloatArray | None,
+    tolerance: tuple[float, float] = PATH_TOLERANCE,
+) -> FloatArray:
+    """A path's samples in units of the tolerance, one row each: the positions, then (unless
+    rotations is None) the rotation matrices' entries, which move by at most the angle."""
+    position_tol, rotation_tol = tolerance
+    features = positions / position_tol
+    if rotations is None:
+        return features
+    return np.hstack([features, rotations.reshape(len(rotations), 9) / rotation_tol])
+
+
 def solve_keyed_path(
     solver: IKSolver,
     positions: FloatArray,
@@ -61,11 +75,8 @@ def solve_keyed_path(
     if n == 0:
         return PathIKResult(True, np.zeros((0, model.dof)), None, REASON_CONVERGED)
     position_only = rotations is None
-    position_tol, rotation_tol = tolerance
-    features = positions / position_tol
-    if rotations is not None:
-        features = np.hstack([features, rotations.reshape(n, 9) / rotation_tol])
-    else:
+    features = in_tolerances(positions, rotations, tolerance)
+    if rotations is None:
         rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
     path = _Path(model, positions, rotations, position_only, tolerance)
     keys = set(simplified(np.arange(n, dtype=float), features, INITIAL_KEY_SPACING).tolist())
@@ -239,4 +250,4 @@ def _failed(solved: dict[int, FloatArray], k: int, dof: int, reason: str) -> Pat
     return PathIKResult(False, np.array(before).reshape(-1, dof), k, reason)
 
 
-__all__ = ["INITIAL_KEY_SPACING", "PATH_TOLERANCE", "solve_keyed_path"]
+__all__ = ["INITIAL_KEY_SPACING", "PATH_TOLERANCE", "in_tolerances", "solve_keyed_path"]
