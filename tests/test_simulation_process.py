@@ -67,11 +67,12 @@ def test_closing_a_stream_halts_the_child_at_its_next_period(
     assert np.allclose(pose.translation, (ur5.world_T_base * ur5.model.fk(q)).translation)
 
 
-def test_the_halt_flag_ends_a_stream_early_and_the_next_stream_lowers_it(
+def test_the_halt_flag_ends_streams_early_until_resume_lowers_it(
     simulation: SimulationProcess, ur5: Robot
 ) -> None:
     """halt() during a stream ends it early (its end arrives: the loop finishes on its own);
-    a new stream starts with the flag lowered and runs to its end."""
+    the next stream ends at once while the flag stays raised, and runs to its end after
+    resume()."""
     desired, velocity = _ramp(ur5, 2000)
     received = 0
     for _ in simulation.stream("track", desired, velocity, PERIOD, 10, 10):
@@ -81,5 +82,7 @@ def test_the_halt_flag_ends_a_stream_early_and_the_next_stream_lowers_it(
     assert 2 <= received < 2000 // PERIOD
     back, still = _ramp(ur5, 30)
     simulation.call("set_joints", ur5.home)
+    assert list(simulation.stream("track", back, still, PERIOD, 10, 10)) == []
+    simulation.resume()
     parts = list(simulation.stream("track", back, still, PERIOD, 10, 10))
     assert len(parts) == 3

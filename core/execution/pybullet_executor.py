@@ -159,6 +159,7 @@ class PybulletExecutor(Executor):
         goal = trajectory.positions[-1]
         errors: list[float] = []
         tool_errors: list[float] = []
+        self._resume()
         self._call("begin_motion", during="the start of the motion")
         # every step's command at once: the child runs ahead while this process reads
         samples = trajectory.samples(np.arange(n_motion + 1) * dt)
@@ -211,7 +212,6 @@ class PybulletExecutor(Executor):
         # follows would wait for it forever
         with contextlib.closing(stream):
             for result in stream:
-                self._halt_if_stopping()
                 first, positions = result.first_step, result.positions
                 end = first + len(positions)
                 # the last joints known: a diverged simulation's NaN row ends the motion (a
@@ -246,16 +246,18 @@ class PybulletExecutor(Executor):
         with contextlib.closing(stream):
             for steps, done in stream:
                 taken, settled = taken + steps, done
-                self._halt_if_stopping()
         if not settled and taken < most:
             self._halted()
         self._check_stop(t + taken * self.time_step, self._measured)
         return taken
 
-    def _halt_if_stopping(self) -> None:
-        """Raise the halt flag again if a stop came before the stream lowered it."""
-        if self._stop_requested.is_set() and self.simulation is not None:
-            self.simulation.halt()
+    def _resume(self) -> None:
+        """Lower the simulation's halt flag for this motion, unless a stop already came
+        (its halt may have landed before the lowering; a later one raises it again)."""
+        if self.simulation is not None:
+            self.simulation.resume()
+            if self._stop_requested.is_set():
+                self.simulation.halt()
 
     def _halted(self) -> None:
         """A stream that ended short was halted: by a stop, or by an interrupt signal whose

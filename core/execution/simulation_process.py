@@ -166,16 +166,16 @@ class SimulationProcess:
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Generator[Any, None, None]:
         """The items of the child's generator SimulationServer.method(*args, **kwargs), each
-        within deadline seconds of the one before (the watchdog's heartbeat). The halt flag
-        is lowered as the stream starts; `halt()` ends it at the child's next period. The
-        stream holds the simulation's turn until it ends: a caller that may leave it early
-        closes it (contextlib.closing), which raises the halt flag (the child's items still
-        on their way are dropped by the next request)."""
+        within deadline seconds of the one before (the watchdog's heartbeat). `halt()` ends
+        it at the child's next period, as does a flag raised before it started (`resume()`
+        lowers it: the caller does, where its motion begins). The stream holds the
+        simulation's turn until it ends: a caller that may leave it early closes it
+        (contextlib.closing), which raises the halt flag (the child's items still on their
+        way are dropped by the next request)."""
         with self._lock:
             ended = False
             try:
                 with _interrupts_deferred(self.halt):
-                    self._halt.value = 0
                     self._send(method, args, kwargs)
                 while True:
                     with _interrupts_deferred(self.halt):
@@ -190,8 +190,12 @@ class SimulationProcess:
 
     def halt(self) -> None:
         """Ask the stream running in the child to end at its next period (from any thread,
-        or a signal handler); the next stream lowers the flag again."""
+        or a signal handler); streams end at once until `resume()`."""
         self._halt.value = 1
+
+    def resume(self) -> None:
+        """Lower the halt flag (an interrupt or a stream closed early leaves it raised)."""
+        self._halt.value = 0
 
     def _send(self, method: str, args: tuple[Any, ...], kwargs: dict[str, Any]) -> None:
         if not self._process.is_alive():
