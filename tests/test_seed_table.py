@@ -14,7 +14,7 @@ from robobasis.core.kinematics.seed_table import ROTATION_WEIGHT, SeedTable, see
 def test_the_nearest_entries_are_nearest_on_a_separate_model(registry: RobotRegistry) -> None:
     """For poses and positions, the entries returned are, nearest first, the table's
     nearest by tool pose as a separately built Pinocchio model computes it, and inside the
-    limits."""
+    limits, for a few entries (argmins) and for many (a partition)."""
     model = registry.robot("baxter").model
     table = SeedTable(model, entries=400, seed=3)
     check = IndependentFK(model)
@@ -29,10 +29,11 @@ def test_the_nearest_entries_are_nearest_on_a_separate_model(registry: RobotRegi
         ]
         position_gap = [np.sum((p.translation - target.translation) ** 2) for p in poses]
         for wanted, gaps in ((target, pose_gap), (target.translation, position_gap)):
-            found = table.nearest(wanted, 4)
-            expected = table.configurations[np.argsort(gaps)[:4]]
-            assert np.allclose(found, expected)
-            assert all(model.within_limits(q) for q in found)
+            for count in (4, 40):
+                found = table.nearest(wanted, count)
+                expected = table.configurations[np.argsort(gaps)[:count]]
+                assert np.allclose(found, expected)
+                assert all(model.within_limits(q) for q in found)
 
 
 def test_the_table_is_not_the_stream_of_a_small_integer_seed(registry: RobotRegistry) -> None:

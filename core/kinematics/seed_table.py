@@ -7,8 +7,9 @@ nearest the target (position, and rotation-matrix entries weighted ROTATION_WEIG
 each) starts next to it: 77 % of Baxter attempts from it converge, in 5-6 iterations. On
 nine sets of 300 Baxter targets (seeds 0-7 and 11) no solve failed, and the 95th
 percentile was 0.80-0.97 ms (with a weight of 0.1: 0.9-1.05 ms, and one target of seed 7
-unsolved). The search is a brute-force distance over the table (~40 us for 5000 entries),
-not a k-d tree: scipy.spatial's import alone costs 0.3 s.
+unsolved). The search is a brute-force distance over the table, not a k-d tree (scipy.spatial's
+import alone costs 0.3 s): one matrix-vector product, |f|^2 - 2 f.w + |w|^2, and argmin per
+entry returned (~25 us for 5000 entries; the differences f - w and an argpartition took 160-200).
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ TABLE_SEED = 0x5EED7AB1E
 """The generator seed of the table's configurations. Not a small integer: a table drawn
 with default_rng(0) held, row for row, the configurations a caller (the IK benchmark, a
 test) draws with default_rng(0), and its restarts then met such targets in one iteration."""
+_ARGMIN_COUNT = 16
+"""Up to this many entries, `nearest` takes repeated argmins instead of an argpartition."""
 
 
 class SeedTable:
@@ -39,22 +42,34 @@ class SeedTable:
         self.configurations = rng.uniform(lim.lower, lim.upper, (entries, model.dof))
         """entries x dof, drawn uniformly inside the limits."""
         poses = np.array([model.fk(q).homogeneous for q in self.configurations])
-        self._features = np.hstack(
+        features = np.hstack(
             [poses[:, :3, 3], ROTATION_WEIGHT * poses[:, :3, :3].reshape(entries, 9)]
         )
+        # squared distance to w, less |w|^2 (the same for every entry): |f|^2 - 2 f.w
+        self._minus_twice = -2.0 * features
+        self._squared = np.einsum("ij,ij->i", features, features)
+        self._position_squared = np.einsum("ij,ij->i", features[:, :3], features[:, :3])
 
     def nearest(self, target: pin.SE3 | FloatArray, count: int) -> FloatArray:
         """The `count` configurations whose tool is nearest target (base frame): a pose, or
         a position (3 values) for position-only IK; nearest first."""
         if isinstance(target, pin.SE3):
             wanted = np.concatenate([target.translation, ROTATION_WEIGHT * target.rotation.ravel()])
-            gap = self._features - wanted
+            distance = self._minus_twice @ wanted
+            distance += self._squared
         else:
-            gap = self._features[:, :3] - np.asarray(target, dtype=float)
-        distance = np.einsum("ij,ij->i", gap, gap)
+            distance = self._minus_twice[:, :3] @ np.asarray(target, dtype=float)
+            distance += self._position_squared
         count = min(count, len(distance))
-        closest = np.argpartition(distance, count - 1)[:count]
-        return np.asarray(self.configurations[closest[np.argsort(distance[closest])]])
+        if count > _ARGMIN_COUNT:
+            closest = np.argpartition(distance, count - 1)[:count]
+            return np.asarray(self.configurations[closest[np.argsort(distance[closest])]])
+        chosen = []
+        for _ in range(count):  # a few argmins cost less than one argpartition over the table
+            k = int(np.argmin(distance))
+            chosen.append(k)
+            distance[k] = np.inf
+        return np.asarray(self.configurations[chosen])
 
 
 _TABLES: weakref.WeakKeyDictionary[RobotModel, SeedTable] = weakref.WeakKeyDictionary()
