@@ -12,6 +12,8 @@ from robobasis.core.kinematics.frames import (
     pose_errors,
     quaternion_xyzw_to_matrix,
     rotation_angle,
+    rotation_angles,
+    rotation_logs,
     se3,
 )
 
@@ -41,6 +43,35 @@ def test_rotation_angle_is_accurate_near_zero() -> None:
     assert math.isclose(
         rotation_angle(np.eye(3), pin.exp3(np.array([0, 0, 1e-8]))), 1e-8, rel_tol=1e-6
     )
+
+
+def test_rotation_angles_of_many_pairs_agree_with_scipy(rng: np.random.Generator) -> None:
+    """Row by row, the angles between two stacks of rotations are scipy's magnitudes of the
+    relative rotation, from 1e-9 rad up to a half turn."""
+    from scipy.spatial.transform import Rotation
+
+    angles = np.concatenate([[1e-9, 1e-6, 1e-3, np.pi - 1e-6, np.pi], rng.uniform(0, np.pi, 40)])
+    axes = rng.normal(size=(len(angles), 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    r_a = Rotation.random(len(angles), random_state=1).as_matrix()
+    r_b = r_a @ Rotation.from_rotvec(axes * angles[:, None]).as_matrix()
+    got = rotation_angles(r_a, r_b)
+    expected = Rotation.from_matrix(r_a.transpose(0, 2, 1) @ r_b).magnitude()
+    assert np.allclose(got, expected, rtol=1e-6, atol=1e-12)
+    assert np.allclose(got, angles, rtol=1e-6, atol=1e-12)
+
+
+def test_rotation_logs_are_pinocchios_log3(rng: np.random.Generator) -> None:
+    """Row by row, the rotation vectors are pin.log3's, from 1e-12 rad to a half turn (where
+    the skew part vanishes and the symmetric part gives the axis)."""
+    angles = np.concatenate(
+        [[0.0, 1e-12, 1e-5, 1e-4, 2.9, 3.1, np.pi - 1e-9], rng.uniform(0, 3, 30)]
+    )
+    axes = rng.normal(size=(len(angles), 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    rotations = np.array([pin.exp3(w) for w in axes * angles[:, None]])
+    expected = np.array([pin.log3(r) for r in rotations])
+    assert np.allclose(rotation_logs(rotations), expected, rtol=1e-9, atol=1e-14)
 
 
 def test_pose_errors() -> None:

@@ -165,3 +165,32 @@ def test_seed_selects_the_nearby_solution(ur5_model: RobotModel, rng: np.random.
         q = np.clip(q, ur5_model.limits.lower + 0.05, ur5_model.limits.upper - 0.05)
         result = ik.solve_pose(ur5_model.fk(q), q + 0.02)
         assert np.allclose(result.joints, q, atol=1e-5)
+
+
+def test_solve_path_verifies_every_waypoint_by_fk(
+    baxter_model: RobotModel, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A waypoint the solver claims but misses (one joint 1e-4 rad off, the tool ~1e-5 m
+    away) fails the path at that waypoint, by the FK check after the solves."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    q = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
+    start = baxter_model.fk(q)
+    targets = [
+        pin.SE3(start.rotation, start.translation + s * np.array([0.0, 0.05, 0.0]))
+        for s in np.linspace(0, 1, 8)
+    ]
+    clean = ik.solve_path(targets, q)
+    assert clean.success, clean.reason
+    honest = LevenbergMarquardtIK._path_step
+
+    def off_at_five(self, target, seed, position_only):  # type: ignore[no-untyped-def]
+        result = honest(self, target, seed, position_only)
+        if target is targets[5]:
+            result = result._replace(joints=result.joints + np.r_[0.0, 1e-4, np.zeros(5)])
+        return result
+
+    monkeypatch.setattr(LevenbergMarquardtIK, "_path_step", off_at_five)
+    missed = ik.solve_path(targets, q)
+    assert not missed.success
+    assert missed.failed_index == 5 and "verification" in missed.reason
+    assert len(missed.joints) == 5

@@ -217,3 +217,81 @@ def test_a_base_frame_that_is_not_the_root(rng: np.random.Generator) -> None:
         expected = data.oMf[base].inverse() * data.oMf[tool]
         assert np.allclose(model.fk(q).homogeneous, expected.homogeneous, atol=1e-12)
         assert np.allclose(model.jacobian(q), model.numeric_jacobian(q), atol=1e-6)
+
+
+def test_fk_of_many_configurations_matches_a_separate_model(
+    model: RobotModel, rng: np.random.Generator
+) -> None:
+    """fk_many's poses are, row by row, those of a Pinocchio model built separately from the
+    URDF text, within 1e-12."""
+    from robobasis.benchmarks.ik import IndependentFK
+
+    check = IndependentFK(model)
+    joints = np.array([model.random_configuration(rng) for _ in range(50)])
+    poses = model.fk_many(joints)
+    assert poses.shape == (50, 4, 4)
+    expected = np.array([check.pose(q).homogeneous for q in joints])
+    assert np.abs(poses - expected).max() < 1e-12
+
+
+_SLIDE_AND_TILT = """<robot name="slide_tilt">
+  <link name="base"/><link name="carriage"/><link name="arm"/><link name="tool"/>
+  <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/>
+    <origin xyz="0.1 0 0.2" rpy="0.3 0 0"/><axis xyz="0 0.6 0.8"/>
+    <limit lower="-0.5" upper="0.5" effort="1" velocity="1"/></joint>
+  <joint name="tilt" type="revolute"><parent link="carriage"/><child link="arm"/>
+    <origin xyz="0 0.05 0.3" rpy="0 0.2 0.1"/><axis xyz="1 1 0"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="lift" type="prismatic"><parent link="arm"/><child link="tool"/>
+    <origin xyz="0 0 0.4"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0.2" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def test_fk_of_many_configurations_covers_slides_and_unaligned_axes(
+    rng: np.random.Generator,
+) -> None:
+    """Prismatic joints and joints about unaligned axes compose as Pinocchio's one-by-one FK
+    of a separately built model has them."""
+    import pinocchio as pin
+
+    model = RobotModel.from_urdf(_SLIDE_AND_TILT, "base", "tool")
+    kinds = [model.pin_model.joints[j].shortname() for j in range(1, 4)]
+    assert kinds == ["JointModelPrismaticUnaligned", "JointModelRevoluteUnaligned", "JointModelPZ"]
+    separate = pin.buildModelFromXML(_SLIDE_AND_TILT)
+    data = separate.createData()
+    tool = separate.getFrameId("tool")
+    joints = np.array([model.random_configuration(rng) for _ in range(20)])
+    for q, pose in zip(joints, model.fk_many(joints), strict=True):
+        pin.framesForwardKinematics(separate, data, q)
+        assert np.abs(pose - data.oMf[tool].homogeneous).max() < 1e-12
+
+
+def test_fk_of_many_configurations_rejects_bad_input(ur5_model: RobotModel) -> None:
+    """A stack of the wrong width, or a non-finite value, raises naming the shape or the row."""
+    with pytest.raises(InvalidValue, match=r"N x 6 values, got shape \(3, 5\)"):
+        ur5_model.fk_many(np.zeros((3, 5)))
+    joints = np.zeros((4, 6))
+    joints[2, 1] = np.nan
+    with pytest.raises(InvalidValue, match=r"must be finite, got .*nan.* \(row 2\)"):
+        ur5_model.fk_many(joints)
+
+
+def test_fk_of_many_configurations_falls_back_for_other_joint_kinds(
+    rng: np.random.Generator,
+) -> None:
+    """A chain with a joint fk_many does not compose (a helical joint) gets one fk per row."""
+    import pinocchio as pin
+
+    chain = pin.Model()
+    helical = chain.addJoint(0, pin.JointModelHZ(0.05), pin.SE3.Identity(), "screw")
+    chain.lowerPositionLimit[:] = -3.0
+    chain.upperPositionLimit[:] = 3.0
+    chain.velocityLimit[:] = 1.0
+    chain.addFrame(pin.Frame("base", 0, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
+    offset = pin.SE3(np.eye(3), np.array([0.2, 0.0, 0.1]))
+    chain.addFrame(pin.Frame("tool", helical, 0, offset, pin.FrameType.OP_FRAME))
+    model = RobotModel("screw", chain, "base", "tool", "<robot/>")
+    joints = rng.uniform(-3, 3, (5, 1))
+    expected = np.array([model.fk(q).homogeneous for q in joints])
+    assert np.allclose(model.fk_many(joints), expected, atol=1e-15)

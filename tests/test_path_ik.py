@@ -138,13 +138,50 @@ def test_a_curve_that_leaves_the_limits_between_keys_gets_a_key_there(
     near = upper - 0.01
     solved = {0: near, n - 1: near}
     monkeypatch.setattr(
-        path, "velocity", lambda k, q: np.full(model.dof, 0.05 if k == 0 else -0.05)
+        path,
+        "velocities",
+        lambda keys, solved: np.array(
+            [np.full(model.dof, 0.05 if k == 0 else -0.05) for k in keys]
+        ),
     )
     joints = np.zeros((n, model.dof))
     off = path.fill_and_check(joints, [(0, n - 1)], solved)
     beyond = np.flatnonzero((joints[1 : n - 1] > upper).any(axis=1))
     assert beyond.size and off == {0: 1 + int(beyond[0])}
-    monkeypatch.setattr(path, "velocity", lambda k, q: np.zeros(model.dof))
+    monkeypatch.setattr(path, "velocities", lambda keys, solved: np.zeros((len(keys), model.dof)))
     still = np.zeros((n, model.dof))
     path.fill_and_check(still, [(0, n - 1)], solved)
     assert np.allclose(still[1 : n - 1], near)  # equal keys at rest: the curve stays there
+
+
+@pytest.mark.parametrize(
+    ("name", "position_only"), [("ur5", False), ("baxter", False), ("baxter", True)]
+)
+def test_key_velocities_are_the_least_squares_joint_rates_of_the_path(
+    registry: RobotRegistry, name: str, position_only: bool
+) -> None:
+    """Each key's joint velocity is numpy's lstsq of its Jacobian against the path's own
+    velocity there (central differences of the waypoints; the rotation's by its log), the
+    keys solved together as they come, each once."""
+    model = registry.robot(name).model
+    rng = np.random.default_rng(5)
+    q0, q1 = model.random_configuration(rng), model.random_configuration(rng)
+    s = np.linspace(0.0, 1.0, 200)[:, None]
+    joints = q0 + (q1 - q0) * (3 * s**2 - 2 * s**3)
+    poses = model.fk_many(joints)
+    path = _Path(model, poses[:, :3, 3], poses[:, :3, :3], position_only, PATH_TOLERANCE)
+    keys = [0, 17, 60, 61, 150, 199]
+    solved = {k: joints[k] for k in keys}
+    first = path.velocities(keys[:3], solved)
+    got = np.vstack([first, path.velocities(keys, solved)[3:]])
+    for k, velocity in zip(keys, got, strict=True):
+        a, b = max(k - 1, 0), min(k + 1, 199)
+        twist = (poses[b, :3, 3] - poses[a, :3, 3]) / (b - a)
+        J = model.jacobian(joints[k])
+        if position_only:
+            J = J[:3]
+        else:
+            turn = pin.log3(poses[b, :3, :3] @ poses[a, :3, :3].T) / (b - a)
+            twist = np.concatenate([twist, turn])
+        expected = np.linalg.lstsq(J, twist, rcond=1e-9)[0]
+        assert np.allclose(velocity, expected, rtol=1e-9, atol=1e-12), k

@@ -45,6 +45,48 @@ def rotation_angle(r_a: ArrayLike, r_b: ArrayLike) -> float:
     return float(np.linalg.norm(pin.log3(relative)))
 
 
+def _sine_and_cosine(rotations: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per N x 3 x 3 rotation: its skew part's vector (2 sin(angle) times the axis), and the
+    angle's sine and cosine (from the trace)."""
+    skew = np.stack(
+        [
+            rotations[:, 2, 1] - rotations[:, 1, 2],
+            rotations[:, 0, 2] - rotations[:, 2, 0],
+            rotations[:, 1, 0] - rotations[:, 0, 1],
+        ],
+        axis=1,
+    )
+    sine = 0.5 * np.sqrt(np.einsum("ij,ij->i", skew, skew))
+    cosine = 0.5 * (np.trace(rotations, axis1=1, axis2=2) - 1.0)
+    return skew, sine, cosine
+
+
+def rotation_angles(r_a: FloatArray, r_b: FloatArray) -> FloatArray:
+    """Per row, the angle (rad) of the rotation taking r_a[k] to r_b[k] (N x 3 x 3 each):
+    atan2 of the relative rotation's sine (its skew part) and cosine (its trace), accurate
+    near zero, where the arccos of the trace alone resolves no angle below ~1e-8."""
+    _, sine, cosine = _sine_and_cosine(r_a.transpose(0, 2, 1) @ r_b)
+    return np.asarray(np.arctan2(sine, cosine))
+
+
+NEAR_HALF_TURN = 3.0
+"""Angle (rad) above which `rotation_logs` hands a rotation to pin.log3: the skew part
+vanishes at a half turn, and the axis is read from the symmetric part instead."""
+
+
+def rotation_logs(rotations: FloatArray) -> FloatArray:
+    """pin.log3 of each N x 3 x 3 rotation (the rotation vector, angle times axis) at once."""
+    skew, sine, cosine = _sine_and_cosine(rotations)
+    angle = np.arctan2(sine, cosine)
+    # angle / (2 sin(angle)), its series below 1e-4 rad (error < 1e-17)
+    small = sine < 1e-4
+    factor = np.where(small, 0.5 + angle * angle / 12.0, angle / np.where(small, 1.0, 2 * sine))
+    logs = factor[:, None] * skew
+    for k in np.flatnonzero(angle > NEAR_HALF_TURN).tolist():
+        logs[k] = pin.log3(rotations[k])
+    return np.asarray(logs)
+
+
 def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
     """Position error (m) and rotation error (rad) of achieved against target."""
     # from the relative pose, one C++ product: its translation is the offset turned into

@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field
-from robobasis.core.kinematics.frames import FloatArray, pose_errors
+from robobasis.core.kinematics.frames import FloatArray, pose_errors, rotation_angles
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.seed_table import seed_table
 
@@ -196,30 +196,24 @@ class IKSolver(ABC):
     ) -> int | None:
         """Index of the first waypoint outside the limits or the tolerances, else None.
 
-        The bulk form of the guard: one vectorised limits check, and FK per waypoint.
-        """
+        The bulk form of the guard: the limits and the FK of every waypoint, vectorised."""
+        if len(joints) == 0:
+            return None
         lim = self.model.limits
-        outside = np.flatnonzero(((joints < lim.lower) | (joints > lim.upper)).any(axis=1))
-        first_bad = int(outside[0]) if outside.size else len(joints)
-        model, data, fid = (
-            self.model.pin_model,
-            self.model.pin_model.createData(),
-            self.model.tool_frame_id,
-        )
-        base_T_root = self.model.root_T_base.inverse()
-        ptol2, rtol2 = self.options.position_tolerance**2, self.options.rotation_tolerance**2
+        inside = np.asarray(((joints >= lim.lower) & (joints <= lim.upper)).all(axis=1))
+        outside = ~inside  # a NaN is outside
+        reached = self.model.fk_many(np.where(outside[:, None], lim.lower, joints))
+        wanted = np.array([t.homogeneous for t in targets])
+        gap = reached[:, :3, 3] - wanted[:, :3, 3]
         slack = 1.0 + 1e-9
-        for k in range(first_bad):
-            pin.forwardKinematics(model, data, joints[k])
-            reached = base_T_root * pin.updateFramePlacement(model, data, fid)
-            dp = reached.translation - targets[k].translation
-            if float(dp @ dp) > ptol2 * slack:
-                return k
-            if not position_only:
-                dr = pin.log3(reached.rotation.T @ targets[k].rotation)
-                if float(dr @ dr) > rtol2 * slack:
-                    return k
-        return None if first_bad == len(joints) else first_bad
+        bad = outside | (
+            np.einsum("ij,ij->i", gap, gap) > self.options.position_tolerance**2 * slack
+        )
+        if not position_only:
+            angles = rotation_angles(reached[:, :3, :3], wanted[:, :3, :3])
+            bad |= angles**2 > self.options.rotation_tolerance**2 * slack
+        first = np.flatnonzero(bad)
+        return int(first[0]) if first.size else None
 
     def _path_step(self, target: pin.SE3, q: FloatArray, position_only: bool) -> IKResult:
         """One waypoint of solve_path, from the previous waypoint's solution."""

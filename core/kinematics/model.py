@@ -6,6 +6,7 @@ frame; the world placement of the base belongs to the robot's configuration, not
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -15,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue, UnknownNameError
+from robobasis.core.kinematics._batch_fk import BatchFK
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.robot_data import package_dirs_for, resolve_package_uris
@@ -334,6 +336,32 @@ class RobotModel:
         if not root_T_tool.isApprox(root_T_tool):
             self._refuse_non_finite(q)
         return root_T_tool if self._base_is_root else self._base_T_root * root_T_tool
+
+    def fk_many(self, joints: ArrayLike) -> FloatArray:
+        """Tool poses in the base frame of N configurations (N x dof), as N x 4 x 4
+        homogeneous matrices: `fk` of each row, composed for all rows at once."""
+        arr = np.asarray(joints, dtype=float)
+        if arr.ndim != 2 or arr.shape[1] != self.dof:
+            raise InvalidValue(
+                f"{self.name}: configurations are N x {self.dof} values, got shape {arr.shape}"
+            )
+        finite = np.isfinite(arr).all(axis=1)
+        if not finite.all():
+            row = int(np.flatnonzero(~finite)[0])
+            raise InvalidValue(
+                f"{self.name}: joint values must be finite, got {arr[row].tolist()} (row {row})"
+            )
+        batch = self._batch_fk
+        if batch is None:  # a joint kind BatchFK does not compose: one call per row
+            return np.array([self.fk(q).homogeneous for q in arr]).reshape(-1, 4, 4)
+        return batch.poses(arr)
+
+    @functools.cached_property
+    def _batch_fk(self) -> BatchFK | None:
+        try:
+            return BatchFK(self.pin_model, self._tool_id, self._base_T_root)
+        except ValueError:
+            return None
 
     def _tool_placement(self, q: ArrayLike, kinematics: _Kinematics) -> pin.SE3:
         """kinematics(model, data, q), then the root-to-tool placement (Pinocchio returns a

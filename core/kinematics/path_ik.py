@@ -26,11 +26,10 @@ key); every other waypoint is met within `tolerance`.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.kinematics.frames import FloatArray, rotation_angles, rotation_logs
 from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.polyline import simplified
@@ -41,6 +40,9 @@ INITIAL_KEY_SPACING = 8.0
 """The first keys' chords stay within this many tolerances of the path: the Hermite curve
 between keys is far closer to the path than the chord (measured on the benchmark's skill:
 35-38 keys in all on the UR5 and Baxter where straight lines between keys needed 138-141)."""
+
+LSTSQ_RCOND = 1e-9
+"""Singular values below this fraction of the largest count as zero in a key's velocity."""
 
 
 def in_tolerances(
@@ -121,24 +123,32 @@ class _Path:
         """Waypoint k as a pose (built only for keys)."""
         return pin.SE3(np.array(self.rotations[k]), np.array(self.positions[k]))
 
-    def velocity(self, k: int, q: FloatArray) -> FloatArray:
-        """Joint velocity per waypoint at key k (solved at q, once: a key is solved once):
-        the least-squares (for a redundant arm, least-norm) solution of J dq = the path's
-        velocity there, from the neighbouring waypoints."""
-        if k not in self._velocities:
-            n = len(self.positions)
-            a, b = max(k - 1, 0), min(k + 1, n - 1)
-            if b == a:
-                return np.zeros(self.model.dof)
-            twist = (self.positions[b] - self.positions[a]) / (b - a)
-            J = self.model.jacobian(q)
-            if not self.position_only:
-                turn = pin.log3(self.rotations[b] @ self.rotations[a].T) / (b - a)
-                twist = np.concatenate([twist, turn])
-            else:
-                J = J[:3]
-            self._velocities[k] = np.linalg.lstsq(J, twist, rcond=1e-9)[0]
-        return self._velocities[k]
+    def velocities(self, keys: list[int], solved: dict[int, FloatArray]) -> FloatArray:
+        """Joint velocity per waypoint at each key (solved at solved[k]; each key once, as a
+        key is solved once): the least-squares (for a redundant arm, least-norm) solution of
+        J dq = the path's velocity there, from the neighbouring waypoints. The new keys are
+        solved together: one SVD of their stacked Jacobians, lstsq's solution with its rcond."""
+        new = sorted({k for k in keys if k not in self._velocities})
+        if new:
+            self._velocities.update(zip(new, self._solve_velocities(new, solved), strict=True))
+        return np.array([self._velocities[k] for k in keys]).reshape(-1, self.model.dof)
+
+    def _solve_velocities(self, keys: list[int], solved: dict[int, FloatArray]) -> FloatArray:
+        n, at = len(self.positions), np.array(keys)
+        before, after = np.maximum(at - 1, 0), np.minimum(at + 1, n - 1)
+        span = np.maximum(after - before, 1)[:, None]  # 0 only on a one-waypoint path
+        twist = (self.positions[after] - self.positions[before]) / span
+        J = np.array([self.model.jacobian(solved[k]) for k in keys])
+        if self.position_only:
+            J = J[:, :3]
+        else:
+            turns = self.rotations[after] @ self.rotations[before].transpose(0, 2, 1)
+            twist = np.hstack([twist, rotation_logs(turns) / span])
+        u, sigma, vt = np.linalg.svd(J, full_matrices=False)
+        kept = sigma > LSTSQ_RCOND * sigma[:, :1]  # relative to each key's largest
+        inverse = np.where(kept, 1.0 / np.where(kept, sigma, 1.0), 0.0)
+        along = np.einsum("kij,ki->kj", u, twist) * inverse
+        return np.asarray(np.einsum("kji,kj->ki", vt, along))
 
     def fill_and_check(
         self,
@@ -158,9 +168,9 @@ class _Path:
         at = a[segment] + 1 + np.arange(counts.sum()) - firsts[segment]  # waypoint of a row
         h = (b - a)[segment, None].astype(float)
         t = (at - a[segment])[:, None] / h
-        ends = [(solved[k], self.velocity(k, solved[k])) for k in a.tolist() + b.tolist()]
-        qa, qb = np.split(np.array([q for q, _ in ends]), 2)
-        va, vb = np.split(np.array([v for _, v in ends]), 2)
+        ends = a.tolist() + b.tolist()
+        qa, qb = np.split(np.array([solved[k] for k in ends]), 2)
+        va, vb = np.split(self.velocities(ends, solved), 2)
         t2, t3 = t * t, t * t * t
         curve = (
             (2 * t3 - 3 * t2 + 1) * qa[segment]
@@ -173,7 +183,7 @@ class _Path:
         outside = ((curve < lim.lower) | (curve > lim.upper)).any(axis=1)
         score = np.full(len(at), np.inf)
         score[~outside] = _scores(
-            self.model.fk,
+            self.model,
             curve[~outside],
             self.positions[at[~outside]],
             self.rotations[at[~outside]],
@@ -189,7 +199,7 @@ class _Path:
 
 
 def _scores(
-    fk: Callable[[FloatArray], pin.SE3],
+    model: RobotModel,
     joints: FloatArray,
     positions: FloatArray,
     rotations: FloatArray,
@@ -200,13 +210,11 @@ def _scores(
     worse (> 1: off the path)."""
     if len(joints) == 0:
         return np.zeros(0)
-    reached = np.array([fk(q).homogeneous for q in joints])  # one array per pose
+    reached = model.fk_many(joints)
     gap = reached[:, :3, 3] - positions
     score = np.sqrt(np.einsum("ij,ij->i", gap, gap)) / tolerance[0]
     if not position_only:
-        relative = reached[:, :3, :3].transpose(0, 2, 1) @ rotations
-        cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-        score = np.maximum(score, np.arccos(cos) / tolerance[1])
+        score = np.maximum(score, rotation_angles(reached[:, :3, :3], rotations) / tolerance[1])
     return np.asarray(score)
 
 

@@ -41,7 +41,7 @@ class SeedTable:
         rng = np.random.default_rng(seed)
         self.configurations = rng.uniform(lim.lower, lim.upper, (entries, model.dof))
         """entries x dof, drawn uniformly inside the limits."""
-        poses = np.array([model.fk(q).homogeneous for q in self.configurations])
+        poses = model.fk_many(self.configurations)
         features = np.hstack(
             [poses[:, :3, 3], ROTATION_WEIGHT * poses[:, :3, :3].reshape(entries, 9)]
         )
