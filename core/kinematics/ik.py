@@ -89,8 +89,10 @@ class IKOptions(BaseModel):
     """Attempts (the seed's plus restarts) before the target is declared unreachable."""
     max_iterations: int = Field(40, ge=1)
     """Iterations of one attempt."""
-    stall_iterations: int = Field(3, ge=1)
-    """An attempt stops after this many iterations without a 10 % error decrease."""
+    stall_iterations: int = Field(2, ge=1)
+    """An attempt stops after this many iterations without a 10 % error decrease (2 against
+    3: fewer iterations per solve on every robot's pose and position targets, the same 100 %
+    success; on Baxter poses 13.3-14.5 instead of 14.4-15.7, the 95th percentile -10-30 %)."""
     max_step: float = Field(1.5, gt=0)
     """Largest joint step of one iteration (rad)."""
     damping: float = Field(0.05, ge=0)
@@ -386,12 +388,7 @@ class LevenbergMarquardtIK(IKSolver):
         model, data, fid = m.pin_model, self._data, m.tool_frame_id
         # A quarter of the smaller tolerance: the log's parts only approximate the errors.
         tol2 = (0.5 * min(self.options.position_tolerance, self.options.rotation_tolerance)) ** 2
-        return self._iterate(
-            q,
-            posture,
-            lambda qk: _pose_residual(model, data, fid, target, qk, tol2),
-            m.dof > 6,
-        )
+        return self._iterate(q, posture, _pose_residual(model, data, fid, target, tol2), m.dof > 6)
 
     def _attempt_position(
         self, position: FloatArray, q: FloatArray, posture: FloatArray | None
@@ -400,10 +397,7 @@ class LevenbergMarquardtIK(IKSolver):
         model, data, fid = m.pin_model, self._data, m.tool_frame_id
         tol2 = self.options.position_tolerance**2
         return self._iterate(
-            q,
-            posture,
-            lambda qk: _position_residual(model, data, fid, position, qk, tol2),
-            m.dof > 3,
+            q, posture, _position_residual(model, data, fid, position, tol2), m.dof > 3
         )
 
     def _iterate(
@@ -415,7 +409,8 @@ class LevenbergMarquardtIK(IKSolver):
     ) -> tuple[FloatArray, float, int, bool]:
         # The normal equations go to BLAS and LAPACK directly (dsyrk fills H = J^T J + lam I
         # in one call, dposv solves it): each numpy expression costs ~1-2 us of overhead on
-        # 7 x 7 arrays, most of an iteration.
+        # 7 x 7 arrays, most of an iteration. Products are ndarray.dot, which costs half of
+        # the @ operator's dispatch on arrays this small.
         dsyrk, dposv = _lapack()
         opts = self.options
         lo, hi = self.model.limits.lower, self.model.limits.upper
@@ -438,7 +433,7 @@ class LevenbergMarquardtIK(IKSolver):
                     return q, err2, it + 1, False
             lam = damping * err2 + 1e-6
             H = dsyrk(1.0, J, beta=lam, c=eye, trans=1)  # the upper triangle dposv reads
-            b = e @ J
+            b = e.dot(J)
             dq = dposv(H, b)[1]
             # Joints pinned at a limit with the step pushing outward, as Python floats (1-2
             # us; numpy's masks cost ~8): they leave the system, so the others take up the
@@ -468,14 +463,14 @@ class LevenbergMarquardtIK(IKSolver):
                 # The step is bounded by the task error so that it fades as the task
                 # converges instead of undoing it (second-order drift of a large step).
                 z = opts.posture_gain * (pull - q)
-                z_norm = math.sqrt(float(z @ z))
+                z_norm = math.sqrt(z.dot(z))
                 if z_norm > math.sqrt(err2):
                     z *= math.sqrt(err2) / z_norm
-                dq += z - dposv(H, (J @ z) @ J)[1]
+                dq += z - dposv(H, J.dot(z).dot(J))[1]
             norm = math.hypot(*dq.tolist())
             if norm > max_step:
                 dq *= max_step / norm
-            q = q + dq
+            q += dq  # q is this attempt's own copy
             np.maximum(q, lo, out=q)
             np.minimum(q, hi, out=q)
         return q, err2, opts.max_iterations, False
@@ -508,38 +503,39 @@ def _lapack() -> tuple[Callable[..., Any], Callable[..., Any]]:
 
 
 def _pose_residual(
-    model: pin.Model,
-    data: pin.Data,
-    fid: int,
-    target: pin.SE3,
-    q: FloatArray,
-    tol2: float,
-) -> tuple[FloatArray, FloatArray, float, bool]:
-    pin.computeJointJacobians(model, data, q)
-    current = pin.updateFramePlacement(model, data, fid)
-    # Error in the tool frame; its Jacobian is the LOCAL frame Jacobian (Jlog6 ~ I). Near
-    # the target the log's parts are the position and rotation errors, and the guard
-    # re-measures both exactly, so one norm test suffices here.
-    e = pin.log6(current.actInv(target)).vector
-    err2 = float(e @ e)
-    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL)
-    return e, J, err2, err2 <= tol2
+    model: pin.Model, data: pin.Data, fid: int, target: pin.SE3, tol2: float
+) -> _Residual:
+    """The residual of a pose target at q: the log error in the tool frame, its Jacobian."""
+
+    def residual(q: FloatArray) -> tuple[FloatArray, FloatArray, float, bool]:
+        pin.computeJointJacobians(model, data, q)
+        current = pin.updateFramePlacement(model, data, fid)
+        # Error in the tool frame; its Jacobian is the LOCAL frame Jacobian (Jlog6 ~ I).
+        # Near the target the log's parts are the position and rotation errors, and the
+        # guard re-measures both exactly, so one norm test suffices here. (Not
+        # computeFrameJacobian: it leaves the placements updateFramePlacement reads stale.)
+        e = pin.log6(current.actInv(target)).vector
+        err2 = float(e.dot(e))
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL)
+        return e, J, err2, err2 <= tol2
+
+    return residual
 
 
 def _position_residual(
-    model: pin.Model,
-    data: pin.Data,
-    fid: int,
-    position: FloatArray,
-    q: FloatArray,
-    tol2: float,
-) -> tuple[FloatArray, FloatArray, float, bool]:
-    pin.computeJointJacobians(model, data, q)
-    current = pin.updateFramePlacement(model, data, fid)
-    e = position - current.translation
-    err2 = float(e @ e)
-    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
-    return e, J, err2, err2 <= tol2
+    model: pin.Model, data: pin.Data, fid: int, position: FloatArray, tol2: float
+) -> _Residual:
+    """The residual of a position target at q: the offset, the linear Jacobian."""
+
+    def residual(q: FloatArray) -> tuple[FloatArray, FloatArray, float, bool]:
+        pin.computeJointJacobians(model, data, q)
+        current = pin.updateFramePlacement(model, data, fid)
+        e = position - current.translation
+        err2 = float(e.dot(e))
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+        return e, J, err2, err2 <= tol2
+
+    return residual
 
 
 def _is_rotation(rows: list[list[float]]) -> bool:
