@@ -7,8 +7,8 @@ measured on a Pinocchio model built separately from the URDF text (not the solve
 model). Times are wall-clock per solve, garbage collection paused, after a warm-up; the
 solves are repeated `rounds` times and the percentiles are over all of them. With peers
 (benchmarks/peers.py) every peer solves the same targets from the same seeds in the same
-process, and each robobasis row gives its ratio to the fastest peer at 100 % success (or
-to the fastest peer at all when none reaches 100 %).
+process, the solvers taking turns round by round, and each robobasis row gives its ratio to
+the fastest peer at 100 % success (or to the fastest peer at all when none reaches 100 %).
 """
 
 from __future__ import annotations
@@ -83,36 +83,48 @@ class IndependentFK:
 
 
 def measure(
-    solve: Solve,
+    solvers: dict[str, Solve],
     targets: list[pin.SE3],
     seeds: list[FloatArray],
     check: IndependentFK,
     rounds: int,
-) -> dict[str, Any]:
-    """Success (first round) and time per solve (all rounds) of one solver."""
-    for target, start in list(zip(targets, seeds, strict=True))[:WARM_UP]:
-        solve(target, start)
-    times: list[float] = []
-    ok, position_errors = 0, []
+) -> dict[str, dict[str, Any]]:
+    """Success (first round) and time per solve (all rounds) of each solver, by name.
+
+    The solvers take turns round by round, so that a drift of the machine's speed (this
+    project's VM changes by up to 1.6x within a minute) weighs on each alike: measured one
+    solver after the other, the same code's ratio to a peer ranged over 1.4-1.8x."""
+    problems = list(zip(targets, seeds, strict=True))
+    for solve in solvers.values():
+        for target, start in problems[:WARM_UP]:
+            solve(target, start)
+    times: dict[str, list[float]] = {name: [] for name in solvers}
+    ok = dict.fromkeys(solvers, 0)
+    position_errors: dict[str, list[float]] = {name: [] for name in solvers}
     gc_was_enabled = gc.isenabled()
     gc.disable()
     try:
         for r in range(rounds):
-            for target, start in zip(targets, seeds, strict=True):
-                t0 = time.perf_counter()
-                joints = solve(target, start)
-                times.append(time.perf_counter() - t0)
-                if r == 0:
-                    good, error = check.solved(joints, target)
-                    ok += good
-                    position_errors.append(error if good else np.nan)
+            for name, solve in solvers.items():
+                for target, start in problems:
+                    t0 = time.perf_counter()
+                    joints = solve(target, start)
+                    times[name].append(time.perf_counter() - t0)
+                    if r == 0:
+                        good, error = check.solved(joints, target)
+                        ok[name] += good
+                        position_errors[name].append(error if good else np.nan)
     finally:
         if gc_was_enabled:
             gc.enable()
+    return {name: _summary(times[name], ok[name], position_errors[name]) for name in solvers}
+
+
+def _summary(times: list[float], ok: int, position_errors: list[float]) -> dict[str, Any]:
     us = np.array(times) * 1e6
     solved = np.array(position_errors)
     return {
-        "success_percent": 100.0 * ok / len(targets),
+        "success_percent": 100.0 * ok / len(position_errors),
         "median_us": float(np.median(us)),
         "p95_us": float(np.percentile(us, 95)),
         "max_us": float(us.max()),
@@ -146,16 +158,17 @@ def run(
             result = solver.solve_pose(target, start)
             return result.joints if result.success else None
 
-        row = {"robot": name, "dof": model.dof, "solver": type(ik).__name__, "samples": samples}
-        row |= {"rounds": rounds} | measure(ours, targets, seeds, check, rounds)
-        peer_rows = []
+        solvers: dict[str, Solve] = {type(ik).__name__: ours}
         if peers:
-            for peer in ik_peers(model):
-                peer_rows.append(
-                    {"robot": name, "dof": model.dof, "solver": peer.name, "samples": samples}
-                    | {"rounds": rounds}
-                    | measure(peer.solve, targets, seeds, check, rounds)
-                )
+            solvers |= {peer.name: peer.solve for peer in ik_peers(model)}
+        measured = measure(solvers, targets, seeds, check, rounds)
+        row, *peer_rows = (
+            {"robot": name, "dof": model.dof, "solver": solver, "samples": samples}
+            | {"rounds": rounds}
+            | figures
+            for solver, figures in measured.items()
+        )
+        if peers:
             row |= _against(row, peer_rows)
         results += [row, *peer_rows]
     return {"benchmark": "ik", "machine": machine(), "peers": peers, "results": results}
