@@ -8,8 +8,8 @@ runaway, contacts) at every step, then settling. The plain loop is the same Pybu
 robot in this process, stepped by bare pybullet calls along the same trajectory (position
 control, stepSimulation, nothing else);
 "with readings" adds the joint reading of every step that any controller needs. Times are
-per simulated step (the executor's include its settling steps), best of `rounds`; the ratio
-is the target's (<= 1.3).
+per simulated step (the executor's include its settling steps), best of `rounds`, the three
+taking turns round by round; the ratio is the target's (<= 1.3).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from .ik import machine
 MOVE = np.array([0.6, -0.3, 0.4, 0.3, 0.5, 0.6])
 
 
-def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
+def run(registry: RobotRegistry, rounds: int = 5) -> dict[str, Any]:
     """The report: microseconds per simulated step of the executor and the plain loops."""
     robot = registry.robot("ur5").reconfigured(executor="pybullet")
     model = robot.model
@@ -38,7 +38,13 @@ def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
     if not isinstance(executor, PybulletExecutor):
         raise TypeError(f"the ur5's pybullet executor is a {type(executor).__name__}")
     dt = executor.time_step
-    executor_us = []
+    steps = int(np.ceil(trajectory.duration / dt))
+    desired = np.array([trajectory.sample((k + 1) * dt) for k in range(steps)])
+    velocity = np.diff(np.vstack([home, desired]), axis=0) / dt
+    world = PybulletWorld(model, robot.world_T_base, time_step=dt)
+    # the three take turns round by round: this VM's speed drifts by up to 1.6x within a
+    # minute, and measured one after the other the ratio moved with it
+    executor_us, plain_us, readings_us = [], [], []
     try:
         for _ in range(rounds):
             executor.disconnect()
@@ -47,17 +53,12 @@ def run(registry: RobotRegistry, rounds: int = 3) -> dict[str, Any]:
             report = executor.execute(trajectory)
             wall = time.perf_counter() - t0
             executor_us.append(wall / (report.duration / dt) * 1e6)
+            plain_us.append(_loop(world, home, desired, velocity, readings=False))
+            readings_us.append(_loop(world, home, desired, velocity, readings=True))
     finally:
         executor.disconnect()
-    steps = int(np.ceil(trajectory.duration / dt))
-    desired = np.array([trajectory.sample((k + 1) * dt) for k in range(steps)])
-    velocity = np.diff(np.vstack([home, desired]), axis=0) / dt
-    world = PybulletWorld(model, robot.world_T_base, time_step=dt)
-    try:
-        plain = _loop(world, home, desired, velocity, rounds, readings=False)
-        with_readings = _loop(world, home, desired, velocity, rounds, readings=True)
-    finally:
         world.close()
+    plain, with_readings = min(plain_us), min(readings_us)
     best = min(executor_us)
     return {
         "benchmark": "executor",
@@ -83,31 +84,27 @@ def _loop(
     home: np.ndarray,
     desired: np.ndarray,
     velocity: np.ndarray,
-    rounds: int,
     *,
     readings: bool,
 ) -> float:
-    """Best microseconds per step of a plain stepping loop along desired."""
+    """Microseconds per step of a plain stepping loop along desired, from home."""
     from robobasis.core._pybullet import p
 
     body, joints, client = world.body, world.joint_indices, world.client
     efforts = world.model.limits.effort.tolist()
-    times = []
-    for _ in range(rounds):
-        world.set_joints(home)
-        t0 = time.perf_counter()
-        for q, v in zip(desired, velocity, strict=True):
-            p.setJointMotorControlArray(
-                body,
-                joints,
-                p.POSITION_CONTROL,
-                targetPositions=q.tolist(),
-                targetVelocities=v.tolist(),
-                forces=efforts,
-                physicsClientId=client,
-            )
-            p.stepSimulation(physicsClientId=client)
-            if readings:
-                world.joints()
-        times.append((time.perf_counter() - t0) / len(desired) * 1e6)
-    return min(times)
+    world.set_joints(home)
+    t0 = time.perf_counter()
+    for q, v in zip(desired, velocity, strict=True):
+        p.setJointMotorControlArray(
+            body,
+            joints,
+            p.POSITION_CONTROL,
+            targetPositions=q.tolist(),
+            targetVelocities=v.tolist(),
+            forces=efforts,
+            physicsClientId=client,
+        )
+        p.stepSimulation(physicsClientId=client)
+        if readings:
+            world.joints()
+    return (time.perf_counter() - t0) / len(desired) * 1e6

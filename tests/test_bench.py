@@ -51,3 +51,20 @@ def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegist
     row = reach_with_skill(registry, "ur5", repeats=1)
     assert row["status"] == "succeeded" and row["position_error_m"] < 1e-6
     assert row["reach_with_skill_median_ms"] > 0 and row["target_ms"] == 10.0
+
+
+def test_executor_benchmark_times_the_executor_beside_the_plain_loops(
+    registry: RobotRegistry,
+) -> None:
+    """One round gives the executor's and both plain loops' time per step on the same
+    motion, and the ratios between them."""
+    from robobasis.benchmarks import executor
+
+    (row,) = executor.run(registry, rounds=1)["results"]
+    assert row["motion_steps"] > 100 and row["target_ratio"] == 1.3
+    for key in ("executor", "plain_loop", "plain_loop_with_readings"):
+        assert row[f"{key}_us_per_step"] > 0
+    assert row["ratio_to_plain_loop"] == row["executor_us_per_step"] / row["plain_loop_us_per_step"]
+    assert row["ratio_to_loop_with_readings"] == (
+        row["executor_us_per_step"] / row["plain_loop_with_readings_us_per_step"]
+    )
