@@ -2,9 +2,10 @@
 
 Protocol: the UR5 moves from home by (0.6, -0.3, 0.4, 0.3, 0.5, 0.6) rad at half its speed
 limits (one time-parameterized trajectory). The executor runs it as every behavior does:
-its simulation in a supervised child process that streams a result per 10 ms control period
-(the watchdog's heartbeat), gravity compensation and the controller's checks (limits,
-runaway, contacts) at every step, then settling. The plain loop is the same PybulletWorld's
+its simulation in a supervised child process that streams the 10 ms control periods'
+results five at a time (the watchdog's heartbeat, a step counter in shared memory, every
+period), gravity compensation and the controller's checks (limits, runaway, contacts) at
+every step, then settling. The plain loop is the same PybulletWorld's
 robot in this process, stepped by bare pybullet calls along the same trajectory (position
 control, stepSimulation, nothing else);
 "with readings" adds the joint reading of every step that any controller needs. Times are

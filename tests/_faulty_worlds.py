@@ -88,3 +88,11 @@ class DivergingWorld(_Misreading):
     def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         q[1] = float("nan")
         return q, v
+
+
+class SteadyButSlowWorld(PybulletWorld):
+    """Every step takes 15 ms: a period of ten steps 0.15 s, alive but slow."""
+
+    def step(self) -> None:
+        time.sleep(0.015)
+        super().step()

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import contextlib
+import time
 from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from robobasis.core.execution.simulation_process import SimulationProcess
+from robobasis.core.execution.simulation_process import SimulationLost, SimulationProcess
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
+
+from ._faulty_worlds import HangingWorld, SteadyButSlowWorld
 
 PERIOD = 10
 
@@ -86,3 +89,55 @@ def test_the_halt_flag_ends_streams_early_until_resume_lowers_it(
     simulation.resume()
     parts = list(simulation.stream("track", back, still, PERIOD, 10, 10))
     assert len(parts) == 3
+
+
+def test_parts_carry_several_periods_and_the_counter_each_one(
+    simulation: SimulationProcess, ur5: Robot
+) -> None:
+    """With three periods per part, the parts start every 30 steps and hold all their
+    periods' rows (the last part the rest); the progress counter and the shared joints
+    end at the last step, as measured; settling reports its steps four periods at a time."""
+    desired, velocity = _ramp(ur5, 95)
+    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10, 10, 3))
+    assert [part.first_step for part in parts] == [0, 30, 60, 90]
+    assert [len(part.positions) for part in parts] == [30, 30, 30, 5]
+    assert simulation.progress == 95
+    q, _ = simulation.call("joints")
+    assert np.allclose(simulation.last_joints, q) and np.allclose(q, parts[-1].positions[-1])
+    holding = list(simulation.stream("settle", desired[-1], 200, 0.0, PERIOD, 4))  # never settles
+    assert holding == [(40, False)] * 5 and simulation.progress == 200
+
+
+def test_a_slow_child_that_keeps_advancing_is_not_killed(ur5: Robot) -> None:
+    """A part that takes longer than the deadline (three 0.15 s periods against 0.2 s) is
+    no missed heartbeat while every period ends within it: the stream runs to its end."""
+    process = SimulationProcess(
+        ur5.model, ur5.world_T_base, time_step=1e-3, world_class=SteadyButSlowWorld
+    )
+    try:
+        process.call("set_joints", ur5.home)
+        desired, velocity = _ramp(ur5, 30)
+        parts = list(process.stream("track", desired, velocity, PERIOD, 10, 10, 3, deadline=0.2))
+        assert len(parts) == 1 and len(parts[0].positions) == 30 and process.alive
+    finally:
+        process.close()
+
+
+def test_a_child_that_stops_advancing_is_killed_at_the_deadline(ur5: Robot) -> None:
+    """A step that never returns, in the fifth period of a ten-period part: the child is
+    killed about one deadline after its last period, and the progress counter and the
+    shared joints say where it stopped (40 steps, the joints then), which it never sent."""
+    process = SimulationProcess(
+        ur5.model, ur5.world_T_base, time_step=1e-3, world_class=HangingWorld
+    )
+    try:
+        process.call("set_joints", ur5.home)
+        desired, velocity = _ramp(ur5, 100)  # step 50 hangs
+        began = time.monotonic()
+        with pytest.raises(SimulationLost, match=r"did not answer track within its 0\.3 s"):
+            list(process.stream("track", desired, velocity, PERIOD, 10, 10, 10, deadline=0.3))
+        assert time.monotonic() - began < 3.0 and not process.alive
+        assert process.progress == 40
+        assert np.abs(np.array(process.last_joints) - desired[39]).max() < 0.01
+    finally:
+        process.close()

@@ -6,11 +6,15 @@ runaway speed, unexpected contact): a fault ends the motion at the step that fou
 robot controller's servo loop would, instead of a period later.
 
 A motion is one request whose reply streams: `track` and `settle` are generators, and the
-child sends what each control period measured as soon as the period ends (a "part"), then the
-end of the stream. The parent reads the parts as a heartbeat, each within the watchdog's
-deadline, and never waits on a round trip per period (a request cost ~0.3 ms here, longer
-than the ten steps of a period). Between periods the child reads the shared halt flag, which
-the parent raises to stop: the stream then ends at that period's boundary.
+child sends what its control periods measured a few periods at a time (a "part"), then the
+end of the stream. The parent never waits on a round trip per period (a request cost ~0.3 ms
+here, longer than the ten steps of a period), nor wakes for every period: on this 2-core
+machine a message per period, when the scheduler put both processes on one core, cost a
+context switch each way and made the motion up to ~1.3x slower. The heartbeat is a step counter in
+shared memory that the child advances after every period: the parent's watchdog wants it to
+move within its deadline, and names the period it stopped in. Between periods the child reads
+the shared halt flag, which the parent raises to stop: the stream then ends at that period's
+boundary, with the periods it had not sent yet.
 """
 
 from __future__ import annotations
@@ -38,11 +42,20 @@ BRAKE_TIME = 0.25
 """Longest simulated time (s) a stop spends bringing the joints to rest."""
 
 
-class HaltFlag(Protocol):
-    """A flag in memory shared with the parent (multiprocessing's RawValue): nonzero asks
-    the running stream to end at the next period's boundary."""
+class SharedValue(Protocol):
+    """A number in memory shared with the parent (multiprocessing's RawValue): the halt
+    flag (nonzero asks the running stream to end at the next period's boundary), and the
+    progress counter (steps the running stream has completed)."""
 
     value: int
+
+
+class SharedJoints(Protocol):
+    """The joints measured at the end of the last period, in memory shared with the parent
+    (multiprocessing's RawArray of doubles): where the robot stopped, should the child be
+    killed before it sends them."""
+
+    def __setitem__(self, index: slice, values: list[float]) -> None: ...
 
 
 class PeriodResult(NamedTuple):
@@ -59,6 +72,19 @@ class PeriodResult(NamedTuple):
     fault: str | None
     """Why the controller stopped the period early (None: every step ran)."""
 
+    @classmethod
+    def joined(cls, periods: list[PeriodResult]) -> PeriodResult:
+        """Consecutive periods as one result (a part of the stream)."""
+        if len(periods) == 1:
+            return periods[0]
+        return cls(
+            periods[0].first_step,
+            np.concatenate([r.positions for r in periods]),
+            np.concatenate([r.velocities for r in periods]),
+            [e for r in periods for e in r.tool_errors],
+            periods[-1].fault,
+        )
+
 
 class SimulationServer:
     """The requests the parent may make, as methods."""
@@ -69,11 +95,15 @@ class SimulationServer:
         world_T_base: pin.SE3,
         time_step: float,
         world_class: type[PybulletWorld],
-        halt: HaltFlag,
+        halt: SharedValue,
+        progress: SharedValue,
+        joints: SharedJoints,
     ) -> None:
         self.model = model
         self.world = world_class(model, world_T_base, time_step=time_step)
         self._halt = halt
+        self._progress = progress
+        self._joints = joints
         self.resting: set[tuple[str, str]] = set()
         lim = model.limits
         self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
@@ -122,13 +152,17 @@ class SimulationServer:
         period: int,
         tool_every: int,
         contact_every: int,
+        periods_per_part: int = 1,
     ) -> Iterator[PeriodResult]:
         """Servo along desired (steps, dof) with feed-forward velocity, one simulation step
-        per row, a result per `period` steps; ends early at a fault (the last result says
-        it) or when the halt flag is raised."""
+        per row; a result per `periods_per_part` periods of `period` steps (the last part
+        shorter); ends early at a fault (the last result says it) or when the halt flag is
+        raised. The progress counter holds the steps completed, after every period."""
+        self._progress.value = 0
+        pending: list[PeriodResult] = []
         for first in range(0, len(desired), period):
             if self._halt.value:
-                return
+                break
             result = self._period(
                 first,
                 desired[first : first + period],
@@ -136,9 +170,15 @@ class SimulationServer:
                 tool_every,
                 contact_every,
             )
-            yield result
+            self._heartbeat(first + len(result.positions), result.positions)
+            pending.append(result)
             if result.fault is not None:
-                return
+                break
+            if len(pending) == periods_per_part:
+                yield PeriodResult.joined(pending)
+                pending = []
+        if pending:
+            yield PeriodResult.joined(pending)
 
     def _period(
         self,
@@ -204,18 +244,41 @@ class SimulationServer:
         return f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped"
 
     def settle(
-        self, goal: FloatArray, max_steps: int, tolerance: float, period: int
+        self,
+        goal: FloatArray,
+        max_steps: int,
+        tolerance: float,
+        period: int,
+        periods_per_part: int = 1,
     ) -> Iterator[tuple[int, bool]]:
         """Hold goal for up to max_steps, until the joints are within tolerance of it and
-        slower than tolerance; yields (steps taken, settled) per period of steps, and ends
-        when settled or when the halt flag is raised."""
-        taken = 0
-        while taken < max_steps and not self._halt.value:
+        slower than tolerance; yields (steps taken, settled) per `periods_per_part` periods
+        of steps, and ends when settled or when the halt flag is raised. The progress counter
+        holds the steps taken, after every period."""
+        self._progress.value = 0
+        taken = sent = periods = 0
+        settled = False
+        while taken < max_steps and not settled and not self._halt.value:
             steps, settled = self._hold(goal, min(period, max_steps - taken), tolerance)
             taken += steps
-            yield steps, settled
-            if settled:
-                return
+            self._heartbeat(taken, None)
+            periods += 1
+            if periods == periods_per_part:
+                yield taken - sent, settled
+                sent, periods = taken, 0
+        if taken > sent:
+            yield taken - sent, settled
+
+    def _heartbeat(self, steps: int, positions: FloatArray | None) -> None:
+        """Tell the parent, through shared memory, the steps done and the joints at the last
+        (finite) one: the watchdog's heartbeat, and where the robot is if it must be killed."""
+        if positions is None:
+            positions, _ = self.world.joints()
+            positions = positions[None]
+        finite = np.flatnonzero(np.isfinite(positions).all(axis=1))
+        if finite.size:
+            self._joints[:] = positions[finite[-1]].tolist()
+        self._progress.value = steps
 
     def _hold(self, goal: FloatArray, max_steps: int, tolerance: float) -> tuple[int, bool]:
         """Hold goal for up to max_steps, until settled; returns (steps taken, settled)."""
@@ -250,7 +313,9 @@ def serve(
     world_T_base: pin.SE3,
     time_step: float,
     world_class: type[PybulletWorld],
-    halt: HaltFlag,
+    halt: SharedValue,
+    progress: SharedValue,
+    joints: SharedJoints,
 ) -> None:
     """The child's main loop: (sequence, method, args, kwargs) in; out (sequence, "ok",
     value) or (sequence, "error", exception), after any number of (sequence, "part", item)
@@ -258,7 +323,9 @@ def serve(
     # Ctrl-C reaches the whole process group; the parent decides what it means
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        server = SimulationServer(model, world_T_base, time_step, world_class, halt)
+        server = SimulationServer(
+            model, world_T_base, time_step, world_class, halt, progress, joints
+        )
     except BaseException as exc:
         connection.send((0, "error", _portable(exc)))
         return

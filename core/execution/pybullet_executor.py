@@ -6,10 +6,11 @@ effort limits, compensates gravity as a robot controller does, and lets the robo
 the end. It reports joint and tool tracking errors.
 
 The simulation runs in a supervised child process (simulation_process.py). A motion is one
-request whose reply streams a result per control period: each must arrive within the
-watchdog's deadline, and a simulation that misses it is killed and the motion reported as an
-executor fault. A stop raises the simulation's halt flag, which ends the motion at the
-child's next period boundary, however far ahead of the parent the child runs.
+request whose reply streams the control periods' results, PERIODS_PER_PART at a time. Every
+period must end within the watchdog's deadline (the child counts them in shared memory), and
+a simulation that misses it is killed and the motion reported as an executor fault naming
+the period. A stop raises the simulation's halt flag, which ends the motion at the child's
+next period boundary, however far ahead of the parent the child runs.
 """
 
 from __future__ import annotations
@@ -34,6 +35,13 @@ from robobasis.core.execution.simulation_process import SimulationLost, Simulati
 from robobasis.core.execution.trajectory import JointTrajectory
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
+
+PERIODS_PER_PART = 5
+"""Control periods the child reports in one message (50 ms of motion at 1 kHz, about 1.5 ms
+of wall time here). A message per period woke each process every period: with both on one
+core (as under a two-worker sweep) the UR5's benchmark motion tracked in 50-77 ms against
+36-59 in parts of five, on separate cores in 41-57 against 32-51; the benchmark's best of
+five rounds, where the two rarely meet, did not change (38-47 against 40-43 us a step)."""
 
 
 class PybulletExecutor(Executor):
@@ -136,21 +144,22 @@ class PybulletExecutor(Executor):
     def _stream(
         self, method: str, *args: Any, during: Callable[[int], str]
     ) -> Generator[Any, None, None]:
-        """The parts of a streaming request, each within the watchdog's deadline; a missed
-        one is a fault that keeps the last joints measured and says during(parts received)."""
-        if self.simulation is None:
+        """The parts of a streaming request, its periods each within the watchdog's deadline;
+        a missed one is a fault that keeps the last joints measured and says during(steps
+        the child completed)."""
+        simulation = self.simulation
+        if simulation is None:
             raise ExecutorError(f"the pybullet simulation of {self.model.name} is not running")
-        parts = 0
-        stream = self.simulation.stream(method, *args, deadline=self.period_deadline)
+        stream = simulation.stream(method, *args, deadline=self.period_deadline)
         try:
             with contextlib.closing(stream):  # it holds the simulation's turn until closed
-                for part in stream:
-                    yield part
-                    parts += 1
+                yield from stream
         except SimulationLost as exc:
+            steps = simulation.progress
+            if steps > 0:  # periods done that the child had not sent yet
+                self._measured = np.array(simulation.last_joints)
             raise ExecutorFault(
-                f"watchdog: during {during(parts)}, {exc}; motion stopped",
-                self._measured,
+                f"watchdog: during {during(steps)}, {exc}; motion stopped", self._measured
             ) from exc
 
     def _run(self, trajectory: JointTrajectory) -> ExecutionReport:
@@ -204,7 +213,10 @@ class PybulletExecutor(Executor):
             period,
             self.tool_sample_every,
             self.contact_check_every,
-            during=lambda k: f"control period {k} (t = {k * period * dt:.3f} s)",
+            PERIODS_PER_PART,
+            during=lambda steps: (
+                f"control period {steps // period} (t = {steps // period * period * dt:.3f} s)"
+            ),
         )
         result: PeriodResult
         # closed however the loop ends: a fault raised mid-stream must give the simulation's
@@ -214,14 +226,19 @@ class PybulletExecutor(Executor):
             for result in stream:
                 first, positions = result.first_step, result.positions
                 end = first + len(positions)
-                # the last joints known: a diverged simulation's NaN row ends the motion (a
-                # fault) and is no position to report the robot at
-                finite = np.flatnonzero(np.isfinite(positions).all(axis=1))
-                if len(finite):
-                    self._measured = positions[finite[-1]]
-                    velocities = result.velocities[finite[-1]]
-                    self._latest = JointState(self._measured, velocities, self._time)
-                    self._traced((first + finite[-1] + 1) * dt, self._measured)
+                # listeners hear one sample per period, the last joints known in it: a
+                # diverged simulation's NaN row ends the motion (a fault) and is no position
+                # to report the robot at
+                finite = np.isfinite(positions).all(axis=1)
+                for start in range(0, len(positions), period):
+                    known = np.flatnonzero(finite[start : start + period])
+                    if known.size:
+                        row = start + int(known[-1])
+                        self._traced((first + row + 1) * dt, positions[row])
+                        self._measured = positions[row]
+                        self._latest = JointState(
+                            self._measured, result.velocities[row], self._time
+                        )
                 if len(positions):
                     deviation = np.abs(positions - desired[first:end])
                     errors.extend(np.max(deviation, axis=1).tolist())
@@ -240,7 +257,8 @@ class PybulletExecutor(Executor):
             most,
             self.settle_tolerance,
             self.steps_per_period,
-            during=lambda k: "settling",
+            PERIODS_PER_PART,
+            during=lambda steps: "settling",
         )
         settled = False
         with contextlib.closing(stream):

@@ -34,6 +34,8 @@ START_DEADLINE = 60.0
 """Seconds a new child may take to load the robot (the first start imports robobasis)."""
 REQUEST_DEADLINE = 30.0
 """Seconds any request without its own deadline may take (a camera render, a scene object)."""
+HEARTBEAT_FRACTION = 0.1
+"""A stream's watchdog reads the child's progress counter this often (of its deadline)."""
 
 _context = multiprocessing.get_context("forkserver")
 _context.set_forkserver_preload(["robobasis.core.execution._simulation_server"])
@@ -126,10 +128,16 @@ class SimulationProcess:
         self._halt = _context.RawValue("b", 0)
         """Shared with the child: nonzero ends the stream running there at its next period
         (a plain byte of shared memory, safe to set from a signal handler)."""
+        self._progress = _context.RawValue("q", 0)
+        """Shared with the child: the steps its running stream has completed (the stream's
+        heartbeat; it survives the child, for the message that names where it stopped)."""
+        self._joints = _context.RawArray("d", model.dof)
+        """Shared with the child: the joints at the end of its last period (likewise)."""
         self._connection, child = _context.Pipe()
+        shared = (self._halt, self._progress, self._joints)
         self._process = _context.Process(
             target=serve,
-            args=(child, model, world_T_base, time_step, world_class, self._halt),
+            args=(child, model, world_T_base, time_step, world_class, *shared),
             name=f"robobasis-simulation-{model.name}",
             daemon=True,
         )
@@ -145,6 +153,17 @@ class SimulationProcess:
     def alive(self) -> bool:
         """True while the child runs."""
         return self._process.is_alive()
+
+    @property
+    def progress(self) -> int:
+        """Steps the child's current (or last) stream has completed."""
+        return int(self._progress.value)
+
+    @property
+    def last_joints(self) -> list[float]:
+        """The joints the child measured at the end of its stream's last period (zeros
+        before any stream)."""
+        return list(self._joints)
 
     @property
     def pid(self) -> int | None:
@@ -165,8 +184,10 @@ class SimulationProcess:
     def stream(
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Generator[Any, None, None]:
-        """The items of the child's generator SimulationServer.method(*args, **kwargs), each
-        within deadline seconds of the one before (the watchdog's heartbeat). `halt()` ends
+        """The items of the child's generator SimulationServer.method(*args, **kwargs). The
+        watchdog's heartbeat is the child's progress counter: the child is killed when it
+        stops advancing for deadline seconds (an item may take longer, while the counter
+        moves), and SimulationLost raised; `progress` then says where it stopped. `halt()` ends
         it at the child's next period, as does a flag raised before it started (`resume()`
         lowers it: the caller does, where its motion begins). The stream holds the
         simulation's turn until it ends: a caller that may leave it early closes it
@@ -175,11 +196,14 @@ class SimulationProcess:
         with self._lock:
             ended = False
             try:
+                self._progress.value = 0  # > 0 only once this stream's child has done a period
                 with _interrupts_deferred(self.halt):
                     self._send(method, args, kwargs)
                 while True:
                     with _interrupts_deferred(self.halt):
-                        kind, value = self._receive(self._sequence, method, deadline)
+                        kind, value = self._receive(
+                            self._sequence, method, deadline, heartbeat=True
+                        )
                     if kind == "ok":
                         ended = True
                         return
@@ -234,15 +258,22 @@ class SimulationProcess:
         self._process.join(5.0)
         self._connection.close()
 
-    def _receive(self, sequence: int, method: str, deadline: float) -> Reply:
+    def _receive(
+        self, sequence: int, method: str, deadline: float, *, heartbeat: bool = False
+    ) -> Reply:
         """The next message for request `sequence` (those of older requests, whose caller
-        gave up, are dropped), or SimulationLost after killing the child at the deadline; an
-        exception the request raised in the child is raised here."""
+        gave up, are dropped), or SimulationLost after killing the child at the deadline: no
+        message within deadline seconds, or with heartbeat, no advance of the progress
+        counter for deadline seconds (it is read every HEARTBEAT_FRACTION of the deadline).
+        An exception the request raised in the child is raised here."""
+        slice_ = deadline * HEARTBEAT_FRACTION if heartbeat else deadline
         ends = time.monotonic() + deadline
+        seen = self._progress.value
         while True:
-            left = ends - time.monotonic()
+            now = time.monotonic()
+            left = ends - now
             try:
-                ready = left > 0 and self._connection.poll(left)
+                ready = left > 0 and self._connection.poll(min(left, slice_))
                 reply = self._connection.recv() if ready else None
             except (EOFError, OSError) as exc:
                 self.kill()
@@ -251,6 +282,12 @@ class SimulationProcess:
                     f"the simulation of {self.model.name} died during {method} (exit code {code})"
                 ) from exc
             if reply is None:
+                if heartbeat and self._progress.value != seen:  # slow, but moving
+                    seen = self._progress.value
+                    ends = time.monotonic() + deadline
+                    continue
+                if time.monotonic() < ends:  # a slice of the deadline, not all of it
+                    continue
                 self.kill()
                 raise SimulationLost(
                     f"the simulation of {self.model.name} did not answer {method} within its "
