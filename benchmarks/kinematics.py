@@ -2,7 +2,8 @@
 they wrap, on the same configurations, in one run.
 
 Protocol: per robot, `samples` configurations drawn inside the limits (fixed seed); each
-timing is the median over `rounds` of one pass over them, per call. raw fk:
+timing is the median over `rounds` of one pass over them, per call, a wrapper and its raw
+calls taking turns round by round. raw fk:
 forwardKinematics + updateFramePlacement of the tool frame; raw jacobian:
 computeJointJacobians + updateFramePlacement + getFrameJacobian (LOCAL_WORLD_ALIGNED), on a
 data of their own. The wrappers add the input check and the base frame's transform (none
@@ -25,16 +26,19 @@ from .ik import machine
 
 
 def _per_call_us(
-    configs: list[np.ndarray], call: Callable[[np.ndarray], object], rounds: int
-) -> float:
-    """Median over rounds of one pass over configs, microseconds per call."""
-    passes = []
+    configs: list[np.ndarray], calls: list[Callable[[np.ndarray], object]], rounds: int
+) -> list[float]:
+    """Per call, the median over rounds of one pass over configs, microseconds per call.
+    The calls take turns round by round, so that a drift of the machine's speed weighs on
+    each alike (measured one after the other, the ratios moved by up to 0.3)."""
+    passes: list[list[float]] = [[] for _ in calls]
     for _ in range(rounds):
-        t0 = time.perf_counter()
-        for q in configs:
-            call(q)
-        passes.append((time.perf_counter() - t0) / len(configs))
-    return float(np.median(passes) * 1e6)
+        for call, times in zip(calls, passes, strict=True):
+            t0 = time.perf_counter()
+            for q in configs:
+                call(q)
+            times.append((time.perf_counter() - t0) / len(configs))
+    return [float(np.median(times) * 1e6) for times in passes]
 
 
 def run(
@@ -72,8 +76,7 @@ def _row(model: RobotModel, samples: int, rounds: int, seed: int) -> dict[str, A
 
     row: dict[str, Any] = {"robot": model.name, "dof": model.dof}
     for label, ours, raw in (("fk", model.fk, raw_fk), ("jacobian", model.jacobian, raw_jacobian)):
-        ours_us = _per_call_us(configs, ours, rounds)
-        raw_us = _per_call_us(configs, raw, rounds)
+        ours_us, raw_us = _per_call_us(configs, [ours, raw], rounds)
         row |= {
             f"{label}_us": ours_us,
             f"raw_{label}_us": raw_us,
