@@ -270,8 +270,7 @@ class SimulationProcess:
         ends = time.monotonic() + deadline
         seen = self._progress.value
         while True:
-            now = time.monotonic()
-            left = ends - now
+            left = ends - time.monotonic()
             try:
                 ready = left > 0 and self._connection.poll(min(left, slice_))
                 reply = self._connection.recv() if ready else None
