@@ -10,11 +10,11 @@ child sends what its control periods measured a few periods at a time (a "part")
 end of the stream. The parent never waits on a round trip per period (a request cost ~0.3 ms
 here, longer than the ten steps of a period), nor wakes for every period: on this 2-core
 machine a message per period, when the scheduler put both processes on one core, cost a
-context switch each way and made the motion up to ~1.3x slower. The heartbeat is a step counter in
-shared memory that the child advances after every period: the parent's watchdog wants it to
-move within its deadline, and names the period it stopped in. Between periods the child reads
-the shared halt flag, which the parent raises to stop: the stream then ends at that period's
-boundary, with the periods it had not sent yet.
+context switch each way and made the motion up to ~1.3x slower. The heartbeat is a step
+counter in shared memory that the child advances after every period: the parent's watchdog
+wants it to move within its deadline, and names the period it stopped in. Between periods
+the child reads the shared halt flag, which the parent raises to stop: the stream then ends
+at that period's boundary, with the periods it had not sent yet.
 """
 
 from __future__ import annotations
@@ -259,9 +259,9 @@ class SimulationServer:
         taken = sent = periods = 0
         settled = False
         while taken < max_steps and not settled and not self._halt.value:
-            steps, settled = self._hold(goal, min(period, max_steps - taken), tolerance)
+            steps, settled, reached = self._hold(goal, min(period, max_steps - taken), tolerance)
             taken += steps
-            self._heartbeat(taken, None)
+            self._heartbeat(taken, reached[None])
             periods += 1
             if periods == periods_per_part:
                 yield taken - sent, settled
@@ -269,19 +269,20 @@ class SimulationServer:
         if taken > sent:
             yield taken - sent, settled
 
-    def _heartbeat(self, steps: int, positions: FloatArray | None) -> None:
+    def _heartbeat(self, steps: int, positions: FloatArray) -> None:
         """Tell the parent, through shared memory, the steps done and the joints at the last
-        (finite) one: the watchdog's heartbeat, and where the robot is if it must be killed."""
-        if positions is None:
-            positions, _ = self.world.joints()
-            positions = positions[None]
+        finite row of positions (steps, dof): the watchdog's heartbeat, and where the robot
+        is if it must be killed."""
         finite = np.flatnonzero(np.isfinite(positions).all(axis=1))
         if finite.size:
             self._joints[:] = positions[finite[-1]].tolist()
         self._progress.value = steps
 
-    def _hold(self, goal: FloatArray, max_steps: int, tolerance: float) -> tuple[int, bool]:
-        """Hold goal for up to max_steps, until settled; returns (steps taken, settled)."""
+    def _hold(
+        self, goal: FloatArray, max_steps: int, tolerance: float
+    ) -> tuple[int, bool, FloatArray]:
+        """Hold goal for max_steps (>= 1), or until settled; returns (steps taken, settled,
+        the joints measured after the last step)."""
         world = self.world
         zero = np.zeros(self.model.dof)
         for steps in range(1, max_steps + 1):
@@ -289,8 +290,8 @@ class SimulationServer:
             world.step()
             q, v = world.joints()
             if np.max(np.abs(q - goal)) < tolerance and np.max(np.abs(v)) < tolerance:
-                return steps, True
-        return max_steps, False
+                return steps, True, q
+        return max_steps, False, q
 
     def brake(self, tolerance: float) -> FloatArray:
         """Stop where the robot is: hold the joints measured now and let the motors bring
@@ -298,8 +299,7 @@ class SimulationServer:
         which stay commanded."""
         world = self.world
         here, _ = world.joints()
-        self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
-        rest, _ = world.joints()
+        _, _, rest = self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
         world.command(rest, np.zeros(self.model.dof))
         return rest
 

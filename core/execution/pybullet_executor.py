@@ -230,15 +230,15 @@ class PybulletExecutor(Executor):
                 # diverged simulation's NaN row ends the motion (a fault) and is no position
                 # to report the robot at
                 finite = np.isfinite(positions).all(axis=1)
+                row = None
                 for start in range(0, len(positions), period):
                     known = np.flatnonzero(finite[start : start + period])
                     if known.size:
                         row = start + int(known[-1])
                         self._traced((first + row + 1) * dt, positions[row])
-                        self._measured = positions[row]
-                        self._latest = JointState(
-                            self._measured, result.velocities[row], self._time
-                        )
+                if row is not None:
+                    self._measured = positions[row]
+                    self._latest = JointState(self._measured, result.velocities[row], self._time)
                 if len(positions):
                     deviation = np.abs(positions - desired[first:end])
                     errors.extend(np.max(deviation, axis=1).tolist())
