@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, Position3, PositiveFloat, UnitQuaternionXYZW, Vector3
 from .colors import SceneColor
 from .outcome import BehaviorOutcome
@@ -13,10 +14,8 @@ from .pose import Pose
 from .sequence import exactly_one_of
 
 
-class CalibrationObservation(BaseModel):
+class CalibrationObservation(StrictModel):
     """One marker seen by the camera, with where the tool was (by joints or by position)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     camera_position: Position3
     """Marker position in the camera frame (m)."""
@@ -32,11 +31,9 @@ class CalibrationObservation(BaseModel):
         return self
 
 
-class MarkerSweep(BaseModel):
+class MarkerSweep(StrictModel):
     """The robot takes the marker on its tool to each station; the camera (the robot's
     simulated cell's) looks at it there, and each sighting is an observation."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     stations: list[Position3] = Field(min_length=3)
     """Where the marker goes (world frame, m): at least three, spread in 3-D."""
@@ -53,12 +50,10 @@ def _one_source(schema: dict[str, Any]) -> None:
     exactly_one_of(schema, "observations", "sweep", ("array", "object"))
 
 
-class CalibrateInput(BaseModel):
+class CalibrateInput(StrictModel):
     """Paired observations (or a marker sweep that makes them) and the quality bar."""
 
-    model_config = ConfigDict(
-        frozen=True, extra="forbid", use_attribute_docstrings=True, json_schema_extra=_one_source
-    )
+    model_config = ConfigDict(json_schema_extra=_one_source)
 
     observations: list[CalibrationObservation] | None = Field(None, min_length=3)
     """At least three, not all on one line."""

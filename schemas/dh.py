@@ -5,8 +5,9 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, PositiveFloat
 from .pose import Pose
 
@@ -20,10 +21,8 @@ def looks_like_degrees(lower: float, upper: float) -> bool:
     return float(lower).is_integer() and float(upper).is_integer() and 10 <= largest <= 360
 
 
-class DHJoint(BaseModel):
+class DHJoint(StrictModel):
     """One revolute joint and the link after it. SI units: metres, radians."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     name: str = Field(min_length=1)
     theta_offset: FiniteFloat = 0.0
@@ -67,10 +66,8 @@ class DHJoint(BaseModel):
         return self
 
 
-class DHTable(BaseModel):
+class DHTable(StrictModel):
     """A serial chain of revolute joints in standard (distal) or modified (Craig) DH."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     convention: Literal["standard", "modified"] = "standard"
     """standard: T_i = Rz(theta) Tz(d) Tx(a) Rx(alpha);

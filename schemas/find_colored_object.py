@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, PositiveFloat, Vector3
 from .colors import NamedColor
 from .outcome import BehaviorOutcome
@@ -13,11 +14,9 @@ from .pointcloud import PointCloudArray
 from .pose import Pose
 
 
-class HSVRange(BaseModel):
+class HSVRange(StrictModel):
     """Hue in degrees [0, 360) (low > high wraps through 0, as red needs); saturation and
     value in [0, 1]."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     hue: tuple[FiniteFloat, FiniteFloat]
     saturation: tuple[FiniteFloat, FiniteFloat] = (0.4, 1.0)
@@ -35,12 +34,10 @@ class HSVRange(BaseModel):
         return self
 
 
-class FindColoredObjectInput(BaseModel):
+class FindColoredObjectInput(StrictModel):
     """The cloud (inline or a file) and the color to look for."""
 
-    model_config = ConfigDict(
-        frozen=True, extra="forbid", use_attribute_docstrings=True, arbitrary_types_allowed=True
-    )
+    model_config = ConfigDict(arbitrary_types_allowed=True)
 
     cloud: PointCloudArray | None = None
     """N x 6: x, y, z in the camera frame (m), r, g, b (0-255); non-finite xyz = no depth."""
@@ -82,10 +79,8 @@ class FindColoredObjectInput(BaseModel):
         return self
 
 
-class Blob(BaseModel):
+class Blob(StrictModel):
     """A connected group of matching points."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     position_camera: Vector3
     n_points: int

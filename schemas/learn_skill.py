@@ -4,19 +4,18 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints
+from pydantic import Field, StringConstraints
 
+from ._model import StrictModel
 from ._types import FiniteFloat, NonNegativeFloat
 from .outcome import BehaviorOutcome, TrajectoryRecord
 from .skill import MAX_NAME_LENGTH, NAME_PATTERN
 
 
-class LearnSkillInput(BaseModel):
+class LearnSkillInput(StrictModel):
     """An earlier motion's recorded trajectory (`${STEP.trajectory}` of a reach, align or
     home with `record_trajectory: true`, on the robot this step runs on) and the skill's
     name; the skill goes to the world's motion library."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     trajectory: TrajectoryRecord
     """The demonstration: joint names, times (s) and positions (rad) of the motion."""

@@ -4,15 +4,14 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
+from ._model import StrictModel
 from ._types import FiniteFloat, PositiveFloat
 
 
-class MotionInput(BaseModel):
+class MotionInput(StrictModel):
     """Tolerances and speed of a motion."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     position_tolerance: PositiveFloat = 1e-4
     """Largest final position error counted as success (m)."""

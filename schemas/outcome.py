@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
+from ._model import StrictModel
 from ._types import FiniteFloat, NonNegativeFloat
 from .pose import Pose
 
@@ -65,10 +66,8 @@ Reason = Literal[
 """
 
 
-class TrajectoryRecord(BaseModel):
+class TrajectoryRecord(StrictModel):
     """The executed joint trajectory, for reports."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     joint_names: list[str]
     times: list[FiniteFloat]
@@ -77,10 +76,8 @@ class TrajectoryRecord(BaseModel):
     """Joint positions (rad), one row per time."""
 
 
-class CollisionRecord(BaseModel):
+class CollisionRecord(StrictModel):
     """Where a motion refused for a collision would touch."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     link: str
     """The robot's link."""
@@ -91,10 +88,8 @@ class CollisionRecord(BaseModel):
     """The robot's joints where they touch (rad)."""
 
 
-class BehaviorOutcome(BaseModel):
+class BehaviorOutcome(StrictModel):
     """The part of an outcome every behavior shares."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     behavior: str
     robot: str

@@ -3,17 +3,14 @@ the thesis; by the simulation here)."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
-
+from ._model import StrictModel
 from ._types import Position3, UnitQuaternionXYZW
 from .outcome import BehaviorOutcome
 from .pose import Pose
 
 
-class PlaceObjectInput(BaseModel):
+class PlaceObjectInput(StrictModel):
     """Which object of the task file's simulation: goes where."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     object_id: str
     """A name in the task file's simulation.objects."""

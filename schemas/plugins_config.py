@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+from pydantic import Field, StringConstraints, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, Vector3
 from .pose import Pose
 
@@ -14,10 +15,8 @@ NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
 RobotName = Annotated[str, StringConstraints(pattern=NAME_PATTERN)]
 
 
-class PluginSources(BaseModel):
+class PluginSources(StrictModel):
     """Where plugins come from besides the `robobasis.adapters` entry point group."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     modules: list[str] = []
     """Importable module names, e.g. "my_company.robots.kr6"."""
@@ -34,10 +33,8 @@ ROBOT_DATA_PREFIX = "example-robot-data:"
 """How an adapter table names a URDF of the example-robot-data package."""
 
 
-class AdapterTable(BaseModel):
+class AdapterTable(StrictModel):
     """A robot adapter declared in plugins.toml, without Python: from a URDF, or a DH table."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     urdf: str | None = None
     """The URDF file, relative to plugins.toml, or one of example-robot-data's as
@@ -82,10 +79,8 @@ class AdapterTable(BaseModel):
         return self
 
 
-class Box(BaseModel):
+class Box(StrictModel):
     """An axis-aligned box in the world frame (m)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     min: Vector3
     max: Vector3
@@ -105,10 +100,8 @@ class Box(BaseModel):
         )
 
 
-class CollisionConfig(BaseModel):
+class CollisionConfig(StrictModel):
     """How a robot's motions are checked for collision before they run."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     padding: float = Field(0.005, gt=0, le=0.1, allow_inf_nan=False)
     """Safety margin around every shape (m): closer than this counts as a collision."""
@@ -129,10 +122,8 @@ class CollisionConfig(BaseModel):
     "wrist_3_link"]] (adjacent links and pairs that always touch are found by sampling)."""
 
 
-class RobotConfig(BaseModel):
+class RobotConfig(StrictModel):
     """One robot in use: an adapter placed in the world."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     adapter: str = Field(min_length=1)
     """Name of the adapter (see `robobasis robots`)."""
@@ -158,10 +149,8 @@ class RobotConfig(BaseModel):
     """Collision checking of every motion: padding, floor, other robots, allowed pairs."""
 
 
-class PluginsConfig(BaseModel):
+class PluginsConfig(StrictModel):
     """The whole plugins.toml file."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     plugins: PluginSources = PluginSources()
     adapters: dict[RobotName, AdapterTable] = {}

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
-
+from ._model import StrictModel
 from ._types import Position3, UnitQuaternionXYZW
 
 
-class Pose(BaseModel):
+class Pose(StrictModel):
     """A pose in some frame named by the context (world, base, camera)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     position: Position3 = (0.0, 0.0, 0.0)
     """Metres."""

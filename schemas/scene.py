@@ -8,16 +8,15 @@ find_colored_object step can look at the objects, and a place_object step can mo
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, Position3
 from .world import WorldObject
 
 
-class DepthNoiseModel(BaseModel):
+class DepthNoiseModel(StrictModel):
     """Axial depth noise sigma(z) = sigma0 + sigma2 (z - z0)^2 (Nguyen et al. 2012, Kinect)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     sigma0: FiniteFloat = Field(0.0012, ge=0, le=0.1)
     """Noise at z0 (m)."""
@@ -29,11 +28,9 @@ class DepthNoiseModel(BaseModel):
     """Frame k of a simulation (from 1) draws its noise with seed + k."""
 
 
-class SimulatedCamera(BaseModel):
+class SimulatedCamera(StrictModel):
     """A Kinect-like RGB-D camera (640 x 480, 43 deg vertical field of view, 0.4-4.5 m) at
     eye, looking at target (world frame); image up is towards world +z."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     eye: Position3
     """The camera's optical centre (world, m)."""
@@ -55,10 +52,8 @@ class SimulatedCamera(BaseModel):
         return self
 
 
-class Scene(BaseModel):
+class Scene(StrictModel):
     """What each simulated robot's cell holds."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     objects: dict[str, WorldObject] = {}
     """Objects by name, at their starting poses (world frame)."""

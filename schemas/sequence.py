@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+from pydantic import ConfigDict, Field, StringConstraints, model_validator
 
+from ._model import StrictModel
 from .pose import Pose
 from .scene import Scene
 from .world import World
@@ -16,10 +17,8 @@ ROBOT_NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
 RobotName = Annotated[str, StringConstraints(pattern=ROBOT_NAME_PATTERN)]
 
 
-class RobotSetup(BaseModel):
+class RobotSetup(StrictModel):
     """How a robot stands and runs for this file, over its plugins.toml configuration."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     executor: str | None = None
     """kinematic, pybullet or a plugin's executor (`robobasis robots` lists them)."""
@@ -32,10 +31,8 @@ class RobotSetup(BaseModel):
     file's as it sets them up; plugins.toml collision.other_robots)."""
 
 
-class Retry(BaseModel):
+class Retry(StrictModel):
     """Run a failed step again, up to this many times."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     retry: int = Field(ge=1, le=10)
 
@@ -63,15 +60,10 @@ def _for_each_rules(schema: dict[str, Any]) -> None:
     strict_grid(schema["properties"]["grid"]["anyOf"][0])
 
 
-class ForEach(BaseModel):
+class ForEach(StrictModel):
     """Repeat a step over values: a list, or the grid of every combination of named axes."""
 
-    model_config = ConfigDict(
-        frozen=True,
-        extra="forbid",
-        use_attribute_docstrings=True,
-        json_schema_extra=_for_each_rules,
-    )
+    model_config = ConfigDict(json_schema_extra=_for_each_rules)
 
     var: StepId = "item"
     """Name the step's input refers to as ${item} (or ${item.x} for a grid's axis x)."""
@@ -91,10 +83,8 @@ class ForEach(BaseModel):
         return self
 
 
-class Step(BaseModel):
+class Step(StrictModel):
     """One behavior with its input."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     id: StepId | None = None
     """Name later steps refer to: ${ID.field} is a field of this step's outcome."""
@@ -120,15 +110,10 @@ def _extension_keys(schema: dict[str, Any]) -> None:
     schema["patternProperties"] = {f"^{EXTENSION_PREFIX}": {}}
 
 
-class SequenceFile(BaseModel):
+class SequenceFile(StrictModel):
     """The whole file."""
 
-    model_config = ConfigDict(
-        frozen=True,
-        extra="forbid",
-        use_attribute_docstrings=True,
-        json_schema_extra=_extension_keys,
-    )
+    model_config = ConfigDict(json_schema_extra=_extension_keys)
 
     @model_validator(mode="before")
     @classmethod

@@ -5,8 +5,9 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BeforeValidator, Field, model_validator
 
+from ._model import StrictModel
 from ._types import FiniteFloat, PositiveFloat, _finite, _finite_schema, _not_bool
 
 NAME_PATTERN = r"^[A-Za-z0-9_-][A-Za-z0-9_.-]*$"
@@ -58,11 +59,9 @@ Formulation = Literal["hoffmann", "ijspeert"]
 """hoffmann: Hoffmann/Pastor (2009), the default; ijspeert: the thesis's form."""
 
 
-class DMPParameters(BaseModel):
+class DMPParameters(StrictModel):
     """The DMP's open parameters, shared by every dimension (see robobasis.core.learning.dmp);
     the same model is the skill file's `parameters`."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     formulation: Formulation = "hoffmann"
     n_kernels: int = Field(50, ge=2, le=MAX_KERNELS)
@@ -77,10 +76,8 @@ class DMPParameters(BaseModel):
     """Ridge term of the least-squares fit, relative to the trace of Phi^T Phi."""
 
 
-class PositionPrimitive(BaseModel):
+class PositionPrimitive(StrictModel):
     """Weights of the 3-D position DMP and the demonstration's start and goal (world, m)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     weights: list[tuple[Weight, Weight, Weight]]
     start: tuple[FiniteFloat, FiniteFloat, FiniteFloat]
@@ -88,20 +85,16 @@ class PositionPrimitive(BaseModel):
     amplitude: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = (1.0, 1.0, 1.0)
 
 
-class OrientationPrimitive(BaseModel):
+class OrientationPrimitive(StrictModel):
     """Weights of the orientation DMP; rotations as matrices (exact in JSON)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     weights: list[tuple[Weight, Weight, Weight]]
     start_rotation: Matrix3
     goal_rotation: Matrix3
 
 
-class Demonstration(BaseModel):
+class Demonstration(StrictModel):
     """Where the skill came from."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     teacher: str
     """Robot that demonstrated it."""
@@ -114,10 +107,8 @@ class Demonstration(BaseModel):
     """The joint file taught from, if any."""
 
 
-class SkillFile(BaseModel):
+class SkillFile(StrictModel):
     """The versioned file format of the motion library."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     format: Literal["robobasis-skill"] = "robobasis-skill"
     version: Literal[1] = 1

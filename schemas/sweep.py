@@ -4,15 +4,14 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
+from ._model import StrictModel
 from .sequence import StepId, exactly_one_of, strict_grid
 
 
-class BehaviorCall(BaseModel):
+class BehaviorCall(StrictModel):
     """A behavior with a literal input, e.g. {behavior: home} to reset the robot."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     behavior: str = Field(min_length=1)
     input: dict[str, Any] = {}
@@ -23,12 +22,10 @@ def _sweep_rules(schema: dict[str, Any]) -> None:
     strict_grid(schema["properties"]["grid"])
 
 
-class SweepSpec(BaseModel):
+class SweepSpec(StrictModel):
     """Every combination of robot and grid point is one independent run."""
 
-    model_config = ConfigDict(
-        frozen=True, extra="forbid", use_attribute_docstrings=True, json_schema_extra=_sweep_rules
-    )
+    model_config = ConfigDict(json_schema_extra=_sweep_rules)
 
     version: int = 1
     behavior: str | None = None

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import model_validator
 
+from ._model import StrictModel
 from ._types import PositiveFloat
 from .colors import SceneColor
 from .pose import Pose
@@ -27,10 +28,8 @@ DEFAULT_SIZE: dict[str, tuple[float, ...]] = {
 }
 
 
-class WorldObject(BaseModel):
+class WorldObject(StrictModel):
     """An object known by name."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     pose: Pose
     """Pose in the world frame."""
@@ -58,10 +57,8 @@ class WorldObject(BaseModel):
         return self
 
 
-class World(BaseModel):
+class World(StrictModel):
     """Objects and the camera, all in the shared world frame."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", use_attribute_docstrings=True)
 
     objects: dict[str, WorldObject] = {}
     camera_pose: Pose | None = None
