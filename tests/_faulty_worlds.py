@@ -12,7 +12,6 @@ import time
 
 import pybullet as p
 from robobasis.core.execution.pybullet_world import PybulletWorld
-from robobasis.core.kinematics.frames import FloatArray
 
 
 class _Counting(PybulletWorld):
@@ -60,32 +59,33 @@ class FreezingWorld(_Counting):
 
 
 class _Misreading(PybulletWorld):
-    """Measures right for 30 readings, then `misread` what it measures."""
+    """Measures right for 30 readings, then `misread` what it measures (every reading goes
+    through joint_lists, `joints` included)."""
 
     readings = 0
 
-    def joints(self) -> tuple[FloatArray, FloatArray]:
-        q, v = super().joints()
+    def joint_lists(self) -> tuple[list[float], list[float]]:
+        q, v = super().joint_lists()
         self.readings += 1
-        return self.misread(q.copy(), v.copy()) if self.readings > 30 else (q, v)
+        return self.misread(q, v) if self.readings > 30 else (q, v)
 
-    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The reading reported instead of q, v (copies, free to change)."""
+    def misread(self, q: list[float], v: list[float]) -> tuple[list[float], list[float]]:
+        """The reading reported instead of q, v (fresh lists, free to change)."""
         return q, v
 
 
 class RunawayWorld(_Misreading):
     """After 30 readings, the second joint is measured at ten times its velocity limit."""
 
-    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
-        v[1] = 10 * self.model.limits.velocity[1]
+    def misread(self, q: list[float], v: list[float]) -> tuple[list[float], list[float]]:
+        v[1] = 10 * float(self.model.limits.velocity[1])
         return q, v
 
 
 class DivergingWorld(_Misreading):
     """After 30 readings, the second joint is measured as NaN (a simulation that diverged)."""
 
-    def misread(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def misread(self, q: list[float], v: list[float]) -> tuple[list[float], list[float]]:
         q[1] = float("nan")
         return q, v
 

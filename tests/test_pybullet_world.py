@@ -91,3 +91,52 @@ def test_a_body_with_mass_added_to_the_world_falls_under_gravity(
         p.disconnect(oracle)
     assert 0.15 < expected[0] < 0.2 and expected[1] == 0.0
     assert abs(ours[0] - expected[0]) < 1e-9 and ours[1] == 0.0
+
+
+def test_in_a_fixed_scene_the_bodies_found_on_entry_fall_as_before(
+    registry: RobotRegistry,
+) -> None:
+    """Inside fixed_scene (one look at the bodies, on entry) a free sphere falls exactly as
+    in a pybullet world with gravity on; a static one stays."""
+    robot = registry.robot("ur5")
+    world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
+    oracle = p.connect(p.DIRECT)
+
+    def fixed_steps() -> None:
+        with world.fixed_scene():
+            for _ in range(200):
+                world.step()
+
+    try:
+        p.setGravity(0, 0, -GRAVITY, physicsClientId=oracle)
+        p.setTimeStep(1e-3, physicsClientId=oracle)
+        ours = _drop(world.client, 1, fixed_steps)
+        expected = _drop(oracle, 200, lambda: p.stepSimulation(physicsClientId=oracle))
+    finally:
+        world.close()
+        p.disconnect(oracle)
+    assert 0.15 < expected[0] < 0.2
+    assert abs(ours[0] - expected[0]) < 1e-9 and ours[1] == 0.0
+
+
+def test_the_float_readings_equal_the_array_readings(registry: RobotRegistry) -> None:
+    """joint_lists gives joints()'s numbers as Python floats; tool_position is
+    tool_pose()'s translation."""
+    robot = registry.robot("ur5")
+    world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
+    try:
+        q = robot.adapter.home_configuration(robot.model)
+        world.set_joints(q)
+        for _ in range(50):
+            world.command(q + 0.3, np.zeros(len(q)))
+            world.step()
+        positions, velocities = world.joint_lists()
+        as_arrays = world.joints()
+        tool = world.tool_position()
+        pose = world.tool_pose()
+    finally:
+        world.close()
+    assert all(type(x) is float for x in positions + velocities)
+    assert positions == as_arrays[0].tolist() and velocities == as_arrays[1].tolist()
+    assert np.abs(velocities).max() > 0.01  # it was moving
+    assert list(tool) == pose.translation.tolist()

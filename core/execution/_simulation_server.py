@@ -20,6 +20,7 @@ at that period's boundary, with the periods it had not sent yet.
 from __future__ import annotations
 
 import inspect
+import math
 import signal
 import traceback
 from collections.abc import Callable, Iterator
@@ -160,23 +161,28 @@ class SimulationServer:
         raised. The progress counter holds the steps completed, after every period."""
         self._progress.value = 0
         pending: list[PeriodResult] = []
-        for first in range(0, len(desired), period):
-            if self._halt.value:
-                break
-            result = self._period(
-                first,
-                desired[first : first + period],
-                velocity[first : first + period],
-                tool_every,
-                contact_every,
-            )
-            self._heartbeat(first + len(result.positions), result.positions)
-            pending.append(result)
-            if result.fault is not None:
-                break
-            if len(pending) == periods_per_part:
-                yield PeriodResult.joined(pending)
-                pending = []
+        # the commanded tool positions of the sampled steps, all at once
+        sampled = self.model.fk_many(desired[::tool_every])
+        base = self.world.world_T_base
+        commanded_tool = sampled[:, :3, 3] @ base.rotation.T + base.translation
+        with self.world.fixed_scene():  # no request can change the scene during a stream
+            for first in range(0, len(desired), period):
+                if self._halt.value:
+                    break
+                result = self._period(
+                    first,
+                    desired[first : first + period],
+                    velocity[first : first + period],
+                    (tool_every, commanded_tool),
+                    contact_every,
+                )
+                self._heartbeat(first + len(result.positions), result.positions)
+                pending.append(result)
+                if result.fault is not None:
+                    break
+                if len(pending) == periods_per_part:
+                    yield PeriodResult.joined(pending)
+                    pending = []
         if pending:
             yield PeriodResult.joined(pending)
 
@@ -185,38 +191,50 @@ class SimulationServer:
         first_step: int,
         desired: FloatArray,
         velocity: FloatArray,
-        tool_every: int,
+        tool_samples: tuple[int, FloatArray],
         contact_every: int,
     ) -> PeriodResult:
+        """Steps first_step on along desired; tool_samples: the tool is measured every so
+        many steps of the motion, and the commanded positions there (world frame)."""
         world, model = self.world, self.model
-        qs, vs, tool_errors = [], [], []
+        tool_every, commanded_tool = tool_samples
+        qs: list[list[float]] = []
+        vs: list[list[float]] = []
+        tool_errors = []
         fault = None
         bounds = self._bounds
-        for row in range(len(desired)):
+        # Python floats from command to check: numpy arrays of six numbers cost more to make
+        # than the arithmetic on them (arrays are made once, for the period)
+        for row, (command, speed_command) in enumerate(
+            zip(desired.tolist(), velocity.tolist(), strict=True)
+        ):
             k = first_step + row
-            world.command(desired[row], velocity[row])
+            world.command(command, speed_command)
             world.step()
-            q, v = world.joints()
+            q, v = world.joint_lists()
             qs.append(q)
             vs.append(v)
             if k % tool_every == 0:
-                commanded = (world.world_T_base * model.fk(desired[row])).translation
-                actual = world.tool_pose().translation
-                tool_errors.append(float(np.linalg.norm(actual - commanded)))
-            # one pass over Python floats for both checks (a fifth of numpy's cost), written
-            # so that a NaN, a diverged simulation, fails them
-            for position, speed, (lowest, highest, fastest) in zip(
-                q.tolist(), v.tolist(), bounds, strict=True
-            ):
+                actual = world.tool_position()
+                tool_errors.append(math.dist(actual, commanded_tool[k // tool_every]))
+            # both checks in one pass, written so that a NaN, a diverged simulation, fails
+            for position, speed, (lowest, highest, fastest) in zip(q, v, bounds, strict=True):
                 if not (lowest <= position <= highest and abs(speed) <= fastest):
-                    fault = self._fault(q, v, (k + 1) * world.time_step)
+                    fault = self._fault(np.array(q), np.array(v), (k + 1) * world.time_step)
                     break
             else:
                 if k % contact_every == 0:
                     fault = self._contact_fault((k + 1) * world.time_step)
             if fault is not None:
                 break
-        return PeriodResult(first_step, np.array(qs), np.array(vs), tool_errors, fault)
+        dof = model.dof
+        return PeriodResult(
+            first_step,
+            np.array(qs).reshape(-1, dof),
+            np.array(vs).reshape(-1, dof),
+            tool_errors,
+            fault,
+        )
 
     def _fault(self, q: FloatArray, v: FloatArray, t: float) -> str:
         """What is wrong with the joints measured at t (one check failed)."""
@@ -258,14 +276,17 @@ class SimulationServer:
         self._progress.value = 0
         taken = sent = periods = 0
         settled = False
-        while taken < max_steps and not settled and not self._halt.value:
-            steps, settled, reached = self._hold(goal, min(period, max_steps - taken), tolerance)
-            taken += steps
-            self._heartbeat(taken, reached[None])
-            periods += 1
-            if periods == periods_per_part:
-                yield taken - sent, settled
-                sent, periods = taken, 0
+        with self.world.fixed_scene():
+            while taken < max_steps and not settled and not self._halt.value:
+                steps, settled, reached = self._hold(
+                    goal, min(period, max_steps - taken), tolerance
+                )
+                taken += steps
+                self._heartbeat(taken, reached[None])
+                periods += 1
+                if periods == periods_per_part:
+                    yield taken - sent, settled
+                    sent, periods = taken, 0
         if taken > sent:
             yield taken - sent, settled
 
@@ -284,14 +305,18 @@ class SimulationServer:
         """Hold goal for max_steps (>= 1), or until settled; returns (steps taken, settled,
         the joints measured after the last step)."""
         world = self.world
-        zero = np.zeros(self.model.dof)
+        target, zero = goal.tolist(), [0.0] * self.model.dof
         for steps in range(1, max_steps + 1):
-            world.command(goal, zero)
+            world.command(target, zero)
             world.step()
-            q, v = world.joints()
-            if np.max(np.abs(q - goal)) < tolerance and np.max(np.abs(v)) < tolerance:
-                return steps, True, q
-        return max_steps, False, q
+            q, v = world.joint_lists()
+            # a NaN fails the comparisons: a diverged simulation never settles
+            if all(
+                abs(position - aim) < tolerance and abs(speed) < tolerance
+                for position, aim, speed in zip(q, target, v, strict=True)
+            ):
+                return steps, True, np.array(q)
+        return max_steps, False, np.array(q)
 
     def brake(self, tolerance: float) -> FloatArray:
         """Stop where the robot is: hold the joints measured now and let the motors bring
@@ -299,7 +324,8 @@ class SimulationServer:
         which stay commanded."""
         world = self.world
         here, _ = world.joints()
-        _, _, rest = self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
+        with world.fixed_scene():
+            _, _, rest = self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
         world.command(rest, np.zeros(self.model.dof))
         return rest
 

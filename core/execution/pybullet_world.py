@@ -8,7 +8,9 @@ Pinocchio when the world is built.
 
 from __future__ import annotations
 
+import contextlib
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -103,6 +105,7 @@ class PybulletWorld:
         self._efforts = self.model.limits.effort.tolist()
         self._bodies: tuple[int, ...] = ()
         self._weighed: list[tuple[int, int, float]] = []
+        self._scene_fixed = False
         for index, value in zip(self.locked_indices, self.locked_values, strict=True):
             p.resetJointState(self.body, index, value, physicsClientId=c)
 
@@ -148,8 +151,14 @@ class PybulletWorld:
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         """(positions, velocities) of the model's joints."""
+        q, v = self.joint_lists()
+        return np.array(q), np.array(v)
+
+    def joint_lists(self) -> tuple[list[float], list[float]]:
+        """(positions, velocities) of the model's joints as Python floats: what a servo loop
+        checks at every step, without two arrays a step (half the reading's cost)."""
         states = p.getJointStates(self.body, self.joint_indices, physicsClientId=self.client)
-        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        return [s[0] for s in states], [s[1] for s in states]
 
     def tool_pose(self) -> pin.SE3:
         """World pose of the tool's link frame."""
@@ -157,6 +166,14 @@ class PybulletWorld:
             self.body, self.tool_link, computeForwardKinematics=True, physicsClientId=self.client
         )
         return pin.SE3(quaternion_xyzw_to_matrix(state[5]), np.array(state[4]))
+
+    def tool_position(self) -> tuple[float, float, float]:
+        """World position of the tool's link frame (tool_pose's translation, for less)."""
+        state = p.getLinkState(
+            self.body, self.tool_link, computeForwardKinematics=True, physicsClientId=self.client
+        )
+        x, y, z = state[4]
+        return x, y, z
 
     def check_kinematics(self, configurations: list[FloatArray]) -> float:
         """Largest tool-position disagreement with Pinocchio over the configurations (m)."""
@@ -180,19 +197,8 @@ class PybulletWorld:
         """Apply, for the next step, the weight of every link with mass of the bodies other
         than the robot (scene objects are static, so usually none), at its centre of mass."""
         c = self.client
-        bodies = tuple(
-            p.getBodyUniqueId(i, physicsClientId=c)
-            for i in range(p.getNumBodies(physicsClientId=c))
-        )
-        if bodies != self._bodies:  # a body came or went: find what has weight again
-            self._bodies = bodies
-            self._weighed = [
-                (body, link, mass * GRAVITY)
-                for body in bodies
-                if body != self.body
-                for link in range(-1, p.getNumJoints(body, physicsClientId=c))
-                if (mass := p.getDynamicsInfo(body, link, physicsClientId=c)[0]) > 0
-            ]
+        if not self._scene_fixed:
+            self._find_weighed()
         for body, link, weight in self._weighed:
             centre = (
                 p.getBasePositionAndOrientation(body, physicsClientId=c)[0]
@@ -203,7 +209,40 @@ class PybulletWorld:
                 body, link, [0.0, 0.0, -weight], centre, p.WORLD_FRAME, physicsClientId=c
             )
 
-    def command(self, positions: FloatArray, velocities: FloatArray) -> None:
+    def _find_weighed(self, *, again: bool = False) -> None:
+        """The links with mass of the other bodies, found again when a body came or went
+        (or always, when again)."""
+        c = self.client
+        bodies = tuple(
+            p.getBodyUniqueId(i, physicsClientId=c)
+            for i in range(p.getNumBodies(physicsClientId=c))
+        )
+        if again or bodies != self._bodies:
+            self._bodies = bodies
+            self._weighed = [
+                (body, link, mass * GRAVITY)
+                for body in bodies
+                if body != self.body
+                for link in range(-1, p.getNumJoints(body, physicsClientId=c))
+                if (mass := p.getDynamicsInfo(body, link, physicsClientId=c)[0]) > 0
+            ]
+
+    @contextlib.contextmanager
+    def fixed_scene(self) -> Iterator[None]:
+        """Steps inside weigh the bodies and masses found on entry, without looking again
+        every step (the look cost a servo step a tenth of its time): for a loop that adds,
+        removes and changes no body, as the simulation server's motions, which run one
+        request at a time."""
+        self._find_weighed(again=True)
+        self._scene_fixed = True
+        try:
+            yield
+        finally:
+            self._scene_fixed = False
+
+    def command(
+        self, positions: FloatArray | list[float], velocities: FloatArray | list[float]
+    ) -> None:
         """Position control toward positions with feed-forward velocities, within the URDF
         effort limits (pybullet's default motor force is 1e5 N m, which ignores them)."""
         c = self.client
@@ -211,8 +250,10 @@ class PybulletWorld:
             self.body,
             self.joint_indices,
             p.POSITION_CONTROL,
-            targetPositions=positions.tolist(),
-            targetVelocities=velocities.tolist(),
+            targetPositions=positions.tolist() if isinstance(positions, np.ndarray) else positions,
+            targetVelocities=(
+                velocities.tolist() if isinstance(velocities, np.ndarray) else velocities
+            ),
             forces=self._efforts,
             physicsClientId=c,
         )
