@@ -201,3 +201,14 @@ def test_an_extended_rollout_is_one_filter_run() -> None:
         r.positions, lfilter(b_x, a, reference, axis=0) + dmp.start, rtol=0, atol=1e-14
     )
     np.testing.assert_allclose(r.velocities, lfilter(b_v, a, reference, axis=0), rtol=0, atol=1e-14)
+
+
+def test_accelerations_are_the_derivative_of_the_velocities() -> None:
+    """The accelerations (made when asked for) match a central difference of the rollout's
+    velocities to 0.5 % of their peak, on a new goal and a slower tau."""
+    dmp = PositionDMP.fit(T, X)
+    r = dmp.rollout(goal=X[-1] + 0.05, tau=1.5, dt=DT)
+    numeric = np.gradient(r.velocities, r.times, axis=0)[1:-1]
+    peak = np.abs(r.accelerations).max()
+    assert peak > 0.1
+    assert np.abs(r.accelerations[1:-1] - numeric).max() < 5e-3 * peak

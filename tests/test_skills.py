@@ -205,3 +205,20 @@ def test_orientation_interpolation_is_the_per_sample_exponential() -> None:
         expected = np.array([R0 @ pin.exp3(si * w) for si in s])
         assert np.abs(_slerp(R0, R1, s) - expected).max() < 1e-12
     assert np.array_equal(_slerp(R0, R0, s), np.repeat(R0[None], len(s), axis=0))
+
+
+def test_a_skill_is_read_again_only_when_its_file_changed(tmp_path: Path) -> None:
+    """Libraries made anew (one per behavior call) share one reading of an unchanged file;
+    a replaced skill, or a file edited in place, is read again."""
+    SkillLibrary(tmp_path).save(_skill(), replace=False)
+    first = SkillLibrary(tmp_path).load("wave")
+    assert SkillLibrary(tmp_path).load("wave") is first
+    assert SkillLibrary(tmp_path).load(str(tmp_path / "wave.skill.json")) is first
+    SkillLibrary(tmp_path).save(Skill.fit("wave", T, X, None, teacher="ur5"), replace=True)
+    replaced = SkillLibrary(tmp_path).load("wave")
+    assert replaced.demonstration.teacher == "ur5" and replaced.orientation is None
+    path = tmp_path / "wave.skill.json"
+    data = json.loads(path.read_text())
+    data["demonstration"]["teacher"] = "baxter"
+    path.write_text(json.dumps(data))  # in place: same inode, new size and time
+    assert SkillLibrary(tmp_path).load("wave").demonstration.teacher == "baxter"

@@ -29,7 +29,9 @@ exponential map; never independent DMPs on the quaternion's components.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from functools import cached_property, partial
 from typing import NamedTuple
 
 import numpy as np
@@ -92,7 +94,8 @@ def forcing(params: DMPParameters, s: FloatArray, weights: FloatArray) -> FloatA
     return out
 
 
-class Rollout(NamedTuple):
+@dataclass(frozen=True)
+class Rollout:
     """A generated movement."""
 
     times: FloatArray
@@ -101,10 +104,19 @@ class Rollout(NamedTuple):
     """N x d."""
     velocities: FloatArray
     """N x d, dx/dt."""
-    accelerations: FloatArray
-    """N x d, d2x/dt2."""
     converged: bool
     """Whether |x - g| fell below the goal threshold within the time allowed."""
+    _reference: Callable[[FloatArray], FloatArray] = field(repr=False, compare=False)
+    """r(t), the input of the filter the rollout integrated."""
+    _omega: float = field(repr=False, compare=False)
+    """The filter's natural frequency w (rad/s)."""
+
+    @cached_property
+    def accelerations(self) -> FloatArray:
+        """N x d, d2x/dt2 = w^2 (r(t) - x) - 2 w x': made when first asked for (a reach
+        never asks; it cost a third of the rollout's kernel evaluations)."""
+        w = self._omega
+        return w * w * (self._reference(self.times) - self.positions) - 2 * w * self.velocities
 
 
 def _filter_coefficients(omega: float, dt: float) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -288,9 +300,9 @@ class PositionDMP(_Primitive):
             end = int(last_out[-1]) + 2 if last_out.size else 1
             end = max(end, math.ceil(T / step) + 1)
             t, positions, v = t[:end], positions[:end], v[:end]
-        r_now = self._reference(t, T, x0, g)
-        accelerations = omega * omega * (r_now - positions) - 2 * omega * v
-        return Rollout(t, positions, v, accelerations, bool(done))
+        return Rollout(
+            t, positions, v, bool(done), partial(self._reference, tau=T, start=x0, goal=g), omega
+        )
 
 
 class OrientationRollout(NamedTuple):

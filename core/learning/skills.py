@@ -7,6 +7,7 @@ trip exactly, so a saved and reloaded skill gives bit-identical rollouts.
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 from pathlib import Path
@@ -223,7 +224,6 @@ class SkillLibrary:
 
     def __init__(self, folder: Path | str = DEFAULT_LIBRARY) -> None:
         self.folder = Path(folder)
-        self._cache: dict[Path, tuple[float, Skill]] = {}
 
     def path_for(self, name: str) -> Path:
         return self.folder / f"{name}{SKILL_SUFFIX}"
@@ -264,10 +264,13 @@ class SkillLibrary:
         )
         if not path.is_file():
             raise UnknownNameError(f"skill (in {self.folder})", name_or_path, self.names())
-        mtime = path.stat().st_mtime
-        cached = self._cache.get(path)
-        if cached is not None and cached[0] == mtime:
-            return cached[1]
-        skill = load_skill(path)
-        self._cache[path] = (mtime, skill)
-        return skill
+        stat = path.stat()
+        return _load_unchanged(path.resolve(), (stat.st_mtime_ns, stat.st_size, stat.st_ino))
+
+
+@functools.lru_cache(maxsize=64)
+def _load_unchanged(path: Path, stamp: tuple[int, int, int]) -> Skill:
+    """The skill in path, read again only when the file's stamp (modification time, size and
+    inode: a save replaces the file) changed. Shared by every library of the process: a
+    behavior makes one per call, and reading and validating a file cost a reach 0.5 ms."""
+    return load_skill(path)
