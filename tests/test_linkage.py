@@ -7,7 +7,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from robobasis.core.perception._linkage import single_linkage_labels
+from robobasis.core.perception._linkage import FLOAT_KEYS, single_linkage_labels
 from scipy.cluster.hierarchy import fcluster, linkage
 
 
@@ -40,6 +40,18 @@ def test_labels_are_scipys_single_linkage(kind: str, seed: int) -> None:
     sparse, medium, near-planar and clumped clouds (voxel pairs decided by their
     representatives and point by point both occur in them)."""
     points = _cloud(kind, np.random.default_rng(seed))
+    expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
+    assert _same_partition(single_linkage_labels(points, 0.02), expected)
+
+
+@pytest.mark.parametrize("kind", ["sparse", "clumps"])
+def test_a_cloud_of_more_cells_than_float_keys_is_grouped_the_same(kind: str) -> None:
+    """Spread over kilometres (more voxels than FLOAT_KEYS: the cells are numbered before
+    the sort), clumps far apart still equal scipy's single linkage."""
+    rng = np.random.default_rng(5)
+    points = np.vstack([_cloud(kind, rng)[:800] + shift for shift in (0.0, 3000.0)])
+    side = 0.02 / np.sqrt(3.0)
+    assert float(np.prod(np.ptp(points, axis=0) / side + 1)) > FLOAT_KEYS
     expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
     assert _same_partition(single_linkage_labels(points, 0.02), expected)
 

@@ -26,6 +26,9 @@ from robobasis.core.kinematics.frames import FloatArray
 
 BLOCK = 50_000
 """Representatives whose candidate pairs are listed at once (bounds the memory)."""
+FLOAT_KEYS = 2.0**32
+"""Below this many cells, a cell's integer key plus a fraction sorts as one float64 with the
+fraction resolved to 2^-20 (a 5 m cloud at 2 cm has ~1e8 cells)."""
 
 
 def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.intp]:
@@ -36,15 +39,17 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     side = distance / math.sqrt(3.0)
     origin = points.min(axis=0)
     cells = np.floor((points - origin) / side).astype(np.int64)
-    voxel_of = _voxel_index(cells)
-    voxels = int(voxel_of.max()) + 1
     centres = (cells + 0.5) * side + origin
     offset = np.einsum("ij,ij->i", points - centres, points - centres)
-    # each voxel's points, nearest its centre first: one float sort (a lexsort costs 3x more)
-    by_voxel = np.argsort(voxel_of + offset / (3.0 * side * side + 1e-300))
-    starts = np.r_[0, np.flatnonzero(np.diff(voxel_of[by_voxel])) + 1, len(points)]
-    reps = points[by_voxel[starts[:-1]]]
-    spread = points[by_voxel] - reps[voxel_of[by_voxel]]
+    # in [0, 0.25]: a point's squared distance from its voxel's centre, in 3 side^2
+    nearness = offset / (3.0 * side * side + 1e-300)
+    by_voxel, starts = _grouped(cells, nearness)
+    voxels = len(starts) - 1
+    voxel_of = np.empty(len(points), dtype=np.intp)
+    voxel_of[by_voxel] = np.repeat(np.arange(voxels), np.diff(starts))
+    grouped = points[by_voxel]  # each voxel's points together, nearest its centre first
+    reps = grouped[starts[:-1]]
+    spread = grouped - np.repeat(reps, np.diff(starts), axis=0)
     radius = np.maximum.reduceat(np.sqrt(np.einsum("ij,ij->i", spread, spread)), starts[:-1])
 
     groups = _UnionFind(voxels)
@@ -68,23 +73,31 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
         )
         for i, j in zip(a[between].tolist(), b[between].tolist(), strict=True):
             if groups.find(i) != groups.find(j) and _touch(
-                points[by_voxel[starts[i] : starts[i + 1]]],
-                points[by_voxel[starts[j] : starts[j + 1]]],
-                distance,
+                grouped[starts[i] : starts[i + 1]], grouped[starts[j] : starts[j + 1]], distance
             ):
                 groups.union(i, j)
     return groups.labels()[voxel_of]
 
 
-def _voxel_index(cells: NDArray[np.int64]) -> NDArray[np.intp]:
-    """0..voxels-1 per point, from its integer cell."""
+def _grouped(
+    cells: NDArray[np.int64], nearness: FloatArray
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The points in voxel order (cells in lexicographic order), each voxel's by nearness,
+    and where each voxel starts in that order (with the end last)."""
     dims = cells.max(axis=0) + 1
-    if float(np.prod(dims.astype(float))) < 2.0**62:  # one integer key per cell: sorts faster
+    if float(np.prod(dims.astype(float))) < FLOAT_KEYS:
+        # one float sort on cell key + nearness (< 1): the key's integer part keeps the cells
+        # apart and in order, its fraction orders each cell's points (a lexsort costs 3x more)
         key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]
-        _, index = np.unique(key, return_inverse=True)
-    else:
+        order = np.argsort(key + nearness)
+        sorted_key = key[order]
+    else:  # a cloud of ~1e13 cells: number them first, then sort on the numbers
         _, index = np.unique(cells, axis=0, return_inverse=True)
-    return np.asarray(index).reshape(-1)
+        sorted_key = np.asarray(index).reshape(-1)
+        order = np.argsort(sorted_key + nearness)
+        sorted_key = sorted_key[order]
+    starts = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
+    return order, np.r_[starts, len(order)]
 
 
 def _touch(a: FloatArray, b: FloatArray, distance: float) -> bool:
