@@ -150,3 +150,27 @@ def test_a_class_made_in_a_function_has_no_docstrings() -> None:
 
     assert attribute_docstrings(Local) == {}
     assert Local(x=2).x == 2
+
+
+def test_every_schema_model_is_a_strict_model() -> None:
+    """Every model in robobasis.schemas derives from StrictModel (frozen, extra keys
+    refused, described, built on first use)."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    import robobasis.schemas as schemas
+
+    models = [
+        obj
+        for info in pkgutil.iter_modules(schemas.__path__)
+        for obj in vars(importlib.import_module(f"robobasis.schemas.{info.name}")).values()
+        if inspect.isclass(obj)
+        and issubclass(obj, BaseModel)
+        and obj.__module__.startswith("robobasis.schemas.")
+    ]
+    assert len(models) > 40
+    assert [m.__qualname__ for m in models if not issubclass(m, StrictModel)] == []
+    assert all(
+        m.model_config.get("frozen") and m.model_config.get("extra") == "forbid" for m in models
+    )
