@@ -20,6 +20,7 @@ import gc
 import time
 import tracemalloc
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -150,7 +151,8 @@ def _frames(frames: int, seed: int, peers: bool) -> list[dict[str, Any]]:
 
 def clouds(points: int = 1_000_000, seed: int = 0) -> list[dict[str, Any]]:
     """detect() on red clouds of `points` points: dense (a 1 m x 1 m surface, a 30 cm
-    volume), uniform in 1 m^3, and sparse (5 m^3: blobs of a few points, none kept)."""
+    volume), uniform in 1 m^3, and sparse (5 m^3: blobs of a few points, none kept). Each
+    is timed on its first call, after one detection on a small cloud."""
     rng = np.random.default_rng(seed)
     n = points
     layouts = {
@@ -162,31 +164,34 @@ def clouds(points: int = 1_000_000, seed: int = 0) -> list[dict[str, Any]]:
         "sparse 5 m cube": rng.uniform(0, 5, (n, 3)),
     }
     red = np.tile([220.0, 30.0, 30.0], (n, 1))
+
+    def find(cloud: np.ndarray) -> int:
+        found = detect(
+            cloud,
+            hue_range("red"),
+            SATURATION,
+            VALUE,
+            cluster_distance=0.02,
+            outlier_mad=3.0,
+            min_points=30,
+        )
+        return len(found.blobs)
+
+    # warm-up: the first detection imports scipy.spatial and scipy.sparse (0.3-1 s here),
+    # which would land in the first cloud's time
+    find(np.hstack([rng.uniform(0, 0.1, (1000, 3)), np.tile([220.0, 30.0, 30.0], (1000, 1))]))
     rows = []
     for name, xyz in layouts.items():
         cloud = np.hstack([xyz, red])
-
-        def find(cloud: np.ndarray = cloud) -> int:
-            found = detect(
-                cloud,
-                hue_range("red"),
-                SATURATION,
-                VALUE,
-                cluster_distance=0.02,
-                outlier_mad=3.0,
-                min_points=30,
-            )
-            return len(found.blobs)
-
         t0 = time.perf_counter()
-        blobs = find()
+        blobs = find(cloud)
         seconds = time.perf_counter() - t0
         rows.append(
             {
                 "cloud": name,
                 "points": n,
                 "seconds": seconds,
-                **_peak_memory(find),
+                **_peak_memory(partial(find, cloud)),
                 "blobs": blobs,
                 "target_seconds": 2.0,
                 "target_gb": 2.0,
