@@ -7,7 +7,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from robobasis.core.perception._linkage import FLOAT_KEYS, single_linkage_labels
+from robobasis.core.perception._linkage import CROWDED, FLOAT_KEYS, single_linkage_labels
 from scipy.cluster.hierarchy import fcluster, linkage
 
 
@@ -54,6 +54,23 @@ def test_a_cloud_of_more_cells_than_float_keys_is_grouped_the_same(kind: str) ->
     assert float(np.prod(np.ptp(points, axis=0) / side + 1)) > FLOAT_KEYS
     expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
     assert _same_partition(single_linkage_labels(points, 0.02), expected)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_crowded_cloud_with_stragglers_is_scipys_single_linkage(seed: int) -> None:
+    """Crowded voxels (face neighbours linked first), with stragglers joined only through
+    other pairs and small clusters apart: the partition is still scipy's."""
+    rng = np.random.default_rng(seed)
+    crowd = rng.uniform(0.0, 0.12, size=(3000, 3))
+    stragglers = rng.uniform(0.12, 0.3, size=(60, 3))
+    apart = rng.uniform(0.5, 0.51, size=(60, 3))
+    points = np.vstack([crowd, stragglers, apart])
+    cells = np.floor((points - points.min(axis=0)) / (0.02 / np.sqrt(3.0)))
+    assert len(np.unique(cells, axis=0)) <= CROWDED * len(points)
+    labels = single_linkage_labels(points, 0.02)
+    expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
+    assert len(set(expected.tolist())) > 2  # more than the crowd and the far clump
+    assert _same_partition(labels, expected)
 
 
 def test_points_just_within_reach_across_voxels_link_and_just_beyond_do_not() -> None:

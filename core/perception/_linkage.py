@@ -13,7 +13,10 @@ representative each (the point nearest the voxel's centre):
 
 In a dense cloud neighbouring representatives are a voxel apart and link at once; in a
 sparse cloud most voxels hold one point, whose radius is zero. Both leave few pairs to
-decide.
+decide. Where voxels are crowded (fewer than CROWDED per point), face neighbours are linked
+first, by looking each one up among the sorted cell keys. That joins most voxels into one
+group, so the representatives' pairs need listing only from the voxels outside it: a
+uniform cloud of 1e6 points has 4e6 such pairs in all.
 """
 
 from __future__ import annotations
@@ -26,6 +29,10 @@ from robobasis.core.kinematics.frames import FloatArray
 
 BLOCK = 50_000
 """Representatives whose candidate pairs are listed at once (bounds the memory)."""
+CROWDED = 0.75
+"""Voxels per point at most for the face neighbours to be linked first (a uniform 1 m^3
+cloud of 1e6 points has 0.51, where they join everything; a sparse one ~1, where they
+would join little)."""
 FLOAT_KEYS = 2.0**32
 """Below this many cells, a cell's integer key plus a fraction sorts as one float64 with the
 fraction resolved to 2^-20 (a 5 m cloud at 2 cm has ~1e8 cells)."""
@@ -53,8 +60,21 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     radius = np.maximum.reduceat(np.sqrt(np.einsum("ij,ij->i", spread, spread)), starts[:-1])
 
     groups = _UnionFind(voxels)
-    tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)  # builds 3x faster
-    groups.union_pairs(tree.query_pairs(distance, output_type="ndarray"))
+    if voxels <= CROWDED * len(points):
+        # Crowded voxels: a face neighbour's representative is about a side away. Linking
+        # those first joins most voxels into one group, and of the pairs of representatives
+        # within the distance only those with an end outside that group are left to list.
+        groups.union_pairs(_face_pairs(cells[by_voxel[starts[:-1]]], reps, distance))
+        roots = groups.labels()
+        if np.all(roots == roots[0]):
+            return roots[voxel_of]
+        tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)
+        outside = np.flatnonzero(roots != np.bincount(roots).argmax())
+        near = cKDTree(reps[outside]).sparse_distance_matrix(tree, distance, output_type="ndarray")
+        groups.union_pairs(np.column_stack([outside[near["i"]], near["j"]]))
+    else:
+        tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)  # builds 3x faster
+        groups.union_pairs(tree.query_pairs(distance, output_type="ndarray"))
     reach = distance + 2.0 * float(radius.max())
     for low in range(0, voxels, BLOCK):
         roots = groups.labels()
@@ -100,6 +120,26 @@ def _grouped(
     return order, np.r_[starts, len(order)]
 
 
+def _face_pairs(cells: NDArray[np.int64], reps: FloatArray, distance: float) -> NDArray[np.intp]:
+    """Pairs (i, j) of voxels sharing a face (cells: each voxel's, in lexicographic order)
+    whose representatives lie within the distance of each other."""
+    dims = cells.max(axis=0) + 1
+    if float(np.prod(dims.astype(float))) >= 2.0**62:  # no integer key per cell
+        return np.zeros((0, 2), dtype=np.intp)
+    key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]  # sorted
+    found = []
+    for axis, stride in enumerate((dims[1] * dims[2], dims[2], 1)):
+        i = np.flatnonzero(cells[:, axis] + 1 < dims[axis])
+        neighbour = key[i] + stride  # the cell one step along the axis
+        j = np.minimum(np.searchsorted(key, neighbour), len(key) - 1)
+        held = key[j] == neighbour
+        i, j = i[held], j[held]
+        gap = reps[i] - reps[j]
+        close = np.einsum("ij,ij->i", gap, gap) <= distance * distance
+        found.append(np.column_stack([i[close], j[close]]))
+    return np.vstack(found)
+
+
 def _touch(a: FloatArray, b: FloatArray, distance: float) -> bool:
     """Whether some point of a lies within distance of some point of b."""
     if len(a) * len(b) > 100_000:
@@ -125,6 +165,8 @@ class _UnionFind:
         from scipy.sparse.csgraph import connected_components
 
         n = len(self.parent)
+        joined = np.flatnonzero(self.parent != np.arange(n))  # the unions made before
+        pairs = np.vstack([pairs, np.column_stack([joined, self.parent[joined]])])
         graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
         _, labels = connected_components(graph, directed=False)
         # every member of a component points at the component's first member
