@@ -45,11 +45,13 @@ def test_labels_are_scipys_single_linkage(kind: str, seed: int) -> None:
 
 
 @pytest.mark.parametrize("kind", ["sparse", "clumps"])
-def test_a_cloud_of_more_cells_than_float_keys_is_grouped_the_same(kind: str) -> None:
+@pytest.mark.parametrize("far", [3000.0, 20000.0])
+def test_a_cloud_of_more_cells_than_float_keys_is_grouped_the_same(kind: str, far: float) -> None:
     """Spread over kilometres (more voxels than FLOAT_KEYS: the cells are numbered before
-    the sort), clumps far apart still equal scipy's single linkage."""
+    the sort; at 20 km more than an int64 key can hold), clumps far apart still equal
+    scipy's single linkage."""
     rng = np.random.default_rng(5)
-    points = np.vstack([_cloud(kind, rng)[:800] + shift for shift in (0.0, 3000.0)])
+    points = np.vstack([_cloud(kind, rng)[:800] + shift for shift in (0.0, far)])
     side = 0.02 / np.sqrt(3.0)
     assert float(np.prod(np.ptp(points, axis=0) / side + 1)) > FLOAT_KEYS
     expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")

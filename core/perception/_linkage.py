@@ -105,19 +105,27 @@ def _grouped(
     """The points in voxel order (cells in lexicographic order), each voxel's by nearness,
     and where each voxel starts in that order (with the end last)."""
     dims = cells.max(axis=0) + 1
-    if float(np.prod(dims.astype(float))) < FLOAT_KEYS:
-        # one float sort on cell key + nearness (< 1): the key's integer part keeps the cells
-        # apart and in order, its fraction orders each cell's points (a lexsort costs 3x more)
+    total = float(np.prod(dims.astype(float)))
+    if total < 2.0**62:  # one integer key per cell
         key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]
-        order = np.argsort(key + nearness)
-        sorted_key = key[order]
-    else:  # a cloud of ~1e13 cells: number them first, then sort on the numbers
+        if total < FLOAT_KEYS:
+            # one float sort on key + nearness (< 1): the integer part keeps the cells apart
+            # and in order, the fraction orders each cell's points (a lexsort costs 3x more)
+            order = np.argsort(key + nearness)
+            return order, _run_starts(key[order])
+        _, index = np.unique(key, return_inverse=True)
+    else:
         _, index = np.unique(cells, axis=0, return_inverse=True)
-        sorted_key = np.asarray(index).reshape(-1)
-        order = np.argsort(sorted_key + nearness)
-        sorted_key = sorted_key[order]
-    starts = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
-    return order, np.r_[starts, len(order)]
+    # more cells than a float can key with its fraction: number them first, sort on that
+    number = np.asarray(index).reshape(-1)
+    order = np.argsort(number + nearness)
+    return order, _run_starts(number[order])
+
+
+def _run_starts(sorted_keys: NDArray[np.int64]) -> NDArray[np.intp]:
+    """Where each run of equal keys starts, then the end."""
+    starts = np.flatnonzero(np.r_[True, sorted_keys[1:] != sorted_keys[:-1]])
+    return np.asarray(np.r_[starts, len(sorted_keys)], dtype=np.intp)
 
 
 def _face_pairs(cells: NDArray[np.int64], reps: FloatArray, distance: float) -> NDArray[np.intp]:
