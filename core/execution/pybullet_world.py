@@ -156,7 +156,7 @@ class PybulletWorld:
 
     def joint_lists(self) -> tuple[list[float], list[float]]:
         """(positions, velocities) of the model's joints as Python floats: what a servo loop
-        checks at every step, without two arrays a step (half the reading's cost)."""
+        checks at every step, without making two arrays a step (a quarter of joints()'s cost)."""
         states = p.getJointStates(self.body, self.joint_indices, physicsClientId=self.client)
         return [s[0] for s in states], [s[1] for s in states]
 
