@@ -10,6 +10,7 @@ import pytest
 from robobasis.core.kinematics.frames import (
     matrix_to_quaternion_xyzw,
     pose_errors,
+    pose_errors_many,
     quaternion_xyzw_to_matrix,
     rotation_angle,
     rotation_angles,
@@ -96,3 +97,23 @@ def test_pose_errors_of_turned_poses_are_measured_in_the_world(rng: np.random.Ge
         )
         angle = Rotation.from_matrix(a.rotation.T @ b.rotation).magnitude()
         assert math.isclose(rotation_error, angle, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def test_pose_errors_of_many_poses_are_those_of_each(rng: np.random.Generator) -> None:
+    """pose_errors_many gives, row by row, what pose_errors gives for the pair; with no
+    rotations, the position errors alone."""
+    achieved = [pin.SE3.Random() for _ in range(40)]
+    targets = [pin.SE3.Random() for _ in range(40)]
+    for a in achieved:
+        a.translation = rng.uniform(-2, 2, 3)
+    stacked = np.array([a.homogeneous for a in achieved])
+    positions = np.array([t.translation for t in targets])
+    position_error, rotation_error = pose_errors_many(
+        stacked, positions, np.array([t.rotation for t in targets])
+    )
+    expected = np.array([pose_errors(a, t) for a, t in zip(achieved, targets, strict=True)])
+    assert rotation_error is not None
+    assert np.allclose(position_error, expected[:, 0], rtol=1e-12)
+    assert np.allclose(rotation_error, expected[:, 1], rtol=1e-9, atol=1e-12)
+    alone, none = pose_errors_many(stacked, positions, None)
+    assert none is None and np.array_equal(alone, position_error)

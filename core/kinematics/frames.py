@@ -98,6 +98,19 @@ def pose_errors(achieved: pin.SE3, target: pin.SE3) -> tuple[float, float]:
     )
 
 
+def pose_errors_many(
+    achieved: FloatArray, positions: FloatArray, rotations: FloatArray | None
+) -> tuple[FloatArray, FloatArray | None]:
+    """`pose_errors` of N poses at once: per row of achieved (N x 4 x 4), the position error
+    (m) against positions (N x 3) and the rotation error (rad) against rotations (N x 3 x 3),
+    or None for the rotation when rotations is None (a position-only target)."""
+    gap = achieved[:, :3, 3] - positions
+    position_error = np.sqrt(np.einsum("ij,ij->i", gap, gap))
+    if rotations is None:
+        return position_error, None
+    return position_error, rotation_angles(achieved[:, :3, :3], rotations)
+
+
 def pose_from_se3(pose: pin.SE3) -> Pose:
     """A pinocchio SE3 as the schemas' Pose (position, xyzw quaternion)."""
     q = matrix_to_quaternion_xyzw(pose.rotation)

@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field
-from robobasis.core.kinematics.frames import FloatArray, pose_errors, rotation_angles
+from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_errors_many
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.seed_table import seed_table
 
@@ -206,14 +206,13 @@ class IKSolver(ABC):
         outside = ~inside  # a NaN is outside
         reached = self.model.fk_many(np.where(outside[:, None], lim.lower, joints))
         wanted = np.array([t.homogeneous for t in targets])
-        gap = reached[:, :3, 3] - wanted[:, :3, 3]
-        slack = 1.0 + 1e-9
-        bad = outside | (
-            np.einsum("ij,ij->i", gap, gap) > self.options.position_tolerance**2 * slack
+        position_error, rotation_error = pose_errors_many(
+            reached, wanted[:, :3, 3], None if position_only else wanted[:, :3, :3]
         )
-        if not position_only:
-            angles = rotation_angles(reached[:, :3, :3], wanted[:, :3, :3])
-            bad |= angles**2 > self.options.rotation_tolerance**2 * slack
+        slack = 1.0 + 1e-9
+        bad = outside | (position_error**2 > self.options.position_tolerance**2 * slack)
+        if rotation_error is not None:
+            bad |= rotation_error**2 > self.options.rotation_tolerance**2 * slack
         first = np.flatnonzero(bad)
         return int(first[0]) if first.size else None
 

@@ -29,7 +29,7 @@ import itertools
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.kinematics.frames import FloatArray, rotation_angles, rotation_logs
+from robobasis.core.kinematics.frames import FloatArray, pose_errors_many, rotation_logs
 from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.polyline import simplified
@@ -210,11 +210,12 @@ def _scores(
     worse (> 1: off the path)."""
     if len(joints) == 0:
         return np.zeros(0)
-    reached = model.fk_many(joints)
-    gap = reached[:, :3, 3] - positions
-    score = np.sqrt(np.einsum("ij,ij->i", gap, gap)) / tolerance[0]
-    if not position_only:
-        score = np.maximum(score, rotation_angles(reached[:, :3, :3], rotations) / tolerance[1])
+    position_error, rotation_error = pose_errors_many(
+        model.fk_many(joints), positions, None if position_only else rotations
+    )
+    score = position_error / tolerance[0]
+    if rotation_error is not None:
+        score = np.maximum(score, rotation_error / tolerance[1])
     return np.asarray(score)
 
 
