@@ -1,5 +1,5 @@
 """`python -m robobasis`: the command line."""
 
-from robobasis.cli import main
+from robobasis.cli import entry
 
-raise SystemExit(main())
+entry()

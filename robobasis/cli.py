@@ -10,6 +10,7 @@ other exception: one line, its traceback logged to the log file, or on stderr wi
 from __future__ import annotations
 
 import argparse
+import gc
 import inspect
 import logging
 import math
@@ -981,5 +982,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BUG
 
 
+def entry() -> NoReturn:
+    """The console script and `python -m robobasis`: main(), then an exit without the
+    interpreter's last garbage collections over what the command leaves alive.
+
+    CPython collects every tracked object twice or more while it tears the modules down; with
+    Pinocchio, pydantic and the schemas loaded (~40,000 objects) that took 40-100 ms of a
+    0.5 s `robobasis fk` here, more than the command's own work. `gc.freeze()` takes the
+    objects alive at the end out of those collections; the rest of the exit is unchanged:
+    atexit handlers, threads joined, buffers flushed, objects freed by their reference
+    counts. Only reference cycles among them are left to the operating system, and young
+    garbage is collected first. (Not in main(): a process that calls main() goes on, and
+    would never free those objects.)"""
+    status = main()
+    gc.collect(1)
+    gc.freeze()
+    raise SystemExit(status)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    entry()

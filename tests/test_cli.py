@@ -239,6 +239,41 @@ def test_the_process_prints_one_line_and_no_traceback(argv: list[str]) -> None:
     ]
 
 
+def test_the_console_entry_exits_with_main_s_status_after_the_usual_exit_work(
+    tmp_path: Path,
+) -> None:
+    """entry() (the console script, python -m robobasis) leaves the command's objects out of
+    the shutdown collections, and still runs atexit handlers and weakref finalizers, writes
+    its output whole, and exits with main()'s status."""
+    probe = (
+        "import atexit, gc, sys, weakref\n"
+        "class Held: pass\n"
+        "held = Held()\n"
+        f"weakref.finalize(held, lambda: open({str(tmp_path / 'finalized')!r}, 'w').close())\n"
+        "atexit.register(lambda: sys.stderr.write(f'frozen {gc.get_freeze_count() > 0}\\n'))\n"
+        "sys.argv = ['robobasis', *sys.argv[1:]]\n"
+        "from robobasis.cli import entry\n"
+        "entry()\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe, "robots", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "ur5" in {r["name"] for r in json.loads(done.stdout)["robots"]}  # flushed whole
+    assert done.stderr.strip().splitlines()[-1] == "frozen True"
+    assert (tmp_path / "finalized").exists()
+    failed = subprocess.run(
+        [sys.executable, "-c", probe, "fk", "no_such_robot", "0"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert failed.returncode == 2 and "no_such_robot" in failed.stderr
+
+
 def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
