@@ -62,7 +62,7 @@ def test_the_box_distance_is_the_distance_to_a_dense_sampling_of_its_surface(
     frame, centre, yaw = _frame(up), np.array([0.02, -0.01, 0.6]), 0.7
     axes = _box_axes(frame, yaw)
     points = centre + rng.uniform(-2 * HALF, 2 * HALF, (400, 3))
-    distance, _ = _box_distances(np.array([[*centre, yaw]]), points, HALF, frame)
+    distance, _ = _box_distances(np.array([[*frame.T @ centre, yaw]]), frame.T @ points.T, HALF)
     nearest, _ = cKDTree(_surface_samples(axes, centre)).query(points)
     assert np.allclose(np.abs(distance[0]), nearest, atol=2e-4)
     inside = (np.abs((points - centre) @ axes) < HALF).all(axis=1)
@@ -74,19 +74,18 @@ def test_the_box_jacobian_matches_central_differences(
 ) -> None:
     """The Jacobian over (centre, yaw) agrees with central differences of the distance, for
     points inside and outside the box."""
-    frame = _frame(up)
     params = np.array([[0.01, 0.02, 0.5, 0.4]])
-    points = params[0, :3] + rng.uniform(-2 * HALF, 2 * HALF, (300, 3))
-    _, jac = _box_distances(params, points, HALF, frame)
+    columns = (params[0, :3] + rng.uniform(-2 * HALF, 2 * HALF, (300, 3))).T
+    _, jac = _box_distances(params, columns, HALF)
     step = 1e-7
     for i in range(4):
         dp = np.zeros((1, 4))
         dp[0, i] = step
-        plus, _ = _box_distances(params + dp, points, HALF, frame)
-        minus, _ = _box_distances(params - dp, points, HALF, frame)
+        plus, _ = _box_distances(params + dp, columns, HALF)
+        minus, _ = _box_distances(params - dp, columns, HALF)
         numeric = (plus[0] - minus[0]) / (2 * step)
         # a few points sit where the nearest face changes: the distance has a kink there
-        agree = np.isclose(jac[0, :, i], numeric, atol=1e-5)
+        agree = np.isclose(jac[0, i], numeric, atol=1e-5)
         assert agree.mean() > 0.97, i
 
 
@@ -98,11 +97,12 @@ def test_fits_stepped_together_equal_fits_stepped_alone(
     centre = np.array([0.0, 0.0, 0.6])
     points = _surface_samples(_box_axes(frame, 0.3), centre, per_side=9)
     points = points + rng.normal(0, 1e-3, points.shape)
-    starts = np.array([[*(centre - 0.01), 0.2], [*(centre + 0.01), 0.9]])
-    together = _CubeFits(starts, points, HALF, frame)
+    columns = frame.T @ points.T
+    starts = np.array([[*(frame.T @ centre - 0.01), 0.2], [*(frame.T @ centre + 0.01), 0.9]])
+    together = _CubeFits(starts, columns, HALF)
     together.iterate(10)
     for i in range(2):
-        alone = _CubeFits(starts[i : i + 1], points, HALF, frame)
+        alone = _CubeFits(starts[i : i + 1], columns, HALF)
         alone.iterate(10)
         assert np.allclose(together.params[i], alone.params[0], atol=1e-12)
 

@@ -30,7 +30,7 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
     return c, float(np.sqrt(np.mean((np.linalg.norm(points - c, axis=1) - radius) ** 2)))
 
 
-_AXES = np.arange(3)
+_AXES = np.arange(3)[:, None, None]
 
 ITERATIONS = 15
 """Levenberg-Marquardt iterations of a cube fit in all."""
@@ -39,57 +39,55 @@ SETTLED_STEP = 1e-5
 
 
 def _box_distances(
-    params: FloatArray,
-    points: FloatArray,
-    half: float,
-    frame: FloatArray,
+    params: FloatArray, columns: FloatArray, half: float
 ) -> tuple[FloatArray, FloatArray]:
-    """Signed distances (k x n) of the points to k upright boxes (params k x 4: centre c,
-    yaw about up; frame: 3 x 3, columns x0, y0 = up x x0, up: the box's axes at yaw 0),
-    and their Jacobians (k x n x 4) with respect to (c, yaw).
+    """Signed distances (k x n) of n points to k upright boxes, and their Jacobians
+    (k x 4 x n) with respect to the box's (c, yaw). All in the fit's frame (x0, y0, up):
+    columns (3 x n) the points, params (k x 4) each box's centre c and its yaw about up.
 
     Written for ~150 points, where numpy's per-call cost dominates: the k fits share every
-    call, no boolean indexing, one where() per branch of the distance."""
-    yaw = np.zeros((len(params), 3, 3))  # per fit, the turn about up
-    yaw[:, 0, 0] = yaw[:, 1, 1] = np.cos(params[:, 3])
-    yaw[:, 1, 0] = np.sin(params[:, 3])
-    yaw[:, 0, 1] = -yaw[:, 1, 0]
-    yaw[:, 2, 2] = 1.0
-    axes = frame @ yaw  # per fit, columns: the box's axes in frame coordinates
-    q = (points - params[:, None, :3]) @ axes  # local coordinates
-    offset = q - np.clip(q, -half, half)  # from the box's nearest point; zero inside
-    out_norm = np.sqrt(np.einsum("kni,kni->kn", offset, offset))
+    call, the frame's rotation is left out (the points are turned into it once per fit), no
+    boolean indexing, one where() per branch of the distance."""
+    cos, sin = np.cos(params[:, 3:]), np.sin(params[:, 3:])  # k x 1
+    d = columns[:, None, :] - params[:, :3].T[:, :, None]  # 3 x k x n, from each centre
+    q = np.empty_like(d)  # in the box's axes: d turned by -yaw about up
+    np.multiply(cos, d[0], out=q[0])
+    q[0] += sin * d[1]
+    np.multiply(cos, d[1], out=q[1])
+    q[1] -= sin * d[0]
+    q[2] = d[2]
+    beyond = np.abs(q)
+    beyond -= half  # per axis: how far beyond the faces (negative inside)
+    excess = np.maximum(beyond, 0.0)
+    out_norm = np.sqrt(np.einsum("ikn,ikn->kn", excess, excess))
     is_out = out_norm > 0
-    local = np.abs(q) - half
-    nearest = np.argmax(local, axis=2)  # the nearest face, for a point inside
-    # the gradient of the distance in local coordinates: along the offset outside, along
-    # the nearest face's normal inside
-    grad = np.where(
-        is_out[:, :, None],
-        offset / np.where(is_out, out_norm, 1.0)[:, :, None],
-        (nearest[:, :, None] == _AXES) * np.sign(q),
+    distance = np.where(is_out, out_norm, beyond.max(axis=0))
+    # the gradient of the distance in the box's axes: along the offset from the box outside,
+    # along the nearest face's normal inside
+    grad = np.copysign(
+        np.where(is_out, excess / np.where(is_out, out_norm, 1.0), beyond.argmax(axis=0) == _AXES),
+        q,
     )
-    jac = np.empty((*q.shape[:2], 4))
-    jac[:, :, :3] = -(grad @ axes.transpose(0, 2, 1))
-    jac[:, :, 3] = grad[:, :, 0] * q[:, :, 1] - grad[:, :, 1] * q[:, :, 0]  # dq/dyaw = (q1, -q0, 0)
-    inside = np.maximum(np.maximum(local[:, :, 0], local[:, :, 1]), local[:, :, 2])
-    return np.where(is_out, out_norm, inside), jac
+    jac = np.empty((len(params), 4, d.shape[2]))  # d/dc = -(grad turned back by yaw)
+    np.multiply(sin, grad[1], out=jac[:, 0])
+    jac[:, 0] -= cos * grad[0]
+    np.multiply(-sin, grad[0], out=jac[:, 1])
+    jac[:, 1] -= cos * grad[1]
+    np.negative(grad[2], out=jac[:, 2])
+    np.multiply(grad[0], q[1], out=jac[:, 3])  # dq/dyaw = (q1, -q0, 0)
+    jac[:, 3] -= grad[1] * q[0]
+    return distance, jac
 
 
 class _CubeFits:
-    """k Levenberg-Marquardt fits of an upright cube to the same points, stepped at once."""
+    """k Levenberg-Marquardt fits of an upright cube to the same points, stepped at once
+    (in the fit's frame: see _box_distances)."""
 
-    def __init__(
-        self,
-        params: FloatArray,
-        points: FloatArray,
-        half: float,
-        frame: FloatArray,
-    ) -> None:
-        self.points, self.half, self.frame = points, half, frame
+    def __init__(self, params: FloatArray, columns: FloatArray, half: float) -> None:
+        self.columns, self.half = columns, half
         self.params = params
         """k x 4: centre and yaw of each fit."""
-        self.r, self.J = _box_distances(params, points, half, frame)
+        self.r, self.J = _box_distances(params, columns, half)
         self.cost = np.einsum("kn,kn->k", self.r, self.r)
         """k: sum of squared distances."""
         self.mu = np.full(len(params), 1e-6)
@@ -97,42 +95,42 @@ class _CubeFits:
         """k: whether the fit stopped refining (a step under SETTLED_STEP, or no gain)."""
 
     def iterate(self, iterations: int) -> None:
-        """Up to `iterations` steps, fewer once every fit has settled."""
-        params, r, J, cost, mu, settled = (
-            self.params,
-            self.r,
-            self.J,
-            self.cost,
-            self.mu,
-            self.settled.copy(),
-        )
+        """Up to `iterations` steps, fewer once every fit has settled. The k fits' damping
+        and stopping are kept in Python lists (k is 2: numpy's per-call cost is most of an
+        iteration), and a step that improves every fit is taken without blending."""
+        params, r, J, cost = self.params, self.r, self.J, self.cost
+        mu, settled = self.mu.tolist(), self.settled.tolist()
         for _ in range(iterations):
-            if settled.all():
+            if all(settled):
                 break
-            H = J.transpose(0, 2, 1) @ J
+            H = J @ J.transpose(0, 2, 1)
             diagonal = np.einsum("kii->ki", H)  # a view: Marquardt's damping of the diagonal
-            diagonal += mu[:, None] * (diagonal + 1e-12)
-            step = np.linalg.solve(H, -(r[:, None, :] @ J).transpose(0, 2, 1))[:, :, 0]
+            diagonal += np.array(mu)[:, None] * (diagonal + 1e-12)
+            step = np.linalg.solve(H, -(J @ r[:, :, None]))[:, :, 0]
             trial = params + step
-            r2, J2 = _box_distances(trial, self.points, self.half, self.frame)
+            r2, J2 = _box_distances(trial, self.columns, self.half)
             cost2 = np.einsum("kn,kn->k", r2, r2)
-            better = (cost2 < cost) & ~settled
-            gain = (cost - cost2) / np.maximum(cost, 1e-300)
-            moved = np.sqrt(np.einsum("ki,ki->k", step[:, :3], step[:, :3]))
-            params = np.where(better[:, None], trial, params)
-            r = np.where(better[:, None], r2, r)
-            J = np.where(better[:, None, None], J2, J)
-            cost = np.where(better, cost2, cost)
-            mu = np.where(better, mu * 0.3, np.where(settled, mu, mu * 10))
-            settled |= better & ((moved < SETTLED_STEP) | (gain < 1e-6))
-        self.params, self.r, self.J, self.cost, self.mu, self.settled = (
-            params,
-            r,
-            J,
-            cost,
-            mu,
-            settled,
-        )
+            moved = np.einsum("ki,ki->k", step[:, :3], step[:, :3]).tolist()
+            better = []
+            for i, (old, new) in enumerate(zip(cost.tolist(), cost2.tolist(), strict=True)):
+                improved = new < old and not settled[i]
+                better.append(improved)
+                if improved:
+                    mu[i] *= 0.3
+                    gain = (old - new) / max(old, 1e-300)
+                    settled[i] = math.sqrt(moved[i]) < SETTLED_STEP or gain < 1e-6
+                elif not settled[i]:
+                    mu[i] *= 10
+            if all(better):
+                params, r, J, cost = trial, r2, J2, cost2
+            elif any(better):
+                taken = np.array(better)
+                params = np.where(taken[:, None], trial, params)
+                r = np.where(taken[:, None], r2, r)
+                J = np.where(taken[:, None, None], J2, J)
+                cost = np.where(taken, cost2, cost)
+        self.params, self.r, self.J, self.cost = params, r, J, cost
+        self.mu, self.settled = np.array(mu), np.array(settled)
 
 
 _X = np.array([1.0, 0.0, 0.0])
@@ -159,15 +157,15 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     x0 = x0 / np.linalg.norm(x0) if np.linalg.norm(x0) > 1e-6 else _cross(up, _X)
     x0 = x0 / np.linalg.norm(x0)
     frame = np.column_stack([x0, _cross(up, x0), up])
+    columns = frame.T @ points.T  # 3 x n: the points in the fit's frame
     # the horizontal spread of the points gives the yaw modulo 90 degrees
-    flat = points - np.outer(points @ up, up)
-    flat -= flat.mean(axis=0)
-    _, _, vt = np.linalg.svd(flat, full_matrices=False)
-    yaw0 = math.atan2(vt[0] @ frame[:, 1], vt[0] @ x0) % (math.pi / 2)
+    flat = columns[:2] - columns[:2].mean(axis=1, keepdims=True)
+    _, _, vt = np.linalg.svd(flat.T, full_matrices=False)
+    yaw0 = math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2)
     starts = np.empty((2, 4))
-    starts[:, :3] = centroid + half * view
+    starts[:, :3] = frame.T @ (centroid + half * view)
     starts[:, 3] = (yaw0, yaw0 + math.pi / 4)
-    fits = _CubeFits(starts, points, half, frame)
+    fits = _CubeFits(starts, columns, half)
     fits.iterate(ITERATIONS)
     best = int(np.argmin(fits.cost))
-    return fits.params[best, :3], math.sqrt(float(fits.cost[best]) / len(points))
+    return frame @ fits.params[best, :3], math.sqrt(float(fits.cost[best]) / len(points))
