@@ -992,12 +992,28 @@ def entry() -> NoReturn:
     objects alive at the end out of those collections; the rest of the exit is unchanged:
     atexit handlers, threads joined, buffers flushed, objects freed by their reference
     counts. Only reference cycles among them are left to the operating system, and young
-    garbage is collected first. (Not in main(): a process that calls main() goes on, and
-    would never free those objects.)"""
+    garbage is collected first. Not after a command that loaded a nanobind extension (OMPL's,
+    for planning): nanobind lists every object of its types alive at its teardown as leaked
+    on stderr, and those cycles (its types) are what the freeze keeps. (Not in main(): a
+    process that calls main() goes on, and would never free the frozen objects.)"""
     status = main()
-    gc.collect(1)
-    gc.freeze()
+    if not _nanobind_loaded():
+        gc.collect(1)
+        gc.freeze()
     raise SystemExit(status)
+
+
+def _nanobind_loaded() -> bool:
+    """Whether an extension module built with nanobind is loaded (its types' metaclass
+    comes from nanobind); ~1 ms over the modules a command loads."""
+    for module in list(sys.modules.values()):
+        file = getattr(module, "__file__", None)
+        if file is not None and not file.endswith((".so", ".pyd")):
+            continue  # Python source: its types are not nanobind's
+        for value in list(vars(module).values()):
+            if isinstance(value, type) and type(value).__module__ == "nanobind":
+                return True
+    return False
 
 
 if __name__ == "__main__":

@@ -256,13 +256,13 @@ def test_the_console_entry_exits_with_main_s_status_after_the_usual_exit_work(
         "entry()\n"
     )
     done = subprocess.run(
-        [sys.executable, "-c", probe, "robots", "--json"],
+        [sys.executable, "-c", probe, "fk", "ur5", "0", "0", "0", "0", "0", "0", "--json"],
         capture_output=True,
         text=True,
         timeout=120,
     )
     assert done.returncode == 0, done.stderr
-    assert "ur5" in {r["name"] for r in json.loads(done.stdout)["robots"]}  # flushed whole
+    assert len(json.loads(done.stdout)["position"]) == 3  # flushed whole
     assert done.stderr.strip().splitlines()[-1] == "frozen True"
     assert (tmp_path / "finalized").exists()
     failed = subprocess.run(
@@ -272,6 +272,25 @@ def test_the_console_entry_exits_with_main_s_status_after_the_usual_exit_work(
         timeout=120,
     )
     assert failed.returncode == 2 and "no_such_robot" in failed.stderr
+
+
+def test_a_command_that_loaded_ompl_exits_the_usual_way_without_leak_reports() -> None:
+    """After a command that loaded OMPL (nanobind), entry() freezes nothing, so nanobind's
+    teardown finds its objects freed and prints no leak report."""
+    probe = (
+        "import atexit, gc, sys\n"
+        "import ompl.base\n"
+        "space = ompl.base.RealVectorStateSpace(2)\n"
+        "atexit.register(lambda: sys.stderr.write(f'frozen {gc.get_freeze_count()}\\n'))\n"
+        "sys.argv = ['robobasis', 'fk', 'ur5', '0', '0', '0', '0', '0', '0']\n"
+        "from robobasis.cli import entry\n"
+        "entry()\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert "frozen 0" in done.stderr and "leaked" not in done.stderr
 
 
 def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
