@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
+import threading
+import time
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from robobasis.behaviors.reach import Reach
-from robobasis.core.execution.errors import ExecutorError, TrajectoryRefused
+from robobasis.core.execution.errors import ExecutorError, MotionStopped, TrajectoryRefused
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import time_parameterize
@@ -162,3 +165,43 @@ def test_listeners_hear_the_joints_the_simulation_measured(simulated: Any) -> No
     commanded = np.array([trajectory.sample(t) for t in motion.times[inside]])
     deviation = np.max(np.abs(motion.positions[inside] - commanded))
     assert 0 < deviation <= report.max_tracking_error + 1e-12
+
+
+def test_a_state_read_that_began_as_a_motion_started_does_not_wait_for_its_end(
+    simulated: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A read from another thread that found the executor idle, just before a motion took the
+    simulation's turn, answers within milliseconds with the streamed joints (it waited for
+    the whole motion before: the contract's stop test then stopped a finished motion)."""
+    robot = simulated("ur5")
+    lim = robot.model.limits
+    goal = robot.home + 0.3 * (np.clip(robot.home + 1.0, lim.lower, lim.upper) - robot.home)
+    # ~50 s simulated: seconds of wall time, which a read waiting for its end would show
+    slow = time_parameterize(np.linspace(robot.home, goal, 20), lim, speed_scale=0.002)
+    worker = threading.Thread(target=lambda: _stopped_or_done(robot, slow), daemon=True)
+    worker.start()
+    while np.array_equal(robot.executor.state().positions, robot.home):
+        time.sleep(0.001)  # until the motion's stream (holding the turn) has sent joints
+    real = type(robot.executor).moving
+    reader, told = threading.get_ident(), list[bool]()
+
+    def idle_at_first_look(executor: PybulletExecutor) -> bool:
+        if threading.get_ident() == reader and not told:  # the look before the motion began
+            told.append(True)
+            return False
+        return bool(real.fget(executor))
+
+    monkeypatch.setattr(type(robot.executor), "moving", property(idle_at_first_look))
+    t0 = time.perf_counter()
+    state = robot.executor.state()
+    waited = time.perf_counter() - t0
+    monkeypatch.undo()
+    robot.executor.stop()
+    worker.join(30.0)
+    assert told and waited < 0.1, f"the read waited {waited:.3f} s"
+    assert np.abs(state.positions - robot.home).max() > 0  # the motion's streamed joints
+
+
+def _stopped_or_done(robot: Robot, trajectory: Any) -> None:
+    with contextlib.suppress(MotionStopped):
+        robot.executor.execute(trajectory)

@@ -70,6 +70,26 @@ def test_closing_a_stream_halts_the_child_at_its_next_period(
     assert np.allclose(pose.translation, (ur5.world_T_base * ur5.model.fk(q)).translation)
 
 
+def test_try_call_answers_when_the_turn_is_free_and_gives_up_behind_a_stream(
+    simulation: SimulationProcess, ur5: Robot
+) -> None:
+    """try_call makes the request when the simulation's turn is free; while a stream holds
+    the turn it gives up after `wait` seconds without sending anything (the stream's parts
+    and the next request's reply stay in step)."""
+    done, (q, _) = simulation.try_call("joints", wait=0.01)
+    assert done and np.allclose(q, ur5.home)
+    desired, velocity = _ramp(ur5, 2000)
+    stream = simulation.stream("track", desired, velocity, PERIOD, 10, 10)
+    with contextlib.closing(stream):
+        first = next(stream)
+        t0 = time.perf_counter()
+        assert simulation.try_call("joints", wait=0.01) == (False, None)
+        assert time.perf_counter() - t0 < 1.0
+        assert next(stream).first_step == first.first_step + PERIOD
+    done, (q, _) = simulation.try_call("joints", wait=0.01)
+    assert done and np.isfinite(q).all()
+
+
 def test_the_halt_flag_ends_streams_early_until_resume_lowers_it(
     simulation: SimulationProcess, ur5: Robot
 ) -> None:

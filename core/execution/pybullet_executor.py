@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import threading
-from collections.abc import Callable, Generator
+from collections.abc import Callable, Generator, Iterator
 from typing import Any, ClassVar
 
 import numpy as np
@@ -42,6 +42,10 @@ of wall time here). A message per period woke each process every period: with bo
 core (as under a two-worker sweep) the UR5's benchmark motion tracked in 50-77 ms against
 36-59 in parts of five, on separate cores in 41-57 against 32-51; the benchmark's best of
 five rounds, where the two rarely meet, did not change (38-47 against 40-43 us a step)."""
+
+STATE_WAIT = 0.005
+"""Seconds a state read from another thread waits for the simulation's turn before it looks
+again whether a motion has taken it."""
 
 
 class PybulletExecutor(Executor):
@@ -120,22 +124,49 @@ class PybulletExecutor(Executor):
             self.simulation.halt()
 
     def _state(self) -> JointState:
-        if self.moving and threading.get_ident() != self._mover:
-            # the simulation is busy with the motion (a stream holds its turn): what it
-            # streamed last, or before the first period where the motion starts from
-            latest = self._latest
-            return latest or JointState(self._measured, np.zeros(self.model.dof), self._time)
-        positions, velocities = self._call("joints", during="a state read")
+        if threading.get_ident() == self._mover:
+            reading = self._call("joints", during="a state read")
+        else:
+            # Another thread never waits behind a motion's stream, which holds the
+            # simulation's turn to the motion's end: a read that found the executor idle
+            # and then the turn taken (the motion began in between) looks again instead.
+            while True:
+                if self.moving:  # what the motion streamed last, or where it starts from
+                    latest = self._latest
+                    return latest or JointState(
+                        self._measured, np.zeros(self.model.dof), self._time
+                    )
+                done, reading = self._try_call("joints", during="a state read")
+                if done:
+                    break
+        positions, velocities = reading
         self._measured = positions
         return JointState(positions, velocities, self._time)
 
     def _call(self, method: str, *args: Any, during: str) -> Any:
         """A request to the simulation within the watchdog's deadline; a missed one is a
         fault that keeps the last joints measured."""
+        with self._watched(during):
+            return self._running().call(method, *args, deadline=self.period_deadline)
+
+    def _try_call(self, method: str, *args: Any, during: str) -> tuple[bool, Any]:
+        """_call, unless the simulation's turn stays taken for STATE_WAIT seconds: then
+        (False, None)."""
+        with self._watched(during):
+            return self._running().try_call(
+                method, *args, wait=STATE_WAIT, deadline=self.period_deadline
+            )
+
+    def _running(self) -> SimulationProcess:
         if self.simulation is None:
             raise ExecutorError(f"the pybullet simulation of {self.model.name} is not running")
+        return self.simulation
+
+    @contextlib.contextmanager
+    def _watched(self, during: str) -> Iterator[None]:
+        """A request's missed deadline as the executor's fault, the last joints measured kept."""
         try:
-            return self.simulation.call(method, *args, deadline=self.period_deadline)
+            yield
         except SimulationLost as exc:
             raise ExecutorFault(
                 f"watchdog: during {during}, {exc}; motion stopped", self._measured

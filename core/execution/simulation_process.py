@@ -174,7 +174,31 @@ class SimulationProcess:
         self, method: str, *args: Any, deadline: float = REQUEST_DEADLINE, **kwargs: Any
     ) -> Any:
         """The child's SimulationServer.method(*args, **kwargs), within deadline seconds."""
-        with self._lock, _interrupts_deferred(self.halt):
+        with self._lock:
+            return self._request(method, args, kwargs, deadline)
+
+    def try_call(
+        self,
+        method: str,
+        *args: Any,
+        wait: float,
+        deadline: float = REQUEST_DEADLINE,
+        **kwargs: Any,
+    ) -> tuple[bool, Any]:
+        """(True, call(...)'s value), or (False, None) without sending anything when the
+        simulation's turn stays taken for `wait` seconds (a stream holds it to its end)."""
+        if not self._lock.acquire(timeout=wait):
+            return False, None
+        try:
+            return True, self._request(method, args, kwargs, deadline)
+        finally:
+            self._lock.release()
+
+    def _request(
+        self, method: str, args: tuple[Any, ...], kwargs: dict[str, Any], deadline: float
+    ) -> Any:
+        """One request and its reply; the caller holds the turn."""
+        with _interrupts_deferred(self.halt):
             self._send(method, args, kwargs)
             kind, value = self._receive(self._sequence, method, deadline)
             while kind == "part":  # a generator called as a request: its parts are dropped
