@@ -14,6 +14,7 @@ queries only); where none is, no robot point may move more than half the padding
 
 from __future__ import annotations
 
+import bisect
 import functools
 import math
 import weakref
@@ -403,11 +404,14 @@ class CollisionChecker:
         if q.ndim != 2 or q.shape[1] != self.model.dof:
             raise InvalidValue(f"a joint path is N x {self.model.dof} values, got {q.shape}")
         last = max(len(q) - 1, 1)
-        dq = np.abs(np.diff(q, axis=0))
+        steps = np.diff(q, axis=0)
+        dq = np.abs(steps)
         # the path's length so far, per segment end: in the largest joint's radians, and in
-        # metres of the farthest-moving robot point
-        moves = {"joint": dq.max(axis=1, initial=0.0), "point": dq @ self.geometry.reach}
-        travelled = {kind: np.concatenate([[0.0], np.cumsum(m)]) for kind, m in moves.items()}
+        # metres of the farthest-moving robot point (Python lists: the loop below reads them
+        # a few hundred times per path, where numpy's per-call cost would be most of its time)
+        move_arrays = {"joint": dq.max(axis=1, initial=0.0), "point": dq @ self.geometry.reach}
+        moves = {kind: m.tolist() for kind, m in move_arrays.items()}
+        travelled = {kind: [0.0, *np.cumsum(m).tolist()] for kind, m in move_arrays.items()}
         u = 0.0  # where on the path: segment index + how far within it
         level = 0  # the rung that held last
         # A check first tries the rung above the last that held, to climb back into larger
@@ -417,7 +421,7 @@ class CollisionChecker:
         while True:
             k = min(int(u), len(q) - 2) if len(q) > 1 else 0
             within = u - k
-            sample = q[k] + (q[k + 1] - q[k]) * within if len(q) > 1 else q[0]
+            sample = q[k] + steps[k] * within if len(q) > 1 else q[0]
             climbing = wait == 0 and level > 0
             first = level - 1 if climbing else min(level, len(STEP_LEVELS) - 1)
             step = self.step(sample, first)
@@ -437,15 +441,15 @@ class CollisionChecker:
             u = _advance(travelled[step.limit], moves[step.limit], u, step.size)
 
 
-def _advance(travelled: FloatArray, moves: FloatArray, u: float, step: float) -> float:
+def _advance(travelled: list[float], moves: list[float], u: float, step: float) -> float:
     """The path position step farther than u, along a length that grows by moves[k] over
     segment k (travelled: its running sum); the path's end where it is nearer."""
     k = min(int(u), len(moves) - 1)
     target = travelled[k] + (u - k) * moves[k] + step
     if target >= travelled[-1]:
         return float(len(moves))
-    k = int(np.searchsorted(travelled, target, side="right")) - 1  # travelled[k] <= target
-    return k + float((target - travelled[k]) / moves[k])
+    k = bisect.bisect_right(travelled, target) - 1  # travelled[k] <= target
+    return k + (target - travelled[k]) / moves[k]
 
 
 __all__ = [
