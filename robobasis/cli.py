@@ -19,6 +19,7 @@ import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
 from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
@@ -1007,10 +1008,15 @@ def _nanobind_loaded() -> bool:
     """Whether an extension module built with nanobind is loaded (its types' metaclass
     comes from nanobind); ~1 ms over the modules a command loads."""
     for module in list(sys.modules.values()):
-        file = getattr(module, "__file__", None)
-        if file is not None and not file.endswith((".so", ".pyd")):
+        # the module's own dictionary only: sys.modules may hold other objects, and a lazy
+        # module's __getattr__ would import (or raise) at this late hour
+        namespace = getattr(module, "__dict__", None) if isinstance(module, ModuleType) else None
+        if not isinstance(namespace, dict):
+            continue
+        file = namespace.get("__file__")
+        if isinstance(file, str) and not file.endswith((".so", ".pyd")):
             continue  # Python source: its types are not nanobind's
-        for value in list(vars(module).values()):
+        for value in list(namespace.values()):
             if isinstance(value, type) and type(value).__module__ == "nanobind":
                 return True
     return False

@@ -244,9 +244,14 @@ def test_the_console_entry_exits_with_main_s_status_after_the_usual_exit_work(
 ) -> None:
     """entry() (the console script, python -m robobasis) leaves the command's objects out of
     the shutdown collections, and still runs atexit handlers and weakref finalizers, writes
-    its output whole, and exits with main()'s status."""
+    its output whole, and exits with main()'s status; odd entries of sys.modules (not a
+    module, a lazy module whose __getattr__ raises) do not upset its look for nanobind."""
     probe = (
-        "import atexit, gc, sys, weakref\n"
+        "import atexit, gc, sys, types, weakref\n"
+        "sys.modules['not_a_module'] = 42\n"
+        "lazy = types.ModuleType('lazy')\n"
+        "lazy.__getattr__ = lambda name: 1 / 0\n"
+        "sys.modules['lazy'] = lazy\n"
         "class Held: pass\n"
         "held = Held()\n"
         f"weakref.finalize(held, lambda: open({str(tmp_path / 'finalized')!r}, 'w').close())\n"
