@@ -27,6 +27,7 @@ from pydantic import TypeAdapter, ValidationError
 
 from robobasis.core.errors import RobobasisError
 from robobasis.core.fileio import strict_json
+from robobasis.core.fileio.cache import cache_folder
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import matrix_to_quaternion_xyzw, se3
@@ -899,8 +900,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def log_file() -> Path:
     """Where internal errors are logged with their tracebacks."""
-    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return cache / "robobasis" / "robobasis.log"
+    return cache_folder() / "robobasis.log"
 
 
 def _setup_logging(debug: bool) -> None:

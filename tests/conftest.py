@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
 from collections.abc import Iterator
 
 import numpy as np
@@ -15,6 +17,12 @@ from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.model import RobotModel
 
 BUILTIN = ("hp3jc", "ur5", "baxter")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """The suite's cache folder (robobasis.core.fileio.cache, the log file) fresh for the
+    session: tests neither read the user's entries nor leave their own behind."""
+    os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="robobasis-test-cache-")
 
 
 def _adapter(name: str) -> RobotAdapter:

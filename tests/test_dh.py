@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pybullet
 import pytest
 from pydantic import ValidationError
 from robobasis.core.framework.adapter import DHAdapter
+from robobasis.core.kinematics import dh
 from robobasis.core.kinematics.dh import dh_forward_kinematics, dh_to_urdf
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
@@ -145,3 +150,47 @@ def test_tool_offset_is_applied_after_the_last_frame(rng: np.random.Generator) -
         expected = dh_forward_kinematics(plain, q) @ np.diag([1.0, -1.0, -1.0, 1.0])
         expected[:3, 3] = dh_forward_kinematics(plain, q)[:3, :3] @ [0, 0, 0.1] + expected[:3, 3]
         assert np.allclose(with_offset, expected, atol=1e-12)
+
+
+def test_the_urdf_comes_from_the_cache_once_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """dh_to_urdf writes yourdfpy's text once; the next call reads the same text back without
+    writing, and a changed table gets its own URDF, not the cached one."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    table = _table("standard")
+    written = dh._written_urdf(table, "arm")
+    calls: list[str] = []
+
+    def write(table: DHTable, name: str) -> str:
+        calls.append(name)
+        return written
+
+    monkeypatch.setattr(dh, "_written_urdf", write)
+    assert dh_to_urdf(table, "arm") == written and calls == ["arm"]
+    assert dh_to_urdf(table, "arm") == written and calls == ["arm"]
+    monkeypatch.undo()
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    joints = [table.joints[0].model_copy(update={"upper": 2.5}), *table.joints[1:]]
+    changed = dh_to_urdf(table.model_copy(update={"joints": joints}), "arm")
+    assert changed != written and 'upper="2.5"' in changed
+
+
+def test_a_cached_dh_robot_is_built_without_yourdfpy(tmp_path: Path) -> None:
+    """With its URDF cached, building the HP3JC's model (as `robobasis robots` does) imports
+    neither yourdfpy nor trimesh: 0.7-1.8 s of every such process before."""
+    probe = (
+        "import sys\n"
+        "from robobasis.core.framework.registry import RobotRegistry\n"
+        "RobotRegistry.load(None).robot('hp3jc')\n"
+        "print(sorted(m for m in ('yourdfpy', 'trimesh') if m in sys.modules))\n"
+    )
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", probe], capture_output=True, text=True, env=env, timeout=120
+        )
+        for _ in range(2)
+    ]
+    assert all(run.returncode == 0 for run in runs), runs[-1].stderr
+    assert [run.stdout.split() for run in runs] == [["['trimesh',", "'yourdfpy']"], ["[]"]]

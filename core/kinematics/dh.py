@@ -2,18 +2,24 @@
 
 Converting to a URDF (with yourdfpy) lets Pinocchio and pybullet load the same model as
 every URDF-defined robot. Each link gets cylinders along its DH offsets and a mass, so the
-physics simulation has inertias to work with.
+physics simulation has inertias to work with. The URDF text is kept in the user's cache
+(`robobasis.core.fileio.cache`): yourdfpy's import (trimesh, scipy.spatial) cost 0.7-1.8 s
+of every process that built a DH robot's model (`robots`, `run`, the main job, each sweep
+worker), more than the rest of such a command.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+from importlib import metadata
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
+from robobasis.core.fileio.cache import cached_text
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.schemas.dh import DHJoint, DHTable
 
@@ -161,7 +167,33 @@ def _link_geometry(
 
 
 def dh_to_urdf(table: DHTable, robot_name: str) -> str:
-    """URDF text of the chain: base frame, one link per joint, and a fixed tool frame."""
+    """URDF text of the chain: base frame, one link per joint, and a fixed tool frame. From
+    the cache when the same table, name, code of this module and versions of the libraries
+    that write it made it before (see the module)."""
+    return cached_text(
+        "dh-urdf", _urdf_inputs(table, robot_name), lambda: _written_urdf(table, robot_name)
+    )
+
+
+URDF_WRITERS = ("yourdfpy", "lxml", "numpy")
+"""The distributions whose versions can change the URDF text (yourdfpy writes it with lxml,
+numpy's types format the numbers)."""
+
+
+def _urdf_inputs(table: DHTable, robot_name: str) -> list[str]:
+    """Everything dh_to_urdf's text depends on."""
+    versions = []
+    for name in URDF_WRITERS:
+        try:
+            versions.append(f"{name} {metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{name} absent")
+    source = Path(__file__).read_text(encoding="utf-8")
+    return [table.model_dump_json(), robot_name, source, *versions]
+
+
+def _written_urdf(table: DHTable, robot_name: str) -> str:
+    """dh_to_urdf's text, written by yourdfpy."""
     import yourdfpy
 
     base_visual = yourdfpy.Visual(
