@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.fileio.cache import cached_text
+from robobasis.core.kinematics import frames
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.schemas.dh import DHJoint, DHTable
 
@@ -168,8 +169,8 @@ def _link_geometry(
 
 def dh_to_urdf(table: DHTable, robot_name: str) -> str:
     """URDF text of the chain: base frame, one link per joint, and a fixed tool frame. From
-    the cache when the same table, name, code of this module and versions of the libraries
-    that write it made it before (see the module)."""
+    the cache when the same table, name, code (this module's and frames') and versions of
+    the libraries that write it made it before (see the module)."""
     return cached_text(
         "dh-urdf", _urdf_inputs(table, robot_name), lambda: _written_urdf(table, robot_name)
     )
@@ -188,8 +189,9 @@ def _urdf_inputs(table: DHTable, robot_name: str) -> list[str]:
             versions.append(f"{name} {metadata.version(name)}")
         except metadata.PackageNotFoundError:
             versions.append(f"{name} absent")
-    source = Path(__file__).read_text(encoding="utf-8")
-    return [table.model_dump_json(), robot_name, source, *versions]
+    # this module's code, and that of frames.se3, which turns the tool offset into a matrix
+    sources = [Path(f).read_text(encoding="utf-8") for f in (__file__, frames.__file__)]
+    return [table.model_dump_json(), robot_name, *sources, *versions]
 
 
 def _written_urdf(table: DHTable, robot_name: str) -> str:
