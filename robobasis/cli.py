@@ -1008,11 +1008,11 @@ def _nanobind_loaded() -> bool:
     """Whether an extension module built with nanobind is loaded (its types' metaclass
     comes from nanobind); ~1 ms over the modules a command loads."""
     for module in list(sys.modules.values()):
-        # the module's own dictionary only: sys.modules may hold other objects, and a lazy
+        # modules' own dictionaries only: sys.modules may hold other objects, and a lazy
         # module's __getattr__ would import (or raise) at this late hour
-        namespace = getattr(module, "__dict__", None) if isinstance(module, ModuleType) else None
-        if not isinstance(namespace, dict):
+        if not isinstance(module, ModuleType):
             continue
+        namespace = vars(module)
         file = namespace.get("__file__")
         if isinstance(file, str) and not file.endswith((".so", ".pyd")):
             continue  # Python source: its types are not nanobind's
