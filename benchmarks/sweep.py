@@ -53,16 +53,15 @@ def _spec(folder: Path, executor: str, robots: list[str], side: int, z_side: int
 
 def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str, Any]:
     """The report: per sweep, seconds and rate with 1 and 2 workers, the speedup, the plots'
-    seconds, and the machine's ceiling."""
+    seconds, and the machine's ceiling. pybullet_points=0 leaves the pybullet sweep out."""
     side = max(1, round((kinematic_points / len(REACH_GRID_ROBOTS)) ** (1 / 3)))
-    pybullet_side = max(1, round((pybullet_points / 4) ** 0.5))
+    sweeps = [("kinematic", REACH_GRID_ROBOTS, side, side)]
+    if pybullet_points > 0:
+        sweeps.append(("pybullet", ["ur5"], max(1, round((pybullet_points / 4) ** 0.5)), 4))
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for executor, robots, grid_side, z_side in (
-            ("kinematic", REACH_GRID_ROBOTS, side, side),
-            ("pybullet", ["ur5"], pybullet_side, 4),
-        ):
+        for executor, robots, grid_side, z_side in sweeps:
             spec = _spec(folder, executor, robots, grid_side, z_side)
             rates = {}
             for workers in (1, 2):

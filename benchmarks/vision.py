@@ -36,10 +36,12 @@ from robobasis.schemas.world import WorldObject
 from .ik import machine
 
 
-def run(frames: int = 50, seed: int = 0, *, peers: bool = False) -> dict[str, Any]:
+def run(
+    frames: int = 50, seed: int = 0, *, peers: bool = False, cloud_points: int = 1_000_000
+) -> dict[str, Any]:
     """The report: the frame pipeline's row (and the OpenCV peer's), then one per cloud."""
     rows = _frames(frames, seed, peers)
-    return {"benchmark": "vision", "machine": machine(), "results": rows + clouds()}
+    return {"benchmark": "vision", "machine": machine(), "results": rows + clouds(cloud_points)}
 
 
 def _opencv_centroid(frame: RGBDFrame, hue: tuple[float, float]) -> np.ndarray | None:

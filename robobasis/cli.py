@@ -244,8 +244,9 @@ BENCH_SUITES = (
     "collision",
     "startup",
     "executor",
+    "targets",
 )
-# The suites that measure peer libraries beside robobasis with --peers.
+# The suites that measure peer libraries beside robobasis with --peers (targets always does).
 PEER_SUITES = ("ik", "vision")
 
 
@@ -253,11 +254,20 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from robobasis.benchmarks import dmp as dmp_bench
     from robobasis.benchmarks import ik as ik_bench
 
-    if args.peers and args.suite not in PEER_SUITES:
+    if args.peers and args.suite not in (*PEER_SUITES, "targets"):
         raise CommandError(
             f"bench {args.suite} has no peers; --peers applies to: {', '.join(PEER_SUITES)}"
         )
     registry = _registry(args)
+    if args.suite == "targets":
+        from robobasis.benchmarks import targets
+
+        data = targets.run(registry)
+        if args.json:
+            _print_json(data)
+        else:
+            print(targets.format_table(data))
+        return 0
     if args.suite != "ik":
         if args.suite == "kinematics":
             from robobasis.benchmarks import kinematics as kinematics_bench

@@ -97,7 +97,7 @@ def test_ik_unreachable_exits_non_zero(capsys: pytest.CaptureFixture[str]) -> No
             ["bench", "fly"],
             "robobasis bench: error: argument suite: invalid choice: 'fly' "
             "(choose from 'ik', 'kinematics', 'dmp', 'transfer', 'vision', 'sweep', 'collision', "
-            "'startup', 'executor')",
+            "'startup', 'executor', 'targets')",
         ),
         (
             ["ik", "ur5", "--position", "0", "0", "0", "--quaternion-xyzw", "0", "0", "0", "0"],
