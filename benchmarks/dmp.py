@@ -2,7 +2,8 @@
 
 dmp: a 3-D, 1000-sample, 2 s demonstration, 50 kernels: fit + 1000-step rollout time,
 reproduction RMS, 27 new goals (3 x 3 x 3, +-20 % of the reach length) end errors and peak
-acceleration against the demonstration's, g == x0 in one dimension, tau = 2.
+acceleration against the demonstration's, g == x0 in one dimension, tau = 2. With peers,
+movement-primitives' DMP in the same two formulations on the same demonstration.
 transfer: a 1000-waypoint Cartesian path (a skill rollout) to baxter: IK time and limit
 violations.
 """
@@ -88,6 +89,62 @@ def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
     }
 
 
+def run_dmp_peer(formulation: str = "hoffmann", repeats: int = 10) -> dict[str, Any]:
+    """The same demonstration, kernels and figures with the peer library's DMP of the same
+    formulation (benchmarks/peers.py). Its rollouts give positions only: peak accelerations
+    are their second finite differences."""
+    from .peers import dmp_peer
+
+    peer = dmp_peer(formulation)
+    t, x = demonstration()
+    dt = float(t[1] - t[0])
+    start, end = x[0], x[-1]
+    gc.disable()
+    try:
+        fit_s = _median_of(repeats, lambda: peer.fit(t, x))
+        dmp = peer.fit(t, x)
+        rollout_s = _median_of(repeats, lambda: peer.rollout(dmp, start, end, 1.0))
+    finally:
+        gc.enable()
+
+    def positions(goal: np.ndarray, tau: float = 1.0) -> np.ndarray:
+        return peer.rollout(dmp, start, goal, tau)[1]
+
+    n = len(t)
+    reproduction = positions(end)
+    rms = float(np.sqrt(np.mean(np.sum((reproduction[:n] - x) ** 2, axis=1))))
+    demo_acc = float(np.abs(np.gradient(np.gradient(x, t, axis=0), t, axis=0)).max())
+    reach = float(np.linalg.norm(end - start))
+    errors, ratios = [], []
+    for offset in itertools.product((-0.2, 0.0, 0.2), repeat=3):
+        goal = end + np.array(offset) * reach
+        p = positions(goal)
+        errors.append(float(np.linalg.norm(p[-1] - goal)))
+        acc = np.gradient(np.gradient(p, dt, axis=0), dt, axis=0)
+        ratios.append(float(np.abs(acc).max() / demo_acc))
+    flat = positions(np.array([end[0], start[1], end[2]]))
+    stretched = positions(end, 2.0)
+    m = min(2 * n - 1, len(stretched))
+    tt = np.arange(m) * dt
+    reference = np.column_stack([np.interp(tt / 2, t, x[:, k]) for k in range(3)])
+    return {
+        "peer": peer.name,
+        "formulation": formulation,
+        "fit_ms": fit_s * 1e3,
+        "rollout_1000_steps_ms": rollout_s * 1e3,
+        "fit_plus_rollout_ms": (fit_s + rollout_s) * 1e3,
+        "reproduction_rms_mm": rms * 1e3,
+        "new_goals": len(errors),
+        "new_goals_max_error_mm": max(errors) * 1e3,
+        "new_goals_peak_acceleration_ratio": max(ratios),
+        "flat_dimension_nan": bool(np.isnan(flat).any()),
+        "flat_dimension_bump_mm": float(flat[:, 1].max() * 1e3),
+        "tau2_rms_mm": float(
+            np.sqrt(np.mean(np.sum((stretched[:m] - reference) ** 2, axis=1))) * 1e3
+        ),
+    }
+
+
 def run_transfer(
     registry: RobotRegistry, robot_name: str = "baxter", repeats: int = 5
 ) -> dict[str, Any]:
@@ -129,12 +186,16 @@ def run_transfer(
     }
 
 
-def report(kind: str, registry: RobotRegistry) -> dict[str, Any]:
+def report(kind: str, registry: RobotRegistry, *, peers: bool = False) -> dict[str, Any]:
     if kind == "dmp":
+        formulations = ("hoffmann", "ijspeert")
         return {
             "benchmark": "dmp",
             "machine": machine(),
-            "results": [run_dmp("hoffmann"), run_dmp("ijspeert")],
+            "results": [
+                *(run_dmp(f) for f in formulations),
+                *(run_dmp_peer(f) for f in formulations if peers),
+            ],
         }
     return {
         "benchmark": "transfer",

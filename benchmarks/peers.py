@@ -1,4 +1,5 @@
-"""The peer libraries `robobasis bench ik --peers` measures against, on the same targets.
+"""The peer libraries `robobasis bench ik|dmp|vision --peers` measures against, on the same
+problems.
 
 They come with the `bench` extra (`pip install "robobasis[bench]"`) and stay out of the
 normal install. Every peer is handed the robot's own URDF (geometry stripped: kinematics
@@ -164,4 +165,64 @@ def _check_fk(model: RobotModel, peer_fk: Callable[[FloatArray], Any], name: str
             )
 
 
-__all__ = ["INSTALL_HINT", "PeerIK", "ik_peers", "kinematic_urdf", "require"]
+class PeerDMP(NamedTuple):
+    """A peer's DMP of one formulation: learn a demonstration, then roll it out."""
+
+    name: str
+    fit: Callable[[FloatArray, FloatArray], Any]
+    """(times, positions N x dims) -> the learned DMP, 50 kernels per dimension."""
+    rollout: Callable[[Any, FloatArray, FloatArray, float], tuple[FloatArray, FloatArray]]
+    """(dmp, start, goal, tau) -> (times, positions), at the demonstration's time step."""
+
+
+MOVEMENT_PRIMITIVES_SMOOTH = {"hoffmann": True, "ijspeert": False}
+"""movement-primitives' DMP in each formulation: Ijspeert et al. 2013's transformation
+system, with Pastor et al. 2009's "smooth scaling" term (the goal-offset term of Hoffmann's
+formulation) for hoffmann."""
+
+
+def dmp_peer(formulation: str, kernels: int = 50) -> PeerDMP:
+    """movement-primitives (DFKI)'s DMP in the formulation, integrated with its compiled
+    Runge-Kutta step at the demonstration's time step."""
+    require("pytransform3d", "pytransform3d")  # movement_primitives.dmp imports it
+    dmp_module = require("movement_primitives.dmp", "movement-primitives")
+    smooth = MOVEMENT_PRIMITIVES_SMOOTH[formulation]
+
+    def fit(t: FloatArray, x: FloatArray) -> Any:
+        dt = float(t[1] - t[0])
+        dmp = dmp_module.DMP(
+            n_dims=x.shape[1],
+            execution_time=float(t[-1] - t[0]),
+            dt=dt,
+            n_weights_per_dim=kernels,
+            int_dt=dt,
+            smooth_scaling=smooth,
+        )
+        dmp.imitate(t - t[0], x)
+        return dmp
+
+    def rollout(
+        dmp: Any, start: FloatArray, goal: FloatArray, tau: float
+    ) -> tuple[FloatArray, FloatArray]:
+        duration = dmp.execution_time_
+        if tau != 1.0:
+            dmp.execution_time_ = duration * tau
+        try:
+            dmp.configure(start_y=start, goal_y=goal)
+            times, positions = dmp.open_loop()
+        finally:
+            dmp.execution_time_ = duration
+        return np.asarray(times), np.asarray(positions)
+
+    return PeerDMP(f"movement-primitives DMP (smooth_scaling={smooth})", fit, rollout)
+
+
+__all__ = [
+    "INSTALL_HINT",
+    "PeerDMP",
+    "PeerIK",
+    "dmp_peer",
+    "ik_peers",
+    "kinematic_urdf",
+    "require",
+]

@@ -247,7 +247,7 @@ BENCH_SUITES = (
     "targets",
 )
 # The suites that measure peer libraries beside robobasis with --peers (targets always does).
-PEER_SUITES = ("ik", "vision")
+PEER_SUITES = ("ik", "dmp", "vision")
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -294,7 +294,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
             data = vision_bench.run(peers=args.peers)
         else:
-            data = dmp_bench.report(args.suite, registry)
+            data = dmp_bench.report(args.suite, registry, peers=args.peers)
         if args.json:
             _print_json(data)
         else:

@@ -194,7 +194,7 @@ def test_every_subcommand_answers_bad_values_in_one_line(
         (["sweep", "{tmp}/grid.yaml", "--out", "{tmp}/afile"], "already holds 1 result lines"),
         (["bench", "ik", "--samples", "0.5"], "--samples: '0.5' is not a whole number"),
         (["bench", "ik", "--rounds", "0"], "--rounds: must be a whole number > 0, got 0"),
-        (["bench", "kinematics", "--peers"], "has no peers; --peers applies to: ik, vision"),
+        (["bench", "kinematics", "--peers"], "has no peers; --peers applies to: ik, dmp, vision"),
     ],
 )
 def test_jobs_check_their_robots_and_folders_before_any_work(

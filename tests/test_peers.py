@@ -81,3 +81,37 @@ def test_the_ik_report_gives_each_robot_its_ratio_to_the_fastest_peer(
     best = next(r for r in others if r["solver"] == ours["best_peer"])
     assert ours["ratio_to_best_peer"] == pytest.approx(ours["median_us"] / best["median_us"])
     assert "vs peer" in ik_bench.format_table(report)
+
+
+@pytest.mark.parametrize("formulation", ["hoffmann", "ijspeert"])
+def test_the_dmp_peer_learns_the_benchmarks_demonstration(formulation: str) -> None:
+    """movement-primitives' DMP, fitted to the benchmark's demonstration, reproduces it
+    within a millimetre and ends at a new goal: the peer solves the same problem."""
+    from robobasis.benchmarks.dmp import demonstration
+
+    peer = peers.dmp_peer(formulation)
+    t, x = demonstration()
+    dmp = peer.fit(t, x)
+    times, positions = peer.rollout(dmp, x[0], x[-1], 1.0)
+    assert times[-1] == pytest.approx(t[-1], abs=0.01)
+    n = len(x)
+    assert np.sqrt(np.mean(np.sum((positions[:n] - x) ** 2, axis=1))) < 1e-3
+    goal = x[-1] + np.array([0.05, -0.03, 0.02])
+    _, moved = peer.rollout(dmp, x[0], goal, 1.0)
+    assert np.linalg.norm(moved[-1] - goal) < 5e-3
+    slower, _ = peer.rollout(dmp, x[0], x[-1], 2.0)
+    assert slower[-1] == pytest.approx(2 * t[-1], abs=0.01)  # tau stretches time
+
+
+def test_the_dmp_report_puts_each_formulations_peer_beside_it(registry: RobotRegistry) -> None:
+    """With peers the dmp report adds one row per formulation from movement-primitives,
+    with the same figures as robobasis's rows."""
+    from robobasis.benchmarks import dmp as dmp_bench
+
+    report = dmp_bench.report("dmp", registry, peers=True)
+    ours = [r for r in report["results"] if "peer" not in r]
+    theirs = [r for r in report["results"] if "peer" in r]
+    assert [r["formulation"] for r in ours] == [r["formulation"] for r in theirs]
+    for mine, peer in zip(ours, theirs, strict=True):
+        assert set(peer) - {"peer"} == set(mine)
+        assert peer["fit_ms"] > 0 and peer["reproduction_rms_mm"] < 1.0
