@@ -13,6 +13,7 @@ from __future__ import annotations
 import gc
 import itertools
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -45,6 +46,10 @@ def _median_of(repeats: int, fn: Any) -> float:
     return float(np.median(times))
 
 
+Rollout = Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+"""(goal, tau) -> (positions, accelerations) of a learned DMP from the demonstration's start."""
+
+
 def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
     t, x = demonstration()
     dt = float(t[1] - t[0])
@@ -56,37 +61,12 @@ def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
         rollout_s = _median_of(repeats, lambda: dmp.rollout(dt=dt))
     finally:
         gc.enable()
-    reproduction = dmp.rollout(dt=dt)
-    n = len(t)
-    rms = float(np.sqrt(np.mean(np.sum((reproduction.positions[:n] - x) ** 2, axis=1))))
-    demo_acc = float(np.abs(np.gradient(np.gradient(x, t, axis=0), t, axis=0)).max())
-    reach = float(np.linalg.norm(x[-1] - x[0]))
-    errors, ratios = [], []
-    for offset in itertools.product((-0.2, 0.0, 0.2), repeat=3):
-        goal = x[-1] + np.array(offset) * reach
-        r = dmp.rollout(goal=goal, dt=dt)
-        errors.append(float(np.linalg.norm(r.positions[-1] - goal)))
-        ratios.append(float(np.abs(r.accelerations).max() / demo_acc))
-    flat = dmp.rollout(goal=np.array([x[-1, 0], x[0, 1], x[-1, 2]]), dt=dt)  # y: g == x0
-    stretched = dmp.rollout(tau=2.0, dt=dt)
-    m = 2 * n - 1
-    tt = np.arange(m) * dt
-    reference = np.column_stack([np.interp(tt / 2, t, x[:, k]) for k in range(3)])
-    return {
-        "formulation": formulation,
-        "fit_ms": fit_s * 1e3,
-        "rollout_1000_steps_ms": rollout_s * 1e3,
-        "fit_plus_rollout_ms": (fit_s + rollout_s) * 1e3,
-        "reproduction_rms_mm": rms * 1e3,
-        "new_goals": len(errors),
-        "new_goals_max_error_mm": max(errors) * 1e3,
-        "new_goals_peak_acceleration_ratio": max(ratios),
-        "flat_dimension_nan": bool(np.isnan(flat.positions).any()),
-        "flat_dimension_bump_mm": float(flat.positions[:, 1].max() * 1e3),
-        "tau2_rms_mm": float(
-            np.sqrt(np.mean(np.sum((stretched.positions[:m] - reference) ** 2, axis=1))) * 1e3
-        ),
-    }
+
+    def rollout(goal: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
+        r = dmp.rollout(goal=goal, tau=tau, dt=dt)
+        return r.positions, r.accelerations
+
+    return {"formulation": formulation, **_figures(fit_s, rollout_s, rollout)}
 
 
 def run_dmp_peer(formulation: str = "hoffmann", repeats: int = 10) -> dict[str, Any]:
@@ -98,38 +78,42 @@ def run_dmp_peer(formulation: str = "hoffmann", repeats: int = 10) -> dict[str, 
     peer = dmp_peer(formulation)
     t, x = demonstration()
     dt = float(t[1] - t[0])
-    start, end = x[0], x[-1]
     gc.disable()
     try:
         fit_s = _median_of(repeats, lambda: peer.fit(t, x))
         dmp = peer.fit(t, x)
-        rollout_s = _median_of(repeats, lambda: peer.rollout(dmp, start, end, 1.0))
+        rollout_s = _median_of(repeats, lambda: peer.rollout(dmp, x[0], x[-1], 1.0))
     finally:
         gc.enable()
 
-    def positions(goal: np.ndarray, tau: float = 1.0) -> np.ndarray:
-        return peer.rollout(dmp, start, goal, tau)[1]
+    def rollout(goal: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
+        positions = peer.rollout(dmp, x[0], goal, tau)[1]
+        return positions, np.gradient(np.gradient(positions, dt, axis=0), dt, axis=0)
 
+    return {"peer": peer.name, "formulation": formulation, **_figures(fit_s, rollout_s, rollout)}
+
+
+def _figures(fit_s: float, rollout_s: float, rollout: Rollout) -> dict[str, Any]:
+    """The times, and the accuracy figures of a DMP learned from demonstration()."""
+    t, x = demonstration()
+    dt = float(t[1] - t[0])
     n = len(t)
-    reproduction = positions(end)
+    reproduction, _ = rollout(x[-1], 1.0)
     rms = float(np.sqrt(np.mean(np.sum((reproduction[:n] - x) ** 2, axis=1))))
     demo_acc = float(np.abs(np.gradient(np.gradient(x, t, axis=0), t, axis=0)).max())
-    reach = float(np.linalg.norm(end - start))
+    reach = float(np.linalg.norm(x[-1] - x[0]))
     errors, ratios = [], []
     for offset in itertools.product((-0.2, 0.0, 0.2), repeat=3):
-        goal = end + np.array(offset) * reach
-        p = positions(goal)
-        errors.append(float(np.linalg.norm(p[-1] - goal)))
-        acc = np.gradient(np.gradient(p, dt, axis=0), dt, axis=0)
-        ratios.append(float(np.abs(acc).max() / demo_acc))
-    flat = positions(np.array([end[0], start[1], end[2]]))
-    stretched = positions(end, 2.0)
+        goal = x[-1] + np.array(offset) * reach
+        positions, accelerations = rollout(goal, 1.0)
+        errors.append(float(np.linalg.norm(positions[-1] - goal)))
+        ratios.append(float(np.abs(accelerations).max() / demo_acc))
+    flat, _ = rollout(np.array([x[-1, 0], x[0, 1], x[-1, 2]]), 1.0)  # y: g == x0
+    stretched, _ = rollout(x[-1], 2.0)
     m = min(2 * n - 1, len(stretched))
     tt = np.arange(m) * dt
     reference = np.column_stack([np.interp(tt / 2, t, x[:, k]) for k in range(3)])
     return {
-        "peer": peer.name,
-        "formulation": formulation,
         "fit_ms": fit_s * 1e3,
         "rollout_1000_steps_ms": rollout_s * 1e3,
         "fit_plus_rollout_ms": (fit_s + rollout_s) * 1e3,
