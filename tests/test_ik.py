@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pinocchio as pin
@@ -194,3 +197,40 @@ def test_solve_path_verifies_every_waypoint_by_fk(
     assert not missed.success
     assert missed.failed_index == 5 and "verification" in missed.reason
     assert len(missed.joints) == 5
+
+
+FIRST_SOLVE_PROBE = """
+import json, sys
+import numpy as np
+from robobasis.core.framework.registry import RobotRegistry
+case = json.loads(sys.argv[1])
+robot = RobotRegistry.load(None).robot("baxter")
+before = "scipy.linalg" in sys.modules
+result = robot.ik.solve_pose(robot.model.fk(np.array(case["q"])), np.array(case["seed"]))
+print(json.dumps({"scipy_before": before, "success": result.success,
+                  "restarts": result.restarts, "reason": result.reason}))
+"""
+
+
+def test_a_processs_first_solve_may_restart(baxter_model: RobotModel) -> None:
+    """The first solve of a process, whose first attempt fails, restarts and succeeds:
+    importing scipy's LAPACK (0.2-0.5 s, on the first solve) is not restart time. It used
+    to exhaust the 50 ms budget, and the reachable target was reported unreachable."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    rng = np.random.default_rng(1)
+    for _ in range(50):  # a target whose first attempt fails here, in a warm process
+        q, seed = baxter_model.random_configuration(rng), baxter_model.random_configuration(rng)
+        warm = ik.solve_pose(baxter_model.fk(q), seed)
+        if warm.success and warm.restarts > 0:
+            break
+    else:
+        pytest.fail("no target among 50 needed a restart")
+    case = json.dumps({"q": q.tolist(), "seed": seed.tolist()})
+    done = subprocess.run(
+        [sys.executable, "-c", FIRST_SOLVE_PROBE, case], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    first = json.loads(done.stdout)
+    assert first["scipy_before"] is False  # the probe's solve is the one that imports it
+    assert first["success"], first["reason"]
+    assert first["restarts"] == warm.restarts

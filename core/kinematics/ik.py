@@ -350,6 +350,10 @@ class LevenbergMarquardtIK(IKSolver):
         table's configurations nearest the target, then mid-range, then random ones."""
         opts = self.options
         rng: np.random.Generator | None = None  # made when needed: it costs ~15 us
+        # The attempts' LAPACK routines first, imported on a process's first solve: scipy's
+        # import (0.2-0.5 s) is not time spent on restarts, and counted it ended the first
+        # solve after its first attempt, a reachable target reported unreachable.
+        _lapack()
         start = time.perf_counter()
         best_q, best_err = seed, math.inf
         iterations = 0
