@@ -294,8 +294,10 @@ def _vision(report: Mapping[str, Any]) -> list[TargetRow]:
 
 
 def format_table(report: Mapping[str, Any]) -> str:
-    """Each target on a line, its figures on the next, then how many targets are met."""
-    lines = []
+    """The machine, then each target on a line and its figures on the next, then how many
+    targets are met."""
+    m = report["machine"]
+    lines = [f"{m['platform']}, {m['processor']}, {m['cpus']} CPUs, Python {m['python']}"]
     for r in report["results"]:
         unit = r["unit"]
         figures = f"{r['measured']:.4g} {unit}"

@@ -85,7 +85,11 @@ def test_a_faster_ik_below_full_success_misses_its_target(report: dict[str, Any]
 
 
 def test_the_table_says_what_is_met(report: dict[str, Any]) -> None:
-    """The text form gives every target, its figures and met or NOT met, then the count."""
+    """The text form gives the machine, every target with its figures and met or NOT met,
+    then the count."""
     text = targets.format_table(report)
+    machine = report["machine"]
+    assert text.splitlines()[0].startswith(f"{machine['platform']}, ")
+    assert f"{machine['cpus']} CPUs, Python {machine['python']}" in text.splitlines()[0]
     assert text.splitlines()[-1] == f"{report['met']} of {report['of']} targets met"
     assert text.count(": met") + text.count(": NOT met") == report["of"]
