@@ -6,11 +6,13 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from robobasis.core.framework.adapter import RobotAdapter
+from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.kinematics.ik import IKOptions, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 
@@ -212,22 +214,26 @@ print(json.dumps({"scipy_before": before, "success": result.success,
 """
 
 
-def test_a_processs_first_solve_may_restart(baxter_model: RobotModel) -> None:
+def test_a_processs_first_solve_may_restart(registry: RobotRegistry, tmp_path: Path) -> None:
     """The first solve of a process, whose first attempt fails, restarts and succeeds:
     importing scipy's LAPACK (0.2-0.5 s, on the first solve) is not restart time. It used
     to exhaust the 50 ms budget, and the reachable target was reported unreachable."""
-    ik = LevenbergMarquardtIK(baxter_model)
+    baxter = registry.robot("baxter")  # the embedded defaults', as the probe's below
+    model, ik = baxter.model, baxter.ik
     rng = np.random.default_rng(1)
     for _ in range(50):  # a target whose first attempt fails here, in a warm process
-        q, seed = baxter_model.random_configuration(rng), baxter_model.random_configuration(rng)
-        warm = ik.solve_pose(baxter_model.fk(q), seed)
+        q, seed = model.random_configuration(rng), model.random_configuration(rng)
+        warm = ik.solve_pose(model.fk(q), seed)
         if warm.success and warm.restarts > 0:
             break
     else:
         pytest.fail("no target among 50 needed a restart")
     case = json.dumps({"q": q.tolist(), "seed": seed.tolist()})
-    done = subprocess.run(
-        [sys.executable, "-c", FIRST_SOLVE_PROBE, case], capture_output=True, text=True
+    done = subprocess.run(  # in a folder without plugins.toml: the embedded defaults
+        [sys.executable, "-c", FIRST_SOLVE_PROBE, case],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
     )
     assert done.returncode == 0, done.stderr[-2000:]
     first = json.loads(done.stdout)
