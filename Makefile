@@ -1,7 +1,7 @@
 # The README's two commands: `make demo` and `make test`. Both bootstrap .venv first.
 PY := .venv/bin/python
 
-.PHONY: bootstrap editor-tools browser-tools demo test example-install example-plugin lint typecheck schema bench clean
+.PHONY: bootstrap editor-tools browser-tools dmp-peer demo test example-install example-plugin lint typecheck schema bench clean
 
 bootstrap:
 	@bash scripts/bootstrap.sh
@@ -15,7 +15,7 @@ MYPY := cd .venv && bin/python -m mypy -p robobasis --config-file ../pyproject.t
 # import-linter, for the same reason from .venv/: the layer contracts in pyproject.toml
 LINT_IMPORTS := cd .venv && bin/lint-imports ../pyproject.toml --no-logo --no-cache
 
-test: bootstrap editor-tools browser-tools example-install
+test: bootstrap editor-tools browser-tools example-install dmp-peer
 	$(PY) -m ruff check .
 	$(LINT_IMPORTS)
 	$(MYPY)
@@ -34,6 +34,10 @@ editor-tools:
 # Headless Chromium for the replay's browser tests (Debian's chromium; README, Development)
 browser-tools:
 	@bash scripts/install-chromium.sh
+
+# The DMP benchmark peer, compiled from source: the suite's peer tests need it, the demo not
+dmp-peer: bootstrap
+	@bash scripts/install-dmp-peer.sh
 
 # docs/adding-a-robot.md, route 3, as written (tests/test_docs.py checks): the example plugin
 # installs (before the suite, whose docs test imports it; pip's output to a log) and passes
