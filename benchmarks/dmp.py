@@ -66,7 +66,7 @@ def run_dmp(formulation: str = "hoffmann", repeats: int = 30) -> dict[str, Any]:
         r = dmp.rollout(goal=goal, tau=tau, dt=dt)
         return r.positions, r.accelerations
 
-    return {"formulation": formulation, **_figures(fit_s, rollout_s, rollout)}
+    return {"formulation": formulation, **_figures(t, x, fit_s, rollout_s, rollout)}
 
 
 def run_dmp_peer(formulation: str = "hoffmann", repeats: int = 10) -> dict[str, Any]:
@@ -90,12 +90,14 @@ def run_dmp_peer(formulation: str = "hoffmann", repeats: int = 10) -> dict[str, 
         positions = peer.rollout(dmp, x[0], goal, tau)[1]
         return positions, np.gradient(np.gradient(positions, dt, axis=0), dt, axis=0)
 
-    return {"peer": peer.name, "formulation": formulation, **_figures(fit_s, rollout_s, rollout)}
+    figures = _figures(t, x, fit_s, rollout_s, rollout)
+    return {"peer": peer.name, "formulation": formulation, **figures}
 
 
-def _figures(fit_s: float, rollout_s: float, rollout: Rollout) -> dict[str, Any]:
-    """The times, and the accuracy figures of a DMP learned from demonstration()."""
-    t, x = demonstration()
+def _figures(
+    t: np.ndarray, x: np.ndarray, fit_s: float, rollout_s: float, rollout: Rollout
+) -> dict[str, Any]:
+    """The times, and the accuracy figures of a DMP learned from the demonstration (t, x)."""
     dt = float(t[1] - t[0])
     n = len(t)
     reproduction, _ = rollout(x[-1], 1.0)

@@ -204,11 +204,13 @@ def dmp_peer(formulation: str, kernels: int = 50) -> PeerDMP:
     def rollout(
         dmp: Any, start: FloatArray, goal: FloatArray, tau: float
     ) -> tuple[FloatArray, FloatArray]:
+        dmp.configure(start_y=start, goal_y=goal)
+        if tau == 1.0:  # the timed rollout: no forcing-term rebuilds around it
+            times, positions = dmp.open_loop()
+            return np.asarray(times), np.asarray(positions)
         duration = dmp.execution_time_
-        if tau != 1.0:
-            dmp.execution_time_ = duration * tau
+        dmp.execution_time_ = duration * tau  # the setter rebuilds the forcing term
         try:
-            dmp.configure(start_y=start, goal_y=goal)
             times, positions = dmp.open_loop()
         finally:
             dmp.execution_time_ = duration
