@@ -2,7 +2,7 @@
 # The DMP benchmark peer, movement-primitives (with pytransform3d, which it imports), for the
 # suite's peer tests. It ships only a source distribution whose Cython step needs a C
 # compiler, so `make test` installs it here rather than the bootstrap that `make demo` shares:
-# the main job needs no compiler. The versions are the bench extra's, in pyproject.toml.
+# the main job needs no compiler. They are the bench-source extra, in pyproject.toml.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
@@ -17,8 +17,7 @@ fi
 mapfile -t wanted < <("$PY" -c '
 import tomllib
 with open("pyproject.toml", "rb") as f:
-    extra = tomllib.load(f)["project"]["optional-dependencies"]["bench"]
-print("\n".join(r for r in extra if r.startswith(("movement-primitives", "pytransform3d"))))
+    print("\n".join(tomllib.load(f)["project"]["optional-dependencies"]["bench-source"]))
 ')
 log=.venv/bootstrap.log
 echo "bootstrap: installing ${wanted[*]} (pip's output: $log)" >&2
