@@ -13,7 +13,7 @@ import pinocchio as pin
 import pytest
 from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.kinematics.ik import IKOptions, LevenbergMarquardtIK
+from robobasis.core.kinematics.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 
 
@@ -146,6 +146,58 @@ def test_same_call_gives_the_same_answer(
     assert np.array_equal(first.joints, second.joints)
 
 
+def _needs_restarts(
+    model: RobotModel, ik: IKSolver, rng: np.random.Generator
+) -> tuple[pin.SE3, np.ndarray, IKResult]:
+    """A reachable target and a seed whose first attempt fails (the solve restarts)."""
+    for _ in range(100):
+        target = model.fk(model.random_configuration(rng))
+        seed = model.random_configuration(rng)
+        result = ik.solve_pose(target, seed)
+        if result.success and result.restarts >= 2:
+            return target, seed, result
+    pytest.fail("no target among 100 needed two restarts")
+
+
+class _SlowClock:
+    """time.perf_counter of a machine on which every reading is a second after the last."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        self.now += 1.0
+        return self.now
+
+
+def test_the_answer_does_not_depend_on_the_machines_speed(
+    baxter_model: RobotModel, rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With the default options the search is bounded by attempts, not by the clock: on a
+    machine where every attempt seems to take a second, a target that needs restarts gets
+    the same joints as on this one."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    assert ik.options.time_budget is None
+    target, seed, here = _needs_restarts(baxter_model, ik, rng)
+    monkeypatch.setattr("robobasis.core.kinematics.ik.time.perf_counter", _SlowClock())
+    slow = ik.solve_pose(target, seed)
+    assert slow.success and slow.restarts == here.restarts
+    assert np.array_equal(slow.joints, here.joints)
+
+
+def test_a_time_budget_ends_the_restarts_by_the_clock(
+    baxter_model: RobotModel, rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A caller that sets time_budget trades that for a bound in seconds: on the same slow
+    machine the target is given up after the first attempt, inside the limits."""
+    target, seed, _ = _needs_restarts(baxter_model, LevenbergMarquardtIK(baxter_model), rng)
+    ik = LevenbergMarquardtIK(baxter_model, IKOptions(time_budget=0.05))
+    monkeypatch.setattr("robobasis.core.kinematics.ik.time.perf_counter", _SlowClock())
+    result = ik.solve_pose(target, seed)
+    assert not result.success and result.reason == "unreachable" and result.restarts == 0
+    assert baxter_model.within_limits(result.joints)
+
+
 def test_warm_started_path_is_continuous_on_seven_dof(baxter_model: RobotModel) -> None:
     """Along a 30 cm line in 300 steps, warm-started solutions with the posture pull never
     jump: the largest joint step stays below 0.02 rad (velocity-limit scale)."""
@@ -205,19 +257,22 @@ FIRST_SOLVE_PROBE = """
 import json, sys
 import numpy as np
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.kinematics.ik import IKOptions
 case = json.loads(sys.argv[1])
 robot = RobotRegistry.load(None).robot("baxter")
+ik = robot.adapter.make_ik_solver(robot.model, IKOptions(time_budget=0.05))
 before = "scipy.linalg" in sys.modules
-result = robot.ik.solve_pose(robot.model.fk(np.array(case["q"])), np.array(case["seed"]))
+result = ik.solve_pose(robot.model.fk(np.array(case["q"])), np.array(case["seed"]))
 print(json.dumps({"scipy_before": before, "success": result.success,
                   "restarts": result.restarts, "reason": result.reason}))
 """
 
 
 def test_a_processs_first_solve_may_restart(registry: RobotRegistry, tmp_path: Path) -> None:
-    """The first solve of a process, whose first attempt fails, restarts and succeeds:
-    importing scipy's LAPACK (0.2-0.5 s, on the first solve) is not restart time. It used
-    to exhaust the 50 ms budget, and the reachable target was reported unreachable."""
+    """The first solve of a process, whose first attempt fails, restarts and succeeds under
+    a 50 ms time budget: importing scipy's LAPACK (0.2-0.5 s, on the first solve) is not
+    restart time. It used to exhaust the budget, and the reachable target was reported
+    unreachable."""
     baxter = registry.robot("baxter")  # the embedded defaults', as the probe's below
     model, ik = baxter.model, baxter.ik
     rng = np.random.default_rng(1)

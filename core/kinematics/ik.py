@@ -83,10 +83,16 @@ class IKOptions(BaseModel):
     """Largest position error accepted as success (m)."""
     rotation_tolerance: float = Field(1e-6, gt=0)
     """Largest rotation error accepted as success (rad)."""
-    time_budget: float = Field(0.05, gt=0)
-    """Seconds spent on restarts before the target is declared unreachable."""
+    time_budget: float | None = Field(None, gt=0)
+    """Seconds of wall clock spent on restarts before the target is declared unreachable;
+    None (the default): no clock, only max_attempts ends the search. With a clock the answer
+    depends on the machine's speed and load: a reachable Baxter pose that needed 36 restarts
+    (12 ms here) would be reported unreachable on a machine four times slower at 50 ms, and
+    the UR10 of docs/adding-a-robot.md needs 42 ms for its hardest pose on a quiet one."""
     max_attempts: int = Field(200, ge=1)
-    """Attempts (the seed's plus restarts) before the target is declared unreachable."""
+    """Attempts (the seed's plus restarts) before the target is declared unreachable: the
+    search's bound in work, the same on every machine (an unreachable pose costs 25-55 ms of
+    200 attempts on this project's 2-core machine)."""
     max_iterations: int = Field(40, ge=1)
     """Iterations of one attempt."""
     stall_iterations: int = Field(2, ge=1)
@@ -100,7 +106,8 @@ class IKOptions(BaseModel):
     posture_gain: float = Field(0.2, ge=0)
     """Null-space pull toward the preferred posture, per iteration, for redundant tasks."""
     random_seed: int = 0
-    """Seed of the restart generator: the same call gives the same answer."""
+    """Seed of the restart generator: the same call gives the same answer (on any machine,
+    unless a time_budget is set)."""
 
 
 class IKSolver(ABC):
@@ -349,6 +356,7 @@ class LevenbergMarquardtIK(IKSolver):
         """Attempts from the seed, then (nearest(), asked for on the first restart) the seed
         table's configurations nearest the target, then mid-range, then random ones."""
         opts = self.options
+        budget = opts.time_budget  # None: attempts only, no clock (IKOptions.time_budget)
         rng: np.random.Generator | None = None  # made when needed: it costs ~15 us
         # The attempts' LAPACK routines first, imported on a process's first solve: scipy's
         # import (0.2-0.5 s) is not time spent on restarts, and counted it ended the first
@@ -366,7 +374,7 @@ class LevenbergMarquardtIK(IKSolver):
                 return IKResult(True, q, 0.0, 0.0, iterations, n, REASON_CONVERGED)
             if err < best_err:
                 best_q, best_err = q, err
-            if time.perf_counter() - start > opts.time_budget:
+            if budget is not None and time.perf_counter() - start > budget:
                 break
             if n == 0:
                 # Mid-range, far from every limit, converges more often than a random start

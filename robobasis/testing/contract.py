@@ -221,10 +221,10 @@ class AdapterContract:
 
     def test_ik_round_trip_on_random_reachable_poses(self, adapter: RobotAdapter) -> None:
         model = adapter.model()
-        # bounded by attempts (IKOptions.max_attempts), not by the clock: a solver that
-        # needs 40 ms for a pose must not fail the contract on a loaded CI machine (the
-        # UR10 of docs/adding-a-robot.md did, at the default 50 ms)
-        ik = adapter.make_ik_solver(model, IKOptions(time_budget=10.0))
+        # the solver the behaviors get, with the default options: bounded by attempts
+        # (IKOptions.max_attempts), not by the clock, so that a solver that needs 40 ms for a
+        # pose (the UR10 of docs/adding-a-robot.md) passes on a loaded CI machine too
+        ik = adapter.make_ik_solver(model)
         rng = np.random.default_rng(2)
         solved = 0
         for _ in range(IK_SAMPLES):
