@@ -326,7 +326,12 @@ def _terminate(signum: int, frame: Any) -> None:
 
 @pytest.mark.parametrize(
     ("number", "handler", "interrupt"),
-    [(signal.SIGINT, None, KeyboardInterrupt), (signal.SIGTERM, _terminate, _Terminated)],
+    # Ctrl-C as Python's own handler raises it, installed here: a suite started in the
+    # background (`make test &`, nohup) inherits SIGINT ignored, and no press would land
+    [
+        (signal.SIGINT, signal.default_int_handler, KeyboardInterrupt),
+        (signal.SIGTERM, _terminate, _Terminated),
+    ],
     ids=["ctrl-c", "sigterm-handled"],
 )
 def test_an_interrupt_between_motions_leaves_the_simulation_stoppable(
@@ -343,7 +348,7 @@ def test_an_interrupt_between_motions_leaves_the_simulation_stoppable(
     simulation of hp3jc is not running')."""
     import random
 
-    original = signal.signal(number, handler) if handler is not None else None
+    original = signal.signal(number, handler)
     installed = signal.getsignal(number)
     executor = simulated.executor
     pid = executor.simulation.pid
