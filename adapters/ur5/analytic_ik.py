@@ -40,46 +40,56 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
     """Closed-form solutions of a DH-frame tool pose T (up to eight; angles unwrapped).
 
     Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
+    Each pair of branches shares its trigonometry: q5 and -q5 have the same cosine and
+    opposite sines (and q6 turns by half a turn between them), q3 and -q3 likewise, and
+    q2's first angle is theirs in common (a quarter less time than a call per branch).
     """
     (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = T.tolist()
+    d1, a2, a3, d4, d5, d6 = g
     # Wrist centre (origin of DH frame 5) and the shoulder angle q1 (two branches).
-    wx, wy = px - g.d6 * r02, py - g.d6 * r12
+    wx, wy = px - d6 * r02, py - d6 * r12
     r = math.hypot(wx, wy)
-    if r < abs(g.d4):
+    if r < abs(d4):
         return []
-    psi, phi = math.atan2(wy, wx), math.acos(g.d4 / r)
+    psi, phi = math.atan2(wy, wx), math.acos(d4 / r)
     solutions: list[tuple[float, ...]] = []
     for q1 in (psi + phi + math.pi / 2, psi - phi + math.pi / 2):
         s1, c1 = math.sin(q1), math.cos(q1)
-        c5 = (px * s1 - py * c1 - g.d4) / g.d6
+        c5 = (px * s1 - py * c1 - d4) / d6
         if abs(c5) > 1.0 + 1e-12:
             continue
-        q5a = math.acos(max(-1.0, min(1.0, c5)))
-        for q5 in (q5a, -q5a):
-            s5 = math.sin(q5)
-            if abs(s5) < 1e-10:
+        c5 = max(-1.0, min(1.0, c5))
+        q5a, s5a = math.acos(c5), math.sqrt((1.0 - c5) * (1.0 + c5))
+        # sin(q6) s5 and cos(q6) s5: q6 is their angle, for either sign of s5
+        u, w = r11 * c1 - r01 * s1, r00 * s1 - r10 * c1
+        for q5, s5 in ((q5a, s5a), (-q5a, -s5a)):
+            if abs(s5) < 1e-10:  # a wrist singularity: q6 is free, the seed's
                 q6 = q6_hint
+            elif s5 > 0:
+                q6 = math.atan2(u, w)
             else:
-                q6 = math.atan2((-r01 * s1 + r11 * c1) / s5, (r00 * s1 - r10 * c1) / s5)
+                q6 = math.atan2(-u, -w)
             s6, c6 = math.sin(q6), math.cos(q6)
             # T14 = T01^-1 T T56^-1 T45^-1, reduced to the planar 3R problem it poses:
             # the position of frame 4 in frame 1 (x, y) and the angle q2 + q3 + q4.
-            ox, oy, oz = g.d5 * s6, g.d5 * c6, -g.d6
+            ox, oy, oz = d5 * s6, d5 * c6, -d6
             wx4 = r00 * ox + r01 * oy + r02 * oz + px
             wy4 = r10 * ox + r11 * oy + r12 * oz + py
             wz4 = r20 * ox + r21 * oy + r22 * oz + pz
-            x, y = c1 * wx4 + s1 * wy4, wz4 - g.d1
-            ax, ay, az = c6 * math.cos(q5), -s6 * math.cos(q5), -s5
+            x, y = c1 * wx4 + s1 * wy4, wz4 - d1
+            ax, ay, az = c6 * c5, -s6 * c5, -s5
             vx = r00 * ax + r01 * ay + r02 * az
             vy = r10 * ax + r11 * ay + r12 * az
             vz = r20 * ax + r21 * ay + r22 * az
             q234 = math.atan2(vz, c1 * vx + s1 * vy)
-            c3 = (x * x + y * y - g.a2**2 - g.a3**2) / (2 * g.a2 * g.a3)
+            c3 = (x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)
             if abs(c3) > 1.0 + 1e-12:
                 continue
-            q3a = math.acos(max(-1.0, min(1.0, c3)))
-            for q3 in (q3a, -q3a):
-                q2 = math.atan2(y, x) - math.atan2(g.a3 * math.sin(q3), g.a2 + g.a3 * math.cos(q3))
+            c3 = max(-1.0, min(1.0, c3))
+            q3a, s3a = math.acos(c3), math.sqrt((1.0 - c3) * (1.0 + c3))
+            toward = math.atan2(y, x)
+            for q3, s3 in ((q3a, s3a), (-q3a, -s3a)):
+                q2 = toward - math.atan2(a3 * s3, a2 + a3 * c3)
                 solutions.append((q1, q2, q3, q234 - q2 - q3, q5, q6))
     return solutions
 
