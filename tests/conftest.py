@@ -85,14 +85,31 @@ def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
 
 
+def _executor_settings(robot: Robot) -> dict[str, object]:
+    """The public settings of a robot's executor (real_time, period_deadline, ...)."""
+    return {
+        key: value
+        for key, value in vars(robot.executor).items()
+        if not key.startswith("_") and isinstance(value, bool | int | float | str)
+    }
+
+
 @pytest.fixture
 def connected(registry: RobotRegistry):  # type: ignore[no-untyped-def]
-    """A factory: the named robot of the default configuration, reconnected at home (or q)."""
+    """A factory: the named robot of the default configuration, reconnected at home (or q).
+    The robots are the session's, so their executors' settings go back to what they were
+    after the test, however it changed them and however it ended (a real_time left on by
+    one test made every later UR5 motion of the suite play on the wall clock)."""
+    handed: list[tuple[Robot, dict[str, object]]] = []
 
     def make(name: str, joints=None):  # type: ignore[no-untyped-def]
         robot = registry.robot(name)
         robot.executor.disconnect()
         robot.connect(joints)
+        handed.append((robot, _executor_settings(robot)))
         return robot
 
-    return make
+    yield make
+    for robot, before in reversed(handed):
+        for key, value in before.items():
+            setattr(robot.executor, key, value)

@@ -229,11 +229,15 @@ def test_stop_from_another_thread_ends_a_simulated_motion(simulated: Any) -> Non
     assert Reach().run(simulated, None, FAR).status == "succeeded"
 
 
-def test_stop_from_another_thread_ends_a_real_time_kinematic_motion(connected: Any) -> None:
+def test_stop_from_another_thread_ends_a_real_time_kinematic_motion(
+    connected: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The kinematic executor playing in real time stops where it is on stop() from another
     thread: failed/stopped with joints strictly between the start and the goal."""
     robot = connected("ur5")
-    robot.executor.real_time = True
+    # through monkeypatch: the session's robot goes back to instant motions after the test,
+    # whatever its end (the other tests' UR5 motions ran on the wall clock after a failure)
+    monkeypatch.setattr(robot.executor, "real_time", True)
     start = robot.state().joints.copy()
     stopper = during_motion(robot.executor, robot.executor.stop)
     out = Reach().run(robot, None, FAR)
@@ -264,8 +268,11 @@ def test_the_watchdog_stops_a_real_time_kinematic_motion_that_stalls(
     """A control period of the real-time kinematic executor ending 0.8 s late (a stall) stops
     the motion with executor_fault and the joints it had reached."""
     robot = connected("ur5")
-    robot.executor.real_time = True
-    robot.executor.period_deadline = 0.25
+    # through monkeypatch, undone after the test: set on the session's robot directly, they
+    # made every later UR5 motion of the suite play on the wall clock (the learned-skill
+    # reach took 13.5 s instead of 0.6) under a 0.25 s watchdog
+    monkeypatch.setattr(robot.executor, "real_time", True)
+    monkeypatch.setattr(robot.executor, "period_deadline", 0.25)
     original = JointTrajectory.sample
     calls = {"n": 0}
 

@@ -170,7 +170,7 @@ def test_cli_validate_and_run_exit_codes(
 
 
 def test_a_stopped_motion_ends_the_sequence_despite_continue_and_retry(
-    tmp_path: Path, registry: RobotRegistry, connected: Any
+    tmp_path: Path, registry: RobotRegistry, connected: Any, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """stop() from another thread during the first item of a for_each step with
     on_failure {retry: 2} ends the run there: interrupted, one record, no retry, no next item."""
@@ -178,7 +178,7 @@ def test_a_stopped_motion_ends_the_sequence_despite_continue_and_retry(
     import time
 
     robot = connected("ur5")
-    robot.executor.real_time = True
+    monkeypatch.setattr(robot.executor, "real_time", True)  # undone after the test
     path = _file(
         tmp_path,
         """
