@@ -42,7 +42,7 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
     Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
     Each pair of branches shares its trigonometry: q5 and -q5 have the same cosine and
     opposite sines (and q6 turns by half a turn between them), q3 and -q3 likewise, and
-    q2's first angle is theirs in common (a quarter less time than a call per branch).
+    q2's first angle is theirs in common (a fifth less time than a call per branch).
     """
     (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = T.tolist()
     d1, a2, a3, d4, d5, d6 = g

@@ -86,9 +86,10 @@ class IKOptions(BaseModel):
     time_budget: float | None = Field(None, gt=0)
     """Seconds of wall clock spent on restarts before the target is declared unreachable;
     None (the default): no clock, only max_attempts ends the search. With a clock the answer
-    depends on the machine's speed and load: a reachable Baxter pose that needed 36 restarts
-    (12 ms here) would be reported unreachable on a machine four times slower at 50 ms, and
-    the UR10 of docs/adding-a-robot.md needs 42 ms for its hardest pose on a quiet one."""
+    depends on the machine's speed and load: under a 50 ms budget, a reachable Baxter pose
+    that needed 36 restarts (12 ms here) would be reported unreachable on a machine four
+    times slower, and the UR10 of docs/adding-a-robot.md needs 42 ms for its hardest pose
+    on a quiet one."""
     max_attempts: int = Field(200, ge=1)
     """Attempts (the seed's plus restarts) before the target is declared unreachable: the
     search's bound in work, the same on every machine (an unreachable pose costs 25-55 ms of
