@@ -160,12 +160,13 @@ def _needs_restarts(
 
 
 class _SlowClock:
-    """time.perf_counter of a machine on which every reading is a second after the last."""
+    """The ik module's `time`, on a machine where every reading of perf_counter is a second
+    after the last (the process's own time module stays as it is)."""
 
     def __init__(self) -> None:
         self.now = 0.0
 
-    def __call__(self) -> float:
+    def perf_counter(self) -> float:
         self.now += 1.0
         return self.now
 
@@ -179,7 +180,7 @@ def test_the_answer_does_not_depend_on_the_machines_speed(
     ik = LevenbergMarquardtIK(baxter_model)
     assert ik.options.time_budget is None
     target, seed, here = _needs_restarts(baxter_model, ik, rng)
-    monkeypatch.setattr("robobasis.core.kinematics.ik.time.perf_counter", _SlowClock())
+    monkeypatch.setattr("robobasis.core.kinematics.ik.time", _SlowClock())
     slow = ik.solve_pose(target, seed)
     assert slow.success and slow.restarts == here.restarts
     assert np.array_equal(slow.joints, here.joints)
@@ -192,7 +193,7 @@ def test_a_time_budget_ends_the_restarts_by_the_clock(
     machine the target is given up after the first attempt, inside the limits."""
     target, seed, _ = _needs_restarts(baxter_model, LevenbergMarquardtIK(baxter_model), rng)
     ik = LevenbergMarquardtIK(baxter_model, IKOptions(time_budget=0.05))
-    monkeypatch.setattr("robobasis.core.kinematics.ik.time.perf_counter", _SlowClock())
+    monkeypatch.setattr("robobasis.core.kinematics.ik.time", _SlowClock())
     result = ik.solve_pose(target, seed)
     assert not result.success and result.reason == "unreachable" and result.restarts == 0
     assert baxter_model.within_limits(result.joints)
