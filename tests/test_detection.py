@@ -112,23 +112,29 @@ def test_red_hue_wraps_around_zero() -> None:
     assert hsv_mask(rgb, (340, 15), (0.4, 1), (0.2, 1)).tolist() == [[True, True, False]]
 
 
-def test_the_mask_of_a_color_list_agrees_with_colorsys(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("hue", [(85.0, 150.0), (340.0, 15.0), (200.0, 100.0)])
+def test_the_mask_of_a_color_list_agrees_with_colorsys(
+    rng: np.random.Generator, hue: tuple[float, float]
+) -> None:
     """On random colors (N x 3, as a cloud holds them) the mask agrees with the standard
-    library's HSV wherever the hue is not within OpenCV's 2-degree quantum of a bound."""
-    rgb = rng.integers(0, 256, size=(2000, 3))
-    hue, saturation, value = (85.0, 150.0), (0.4, 1.0), (0.2, 1.0)
+    library's HSV wherever the hue is not within OpenCV's 2-degree quantum of a bound: a
+    plain band, a band through 0 (read as one band of the mirrored hue) and one through 0
+    too wide to mirror (two bands)."""
+    rgb = rng.integers(0, 256, size=(4000, 3))
+    saturation, value = (0.4, 1.0), (0.2, 1.0)
     mask = hsv_mask(rgb, hue, saturation, value)
-    assert mask.shape == (2000,)
+    assert mask.shape == (4000,)
     checked = 0
     for (r, g, b), got in zip(rgb, mask, strict=True):
         h, s, v = colorsys.rgb_to_hsv(r / 255, g / 255, b / 255)
         h *= 360
-        near_bound = min(abs(h - hue[0]), abs(h - hue[1])) < 2.5 or abs(s - 0.4) < 0.01
-        if near_bound or abs(v - 0.2) < 0.01:
+        gap = min(min(abs(h - bound), 360 - abs(h - bound)) for bound in hue)
+        if gap < 2.5 or abs(s - 0.4) < 0.01 or abs(v - 0.2) < 0.01:
             continue
         checked += 1
-        assert got == (hue[0] <= h <= hue[1] and s >= 0.4 and v >= 0.2), (r, g, b)
-    assert checked > 1500
+        inside = hue[0] <= h <= hue[1] if hue[0] <= hue[1] else (h >= hue[0] or h <= hue[1])
+        assert got == (inside and s >= 0.4 and v >= 0.2), (r, g, b)
+    assert checked > 3000
 
 
 def test_an_image_and_its_pixels_as_a_list_give_the_same_mask(rng: np.random.Generator) -> None:

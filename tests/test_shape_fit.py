@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from robobasis.core.perception import shape_fit
 from robobasis.core.perception.shape_fit import (
     _box_distances,
     _cross,
@@ -131,6 +132,20 @@ def test_an_upright_cube_s_centre_comes_back_from_its_visible_faces(
     found, residual = fit_upright_cube(points, 2 * HALF, up)
     assert np.linalg.norm(found - centre) < 1e-3
     assert residual < 1.5e-3
+
+
+@pytest.mark.parametrize("yaw", [0.1, 0.5, 0.9, 1.3])
+def test_the_footprint_start_ends_where_the_two_yaw_start_does(
+    rng: np.random.Generator, up: np.ndarray, yaw: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A cube seen whole is fitted from its footprint's rectangle; the fit ends in the same
+    minimum (within 0.02 mm) as from the two yaws 45 degrees apart that a footprint too far
+    from the square falls back to."""
+    points = _visible_faces(np.array([0.05, -0.02, 0.7]), yaw, up, rng)
+    from_footprint, _ = fit_upright_cube(points, 2 * HALF, up)
+    monkeypatch.setattr(shape_fit, "FOOTPRINT_TOLERANCE", -1.0)  # no footprint is square
+    from_two_yaws, _ = fit_upright_cube(points, 2 * HALF, up)
+    assert np.linalg.norm(from_footprint - from_two_yaws) < 2e-5
 
 
 def test_a_sphere_s_centre_comes_back_from_its_near_side(rng: np.random.Generator) -> None:

@@ -30,8 +30,6 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
     return c, float(np.sqrt(np.mean((np.linalg.norm(points - c, axis=1) - radius) ** 2)))
 
 
-_AXES = np.arange(3)[:, None, None]
-
 ITERATIONS = 15
 """Levenberg-Marquardt iterations of a cube fit in all."""
 SETTLED_STEP = 1e-5
@@ -45,37 +43,39 @@ def _box_distances(
     (k x 4 x n) with respect to the box's (c, yaw). All in the fit's frame (x0, y0, up):
     columns (3 x n) the points, params (k x 4) each box's centre c and its yaw about up.
 
-    Written for ~150 points, where numpy's per-call cost dominates: the k fits share every
-    call, the frame's rotation is left out (the points are turned into it once per fit), no
-    boolean indexing, one where() per branch of the distance."""
-    cos, sin = np.cos(params[:, 3:]), np.sin(params[:, 3:])  # k x 1
-    d = columns[:, None, :] - params[:, :3].T[:, :, None]  # 3 x k x n, from each centre
-    q = np.empty_like(d)  # in the box's axes: d turned by -yaw about up
-    np.multiply(cos, d[0], out=q[0])
-    q[0] += sin * d[1]
-    np.multiply(cos, d[1], out=q[1])
-    q[1] -= sin * d[0]
-    q[2] = d[2]
+    Written for hundreds of points, where numpy's per-call cost dominates: the k fits share
+    every call, the frame's rotation is left out (the points are turned into it once per
+    fit), each box's yaw turns the points in one matrix product, no boolean indexing, one
+    where() per branch of the distance."""
+    turns = []  # k x 3 x 3: the world-to-box rotation, -yaw about up
+    for yaw in params[:, 3].tolist():
+        c, s = math.cos(yaw), math.sin(yaw)
+        turns.append(((c, s, 0.0), (-s, c, 0.0), (0.0, 0.0, 1.0)))
+    turn = np.array(turns)
+    q = turn @ (columns - params[:, :3, None])  # k x 3 x n: the points in the box's axes
     beyond = np.abs(q)
     beyond -= half  # per axis: how far beyond the faces (negative inside)
     excess = np.maximum(beyond, 0.0)
-    out_norm = np.sqrt(np.einsum("ikn,ikn->kn", excess, excess))
+    out_norm = np.sqrt(np.einsum("kin,kin->kn", excess, excess))
     is_out = out_norm > 0
-    distance = np.where(is_out, out_norm, beyond.max(axis=0))
+    # two maximums of k x n, not numpy's slower reduction along the middle axis
+    nearest = np.maximum(np.maximum(beyond[:, 0], beyond[:, 1]), beyond[:, 2])
+    distance = np.where(is_out, out_norm, nearest)
     # the gradient of the distance in the box's axes: along the offset from the box outside,
     # along the nearest face's normal inside
     grad = np.copysign(
-        np.where(is_out, excess / np.where(is_out, out_norm, 1.0), beyond.argmax(axis=0) == _AXES),
+        np.where(
+            is_out[:, None],
+            excess / np.where(is_out, out_norm, 1.0)[:, None],
+            beyond == nearest[:, None],
+        ),
         q,
     )
-    jac = np.empty((len(params), 4, d.shape[2]))  # d/dc = -(grad turned back by yaw)
-    np.multiply(sin, grad[1], out=jac[:, 0])
-    jac[:, 0] -= cos * grad[0]
-    np.multiply(-sin, grad[0], out=jac[:, 1])
-    jac[:, 1] -= cos * grad[1]
-    np.negative(grad[2], out=jac[:, 2])
-    np.multiply(grad[0], q[1], out=jac[:, 3])  # dq/dyaw = (q1, -q0, 0)
-    jac[:, 3] -= grad[1] * q[0]
+    jac = np.empty((len(params), 4, columns.shape[1]))
+    np.matmul(turn.transpose(0, 2, 1), grad, out=jac[:, :3])
+    np.negative(jac[:, :3], out=jac[:, :3])  # d/dc = -(grad turned back by yaw)
+    np.multiply(grad[:, 0], q[:, 1], out=jac[:, 3])  # dq/dyaw = (q1, -q0, 0)
+    jac[:, 3] -= grad[:, 1] * q[:, 0]
     return distance, jac
 
 
@@ -142,14 +142,29 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
+FOOTPRINT_TOLERANCE = 0.3
+"""How far (a fraction of the side) the points' footprint may be from the cube's square and
+still give the fit its start (depth noise widens it by up to a quarter here)."""
+
+
 def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[FloatArray, float]:
     """Centre of a cube of known side standing upright (one axis along `up`, camera frame):
-    Levenberg-Marquardt on the box's signed distance over the centre and the yaw, from two
-    yaws 45 degrees apart (the points' spread gives the yaw modulo 90 degrees, not which of
-    the two diagonals it is), both stepped at once to the end: the lower cost wins. (Picking
-    the better start after a few iterations saved a third of the time but ended some fits in
-    another minimum, up to 2.5 mm away, as often for the worse as for the better; the demo's
-    largest UR5 error went from 2.29 to 2.99 mm.)"""
+    Levenberg-Marquardt on the box's signed distance over the centre and the yaw.
+
+    The start: seen from above, the top face and the side faces all project onto the cube's
+    square footprint, so the points' smallest enclosing rectangle (across the plane normal
+    to up) gives the centre's horizontal position and the yaw modulo 90 degrees, which is
+    all of a cube's yaw; the top face's height (the median of the points within a fifth of
+    the side below the highest), less half the side, gives its height. One fit from there
+    ends after about 5 evaluations of the distances. When the footprint is not that square
+    (a cube cut off by the image's edge or hidden in part), the fit starts from the surface
+    centroid pushed back, with two yaws 45 degrees apart (the points' spread gives the yaw
+    modulo 90 degrees, not which of the two diagonals it is), both stepped at once to the
+    end: the lower cost wins. (Two such fits took about 8 evaluations each; picking the
+    better start after a few iterations had saved a third but ended fits up to 2.5 mm
+    away. The footprint start ends where they do, to 0.02 mm, on a cube seen whole.)"""
+    import cv2  # here: loaded already by any frame detection; a fit alone pays it once
+
     half = side / 2
     centroid = points.mean(axis=0)
     view = centroid / np.linalg.norm(centroid)
@@ -158,13 +173,19 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     x0 = x0 / np.linalg.norm(x0)
     frame = np.column_stack([x0, _cross(up, x0), up])
     columns = frame.T @ points.T  # 3 x n: the points in the fit's frame
-    # the horizontal spread of the points gives the yaw modulo 90 degrees
-    flat = columns[:2] - columns[:2].mean(axis=1, keepdims=True)
-    _, _, vt = np.linalg.svd(flat.T, full_matrices=False)
-    yaw0 = math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2)
-    starts = np.empty((2, 4))
-    starts[:, :3] = frame.T @ (centroid + half * view)
-    starts[:, 3] = (yaw0, yaw0 + math.pi / 4)
+    (cx, cy), sides, angle = cv2.minAreaRect(np.ascontiguousarray(columns[:2].T, np.float32))
+    if max(abs(s - side) for s in sides) <= FOOTPRINT_TOLERANCE * side:
+        yaw = math.radians(angle) % (math.pi / 2)
+        heights = columns[2]
+        top = float(np.median(heights[heights > heights.max() - 0.2 * side]))
+        starts = np.array([[cx, cy, top - half, yaw]])
+    else:
+        flat = columns[:2] - columns[:2].mean(axis=1, keepdims=True)
+        _, _, vt = np.linalg.svd(flat.T, full_matrices=False)
+        yaw0 = math.atan2(vt[0, 1], vt[0, 0]) % (math.pi / 2)
+        starts = np.empty((2, 4))
+        starts[:, :3] = frame.T @ (centroid + half * view)
+        starts[:, 3] = (yaw0, yaw0 + math.pi / 4)
     fits = _CubeFits(starts, columns, half)
     fits.iterate(ITERATIONS)
     best = int(np.argmin(fits.cost))
