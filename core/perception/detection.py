@@ -20,12 +20,11 @@ from robobasis.core.perception.camera import RGBDFrame
 from robobasis.core.perception.shape_fit import fit_sphere, fit_upright_cube
 
 Shape = Literal["cube", "sphere"]
-MAX_FIT_POINTS = 1000
-"""Points used by a shape fit at most: every k-th of the blob's, in image order, so that they
-spread evenly over the visible faces. (The fit took a random 150 until its footprint start
-made it cheap. Over 200 bench frames, a bench frame's 600-1100 points fit better: centre
-error mean 1.65 -> 1.57 mm, p95 2.19 -> 1.83 mm, largest 3.37 -> 2.22 mm; the random subset
-also cost 0.24 ms a frame in its generator alone.)"""
+MAX_FIT_POINTS = 150
+"""Points used by a shape fit (a fixed random subset of the blob). All of a bench frame's
+600-1100 points fitted the cube better over 200 bench frames (centre error mean 1.65 ->
+1.57 mm, largest 3.37 -> 2.22 mm) but the demo's largest errors rose (UR5 2.29 -> 2.44 mm,
+Baxter 2.31 -> 2.42 mm), and the sphere fit's calibrations moved both ways: kept at 150."""
 SATURATION = (0.4, 1.0)
 """Default saturation range of a named color."""
 VALUE = (0.2, 1.0)
@@ -218,7 +217,12 @@ def detect_in_frame(
     surface = points.mean(axis=0)
     if shape is None or size is None:
         return FrameDetection(blobs, surface, surface, len(points), None)
-    subset = points[:: -(-len(points) // MAX_FIT_POINTS)]  # at most that many, evenly spread
+    rng = np.random.default_rng(0)
+    subset = (
+        points
+        if len(points) <= MAX_FIT_POINTS
+        else points[rng.choice(len(points), MAX_FIT_POINTS, replace=False)]
+    )
     if shape == "sphere":
         centre, residual = fit_sphere(subset, size)
     else:
