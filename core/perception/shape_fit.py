@@ -43,10 +43,10 @@ def _box_distances(
     (k x 4 x n) with respect to the box's (c, yaw). All in the fit's frame (x0, y0, up):
     columns (3 x n) the points, params (k x 4) each box's centre c and its yaw about up.
 
-    Written for hundreds of points, where numpy's per-call cost dominates: the k fits share
-    every call, the frame's rotation is left out (the points are turned into it once per
-    fit), each box's yaw turns the points in one matrix product, no boolean indexing, one
-    where() per branch of the distance."""
+    Written for ~150 points, where numpy's per-call cost dominates: the k fits share every
+    call, the frame's rotation is left out (the points are turned into it once per fit),
+    each box's yaw turns the points in one matrix product, no boolean indexing, one where()
+    per branch of the distance."""
     turns = []  # k x 3 x 3: the world-to-box rotation, -yaw about up
     for yaw in params[:, 3].tolist():
         c, s = math.cos(yaw), math.sin(yaw)
