@@ -30,11 +30,13 @@ def simplified(times: FloatArray, positions: FloatArray, tolerance: float) -> np
         error = np.max(np.abs(positions[candidates] - line), axis=1)
         # candidates come in index order, so each segment's are contiguous: its worst (the
         # first of equals, as argmax) splits it if over the tolerance, else it is done
-        starts = np.r_[0, np.flatnonzero(np.diff(segment)) + 1]
-        group = np.repeat(np.arange(starts.size), np.diff(np.r_[starts, segment.size]))
+        # np.r_ costs 15 us a call here, a sixth of a level: plain concatenations instead
+        starts = np.flatnonzero(np.concatenate(([True], segment[1:] != segment[:-1])))
+        group = np.cumsum(np.concatenate(([0], segment[1:] != segment[:-1])))
         worst = np.maximum.reduceat(error, starts)
         at_worst = np.flatnonzero(error == worst[group])
-        first = at_worst[np.r_[True, group[at_worst][1:] != group[at_worst][:-1]]]
+        worst_group = group[at_worst]
+        first = at_worst[np.concatenate(([True], worst_group[1:] != worst_group[:-1]))]
         splitting = worst > tolerance
         keep[candidates[first[splitting]]] = True
         candidates = candidates[splitting[group] & ~keep[candidates]]
