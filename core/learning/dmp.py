@@ -268,7 +268,10 @@ class PositionDMP(_Primitive):
         n = math.ceil(T / step) + 1
         limit = math.ceil(max_duration * T / step) + 1
         # Output k depends on inputs before k; the filter starts at rest at x0, and each
-        # extension (twice as long, until it has converged) continues from its state.
+        # extension (by half the scaled duration, until it has converged) continues from its
+        # state. (Doubling instead computed 2004 samples of the benchmark's skill to keep
+        # 1466; the kernels of the unkept ones were a quarter of its rollout's time.)
+        extension = max(1, n // 2)
         rest = np.zeros((len(a) - 1, self.dims))
         state_y, state_v = rest, rest
         y_parts: list[FloatArray] = []
@@ -288,7 +291,7 @@ class PositionDMP(_Primitive):
             )
             if done or n >= limit:
                 break
-            n = min(limit, 2 * n)
+            n = min(limit, n + extension)
         t: FloatArray = np.arange(n, dtype=float) * step
         y, v = np.concatenate(y_parts), np.concatenate(v_parts)
         positions = y + x0
