@@ -138,13 +138,22 @@ def test_an_upright_cube_s_centre_comes_back_from_its_visible_faces(
 def test_the_footprint_start_ends_where_the_two_yaw_start_does(
     rng: np.random.Generator, up: np.ndarray, yaw: float, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A cube seen whole is fitted from its footprint's rectangle; the fit ends in the same
-    minimum (within 0.02 mm) as from the two yaws 45 degrees apart that a footprint too far
-    from the square falls back to."""
+    """A cube seen whole is fitted from its footprint's rectangle, one start; the fit ends in
+    the same minimum (within 0.02 mm) as from the two yaws 45 degrees apart that a footprint
+    too far from the square falls back to."""
+    starts: list[int] = []
+
+    class Recorded(_CubeFits):
+        def __init__(self, params: np.ndarray, columns: np.ndarray, half: float) -> None:
+            starts.append(len(params))
+            super().__init__(params, columns, half)
+
+    monkeypatch.setattr(shape_fit, "_CubeFits", Recorded)
     points = _visible_faces(np.array([0.05, -0.02, 0.7]), yaw, up, rng)
     from_footprint, _ = fit_upright_cube(points, 2 * HALF, up)
     monkeypatch.setattr(shape_fit, "FOOTPRINT_TOLERANCE", -1.0)  # no footprint is square
     from_two_yaws, _ = fit_upright_cube(points, 2 * HALF, up)
+    assert starts == [1, 2]
     assert np.linalg.norm(from_footprint - from_two_yaws) < 2e-5
 
 
