@@ -31,8 +31,9 @@ def simplified(times: FloatArray, positions: FloatArray, tolerance: float) -> np
         # candidates come in index order, so each segment's are contiguous: its worst (the
         # first of equals, as argmax) splits it if over the tolerance, else it is done
         # np.r_ costs 15 us a call here, a sixth of a level: plain concatenations instead
-        starts = np.flatnonzero(np.concatenate(([True], segment[1:] != segment[:-1])))
-        group = np.cumsum(np.concatenate(([0], segment[1:] != segment[:-1])))
+        boundary = np.concatenate(([True], segment[1:] != segment[:-1]))  # a segment's first
+        starts = np.flatnonzero(boundary)
+        group = np.cumsum(boundary) - 1
         worst = np.maximum.reduceat(error, starts)
         at_worst = np.flatnonzero(error == worst[group])
         worst_group = group[at_worst]
