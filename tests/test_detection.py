@@ -10,6 +10,9 @@ import pybullet as p
 import pytest
 from robobasis.core.perception.camera import DepthNoise, RGBDFrame, render
 from robobasis.core.perception.detection import (
+    MAX_FIT_POINTS,
+    SCRATCH_BYTES,
+    _fit_subset,
     _median,
     cluster,
     detect_in_frame,
@@ -104,6 +107,37 @@ def test_a_frame_of_float_or_strided_colors_is_read_as_its_uint8_twin(scene) -> 
         twin = RGBDFrame(rgb, frame.depth, frame.intrinsics, frame.camera_pose)
         again = detect_in_frame(twin, hue_range("red"), shape="cube", size=0.05)
         assert again.centre is not None and np.array_equal(again.centre, found.centre)
+
+
+@pytest.mark.parametrize("n", [MAX_FIT_POINTS + 1, 708, 1100])
+def test_the_fit_subset_is_default_rng_0_s_choice_every_time(n: int) -> None:
+    """The shape fit's subset of n points is default_rng(0)'s choice of MAX_FIT_POINTS
+    without replacement (as when it was drawn per frame), the same on every call, and the
+    cached indices cannot be changed by a caller."""
+    expected = np.random.default_rng(0).choice(n, MAX_FIT_POINTS, replace=False)
+    assert np.array_equal(_fit_subset(n), expected)
+    assert _fit_subset(n) is _fit_subset(n)
+    with pytest.raises(ValueError, match="read-only"):
+        _fit_subset(n)[0] = 0
+
+
+def test_the_reused_hsv_image_never_leaks_into_a_returned_mask(
+    rng: np.random.Generator,
+) -> None:
+    """Masks of two frames in a row (the HSV image reused between them) are each the mask of
+    its own frame, and the first is not changed by the second; an image beyond SCRATCH_BYTES
+    is masked as well (its HSV image not kept)."""
+    first = rng.integers(0, 256, size=(48, 64, 3)).astype(np.uint8)
+    second = rng.integers(0, 256, size=(48, 64, 3)).astype(np.uint8)
+    mask_first = hsv_mask(first, (340, 15))
+    kept = mask_first.copy()
+    mask_second = hsv_mask(second, (340, 15))
+    assert np.array_equal(mask_first, kept)
+    as_list = hsv_mask(second.reshape(-1, 3).astype(float), (340, 15)).reshape(48, 64)
+    assert np.array_equal(mask_second, as_list)
+    wide = SCRATCH_BYTES // 3 + 1  # pixels: one more than a kept HSV image holds
+    large = np.tile(second.reshape(-1, 3), (wide // second[..., 0].size + 1, 1))[:wide]
+    assert np.array_equal(hsv_mask(large, (340, 15))[:1000], as_list.reshape(-1)[:1000])
 
 
 def test_red_hue_wraps_around_zero() -> None:

@@ -9,7 +9,9 @@ blobs are Euclidean clusters (points within `cluster_distance` of each other).
 
 from __future__ import annotations
 
+import functools
 import math
+import threading
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -56,6 +58,23 @@ def _as_u8(colors: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(colors)
 
 
+_SCRATCH = threading.local()
+SCRATCH_BYTES = 1 << 22
+"""The largest HSV image kept for reuse (a 1280 x 1024 frame's)."""
+
+
+def _scratch(shape: tuple[int, ...]) -> np.ndarray:
+    """This thread's HSV image of that shape, reused from call to call: a fresh 640 x 480 x 3
+    array costs its pages anew each frame (0.1 ms of the conversion's 0.5 here). A large
+    image (a cloud's colors) gets its own, not kept."""
+    if math.prod(shape) > SCRATCH_BYTES:
+        return np.empty(shape, dtype=np.uint8)
+    buffer: np.ndarray | None = getattr(_SCRATCH, "hsv", None)
+    if buffer is None or buffer.shape != shape:
+        buffer = _SCRATCH.hsv = np.empty(shape, dtype=np.uint8)
+    return buffer
+
+
 def _hsv_mask_u8(
     image: np.ndarray,
     hue: tuple[float, float],
@@ -76,7 +95,7 @@ def _hsv_mask_u8(
         # one quantum (2 degrees) at a band's edge.
         conversion = cv2.COLOR_BGR2HSV
         h_lo, h_hi = 240 - h_hi, 600 - h_lo
-    hsv = cv2.cvtColor(image, conversion)
+    hsv = cv2.cvtColor(image, conversion, dst=_scratch(image.shape))
 
     def band(a: float, b: float) -> np.ndarray:
         return cv2.inRange(
@@ -88,6 +107,15 @@ def _hsv_mask_u8(
     # in place: a third 640 x 480 array costs more in fresh pages (~0.8 ms here) than the or
     upper = band(h_lo, 358)
     return np.asarray(cv2.bitwise_or(upper, band(0, h_hi), dst=upper))
+
+
+@functools.lru_cache(maxsize=4096)
+def _fit_subset(n: int) -> np.ndarray:
+    """The indices of the shape fit's fixed random subset of n points: default_rng(0)'s
+    choice, made once per n (a generator and its choice cost 0.1 ms of a frame's 2)."""
+    indices = np.random.default_rng(0).choice(n, MAX_FIT_POINTS, replace=False)
+    indices.flags.writeable = False
+    return indices
 
 
 class Detection(NamedTuple):
@@ -217,12 +245,7 @@ def detect_in_frame(
     surface = points.mean(axis=0)
     if shape is None or size is None:
         return FrameDetection(blobs, surface, surface, len(points), None)
-    rng = np.random.default_rng(0)
-    subset = (
-        points
-        if len(points) <= MAX_FIT_POINTS
-        else points[rng.choice(len(points), MAX_FIT_POINTS, replace=False)]
-    )
+    subset = points if len(points) <= MAX_FIT_POINTS else points[_fit_subset(len(points))]
     if shape == "sphere":
         centre, residual = fit_sphere(subset, size)
     else:
