@@ -79,6 +79,22 @@ def _box_distances(
     return distance, jac
 
 
+def _damped_steps(J: FloatArray, r: FloatArray, mu: list[float]) -> FloatArray:
+    """The k fits' Levenberg-Marquardt steps (k x 4): (H + mu diag(H)) step = -J r with
+    H = J J^T. One fit (the footprint start's) is solved by 2-D calls, which cost half of
+    numpy's stacked ones on a 4 x 4 system."""
+    if len(J) == 1:
+        J0 = J[0]
+        H = J0 @ J0.T
+        diagonal = H.reshape(-1)[::5]  # a view: Marquardt's damping of the diagonal
+        diagonal += mu[0] * (diagonal + 1e-12)
+        return np.linalg.solve(H, -(J0 @ r[0]))[None]
+    H = J @ J.transpose(0, 2, 1)
+    diagonal = H.reshape(len(H), -1)[:, ::5]
+    diagonal += np.array(mu)[:, None] * (diagonal + 1e-12)
+    return np.asarray(np.linalg.solve(H, -(J @ r[:, :, None]))[:, :, 0])
+
+
 class _CubeFits:
     """k Levenberg-Marquardt fits of an upright cube to the same points, stepped at once
     (in the fit's frame: see _box_distances)."""
@@ -103,10 +119,7 @@ class _CubeFits:
         for _ in range(iterations):
             if all(settled):
                 break
-            H = J @ J.transpose(0, 2, 1)
-            diagonal = np.einsum("kii->ki", H)  # a view: Marquardt's damping of the diagonal
-            diagonal += np.array(mu)[:, None] * (diagonal + 1e-12)
-            step = np.linalg.solve(H, -(J @ r[:, :, None]))[:, :, 0]
+            step = _damped_steps(J, r, mu)
             trial = params + step
             r2, J2 = _box_distances(trial, self.columns, self.half)
             cost2 = np.einsum("kn,kn->k", r2, r2)
