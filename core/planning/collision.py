@@ -27,13 +27,15 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
-from robobasis.core.planning.geometry import RobotGeometry
+from robobasis.core.planning.geometry import RobotGeometry, bounding_radius
 
 DEFAULT_PADDING = 0.005
 """Safety margin around every shape (m)."""
-STEP_LEVELS = (0.04, 0.012, 0.004)
+STEP_LEVELS = (0.04, 0.02, 0.012, 0.004)
 """Joint steps (rad, the largest joint's) a free configuration is tried for, largest first:
-the margin of each pair is its relative rate times the step (never less than the padding)."""
+the margin of each pair is its relative rate times the step (never less than the padding).
+(The 0.02 rung: the UR5's base and upper arm, 14 mm apart at 0.54 m/rad all along the
+benchmark's skill, hold it where 0.04 fails; that path takes 108 checks, not 180 at 0.012.)"""
 CLIMB_WAIT = 8
 """Most checks a path waits, after failed tries, before it tries a larger step again."""
 ACM_SAMPLES = 1000
@@ -276,10 +278,14 @@ class CollisionChecker:
         geom = self._geom
         rates = np.zeros((geom.ngeoms, geom.ngeoms))
         objects = geom.geometryObjects
+        robot_shapes = len(self.geometry.radii)
+        radii = self.geometry.radii + [  # an obstacle's from the model's root
+            bounding_radius(obj.geometry, obj.placement) for obj in objects[robot_shapes:]
+        ]
         for pair in geom.collisionPairs:
             i, j = pair.first, pair.second
             rates[i, j] = rates[j, i] = self.geometry.relative_rate(
-                objects[i].parentJoint, objects[j].parentJoint
+                objects[i].parentJoint, objects[j].parentJoint, radii[i], radii[j]
             )
         return [(h, *self._margins(np.maximum(rates * h, self.padding))) for h in STEP_LEVELS]
 

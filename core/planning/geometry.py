@@ -14,6 +14,7 @@ slower still).
 
 from __future__ import annotations
 
+import math
 import re
 import weakref
 import xml.etree.ElementTree as ET
@@ -72,6 +73,21 @@ class RobotGeometry:
         0.1 g, like Baxter's hand camera link, is not a body to collide with.)"""
         self.adjacent = _adjacent_links(model.urdf_xml)
         """Pairs of links joined by one URDF joint."""
+        self.radii = [
+            bounding_radius(obj.geometry, obj.placement) for obj in geometry.geometryObjects
+        ]
+        """Per shape: an upper bound of its points' distance from its joint's origin (m; a
+        fixed shape's from the model's root)."""
+        m = model.pin_model
+        self._chains = [list(chain) for chain in m.supports]
+        """Per model joint: the joints from the root to it (the root 0 first)."""
+        self._carried = [set(chain) for chain in m.supports]
+        self._prismatic = [
+            re.fullmatch(r"JointModel(P[XYZ]|PrismaticUnaligned)", joint.shortname()) is not None
+            for joint in m.joints
+        ]
+        self._offsets = [_offset_bound(m, j, self._prismatic) for j in range(m.njoints)]
+        """Per model joint: an upper bound of the distance from its parent's origin to its."""
         self.reach = self._joint_reach()
         """Per joint: an upper bound of the distance from its axis to any point it moves (m)."""
 
@@ -94,41 +110,80 @@ class RobotGeometry:
         extent = np.zeros(m.njoints)  # farthest point of any shape a joint carries directly
         tool = m.frames[frame_id(m, self.model.tool_frame)]  # the tool point moves too
         extent[tool.parentJoint] = float(np.linalg.norm(tool.placement.translation))
-        for obj in self.geometry.geometryObjects:
+        for obj, radius in zip(self.geometry.geometryObjects, self.radii, strict=True):
             if obj.parentJoint == 0:
                 continue
-            radius = _bounding_radius(obj.geometry, obj.placement)
             extent[obj.parentJoint] = max(extent[obj.parentJoint], radius)
         reach = np.zeros((self.model.dof, m.njoints))
         for j in range(1, m.njoints):
-            prismatic = re.fullmatch(
-                r"JointModel(P[XYZ]|PrismaticUnaligned)", m.joints[j].shortname()
-            )
             for k in range(j, m.njoints):
-                if j not in m.supports[k]:
+                if j not in self._carried[k]:
                     continue
                 # a point carried by joint k lies within |chain j..k| + extent[k] of joint j
-                chain = sum(
-                    np.linalg.norm(m.jointPlacements[i].translation) for i in m.supports[k] if i > j
-                )
-                reach[m.joints[j].idx_q, k] = 1.0 if prismatic else chain + extent[k]
+                chain = sum(self._offsets[i] for i in self._chains[k] if i > j)
+                reach[m.joints[j].idx_q, k] = 1.0 if self._prismatic[j] else chain + extent[k]
         return reach
 
-    def relative_rate(self, joint_a: int, joint_b: int) -> float:
+    def relative_rate(
+        self,
+        joint_a: int,
+        joint_b: int,
+        radius_a: float = math.inf,
+        radius_b: float = math.inf,
+    ) -> float:
         """How far two shapes, moved by model joints joint_a and joint_b (0: fixed, or an
         obstacle), can close in on each other per radian of the largest joint step: only the
-        joints that move one but not the other change their distance."""
+        joints that move one but not the other change their distance.
+
+        The bound is the motion of each shape's points seen from the joint both hang from.
+        Where one shape's joint carries the other's (a fixed shape and a link; a link and
+        one farther out on the arm), the other's points seen from it is a second bound: the
+        motion of the inner shape's points seen from the outer one, which needs how far the
+        inner shape reaches from its joint's origin (radius_a, radius_b; an obstacle's from
+        the model's root). The smaller counts: the UR5's upper arm reaches 0.49 m from its
+        joint and its base 0.1 m from the root, so their pair closes in at 0.6 m/rad, not
+        1.1."""
         m = self.model.pin_model
-        a, b = set(m.supports[joint_a]) - {0}, set(m.supports[joint_b]) - {0}
+        a, b = self._carried[joint_a] - {0}, self._carried[joint_b] - {0}
         rate = 0.0
         for shape_joint, own, other in ((joint_a, a, b), (joint_b, b, a)):
             for j in own - other:
                 rate += float(self._reach_to[m.joints[j].idx_q, shape_joint])
+        for inner, outer, radius in ((joint_a, joint_b, radius_a), (joint_b, joint_a, radius_b)):
+            if inner != outer and inner in self._carried[outer] and math.isfinite(radius):
+                rate = min(rate, self._seen_from_outer(inner, outer, radius))
+        return rate
+
+    def _seen_from_outer(self, inner: int, outer: int, radius: float) -> float:
+        """The closing rate of a shape on joint `inner` (within radius of its origin) as seen
+        from one on joint `outer`, which inner carries: each joint j between them turns the
+        inner shape's points, as seen from the outer, about j's axis, and they lie within
+        radius plus the chain of joint offsets from inner's origin to j's."""
+        rate, chain = 0.0, 0.0
+        for j in self._chains[outer]:
+            if j in self._carried[inner]:
+                continue  # a joint that moves both shapes alike
+            chain += self._offsets[j]
+            rate += 1.0 if self._prismatic[j] else radius + chain
         return rate
 
     def max_displacement(self, dq: FloatArray) -> float:
         """Upper bound of how far any point of the robot moves along a straight joint step."""
         return float(np.abs(dq) @ self.reach)
+
+
+def _offset_bound(m: pin.Model, j: int, prismatic: list[bool]) -> float:
+    """An upper bound of the distance from joint j's parent's origin to j's origin: its
+    placement's offset, with the parent's travel where the parent is prismatic (the root,
+    joint 0, has none)."""
+    if j == 0:
+        return 0.0
+    offset = float(np.linalg.norm(m.jointPlacements[j].translation))
+    parent = m.parents[j]
+    if prismatic[parent]:
+        q = m.joints[parent].idx_q
+        offset += float(max(abs(m.lowerPositionLimit[q]), abs(m.upperPositionLimit[q])))
+    return offset
 
 
 TIGHT_HULL = 0.75
@@ -162,10 +217,11 @@ def geometry_of(model: RobotModel) -> RobotGeometry:
     return _CACHE[model]
 
 
-def _bounding_radius(shape: coal.CollisionGeometry, placement: pin.SE3) -> float:
-    """Distance from the joint's origin to the farthest point of the shape (an upper bound)."""
+def bounding_radius(shape: coal.CollisionGeometry, placement: pin.SE3) -> float:
+    """Distance from the origin of the frame the shape is placed in (its joint's, or the
+    model's root for an obstacle) to the farthest point of the shape (an upper bound)."""
     if isinstance(shape, coal.ConvexBase):
-        points = np.array([placement.act(np.asarray(p)) for p in shape.points()])
+        points = np.asarray(shape.points()) @ placement.rotation.T + placement.translation
         return float(np.max(np.linalg.norm(points, axis=1)))
     shape.computeLocalAABB()
     centre = placement.act(np.asarray(shape.aabb_center))

@@ -1,0 +1,143 @@
+"""A robot's collision geometry: how far a joint step can bring two of its shapes together,
+measured against the shapes' own vertices and coal's distances."""
+
+from __future__ import annotations
+
+import itertools
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.planning.geometry import RobotGeometry
+
+STEP = 0.05
+"""The largest joint change of each random step (rad)."""
+
+
+def _vertices(shape: coal.CollisionGeometry) -> np.ndarray:
+    """A hull's or a mesh's hull's vertices; a box's corners; points on a cylinder's rims and
+    on a sphere (a rigid motion moves a convex shape's points farthest at its boundary)."""
+    if isinstance(shape, coal.ConvexBase):
+        return np.asarray(shape.points())
+    if isinstance(shape, coal.BVHModelBase):  # its hull's: the farthest move is at one
+        from scipy.spatial import ConvexHull
+
+        points = np.asarray(shape.vertices())
+        return np.asarray(points[ConvexHull(points).vertices])
+    if isinstance(shape, coal.Box):
+        signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
+        corners: np.ndarray = signs * np.asarray(shape.halfSide)
+        return corners
+    turn = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    if isinstance(shape, coal.Cylinder):
+        rim: np.ndarray = np.column_stack([np.cos(turn), np.sin(turn)]) * shape.radius
+        ends = (-shape.halfLength, shape.halfLength)
+        return np.vstack([np.column_stack([rim, np.full(64, z)]) for z in ends])
+    assert isinstance(shape, coal.Sphere), type(shape)
+    polar = np.linspace(0.0, np.pi, 17)
+    sphere = [
+        (np.sin(t) * np.cos(a), np.sin(t) * np.sin(a), np.cos(t)) for t in polar for a in turn
+    ]
+    on_sphere: np.ndarray = np.array(sphere) * shape.radius
+    return on_sphere
+
+
+def _placements(geometry: RobotGeometry, q: np.ndarray) -> list[pin.SE3]:
+    model = geometry.model.pin_model
+    data, geom_data = model.createData(), geometry.geometry.createData()
+    pin.updateGeometryPlacements(model, data, geometry.geometry, geom_data, q)
+    return [geom_data.oMg[k].copy() for k in range(geometry.geometry.ngeoms)]
+
+
+def _moved(points: np.ndarray, before: pin.SE3, after: pin.SE3) -> float:
+    """How far the points (in their shape's frame) move between two placements."""
+    a = points @ before.rotation.T + before.translation
+    b = points @ after.rotation.T + after.translation
+    return float(np.max(np.linalg.norm(b - a, axis=1)))
+
+
+def _nested_pairs(geometry: RobotGeometry) -> list[tuple[int, int]]:
+    """(inner, outer) shapes on different joints, inner's joint carrying outer's (or fixed)."""
+    supports = geometry.model.pin_model.supports
+    shapes = geometry.shapes
+    return [
+        (i, j)
+        for i in range(len(shapes))
+        for j in range(len(shapes))
+        if shapes[i].joint != shapes[j].joint and shapes[i].joint in supports[shapes[j].joint]
+    ]
+
+
+@pytest.mark.parametrize(("name", "steps"), [("ur5", 200), ("baxter", 40)])
+def test_a_joint_step_moves_each_shape_less_than_its_bound_seen_from_the_other(
+    registry: RobotRegistry, name: str, steps: int
+) -> None:
+    """For random configurations and steps (fewer among Baxter's 506 pairs of shapes), and
+    every pair of shapes where one's joint carries the other's: the outer shape's vertices
+    seen from the inner move less than the common-joint bound, and the inner's seen from the
+    outer less than the second bound, the radius one (relative_rate takes the smaller)."""
+    robot = registry.robot(name)
+    geometry = robot.collision_geometry
+    objects = geometry.geometry.geometryObjects
+    vertices = [_vertices(obj.geometry) for obj in objects]
+    bounds = {  # per (inner, outer): the common-joint bound and the radius one
+        (i, j): (
+            geometry.relative_rate(objects[i].parentJoint, objects[j].parentJoint) * STEP,
+            geometry._seen_from_outer(
+                objects[i].parentJoint, objects[j].parentJoint, geometry.radii[i]
+            )
+            * STEP,
+        )
+        for i, j in _nested_pairs(geometry)
+    }
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for _ in range(steps):
+        q = robot.model.random_configuration(rng)
+        dq = rng.uniform(-1.0, 1.0, robot.dof)
+        dq *= STEP / np.abs(dq).max()
+        before, after = _placements(geometry, q), _placements(geometry, q + dq)
+        for (i, j), (common_bound, radius_bound) in bounds.items():
+            outer_seen = _moved(vertices[j], before[i].actInv(before[j]), after[i].actInv(after[j]))
+            inner_seen = _moved(vertices[i], before[j].actInv(before[i]), after[j].actInv(after[i]))
+            assert outer_seen <= common_bound + 1e-12, (geometry.shapes[i], geometry.shapes[j])
+            assert inner_seen <= radius_bound + 1e-12, (geometry.shapes[i], geometry.shapes[j])
+            worst = max(worst, inner_seen / radius_bound)
+    assert worst > 0.4  # the bound is not so loose that the check means nothing
+
+
+def test_the_ur5_upper_arm_and_base_close_in_at_their_smaller_bound(
+    registry: RobotRegistry,
+) -> None:
+    """The UR5's base and upper arm: seen from the upper arm, the base (0.11 m from the root)
+    turns about two joints at most 0.34 m away, against the upper arm's 0.49 m from its
+    joint seen from the base: 0.54 m/rad where the common-joint bound alone gave 1.11. Their
+    hulls' distance (coal) changes by less over 300 random steps."""
+    robot = registry.robot("ur5")
+    geometry = robot.collision_geometry
+    index = {shape.link: k for k, shape in enumerate(geometry.shapes)}
+    base, arm = index["base_link"], index["upper_arm_link"]
+    joints = geometry.shapes[base].joint, geometry.shapes[arm].joint
+    radii = geometry.radii[base], geometry.radii[arm]
+    assert geometry.relative_rate(*joints) == pytest.approx(1.11, abs=0.01)
+    rate = geometry.relative_rate(*joints, *radii)
+    assert rate == pytest.approx(0.535, abs=0.01)
+    assert geometry.relative_rate(joints[1], joints[0], radii[1], radii[0]) == rate
+    model = robot.model.pin_model
+    geom = geometry.geometry.copy()
+    geom.removeAllCollisionPairs()
+    geom.addCollisionPair(pin.CollisionPair(base, arm))
+    data, geom_data = model.createData(), geom.createData()
+
+    def distance(q: np.ndarray) -> float:
+        pin.computeDistances(model, data, geom, geom_data, q)
+        return float(geom_data.distanceResults[0].min_distance)
+
+    rng = np.random.default_rng(6)
+    for _ in range(300):
+        q = robot.model.random_configuration(rng)
+        dq = rng.uniform(-1.0, 1.0, robot.dof)
+        dq *= STEP / np.abs(dq).max()
+        assert abs(distance(q + dq) - distance(q)) <= rate * STEP
