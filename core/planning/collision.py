@@ -279,9 +279,10 @@ class CollisionChecker:
         rates = np.zeros((geom.ngeoms, geom.ngeoms))
         objects = geom.geometryObjects
         robot_shapes = len(self.geometry.radii)
-        radii = self.geometry.radii + [  # an obstacle's from the model's root
+        obstacle_radii = [  # from the model's root, where the obstacles are placed
             bounding_radius(obj.geometry, obj.placement) for obj in objects[robot_shapes:]
         ]
+        radii = self.geometry.radii + obstacle_radii
         for pair in geom.collisionPairs:
             i, j = pair.first, pair.second
             rates[i, j] = rates[j, i] = self.geometry.relative_rate(

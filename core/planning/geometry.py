@@ -141,8 +141,8 @@ class RobotGeometry:
         motion of the inner shape's points seen from the outer one, which needs how far the
         inner shape reaches from its joint's origin (radius_a, radius_b; an obstacle's from
         the model's root). The smaller counts: the UR5's upper arm reaches 0.49 m from its
-        joint and its base 0.1 m from the root, so their pair closes in at 0.6 m/rad, not
-        1.1."""
+        joint and its base 0.11 m from the root, so their pair closes in at 0.54 m/rad, not
+        1.11."""
         m = self.model.pin_model
         a, b = self._carried[joint_a] - {0}, self._carried[joint_b] - {0}
         rate = 0.0
