@@ -111,10 +111,10 @@ def test_a_joint_step_moves_each_shape_less_than_its_bound_seen_from_the_other(
 def test_the_ur5_upper_arm_and_base_close_in_at_their_smaller_bound(
     registry: RobotRegistry,
 ) -> None:
-    """The UR5's base and upper arm: seen from the upper arm, the base (0.11 m from the root)
-    turns about two joints at most 0.34 m away, against the upper arm's 0.49 m from its
-    joint seen from the base: 0.54 m/rad where the common-joint bound alone gave 1.11. Their
-    hulls' distance (coal) changes by less over 300 random steps."""
+    """The UR5's base and upper arm: seen from the upper arm, the base (within 0.11 m of the
+    root) turns about the two shoulder joints, whose origins lie 0.09 and 0.23 m from the
+    root: 0.20 + 0.34 = 0.54 m/rad, where the upper arm's 0.49 m reach seen from the base
+    gave 1.11. Their hulls' distance (coal) changes by less over 300 random steps."""
     robot = registry.robot("ur5")
     geometry = robot.collision_geometry
     index = {shape.link: k for k, shape in enumerate(geometry.shapes)}
