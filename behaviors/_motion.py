@@ -23,7 +23,7 @@ from robobasis.core.framework.behavior import Problem
 from robobasis.core.framework.robot import Robot
 from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_from_se3
 from robobasis.core.kinematics.path_ik import in_tolerances
-from robobasis.core.kinematics.polyline import strided
+from robobasis.core.kinematics.polyline import graded
 from robobasis.core.kinematics.state import RobotState
 from robobasis.core.learning.skills import Skill, SkillLibrary
 from robobasis.core.learning.transfer import follow_path, retime
@@ -43,13 +43,14 @@ JOINT_STEP = 0.02
 """Largest joint change between samples of a joint-space path (rad)."""
 MAX_JOINT_STEP = 0.25
 """Largest joint change between Cartesian samples before it counts as a branch switch (rad)."""
-SKILL_CHORD_TOLERANCE = 0.25
-"""A skill's rollout keeps every m-th sample for the largest stride m whose chords stay
+SKILL_CHORD_TOLERANCE = 0.15
+"""A skill's rollout keeps the samples, in graded blocks (polyline.graded), whose chords stay
 within this fraction of the path tolerance of every sample (position and rotation): a
-rollout samples every few milliseconds (~1500 waypoints for the benchmark's 2 s skill),
-which is two to three times denser than following it needs (on that skill: strides 2 and 3
-on the UR5 and Baxter, the executed path within 72 and 64 um of a ten times denser rollout,
-against 71 and 57 um unthinned)."""
+rollout samples every few milliseconds (~1500 waypoints for the benchmark's 2 s skill, more
+than half of them settling on the goal), far denser than following it needs. On that skill:
+256 and 252 waypoints on the UR5 and Baxter, the executed path within 54 and 64 um of a ten
+times denser rollout (one stride for the whole path at 0.25 kept 738 and 470, within 72 and
+64 um; unthinned, 71 and 57 um). Graded at 0.25, the UR5's rose to 82 um."""
 
 
 class Plan(NamedTuple):
@@ -119,21 +120,23 @@ def plan_skill(
     positions[-1] = target_world.translation
     if not free_orientation:
         rotations[-1] = target_world.rotation
-    # evenly: the path IK's tangents at its keys come from the neighbouring waypoints
-    kept = strided(
+    # dense where the tool moves, sparse where it settles on the goal; the path IK follows
+    # the kept waypoints' own times
+    kept = graded(
         rollout.times,
         in_tolerances(positions, None if free_orientation else rotations),
         SKILL_CHORD_TOLERANCE,
     )
-    positions, rotations = positions[kept], rotations[kept]
+    positions, rotations, times = positions[kept], rotations[kept], rollout.times[kept]
     plan = _follow(
         robot,
         start,
         positions[1:],
         None if free_orientation else rotations[1:],
         f"skill {skill.name}",
+        times[1:],
     )
-    return plan, rollout.times[kept]
+    return plan, times
 
 
 def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:
@@ -147,9 +150,16 @@ def _unreachable(robot: Robot, target_world: pin.SE3, reason: str) -> Plan:
 
 
 def _follow(
-    robot: Robot, start: RobotState, positions: FloatArray, rotations: FloatArray | None, what: str
+    robot: Robot,
+    start: RobotState,
+    positions: FloatArray,
+    rotations: FloatArray | None,
+    what: str,
+    times: FloatArray | None = None,
 ) -> Plan:
-    transfer = follow_path(robot, positions, rotations, start.joints, max_joint_step=MAX_JOINT_STEP)
+    transfer = follow_path(
+        robot, positions, rotations, start.joints, max_joint_step=MAX_JOINT_STEP, times=times
+    )
     if transfer.joints is None:
         return Plan(None, "path_unreachable", f"{what}: {transfer.message}")
     return Plan(np.vstack([start.joints, transfer.joints]), "reached", "")

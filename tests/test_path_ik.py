@@ -79,6 +79,53 @@ def test_every_waypoint_is_within_the_tolerance_and_the_last_exact(
     assert counter.solves < len(positions) / 20
 
 
+@pytest.mark.parametrize("name", ["ur5", "baxter"])
+def test_a_graded_rollout_is_solved_on_its_own_times(registry: RobotRegistry, name: str) -> None:
+    """A rollout thinned to graded blocks (dense where it moves, sparse where it settles)
+    and solved with its times: every waypoint within the tolerance on a separately built
+    model, the last exact, the joints inside the limits, with fewer IK solves than when the
+    waypoints are taken as evenly timed (the curves between keys follow the path's timing).
+    Given its indices as times, an evenly spaced path gets the joints it gets without
+    times, bit for bit."""
+    from robobasis.core.kinematics.path_ik import in_tolerances
+    from robobasis.core.kinematics.polyline import graded
+
+    robot, positions, rotations = _rollout_in_base(registry, name)
+    model, home = robot.model, robot.adapter.home_configuration(robot.model)
+    times = np.arange(len(positions), dtype=float) * 0.004
+    kept = graded(times, in_tolerances(positions, rotations), 0.15)
+    assert len(kept) < len(positions) / 4
+    solves = []
+    for timing in (times[kept], None):
+        counter = _Counting(robot.ik)
+        try:
+            result = solve_keyed_path(
+                robot.ik, positions[kept], rotations[kept], home, times=timing
+            )
+        finally:
+            counter.close()
+        solves.append(counter.solves)
+    assert solves[0] < solves[1], solves
+    result = solve_keyed_path(robot.ik, positions[kept], rotations[kept], home, times=times[kept])
+    assert result.success, result.reason
+    check = IndependentFK(model)
+    for q, p, R in zip(result.joints, positions[kept], rotations[kept], strict=True):
+        pose = check.pose(q)
+        assert np.linalg.norm(pose.translation - p) <= PATH_TOLERANCE[0]
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ R)) <= PATH_TOLERANCE[1]
+        assert model.within_limits(q)
+    assert np.linalg.norm(check.pose(result.joints[-1]).translation - positions[-1]) < 1e-6
+    even = solve_keyed_path(robot.ik, positions[::3], rotations[::3], home)
+    indexed = solve_keyed_path(
+        robot.ik,
+        positions[::3],
+        rotations[::3],
+        home,
+        times=np.arange(len(positions[::3]), dtype=float),
+    )
+    assert np.array_equal(even.joints, indexed.joints)
+
+
 def test_a_tight_tolerance_adds_keys_until_it_holds(registry: RobotRegistry) -> None:
     """At 1 um and 10 urad the interpolation between the first keys misses: the worst
     waypoints become keys until every waypoint is within the tolerance."""
@@ -134,7 +181,8 @@ def test_a_curve_that_leaves_the_limits_between_keys_gets_a_key_there(
     upper = model.limits.upper
     n = 11
     positions = np.zeros((n, 3))
-    path = _Path(model, positions, np.broadcast_to(np.eye(3), (n, 3, 3)), True, PATH_TOLERANCE)
+    rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
+    path = _Path(model, positions, rotations, True, PATH_TOLERANCE, np.arange(n, dtype=float))
     near = upper - 0.01
     solved = {0: near, n - 1: near}
     monkeypatch.setattr(
@@ -161,27 +209,40 @@ def test_key_velocities_are_the_least_squares_joint_rates_of_the_path(
     registry: RobotRegistry, name: str, position_only: bool
 ) -> None:
     """Each key's joint velocity is numpy's lstsq of its Jacobian against the path's own
-    velocity there (central differences of the waypoints; the rotation's by its log), the
-    keys solved together as they come, each once."""
+    velocity there (central differences of the waypoints over their times, evenly spaced or
+    not; the rotation's by its log), the keys solved together as they come, each once."""
     model = registry.robot(name).model
     rng = np.random.default_rng(5)
     q0, q1 = model.random_configuration(rng), model.random_configuration(rng)
     s = np.linspace(0.0, 1.0, 200)[:, None]
     joints = q0 + (q1 - q0) * (3 * s**2 - 2 * s**3)
     poses = model.fk_many(joints)
-    path = _Path(model, poses[:, :3, 3], poses[:, :3, :3], position_only, PATH_TOLERANCE)
+    for times in (np.arange(200.0), np.cumsum(rng.uniform(0.001, 0.05, 200))):
+        path = _Path(model, poses[:, :3, 3], poses[:, :3, :3], position_only, PATH_TOLERANCE, times)
+        _check_key_velocities(model, path, joints, poses, times, position_only)
+
+
+def _check_key_velocities(
+    model: Any,
+    path: _Path,
+    joints: np.ndarray,
+    poses: np.ndarray,
+    times: np.ndarray,
+    position_only: bool,
+) -> None:
     keys = [0, 17, 60, 61, 150, 199]
     solved = {k: joints[k] for k in keys}
     first = path.velocities(keys[:3], solved)
     got = np.vstack([first, path.velocities(keys, solved)[3:]])
     for k, velocity in zip(keys, got, strict=True):
         a, b = max(k - 1, 0), min(k + 1, 199)
-        twist = (poses[b, :3, 3] - poses[a, :3, 3]) / (b - a)
+        span = times[b] - times[a]
+        twist = (poses[b, :3, 3] - poses[a, :3, 3]) / span
         J = model.jacobian(joints[k])
         if position_only:
             J = J[:3]
         else:
-            turn = pin.log3(poses[b, :3, :3] @ poses[a, :3, :3].T) / (b - a)
+            turn = pin.log3(poses[b, :3, :3] @ poses[a, :3, :3].T) / span
             twist = np.concatenate([twist, turn])
         expected = np.linalg.lstsq(J, twist, rcond=1e-9)[0]
         assert np.allclose(velocity, expected, rtol=1e-9, atol=1e-12), k

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
-from robobasis.core.kinematics.polyline import simplified, strided
+from robobasis.core.kinematics.polyline import graded, simplified
 
 
 def _interpolated(times: np.ndarray, values: np.ndarray, at: np.ndarray) -> np.ndarray:
@@ -59,30 +61,54 @@ def test_level_by_level_keeps_what_the_recursion_keeps(rng: np.random.Generator)
         )
 
 
-def test_a_stride_keeps_every_mth_sample_for_the_largest_m_within_the_tolerance() -> None:
-    """strided keeps every m-th sample and the last, for the largest stride whose linear
-    interpolation (checked here by np.interp) stays within the tolerance, the next stride
-    not; a straight line takes the longest stride allowed."""
-    t = np.linspace(0.0, 2.0, 1001)
-    q = np.column_stack([np.sin(3 * t), np.cos(2 * t) * 0.5, t**2])
-
-    def error(keep: np.ndarray) -> float:
-        return float(np.max(np.abs(_interpolated(t[keep], q[keep], t) - q)))
-
-    keep = strided(t, q, 1e-4)
-    m = int(keep[1] - keep[0])
-    assert m > 1 and keep[-1] == len(t) - 1
-    assert np.array_equal(keep[:-1], np.arange(0, len(t) - 1, m))
-    assert error(keep) <= 1e-4
-    assert error(np.r_[np.arange(0, len(t) - 1, m + 1), len(t) - 1]) > 1e-4
-    line = np.column_stack([t, 2 * t])
-    assert np.array_equal(strided(t, line, 1e-9, longest=7)[:3], [0, 7, 14])
+def _settling(n: int = 1500) -> tuple[np.ndarray, np.ndarray]:
+    """A 3-D motion that moves in its first second and then settles on its goal for two
+    (a DMP rollout's shape)."""
+    t = np.linspace(0.0, 3.0, n)
+    fast = 1.0 - np.exp(-4.0 * t) * (1.0 + 4.0 * t)  # critically damped approach
+    return t, np.column_stack([fast, np.sin(2 * np.pi * np.minimum(t, 1.0)) * 0.1, fast**2])
 
 
-def test_a_stride_of_too_few_samples_keeps_them_all() -> None:
-    """One or two samples, or a tolerance nothing meets, keep every sample."""
+def test_graded_blocks_stay_within_the_tolerance_and_grow_where_the_path_settles() -> None:
+    """On a path that settles, linear interpolation between the kept samples (checked by
+    np.interp) stays within the tolerance of every sample; the gaps between them are powers
+    of two aligned to their size, short where the path moves and long where it settles;
+    under a third of the samples are kept."""
+    t, q = _settling()
+    for tolerance in (1e-3, 1e-4, 1e-5):
+        keep = graded(t, q, tolerance)
+        assert keep[0] == 0 and keep[-1] == len(t) - 1
+        assert np.max(np.abs(_interpolated(t[keep], q[keep], t) - q)) <= tolerance
+        gaps = np.diff(keep)[:-1]  # the last block may be cut short by the path's end
+        assert np.all((gaps & (gaps - 1)) == 0) and np.all(keep[:-2] % gaps == 0)
+        assert len(keep) < len(t) / 3
+    keep = graded(t, q, 1e-4)
+    assert np.diff(keep)[keep[:-1] < 300].max() < np.diff(keep)[keep[:-1] > 1200].min()
+    assert np.diff(keep).max() == 64
+
+
+def test_a_graded_block_is_kept_whole_only_where_no_larger_one_holds(
+    rng: np.random.Generator,
+) -> None:
+    """Over random walks that settle, every kept gap's chord holds and its aligned parent
+    block's (twice the size) does not, unless the parent is beyond longest; a walk that
+    never holds keeps every sample, and one or two samples are kept as they are."""
+    for _ in range(100):
+        n = int(rng.integers(3, 500))
+        t = np.cumsum(rng.uniform(0.001, 0.01, n))
+        q = np.cumsum(rng.normal(size=(n, 3)) * np.exp(-np.arange(n) / 60)[:, None], axis=0)
+        tolerance, longest = float(10 ** rng.uniform(-3, 0)), int(rng.choice([2, 8, 64]))
+        keep = graded(t, q, tolerance, longest)
+        for a, b in itertools.pairwise(keep):
+            chord = _interpolated(t[[a, b]], q[[a, b]], t[a : b + 1])
+            assert np.max(np.abs(chord - q[a : b + 1])) <= tolerance
+            m = b - a
+            parent = a - a % (2 * m)
+            end = min(parent + 2 * m, n - 1)
+            if 2 * m <= longest and end > b:
+                wider = _interpolated(t[[parent, end]], q[[parent, end]], t[parent : end + 1])
+                assert np.max(np.abs(wider - q[parent : end + 1])) > tolerance
     t = np.linspace(0.0, 1.0, 50)
-    q = np.sin(20 * t)[:, None]
-    assert np.array_equal(strided(t, q, 0.0), np.arange(50))
-    assert np.array_equal(strided(t[:2], q[:2], 1.0), [0, 1])
-    assert np.array_equal(strided(t[:1], q[:1], 1.0), [0])
+    assert np.array_equal(graded(t, np.sin(20 * t)[:, None], 0.0), np.arange(50))
+    assert np.array_equal(graded(t[:2], t[:2, None], 1.0), [0, 1])
+    assert np.array_equal(graded(t[:1], t[:1, None], 1.0), [0])

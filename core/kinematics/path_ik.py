@@ -67,11 +67,14 @@ def solve_keyed_path(
     *,
     max_joint_step: float = 0.25,
     tolerance: tuple[float, float] = PATH_TOLERANCE,
+    times: FloatArray | None = None,
 ) -> PathIKResult:
     """Joints for every waypoint, IK at the keys only (see the module).
 
     positions: N x 3 tool positions in the base frame; rotations: N x 3 x 3 tool rotations,
-    or None for the position only."""
+    or None for the position only; times: when the path passes each waypoint (increasing),
+    for waypoints not evenly spaced in time (default: evenly). The curve between keys and
+    its velocities at them follow that timing."""
     model = solver.model
     n = len(positions)
     if n == 0:
@@ -80,8 +83,9 @@ def solve_keyed_path(
     features = in_tolerances(positions, rotations, tolerance)
     if rotations is None:
         rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
-    path = _Path(model, positions, rotations, position_only, tolerance)
-    keys = set(simplified(np.arange(n, dtype=float), features, INITIAL_KEY_SPACING).tolist())
+    at = np.arange(n, dtype=float) if times is None else np.asarray(times, dtype=float)
+    path = _Path(model, positions, rotations, position_only, tolerance, at)
+    keys = set(simplified(at, features, INITIAL_KEY_SPACING).tolist())
     start = np.clip(model.joint_vector(seed), model.limits.lower, model.limits.upper)
     solved: dict[int, FloatArray] = {}
     joints = np.empty((n, model.dof))
@@ -114,9 +118,12 @@ class _Path:
         rotations: FloatArray,
         position_only: bool,
         tolerance: tuple[float, float],
+        times: FloatArray,
     ) -> None:
         self.model, self.positions, self.rotations = model, positions, rotations
         self.position_only, self.tolerance = position_only, tolerance
+        self.times = times
+        """The curve's parameter at each waypoint (its index, for an evenly timed path)."""
         self._velocities: dict[int, FloatArray] = {}
 
     def target(self, k: int) -> pin.SE3:
@@ -124,10 +131,11 @@ class _Path:
         return pin.SE3(np.array(self.rotations[k]), np.array(self.positions[k]))
 
     def velocities(self, keys: list[int], solved: dict[int, FloatArray]) -> FloatArray:
-        """Joint velocity per waypoint at each key (solved at solved[k]; each key once, as a
-        key is solved once): the least-squares (for a redundant arm, least-norm) solution of
-        J dq = the path's velocity there, from the neighbouring waypoints. The new keys are
-        solved together: one SVD of their stacked Jacobians, lstsq's solution with its rcond."""
+        """Joint velocity at each key, per unit of the path's time (per waypoint on an evenly
+        timed path), solved at solved[k] (each key once, as a key is solved once): the
+        least-squares (for a redundant arm, least-norm) solution of J dq = the path's
+        velocity there, from the neighbouring waypoints. The new keys are solved together:
+        one SVD of their stacked Jacobians, lstsq's solution with its rcond."""
         new = sorted({k for k in keys if k not in self._velocities})
         if new:
             self._velocities.update(zip(new, self._solve_velocities(new, solved), strict=True))
@@ -136,7 +144,8 @@ class _Path:
     def _solve_velocities(self, keys: list[int], solved: dict[int, FloatArray]) -> FloatArray:
         n, at = len(self.positions), np.array(keys)
         before, after = np.maximum(at - 1, 0), np.minimum(at + 1, n - 1)
-        span = np.maximum(after - before, 1)[:, None]  # 0 only on a one-waypoint path
+        span = self.times[after] - self.times[before]
+        span = np.where(span > 0, span, 1.0)[:, None]  # 0 only on a one-waypoint path
         twist = (self.positions[after] - self.positions[before]) / span
         J = np.array([self.model.jacobian(solved[k]) for k in keys])
         if self.position_only:
@@ -166,8 +175,9 @@ class _Path:
         firsts = np.cumsum(counts) - counts  # each segment's first row
         segment = np.repeat(np.arange(len(segments)), counts)
         at = a[segment] + 1 + np.arange(counts.sum()) - firsts[segment]  # waypoint of a row
-        h = (b - a)[segment, None].astype(float)
-        t = (at - a[segment])[:, None] / h
+        times = self.times
+        h = (times[b] - times[a])[segment, None]
+        t = (times[at] - times[a][segment])[:, None] / h
         ends = a.tolist() + b.tolist()
         qa, qb = np.split(np.array([solved[k] for k in ends]), 2)
         va, vb = np.split(self.velocities(ends, solved), 2)

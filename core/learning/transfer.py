@@ -37,16 +37,23 @@ def follow_path(
     seed: ArrayLike,
     *,
     max_joint_step: float = 0.25,
+    times: ArrayLike | None = None,
 ) -> JointPathResult:
     """Joint path through world-frame tool positions (N x 3) and rotations (N x 3 x 3, or
-    None for position only), starting from seed."""
+    None for position only), starting from seed; times: when the path passes each position,
+    for positions not evenly spaced in time."""
     p = np.asarray(positions, dtype=float)
     base = robot.world_T_base.inverse()
     Rb, tb = base.rotation, base.translation
     p_base = p @ Rb.T + tb
     R_base = None if rotations is None else Rb @ np.asarray(rotations, dtype=float)
     result = solve_keyed_path(
-        robot.ik, p_base, R_base, robot.model.joint_vector(seed), max_joint_step=max_joint_step
+        robot.ik,
+        p_base,
+        R_base,
+        robot.model.joint_vector(seed),
+        max_joint_step=max_joint_step,
+        times=None if times is None else np.asarray(times, dtype=float),
     )
     if result.success:
         return JointPathResult(result.joints, None, "")
