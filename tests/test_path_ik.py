@@ -126,6 +126,19 @@ def test_a_graded_rollout_is_solved_on_its_own_times(registry: RobotRegistry, na
     assert np.array_equal(even.joints, indexed.joints)
 
 
+def test_times_that_do_not_fit_the_path_are_refused(registry: RobotRegistry) -> None:
+    """Times of the wrong length, or not increasing, are refused by name before any IK."""
+    from robobasis.core.errors import InvalidValue
+
+    robot, positions, rotations = _rollout_in_base(registry, "ur5")
+    home = robot.adapter.home_configuration(robot.model)
+    with pytest.raises(InvalidValue, match="a path of 5 waypoints needs 5 times, got shape"):
+        solve_keyed_path(robot.ik, positions[:5], rotations[:5], home, times=np.arange(4.0))
+    for bad in ([0.0, 1.0, 1.0, 2.0, 3.0], [0.0, 1.0, np.nan, 2.0, 3.0]):
+        with pytest.raises(InvalidValue, match="finite and increase"):
+            solve_keyed_path(robot.ik, positions[:5], rotations[:5], home, times=np.array(bad))
+
+
 def test_a_tight_tolerance_adds_keys_until_it_holds(registry: RobotRegistry) -> None:
     """At 1 um and 10 urad the interpolation between the first keys misses: the worst
     waypoints become keys until every waypoint is within the tolerance."""

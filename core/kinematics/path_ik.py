@@ -29,6 +29,7 @@ import itertools
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray, pose_errors_many, rotation_logs
 from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
 from robobasis.core.kinematics.model import RobotModel
@@ -83,7 +84,7 @@ def solve_keyed_path(
     features = in_tolerances(positions, rotations, tolerance)
     if rotations is None:
         rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
-    at = np.arange(n, dtype=float) if times is None else np.asarray(times, dtype=float)
+    at = np.arange(n, dtype=float) if times is None else _checked_times(times, n)
     path = _Path(model, positions, rotations, position_only, tolerance, at)
     keys = set(simplified(at, features, INITIAL_KEY_SPACING).tolist())
     start = np.clip(model.joint_vector(seed), model.limits.lower, model.limits.upper)
@@ -106,6 +107,16 @@ def solve_keyed_path(
         if not off:
             return PathIKResult(True, joints, None, REASON_CONVERGED)
         keys.update(off.values())
+
+
+def _checked_times(times: FloatArray, n: int) -> FloatArray:
+    """The waypoints' times as floats: one per waypoint, finite, each later than the last."""
+    t = np.asarray(times, dtype=float)
+    if t.shape != (n,):
+        raise InvalidValue(f"a path of {n} waypoints needs {n} times, got shape {t.shape}")
+    if not np.isfinite(t).all() or (np.diff(t) <= 0).any():
+        raise InvalidValue("a path's times must be finite and increase from waypoint to waypoint")
+    return t
 
 
 class _Path:
