@@ -79,8 +79,8 @@ def graded(
         keep[starts[held]] = True
         m //= 2
         halves = starts[~held]
-        starts = np.concatenate([halves, halves + m])
-        starts = np.sort(starts[starts < n - 1])
+        starts = np.concatenate([halves, halves + m])  # in any order: each block on its own
+        starts = starts[starts < n - 1]
     keep[starts] = True  # blocks of one sample: every sample of what no block held
     return np.flatnonzero(keep)
 
