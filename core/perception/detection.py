@@ -65,8 +65,9 @@ SCRATCH_BYTES = 1 << 22
 
 def _scratch(shape: tuple[int, ...]) -> np.ndarray:
     """This thread's HSV image of that shape, reused from call to call: a fresh 640 x 480 x 3
-    array costs its pages anew each frame (0.1 ms of the conversion's 0.5 here). A large
-    image (a cloud's colors) gets its own, not kept."""
+    array costs its pages anew each frame (0.1 ms of the conversion's 0.5 here). An image
+    beyond SCRATCH_BYTES (the colors of a cloud of over 1.4 million points) gets its own,
+    not kept."""
     if math.prod(shape) > SCRATCH_BYTES:
         return np.empty(shape, dtype=np.uint8)
     buffer: np.ndarray | None = getattr(_SCRATCH, "hsv", None)
