@@ -56,33 +56,55 @@ def graded(
     keeps the short ones everywhere (on the UR5, of the benchmark skill's 1475 samples, with
     chords within a quarter of the path tolerance: 738 strided, 200 graded).
 
-    Top down: the blocks of one size are checked at once, in a few numpy passes over their
-    samples, and only the halves of those whose chord does not hold go on to the next size
-    (the samples of a settled tail are looked at once, not once per size)."""
+    Top down: the blocks of one size are checked at once, and only the halves of those
+    whose chord does not hold go on to the next size. Aligned blocks of one size are rows
+    of the samples reshaped, so a size's check reads the span of its open blocks as views
+    (half the time of gathering each open block's samples by index, the same verdicts)."""
     n = len(times)
     if n < 3:
         return np.arange(n)
     keep = np.zeros(n, dtype=bool)
     keep[[0, -1]] = True
     m = 1 << max(0, int(longest).bit_length() - 1)  # the largest power of two <= longest
-    starts = np.arange(0, n - 1, m)  # the blocks still open: their first samples
-    while m > 1 and starts.size:
-        ends = np.minimum(starts + m, n - 1)
-        counts = ends - starts  # each block's samples but its last (which its chord meets)
-        first = np.cumsum(counts) - counts
-        at = np.repeat(starts - first, counts) + np.arange(int(counts.sum()))
-        a, b = np.repeat(starts, counts), np.repeat(ends, counts)
-        s = (times[at] - times[a]) / (times[b] - times[a])
-        line = positions[a] + s[:, None] * (positions[b] - positions[a])
-        error = np.max(np.abs(positions[at] - line), axis=1)
-        held = np.maximum.reduceat(error, first) <= tolerance
-        keep[starts[held]] = True
+    open_blocks = np.ones(-(-(n - 1) // m), dtype=bool)  # per block of size m from 0
+    while m > 1:
+        ids = np.flatnonzero(open_blocks)
+        if not ids.size:
+            return np.flatnonzero(keep)
+        lo, hi = int(ids[0]), int(ids[-1]) + 1
+        held = np.zeros_like(open_blocks)
+        held[lo:hi] = _chord_errors(times, positions, lo * m, m, hi - lo) <= tolerance
+        held &= open_blocks
+        keep[np.flatnonzero(held) * m] = True
         m //= 2
-        halves = starts[~held]
-        starts = np.concatenate([halves, halves + m])  # in any order: each block on its own
-        starts = starts[starts < n - 1]
-    keep[starts] = True  # blocks of one sample: every sample of what no block held
+        # each block not held goes on as its two halves (one, where the path's end cuts it)
+        open_blocks = np.repeat(open_blocks & ~held, 2)[: -(-(n - 1) // m)]
+    keep[np.flatnonzero(open_blocks)] = True  # blocks of one sample: what no block held
     return np.flatnonzero(keep)
+
+
+def _chord_errors(
+    times: FloatArray, positions: FloatArray, start: int, m: int, count: int
+) -> FloatArray:
+    """Of each of count blocks of m samples from start (the last cut short at the path's
+    last sample), the largest deviation of a sample from the block's chord."""
+    n = len(times)
+    stop = min(start + count * m, n - 1)
+    full = (stop - start) // m
+    errors = np.empty(count)
+    if full:
+        end = start + full * m
+        a, b = positions[start:end:m], positions[start + m : end + 1 : m]
+        ta, tb = times[start:end:m], times[start + m : end + 1 : m]
+        s = (times[start:end].reshape(full, m) - ta[:, None]) / (tb - ta)[:, None]
+        line = a[:, None, :] + s[:, :, None] * (b - a)[:, None, :]
+        errors[:full] = np.abs(positions[start:end].reshape(full, m, -1) - line).max(axis=(1, 2))
+    if full < count:  # the last block
+        first, last = start + full * m, stop
+        s_last = (times[first:last] - times[first]) / (times[last] - times[first])
+        line_last = positions[first] + s_last[:, None] * (positions[last] - positions[first])
+        errors[full:] = np.abs(positions[first:last] - line_last).max()
+    return errors
 
 
 __all__ = ["graded", "simplified"]
