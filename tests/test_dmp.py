@@ -183,6 +183,24 @@ def test_the_basis_in_blocks_is_the_one_piece_formula(dmp: PositionDMP) -> None:
     )
 
 
+def test_kernels_are_made_once_per_parameter_set_and_cannot_be_changed() -> None:
+    """The kernels' centres and widths are the documented formula for each parameter set
+    (a different width or count gives its own), shared between calls and read-only, so no
+    caller can change another rollout's kernels."""
+    from robobasis.core.learning.dmp import _centers, _widths
+
+    for params in (DMPParameters(), DMPParameters(width=0.5, n_kernels=20, alpha=3.0)):
+        centers = np.exp(-params.alpha * np.linspace(0.0, 1.0, params.n_kernels))
+        gaps = -np.diff(centers)
+        np.testing.assert_array_equal(_centers(params), centers)
+        np.testing.assert_array_equal(
+            _widths(params), params.width / np.append(gaps, gaps[-1]) ** 2
+        )
+        assert _centers(params) is _centers(params.model_copy())
+        with pytest.raises(ValueError, match="read-only"):
+            _widths(params)[0] = 1.0
+
+
 def test_an_extended_rollout_is_one_filter_run() -> None:
     """A rollout that runs on past twice the demonstration's duration (its filter continued
     from its state for each extension) is one filter run over all of its steps."""
