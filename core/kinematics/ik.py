@@ -425,12 +425,20 @@ class LevenbergMarquardtIK(IKSolver):
         # the @ operator's dispatch on arrays this small.
         dsyrk, dposv = _lapack()
         opts = self.options
-        lo, hi = self.model.limits.lower, self.model.limits.upper
         bounds = self.model._position_limits
         eye = self._eye
         damping, stall_limit, max_step = opts.damping, opts.stall_iterations, opts.max_step
         pull = posture if redundant and opts.posture_gain > 0 else None
         q = q.copy()
+        values = q.tolist()
+        # The joints at a limit: only they can be blocked by a step pushing outward. The
+        # clamp below keeps the list, so that a step with none at a limit (most) skips the
+        # test of every joint (2-3 us of a ~20 us iteration).
+        pinned = [
+            i
+            for i, (v, (low, high)) in enumerate(zip(values, bounds, strict=True))
+            if not low < v < high
+        ]
         best, since = math.inf, 0
         err2 = math.inf
         for it in range(opts.max_iterations):
@@ -447,28 +455,29 @@ class LevenbergMarquardtIK(IKSolver):
             H = dsyrk(1.0, J, beta=lam, c=eye, trans=1)  # the upper triangle dposv reads
             b = e.dot(J)
             dq = dposv(H, b)[1]
-            # Joints pinned at a limit with the step pushing outward, as Python floats (1-2
-            # us; numpy's masks cost ~8): they leave the system, so the others take up the
-            # motion. Zeroing a joint's row and column of H (diagonal lam) and its entry of b
-            # is the same system as zeroing its column of J.
-            blocked = [
-                i
-                for i, (v, step, (low, high)) in enumerate(
-                    zip(q.tolist(), dq.tolist(), bounds, strict=True)
-                )
-                if (v <= low and step < 0) or (v >= high and step > 0)
-            ]
-            if blocked:
-                if pull is not None:
-                    J = J.copy()
-                for i in blocked:
-                    H[i, :] = 0.0
-                    H[:, i] = 0.0
-                    H[i, i] = lam
-                    b[i] = 0.0
+            if pinned:
+                # Joints pinned at a limit with the step pushing outward: they leave the
+                # system, so the others take up the motion. Zeroing a joint's row and column
+                # of H (diagonal lam) and its entry of b is the same system as zeroing its
+                # column of J.
+                steps = dq.tolist()
+                blocked = [
+                    i
+                    for i in pinned
+                    if (values[i] <= bounds[i][0] and steps[i] < 0)
+                    or (values[i] >= bounds[i][1] and steps[i] > 0)
+                ]
+                if blocked:
                     if pull is not None:
-                        J[:, i] = 0.0
-                dq = dposv(H, b)[1]
+                        J = J.copy()
+                    for i in blocked:
+                        H[i, :] = 0.0
+                        H[:, i] = 0.0
+                        H[i, i] = lam
+                        b[i] = 0.0
+                        if pull is not None:
+                            J[:, i] = 0.0
+                    dq = dposv(H, b)[1]
             if pull is not None and err2 < _POSTURE_ZONE:
                 # Null-space pull toward the preferred posture, once near the target: far
                 # away (heavy damping) the projection leaks into the task and stalls it.
@@ -479,12 +488,25 @@ class LevenbergMarquardtIK(IKSolver):
                 if z_norm > math.sqrt(err2):
                     z *= math.sqrt(err2) / z_norm
                 dq += z - dposv(H, J.dot(z).dot(J))[1]
-            norm = math.hypot(*dq.tolist())
+            steps = dq.tolist()
+            norm = math.hypot(*steps)
             if norm > max_step:
-                dq *= max_step / norm
-            q += dq  # q is this attempt's own copy
-            np.maximum(q, lo, out=q)
-            np.minimum(q, hi, out=q)
+                scale = max_step / norm
+                steps = [step * scale for step in steps]
+            # q + dq clamped into the limits, as Python floats (numpy's three calls cost
+            # more on 6-7 values), noting the joints left at a limit
+            pinned = []
+            for i, (v, step, (low, high)) in enumerate(zip(values, steps, bounds, strict=True)):
+                v += step
+                if v <= low:
+                    values[i] = low
+                    pinned.append(i)
+                elif v >= high:
+                    values[i] = high
+                    pinned.append(i)
+                else:
+                    values[i] = v
+            q = np.array(values)
         return q, err2, opts.max_iterations, False
 
     @property
