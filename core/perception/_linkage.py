@@ -75,15 +75,17 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     else:
         tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)  # builds 3x faster
         groups.union_pairs(tree.query_pairs(distance, output_type="ndarray"))
+    # the voxels of more than one point: a one-point voxel's pairs are its representative's
+    # (decided above) or found from the other end. In blocks of that many: a sparse cloud's
+    # few thousand take one (blocks of every voxel took 0.36 s of 1.9 on 1e6 points, most
+    # of it relabelling between empty blocks).
+    multi = np.flatnonzero(radius > 0)
     reach = distance + 2.0 * float(radius.max())
-    for low in range(0, voxels, BLOCK):
+    for low in range(0, multi.size, BLOCK):
         roots = groups.labels()
-        if radius.max() == 0 or np.all(roots == roots[0]):
-            break  # one-point voxels only (their reps decided), or a single group already
-        block = np.arange(low, min(low + BLOCK, voxels))
-        block = block[radius[block] > 0]  # a one-point voxel's pairs are its rep's
-        if block.size == 0:
-            continue
+        if np.all(roots == roots[0]):
+            break  # a single group already
+        block = multi[low : low + BLOCK]
         near = cKDTree(reps[block]).sparse_distance_matrix(tree, reach, output_type="ndarray")
         a, b = block[near["i"]], near["j"]
         between = (
