@@ -22,6 +22,8 @@ uniform cloud of 1e6 points has 4e6 such pairs in all.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,27 +46,34 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     from scipy.spatial import cKDTree  # here: scipy.spatial costs 0.3-0.5 s to import
 
     side = distance / math.sqrt(3.0)
-    origin = points.min(axis=0)
-    cells = np.floor((points - origin) / side).astype(np.int64)
-    centres = (cells + 0.5) * side + origin
-    offset = np.einsum("ij,ij->i", points - centres, points - centres)
+    scaled = points - _column_extreme(points, np.min)
+    scaled /= side
+    floors = np.floor(scaled)
+    cells = floors.astype(np.int64)
     # in [0, 0.25]: a point's squared distance from its voxel's centre, in 3 side^2
-    nearness = offset / (3.0 * side * side + 1e-300)
+    scaled -= floors
+    scaled -= 0.5
+    nearness = np.einsum("ij,ij->i", scaled, scaled) / 3.0
+    del scaled, floors
     by_voxel, starts = _grouped(cells, nearness)
     voxels = len(starts) - 1
+    counts = np.diff(starts)
     voxel_of = np.empty(len(points), dtype=np.intp)
-    voxel_of[by_voxel] = np.repeat(np.arange(voxels), np.diff(starts))
-    grouped = points[by_voxel]  # each voxel's points together, nearest its centre first
-    reps = grouped[starts[:-1]]
-    spread = grouped - np.repeat(reps, np.diff(starts), axis=0)
-    radius = np.maximum.reduceat(np.sqrt(np.einsum("ij,ij->i", spread, spread)), starts[:-1])
+    voxel_of[by_voxel] = np.repeat(np.arange(voxels), counts)
+    # each voxel's points together, nearest its centre first (np.take: a third of the time
+    # of indexing the rows)
+    grouped = np.take(points, by_voxel, axis=0)
+    reps = np.take(grouped, starts[:-1], axis=0)
+    radius = _radii(grouped, reps, starts, counts)
 
     groups = _UnionFind(voxels)
     if voxels <= CROWDED * len(points):
         # Crowded voxels: a face neighbour's representative is about a side away. Linking
         # those first joins most voxels into one group, and of the pairs of representatives
         # within the distance only those with an end outside that group are left to list.
-        groups.union_pairs(_face_pairs(cells[by_voxel[starts[:-1]]], reps, distance))
+        groups.union_pairs(
+            _face_pairs(np.take(cells, by_voxel[starts[:-1]], axis=0), reps, distance)
+        )
         roots = groups.labels()
         if np.all(roots == roots[0]):
             return roots[voxel_of]
@@ -80,7 +89,7 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     # few thousand take one (blocks of every voxel took 0.36 s of 1.9 on 1e6 points, most
     # of it relabelling between empty blocks).
     multi = np.flatnonzero(radius > 0)
-    reach = distance + 2.0 * float(radius.max())
+    reach = distance + 2.0 * float(radius.max(initial=0.0))
     for low in range(0, multi.size, BLOCK):
         roots = groups.labels()
         if np.all(roots == roots[0]):
@@ -101,12 +110,38 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     return groups.labels()[voxel_of]
 
 
+def _column_extreme(values: NDArray[Any], extreme: Callable[..., Any]) -> NDArray[Any]:
+    """extreme (np.min or np.max) of each column: over the rows of an N x 3 array, numpy's
+    axis-0 reduction takes five times as long as a reduction per column."""
+    return np.array([extreme(values[:, k]) for k in range(values.shape[1])])
+
+
+def _radii(
+    grouped: FloatArray, reps: FloatArray, starts: NDArray[np.intp], counts: NDArray[np.intp]
+) -> FloatArray:
+    """Per voxel, the farthest of its points from its representative (0 for one point: in a
+    sparse cloud most voxels, whose offsets are not computed)."""
+    radius = np.zeros(len(reps))
+    several = np.flatnonzero(counts > 1)
+    if several.size == len(reps):
+        rows, firsts = grouped, starts[:-1]
+    else:
+        rows = grouped[np.repeat(counts > 1, counts)]
+        firsts = np.cumsum(counts[several]) - counts[several]
+    spread = rows - np.repeat(reps[several], counts[several], axis=0)
+    if several.size:
+        radius[several] = np.maximum.reduceat(
+            np.sqrt(np.einsum("ij,ij->i", spread, spread)), firsts
+        )
+    return radius
+
+
 def _grouped(
     cells: NDArray[np.int64], nearness: FloatArray
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """The points in voxel order (cells in lexicographic order), each voxel's by nearness,
     and where each voxel starts in that order (with the end last)."""
-    dims = cells.max(axis=0) + 1
+    dims = _column_extreme(cells, np.max) + 1
     total = float(np.prod(dims.astype(float)))
     if total < 2.0**62:  # one integer key per cell
         key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]
@@ -133,7 +168,7 @@ def _run_starts(sorted_keys: NDArray[np.int64]) -> NDArray[np.intp]:
 def _face_pairs(cells: NDArray[np.int64], reps: FloatArray, distance: float) -> NDArray[np.intp]:
     """Pairs (i, j) of voxels sharing a face (cells: each voxel's, in lexicographic order)
     whose representatives lie within the distance of each other."""
-    dims = cells.max(axis=0) + 1
+    dims = _column_extreme(cells, np.max) + 1
     if float(np.prod(dims.astype(float))) >= 2.0**62:  # no integer key per cell
         return np.zeros((0, 2), dtype=np.intp)
     key = (cells[:, 0] * dims[1] + cells[:, 1]) * dims[2] + cells[:, 2]  # sorted
