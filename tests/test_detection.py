@@ -4,6 +4,7 @@ cube's centre in RGB-D frames (not its visible surface)."""
 from __future__ import annotations
 
 import colorsys
+import functools
 
 import numpy as np
 import pybullet as p
@@ -11,10 +12,13 @@ import pytest
 from robobasis.core.perception.camera import DepthNoise, RGBDFrame, render
 from robobasis.core.perception.detection import (
     MAX_FIT_POINTS,
+    SATURATION,
     SCRATCH_BYTES,
+    VALUE,
     _fit_subset,
     _median,
     cluster,
+    detect,
     detect_in_frame,
     hsv_mask,
     reject_outliers,
@@ -202,6 +206,26 @@ def test_clusters_are_scipys_single_linkage(seed: int) -> None:
     assert [len(g) for g in groups] == sorted((len(g) for g in groups), reverse=True)
     as_sets = sorted(sorted(map(tuple, g.tolist())) for g in groups)
     assert as_sets == sorted(sorted(map(tuple, e.tolist())) for e in expected)
+
+
+def test_points_without_a_finite_position_are_left_out_of_a_cloud(
+    rng: np.random.Generator,
+) -> None:
+    """An unorganized cloud's points with a NaN or infinite coordinate (any of x, y, z) are
+    not matched or clustered: the blob and centroid are those of the finite points alone."""
+    red = np.tile([220.0, 30.0, 30.0], (60, 1))
+    body = np.hstack([rng.normal(scale=0.005, size=(60, 3)) + 0.3, red])
+    broken = np.hstack([rng.normal(size=(6, 3)), red[:6]])
+    for k in range(6):
+        broken[k, k % 3] = (np.nan, np.inf, -np.inf)[k // 2]
+    found = functools.partial(
+        detect, hue=hue_range("red"), saturation=SATURATION, value=VALUE, min_points=5
+    )
+    alone = found(body, cluster_distance=0.02, outlier_mad=3.0)
+    mixed = found(np.vstack([broken[:3], body, broken[3:]]), cluster_distance=0.02, outlier_mad=3.0)
+    assert [len(b) for b in mixed.blobs] == [len(b) for b in alone.blobs] == [60]
+    assert mixed.centroid is not None and alone.centroid is not None
+    np.testing.assert_array_equal(mixed.centroid, alone.centroid)
 
 
 def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> None:

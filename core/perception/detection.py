@@ -184,8 +184,12 @@ def detect(
 ) -> Detection:
     """Blobs of matching points with at least min_points each, and the largest's centroid
     (an unorganized cloud: N x 6 rows of x, y, z, r, g, b)."""
-    finite = np.isfinite(cloud[:, :3]).all(axis=1)
-    cloud = cloud[finite]
+    # per column: numpy's row-wise all() over N x 3 takes three times as long
+    finite = np.isfinite(cloud[:, 0])
+    for k in (1, 2):
+        finite &= np.isfinite(cloud[:, k])
+    if not finite.all():  # no copy of a cloud that is finite throughout
+        cloud = cloud[finite]
     mask = hsv_mask(cloud[:, 3:], hue, saturation, value)
     blobs = cluster(cloud[mask, :3], cluster_distance, min_points)
     if not blobs:
