@@ -296,3 +296,20 @@ def test_a_processs_first_solve_may_restart(registry: RobotRegistry, tmp_path: P
     assert first["scipy_before"] is False  # the probe's solve is the one that imports it
     assert first["success"], first["reason"]
     assert first["restarts"] == warm.restarts
+
+
+def test_solving_adds_no_attribute_to_a_solver(
+    adapter: RobotAdapter, rng: np.random.Generator
+) -> None:
+    """Every attribute of a solver is made in its constructor: pose and position solves with
+    restarts and a path add none (one added later would slow each attribute read)."""
+    model = adapter.model()
+    ik = adapter.make_ik_solver(model, IKOptions())
+    made = set(vars(ik))
+    for _ in range(3):
+        target = model.fk(model.random_configuration(rng))
+        ik.solve_pose(target, model.random_configuration(rng))
+        ik.solve_position(target.translation, model.random_configuration(rng))
+    q = model.random_configuration(rng)
+    ik.solve_path([model.fk(q + 0.01 * k) for k in range(3)], q)
+    assert set(vars(ik)) == made

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from robobasis.core.errors import InvalidValue, UnknownNameError
+from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.kinematics.errors import FrameNotFound, JointCountError, ModelError
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.robot_data import example_robot_urdf
@@ -295,3 +296,19 @@ def test_fk_of_many_configurations_falls_back_for_other_joint_kinds(
     joints = rng.uniform(-3, 3, (5, 1))
     expected = np.array([model.fk(q).homogeneous for q in joints])
     assert np.allclose(model.fk_many(joints), expected, atol=1e-15)
+
+
+def test_use_adds_no_attribute_to_a_model(adapter: RobotAdapter, rng: np.random.Generator) -> None:
+    """Every attribute of a model is made in its constructor: fk, fk_many, the Jacobian and
+    IK with restarts add none (one added later gives the instance a dict of its own, which
+    slows every attribute read of fk by a fifth)."""
+    model = adapter.build_model()  # a model of its own, which no other test has used
+    made = set(vars(model))
+    configurations = np.array([model.random_configuration(rng) for _ in range(5)])
+    model.fk(configurations[0])
+    model.fk_many(configurations)
+    model.jacobian(configurations[1])
+    ik = adapter.make_ik_solver(model, None)
+    for q in configurations[2:]:
+        ik.solve_pose(model.fk(q), model.random_configuration(rng))
+    assert set(vars(model)) == made

@@ -319,6 +319,14 @@ class LevenbergMarquardtIK(IKSolver):
     configuration (mid-range first, then random), until the time or attempt budget runs out.
     """
 
+    def __init__(self, model: RobotModel, options: IKOptions | None = None) -> None:
+        super().__init__(model, options)
+        # Made here rather than at the first solve: an attribute added later gives the
+        # instance a dict of its own, which every later attribute read goes through.
+        self._eye = np.eye(model.dof)
+        self._data = model.pin_model.createData()
+        """Pinocchio's workspace of this solver (a solver is not shared between threads)."""
+
     def _solve_pose(
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
     ) -> IKResult:
@@ -508,23 +516,6 @@ class LevenbergMarquardtIK(IKSolver):
                     values[i] = v
             q = np.array(values)
         return q, err2, opts.max_iterations, False
-
-    @property
-    def _eye(self) -> FloatArray:
-        eye = self.__dict__.get("_eye_matrix")
-        if eye is None:
-            eye = np.eye(self.model.dof)
-            self.__dict__["_eye_matrix"] = eye
-        return eye
-
-    @property
-    def _data(self) -> pin.Data:
-        # One Data per solver: a solver is not shared between threads.
-        data = self.__dict__.get("_pin_data")
-        if data is None:
-            data = self.model.pin_model.createData()
-            self.__dict__["_pin_data"] = data
-        return data
 
 
 @functools.cache

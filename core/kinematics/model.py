@@ -6,7 +6,6 @@ frame; the world placement of the base belongs to the robot's configuration, not
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -76,6 +75,15 @@ def frame_id(model: pin.Model, frame: str) -> int:
     return min(matches, key=lambda i: _FRAME_PREFERENCE.index(model.frames[i].type))
 
 
+def _batch_fk(model: pin.Model, tool_id: int, base_T_root: pin.SE3) -> BatchFK | None:
+    """The chain's poses for many configurations at once, or None for a joint kind BatchFK
+    does not compose (fk_many then calls fk per row)."""
+    try:
+        return BatchFK(model, tool_id, base_T_root)
+    except ValueError:
+        return None
+
+
 class RobotModel:
     """Kinematics of one serial chain, `base_frame` to `tool_frame`.
 
@@ -129,6 +137,10 @@ class RobotModel:
             zip(self.limits.lower.tolist(), self.limits.upper.tolist(), strict=True)
         )
         self._check_limits()
+        # Built here (0.2 ms), not cached at first use: an attribute added after __init__
+        # gives the instance a dict of its own, and from then on every attribute read of
+        # fk (five per call) goes through it, 0.25-0.3 us more per fk (1.5 -> 1.8 us).
+        self._batch_fk = _batch_fk(model, self._tool_id, self._base_T_root)
 
     # construction ---------------------------------------------------------------------------
 
@@ -356,13 +368,6 @@ class RobotModel:
         if batch is None:  # a joint kind BatchFK does not compose: one call per row
             return np.array([self.fk(q).homogeneous for q in arr]).reshape(-1, 4, 4)
         return batch.poses(arr)
-
-    @functools.cached_property
-    def _batch_fk(self) -> BatchFK | None:
-        try:
-            return BatchFK(self.pin_model, self._tool_id, self._base_T_root)
-        except ValueError:
-            return None
 
     def _tool_placement(self, q: ArrayLike, kinematics: _Kinematics) -> pin.SE3:
         """kinematics(model, data, q), then the root-to-tool placement (Pinocchio returns a
