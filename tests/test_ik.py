@@ -302,7 +302,8 @@ def test_solving_adds_no_attribute_to_a_solver(
     adapter: RobotAdapter, rng: np.random.Generator
 ) -> None:
     """Every attribute of a solver is made in its constructor: pose and position solves with
-    restarts and a path add none (one added later would slow each attribute read)."""
+    restarts and a path add none (kept in __dict__ at first use, they slowed each attribute
+    read)."""
     model = adapter.model()
     ik = adapter.make_ik_solver(model, IKOptions())
     made = set(vars(ik))

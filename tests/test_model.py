@@ -300,8 +300,8 @@ def test_fk_of_many_configurations_falls_back_for_other_joint_kinds(
 
 def test_use_adds_no_attribute_to_a_model(adapter: RobotAdapter, rng: np.random.Generator) -> None:
     """Every attribute of a model is made in its constructor: fk, fk_many, the Jacobian and
-    IK with restarts add none (one added later gives the instance a dict of its own, which
-    slows every attribute read of fk by a fifth)."""
+    IK with restarts add none (a cached_property would, and its write to __dict__ gives the
+    instance a dict of its own, which slows every attribute read of fk by a fifth)."""
     model = adapter.build_model()  # a model of its own, which no other test has used
     made = set(vars(model))
     configurations = np.array([model.random_configuration(rng) for _ in range(5)])

@@ -321,8 +321,8 @@ class LevenbergMarquardtIK(IKSolver):
 
     def __init__(self, model: RobotModel, options: IKOptions | None = None) -> None:
         super().__init__(model, options)
-        # Made here rather than at the first solve: an attribute added later gives the
-        # instance a dict of its own, which every later attribute read goes through.
+        # Made here, not kept in self.__dict__ at the first solve: writing __dict__ gives
+        # the instance a dict of its own, which every later attribute read goes through.
         self._eye = np.eye(model.dof)
         self._data = model.pin_model.createData()
         """Pinocchio's workspace of this solver (a solver is not shared between threads)."""

@@ -137,9 +137,9 @@ class RobotModel:
             zip(self.limits.lower.tolist(), self.limits.upper.tolist(), strict=True)
         )
         self._check_limits()
-        # Built here (0.2 ms), not cached at first use: an attribute added after __init__
-        # gives the instance a dict of its own, and from then on every attribute read of
-        # fk (five per call) goes through it, 0.25-0.3 us more per fk (1.5 -> 1.8 us).
+        # Built here (0.2 ms), not a functools.cached_property: that writes the instance's
+        # __dict__, which gives the instance a dict of its own, and from then on each of
+        # fk's five attribute reads goes through it: 0.25-0.3 us more a call (1.5 -> 1.8).
         self._batch_fk = _batch_fk(model, self._tool_id, self._base_T_root)
 
     # construction ---------------------------------------------------------------------------
