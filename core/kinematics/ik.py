@@ -326,6 +326,9 @@ class LevenbergMarquardtIK(IKSolver):
         self._eye = np.eye(model.dof)
         self._data = model.pin_model.createData()
         """Pinocchio's workspace of this solver (a solver is not shared between threads)."""
+        self._lows = model.limits.lower.tolist()
+        self._highs = model.limits.upper.tolist()
+        """The limits as Python floats, which the step's clamp reads joint by joint."""
 
     def _solve_pose(
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
@@ -433,20 +436,16 @@ class LevenbergMarquardtIK(IKSolver):
         # the @ operator's dispatch on arrays this small.
         dsyrk, dposv = _lapack()
         opts = self.options
-        bounds = self.model._position_limits
-        eye = self._eye
+        lows, highs, eye = self._lows, self._highs, self._eye
         damping, stall_limit, max_step = opts.damping, opts.stall_iterations, opts.max_step
         pull = posture if redundant and opts.posture_gain > 0 else None
         q = q.copy()
         values = q.tolist()
+        joints = range(len(values))
         # The joints at a limit: only they can be blocked by a step pushing outward. The
-        # clamp below keeps the list, so that a step with none at a limit (most) skips the
-        # test of every joint (2-3 us of a ~20 us iteration).
-        pinned = [
-            i
-            for i, (v, (low, high)) in enumerate(zip(values, bounds, strict=True))
-            if not low < v < high
-        ]
+        # clamp below keeps the list, so that a step with none at a limit skips the test of
+        # every joint (2-3 us of a ~20 us iteration).
+        pinned = [i for i in joints if not lows[i] < values[i] < highs[i]]
         best, since = math.inf, 0
         err2 = math.inf
         for it in range(opts.max_iterations):
@@ -472,8 +471,8 @@ class LevenbergMarquardtIK(IKSolver):
                 blocked = [
                     i
                     for i in pinned
-                    if (values[i] <= bounds[i][0] and steps[i] < 0)
-                    or (values[i] >= bounds[i][1] and steps[i] > 0)
+                    if (values[i] <= lows[i] and steps[i] < 0)
+                    or (values[i] >= highs[i] and steps[i] > 0)
                 ]
                 if blocked:
                     if pull is not None:
@@ -501,16 +500,17 @@ class LevenbergMarquardtIK(IKSolver):
             if norm > max_step:
                 scale = max_step / norm
                 steps = [step * scale for step in steps]
-            # q + dq clamped into the limits, as Python floats (numpy's three calls cost
-            # more on 6-7 values), noting the joints left at a limit
+            # q + dq clamped into the limits, as Python floats indexed joint by joint
+            # (numpy's three calls cost more on 6-7 values, and zip's tuples twice the
+            # indexing), noting the joints left at a limit
             pinned = []
-            for i, (v, step, (low, high)) in enumerate(zip(values, steps, bounds, strict=True)):
-                v += step
-                if v <= low:
-                    values[i] = low
+            for i in joints:
+                v = values[i] + steps[i]
+                if v <= lows[i]:
+                    values[i] = lows[i]
                     pinned.append(i)
-                elif v >= high:
-                    values[i] = high
+                elif v >= highs[i]:
+                    values[i] = highs[i]
                     pinned.append(i)
                 else:
                     values[i] = v
