@@ -29,6 +29,7 @@ import itertools
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray, pose_errors_many, rotation_logs
 from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
@@ -68,7 +69,7 @@ def solve_keyed_path(
     *,
     max_joint_step: float = 0.25,
     tolerance: tuple[float, float] = PATH_TOLERANCE,
-    times: FloatArray | None = None,
+    times: ArrayLike | None = None,
 ) -> PathIKResult:
     """Joints for every waypoint, IK at the keys only (see the module).
 
@@ -109,7 +110,7 @@ def solve_keyed_path(
         keys.update(off.values())
 
 
-def _checked_times(times: FloatArray, n: int) -> FloatArray:
+def _checked_times(times: ArrayLike, n: int) -> FloatArray:
     """The waypoints' times as floats: one per waypoint, finite, each later than the last."""
     t = np.asarray(times, dtype=float)
     if t.shape != (n,):

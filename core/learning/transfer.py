@@ -53,7 +53,7 @@ def follow_path(
         R_base,
         robot.model.joint_vector(seed),
         max_joint_step=max_joint_step,
-        times=None if times is None else np.asarray(times, dtype=float),
+        times=times,  # checked and converted by solve_keyed_path
     )
     if result.success:
         return JointPathResult(result.joints, None, "")
