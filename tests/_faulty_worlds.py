@@ -11,7 +11,7 @@ import signal
 import time
 
 import pybullet as p
-from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.pybullet_world import JointStates, PybulletWorld
 
 
 class _Counting(PybulletWorld):
@@ -60,14 +60,20 @@ class FreezingWorld(_Counting):
 
 class _Misreading(PybulletWorld):
     """Measures right for 30 readings, then `misread` what it measures (every reading goes
-    through joint_lists, `joints` included)."""
+    through joint_states: `joints`, `joint_lists` and `servo` included)."""
 
     readings = 0
 
-    def joint_lists(self) -> tuple[list[float], list[float]]:
-        q, v = super().joint_lists()
+    def joint_states(self) -> JointStates:
+        states = super().joint_states()
         self.readings += 1
-        return self.misread(q, v) if self.readings > 30 else (q, v)
+        if self.readings <= 30:
+            return states
+        q, v = self.misread([s[0] for s in states], [s[1] for s in states])
+        return tuple(
+            (position, speed, wrench, torque)
+            for position, speed, (_, _, wrench, torque) in zip(q, v, states, strict=True)
+        )
 
     def misread(self, q: list[float], v: list[float]) -> tuple[list[float], list[float]]:
         """The reading reported instead of q, v (fresh lists, free to change)."""

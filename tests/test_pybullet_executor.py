@@ -65,6 +65,34 @@ def test_reach_ends_within_half_a_millimetre_after_settling(simulated: Any, name
     assert out.max_tool_tracking_error is not None
 
 
+def test_tool_tracking_error_matches_pybullets_own_tool_link(simulated: Any) -> None:
+    """The tool tracking error, taken from the measured joints through Pinocchio, is what
+    pybullet's own tool link says at the sampled steps, replayed in a second world."""
+    robot = simulated("ur5")
+    executor = robot.executor
+    start = robot.state().joints
+    goal = start + np.array([0.6, -0.3, 0.4, 0.3, 0.5, 0.6])
+    trajectory = time_parameterize(np.array([start, goal]), robot.model.limits)
+    report = executor.execute(trajectory)
+    dt, every = executor.time_step, executor.tool_sample_every
+    samples = trajectory.samples(np.arange(int(np.ceil(trajectory.duration / dt)) + 1) * dt)
+    world = PybulletWorld(robot.model, robot.world_T_base, time_step=dt)
+    gaps = []
+    try:
+        world.set_joints(start)
+        for k, (q, v) in enumerate(zip(samples[1:], np.diff(samples, axis=0) / dt, strict=True)):
+            world.command(q, v)
+            world.step()
+            if k % every == 0:
+                commanded = robot.fk_world(q).translation
+                gaps.append(float(np.linalg.norm(np.array(world.tool_position()) - commanded)))
+        robot.executor.execute(time_parameterize(np.array([goal, start]), robot.model.limits))
+    finally:
+        world.close()
+    assert max(gaps) > 1e-4  # the tool lags: a figure worth comparing
+    assert report.max_tool_tracking_error == pytest.approx(max(gaps), abs=1e-6)
+
+
 def test_efforts_are_the_urdf_limits(simulated: Any) -> None:
     """Commands use the URDF effort limits, not pybullet's 1e5 N m default: a motion far too
     fast for them lags, and the report shows it."""

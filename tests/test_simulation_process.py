@@ -43,7 +43,7 @@ def test_a_stream_sends_one_part_per_period_then_ends(
     """track streams a result per control period, numbered by its first step, and the
     request then ends: the next request is answered (the pipe is in step)."""
     desired, velocity = _ramp(ur5, 95)
-    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10, 10))
+    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10))
     assert [part.first_step for part in parts] == list(range(0, 95, PERIOD))
     assert [len(part.positions) for part in parts] == [10] * 9 + [5]
     assert all(part.fault is None for part in parts)
@@ -59,7 +59,7 @@ def test_closing_a_stream_halts_the_child_at_its_next_period(
     within a few periods of it (not at the end of the 2000 steps), and the next request gets
     its own reply, not a part of the stream."""
     desired, velocity = _ramp(ur5, 2000)
-    stream = simulation.stream("track", desired, velocity, PERIOD, 10, 10)
+    stream = simulation.stream("track", desired, velocity, PERIOD, 10)
     with contextlib.closing(stream):
         first = next(stream)
     assert first.first_step == 0
@@ -79,7 +79,7 @@ def test_try_call_answers_when_the_turn_is_free_and_gives_up_behind_a_stream(
     done, (q, _) = simulation.try_call("joints", wait=0.01)
     assert done and np.allclose(q, ur5.home)
     desired, velocity = _ramp(ur5, 2000)
-    stream = simulation.stream("track", desired, velocity, PERIOD, 10, 10)
+    stream = simulation.stream("track", desired, velocity, PERIOD, 10)
     with contextlib.closing(stream):
         first = next(stream)
         t0 = time.perf_counter()
@@ -98,16 +98,16 @@ def test_the_halt_flag_ends_streams_early_until_resume_lowers_it(
     resume()."""
     desired, velocity = _ramp(ur5, 2000)
     received = 0
-    for _ in simulation.stream("track", desired, velocity, PERIOD, 10, 10):
+    for _ in simulation.stream("track", desired, velocity, PERIOD, 10):
         received += 1
         if received == 2:
             simulation.halt()
     assert 2 <= received < 2000 // PERIOD
     back, still = _ramp(ur5, 30)
     simulation.call("set_joints", ur5.home)
-    assert list(simulation.stream("track", back, still, PERIOD, 10, 10)) == []
+    assert list(simulation.stream("track", back, still, PERIOD, 10)) == []
     simulation.resume()
-    parts = list(simulation.stream("track", back, still, PERIOD, 10, 10))
+    parts = list(simulation.stream("track", back, still, PERIOD, 10))
     assert len(parts) == 3
 
 
@@ -118,7 +118,7 @@ def test_parts_carry_several_periods_and_the_counter_each_one(
     periods' rows (the last part the rest); the progress counter and the shared joints
     end at the last step, as measured; settling reports its steps four periods at a time."""
     desired, velocity = _ramp(ur5, 95)
-    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10, 10, 3))
+    parts = list(simulation.stream("track", desired, velocity, PERIOD, 10, 3))
     assert [part.first_step for part in parts] == [0, 30, 60, 90]
     assert [len(part.positions) for part in parts] == [30, 30, 30, 5]
     assert simulation.progress == 95
@@ -137,7 +137,7 @@ def test_a_slow_child_that_keeps_advancing_is_not_killed(ur5: Robot) -> None:
     try:
         process.call("set_joints", ur5.home)
         desired, velocity = _ramp(ur5, 30)
-        parts = list(process.stream("track", desired, velocity, PERIOD, 10, 10, 3, deadline=0.2))
+        parts = list(process.stream("track", desired, velocity, PERIOD, 10, 3, deadline=0.2))
         assert len(parts) == 1 and len(parts[0].positions) == 30 and process.alive
     finally:
         process.close()
@@ -155,7 +155,7 @@ def test_a_child_that_stops_advancing_is_killed_at_the_deadline(ur5: Robot) -> N
         desired, velocity = _ramp(ur5, 100)  # step 50 hangs
         began = time.monotonic()
         with pytest.raises(SimulationLost, match=r"did not answer track within its 0\.3 s"):
-            list(process.stream("track", desired, velocity, PERIOD, 10, 10, 10, deadline=0.3))
+            list(process.stream("track", desired, velocity, PERIOD, 10, 10, deadline=0.3))
         assert time.monotonic() - began < 3.0 and not process.alive
         assert process.progress == 40
         assert np.abs(np.array(process.last_joints) - desired[39]).max() < 0.01

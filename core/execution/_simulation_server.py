@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 import pinocchio as pin
 from robobasis.core._pybullet import p
-from robobasis.core.execution.pybullet_world import PybulletWorld
+from robobasis.core.execution.pybullet_world import JointStates, PybulletWorld
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
 
@@ -60,31 +60,17 @@ class SharedJoints(Protocol):
 
 
 class PeriodResult(NamedTuple):
-    """What one control period of tracking measured."""
+    """What a part of a tracking stream (consecutive control periods) measured."""
 
     first_step: int
-    """The motion's step number of the period's first step."""
+    """The motion's step number of the part's first step."""
     positions: FloatArray
     """Measured joints after each step that ran, shape (steps, dof)."""
     velocities: FloatArray
     """Measured joint velocities after each step, shape (steps, dof)."""
-    tool_errors: list[float]
-    """Distance (m) of the tool from its commanded position, at the sampled steps."""
     fault: str | None
-    """Why the controller stopped the period early (None: every step ran)."""
-
-    @classmethod
-    def joined(cls, periods: list[PeriodResult]) -> PeriodResult:
-        """Consecutive periods as one result (a part of the stream)."""
-        if len(periods) == 1:
-            return periods[0]
-        return cls(
-            periods[0].first_step,
-            np.concatenate([r.positions for r in periods]),
-            np.concatenate([r.velocities for r in periods]),
-            [e for r in periods for e in r.tool_errors],
-            periods[-1].fault,
-        )
+    """Why the controller stopped the motion in the part's last period (None: every step
+    ran)."""
 
 
 class SimulationServer:
@@ -151,7 +137,6 @@ class SimulationServer:
         desired: FloatArray,
         velocity: FloatArray,
         period: int,
-        tool_every: int,
         contact_every: int,
         periods_per_part: int = 1,
     ) -> Iterator[PeriodResult]:
@@ -160,81 +145,74 @@ class SimulationServer:
         shorter); ends early at a fault (the last result says it) or when the halt flag is
         raised. The progress counter holds the steps completed, after every period."""
         self._progress.value = 0
-        pending: list[PeriodResult] = []
-        # the commanded tool positions of the sampled steps, all at once
-        sampled = self.model.fk_many(desired[::tool_every])
-        base = self.world.world_T_base
-        commanded_tool = sampled[:, :3, 3] @ base.rotation.T + base.translation
+        commands, speeds = desired.tolist(), velocity.tolist()
+        # the part being gathered: its first step, readings and periods
+        first_of_part, readings, periods = 0, list[JointStates](), 0
+        fault = None
         with self.world.fixed_scene():  # no request can change the scene during a stream
-            for first in range(0, len(desired), period):
+            for first in range(0, len(commands), period):
                 if self._halt.value:
                     break
-                result = self._period(
+                done = len(readings)
+                fault = self._period(
                     first,
-                    desired[first : first + period],
-                    velocity[first : first + period],
-                    (tool_every, commanded_tool),
+                    (commands[first : first + period], speeds[first : first + period]),
+                    readings,
                     contact_every,
                 )
-                self._heartbeat(first + len(result.positions), result.positions)
-                pending.append(result)
-                if result.fault is not None:
+                self._heartbeat(first_of_part + len(readings), _last_finite(readings[done:]))
+                periods += 1
+                if fault is not None:
                     break
-                if len(pending) == periods_per_part:
-                    yield PeriodResult.joined(pending)
-                    pending = []
-        if pending:
-            yield PeriodResult.joined(pending)
+                if periods == periods_per_part:
+                    yield self._part(first_of_part, readings, None)
+                    first_of_part += len(readings)
+                    readings, periods = [], 0
+        if periods:
+            yield self._part(first_of_part, readings, fault)
+
+    def _part(
+        self,
+        first_step: int,
+        readings: list[JointStates],
+        fault: str | None,
+    ) -> PeriodResult:
+        """The result of a part of the stream: the periods of the readings from first_step."""
+        positions, velocities = _columns(readings, self.model.dof)
+        return PeriodResult(first_step, positions, velocities, fault)
 
     def _period(
         self,
         first_step: int,
-        desired: FloatArray,
-        velocity: FloatArray,
-        tool_samples: tuple[int, FloatArray],
+        commanded: tuple[list[list[float]], list[list[float]]],
+        readings: list[JointStates],
         contact_every: int,
-    ) -> PeriodResult:
-        """Steps first_step on along desired; tool_samples: the tool is measured every so
-        many steps of the motion, and the commanded positions there (world frame)."""
-        world, model = self.world, self.model
-        tool_every, commanded_tool = tool_samples
-        qs: list[list[float]] = []
-        vs: list[list[float]] = []
-        tool_errors = []
-        fault = None
+    ) -> str | None:
+        """Steps first_step on along the commanded (positions, velocities), adding each
+        step's joint reading to readings; returns the fault that ended the period early,
+        or None."""
+        world = self.world
+        servo = world.servo
         bounds = self._bounds
         # Python floats from command to check: numpy arrays of six numbers cost more to make
-        # than the arithmetic on them (arrays are made once, for the period)
-        for row, (command, speed_command) in enumerate(
-            zip(desired.tolist(), velocity.tolist(), strict=True)
+        # than the arithmetic on them (arrays are made once, for the part)
+        for k, command, speed_command in zip(
+            range(first_step, first_step + len(commanded[0])), *commanded, strict=True
         ):
-            k = first_step + row
-            world.command(command, speed_command)
-            world.step()
-            q, v = world.joint_lists()
-            qs.append(q)
-            vs.append(v)
-            if k % tool_every == 0:
-                actual = world.tool_position()
-                tool_errors.append(math.dist(actual, commanded_tool[k // tool_every]))
+            states = servo(command, speed_command)
+            readings.append(states)
             # both checks in one pass, written so that a NaN, a diverged simulation, fails
-            for position, speed, (lowest, highest, fastest) in zip(q, v, bounds, strict=True):
+            for (position, speed, _, _), (lowest, highest, fastest) in zip(
+                states, bounds, strict=True
+            ):
                 if not (lowest <= position <= highest and abs(speed) <= fastest):
-                    fault = self._fault(np.array(q), np.array(v), (k + 1) * world.time_step)
-                    break
-            else:
-                if k % contact_every == 0:
-                    fault = self._contact_fault((k + 1) * world.time_step)
-            if fault is not None:
-                break
-        dof = model.dof
-        return PeriodResult(
-            first_step,
-            np.array(qs).reshape(-1, dof),
-            np.array(vs).reshape(-1, dof),
-            tool_errors,
-            fault,
-        )
+                    q, v = _columns([states])
+                    return self._fault(q[0], v[0], (k + 1) * world.time_step)
+            if k % contact_every == 0:
+                fault = self._contact_fault((k + 1) * world.time_step)
+                if fault is not None:
+                    return fault
+        return None
 
     def _fault(self, q: FloatArray, v: FloatArray, t: float) -> str:
         """What is wrong with the joints measured at t (one check failed)."""
@@ -282,7 +260,7 @@ class SimulationServer:
                     goal, min(period, max_steps - taken), tolerance
                 )
                 taken += steps
-                self._heartbeat(taken, reached[None])
+                self._heartbeat(taken, reached.tolist() if np.isfinite(reached).all() else None)
                 periods += 1
                 if periods == periods_per_part:
                     yield taken - sent, settled
@@ -290,13 +268,12 @@ class SimulationServer:
         if taken > sent:
             yield taken - sent, settled
 
-    def _heartbeat(self, steps: int, positions: FloatArray) -> None:
-        """Tell the parent, through shared memory, the steps done and the joints at the last
-        finite row of positions (steps, dof): the watchdog's heartbeat, and where the robot
-        is if it must be killed."""
-        finite = np.flatnonzero(np.isfinite(positions).all(axis=1))
-        if finite.size:
-            self._joints[:] = positions[finite[-1]].tolist()
+    def _heartbeat(self, steps: int, joints: list[float] | None) -> None:
+        """Tell the parent, through shared memory, the steps done and the last joints known
+        (None: none finite since the last beat): the watchdog's heartbeat, and where the
+        robot is if it must be killed."""
+        if joints is not None:
+            self._joints[:] = joints
         self._progress.value = steps
 
     def _hold(
@@ -307,16 +284,14 @@ class SimulationServer:
         world = self.world
         target, zero = goal.tolist(), [0.0] * self.model.dof
         for steps in range(1, max_steps + 1):
-            world.command(target, zero)
-            world.step()
-            q, v = world.joint_lists()
+            states = world.servo(target, zero)
             # a NaN fails the comparisons: a diverged simulation never settles
             if all(
                 abs(position - aim) < tolerance and abs(speed) < tolerance
-                for position, aim, speed in zip(q, target, v, strict=True)
+                for (position, speed, _, _), aim in zip(states, target, strict=True)
             ):
-                return steps, True, np.array(q)
-        return max_steps, False, np.array(q)
+                return steps, True, _columns([states])[0][0]
+        return max_steps, False, _columns([states])[0][0]
 
     def brake(self, tolerance: float) -> FloatArray:
         """Stop where the robot is: hold the joints measured now and let the motors bring
@@ -389,3 +364,23 @@ def _portable(exc: BaseException) -> BaseException:
     except Exception:
         described = "".join(traceback.format_exception_only(type(exc), exc)).strip()
         return RuntimeError(described)
+
+
+def _columns(readings: list[JointStates], dof: int = 0) -> tuple[FloatArray, FloatArray]:
+    """(positions, velocities), each (len(readings), dof), of consecutive joint readings
+    (dof: the width when there are none)."""
+    if not readings:
+        return np.zeros((0, dof)), np.zeros((0, dof))
+    return (
+        np.array([[s[0] for s in states] for states in readings]),
+        np.array([[s[1] for s in states] for states in readings]),
+    )
+
+
+def _last_finite(readings: list[JointStates]) -> list[float] | None:
+    """The positions of the last of the readings whose positions are all finite."""
+    for states in reversed(readings):
+        positions = [s[0] for s in states]
+        if all(map(math.isfinite, positions)):
+            return positions
+    return None

@@ -73,6 +73,8 @@ class PybulletExecutor(Executor):
         self.settle_tolerance = settle_tolerance
         """Joint error (rad) and speed (rad/s) below which the robot has settled."""
         self.tool_sample_every = tool_sample_every
+        """Steps between the tool positions the tool tracking error is taken at: computed,
+        as a robot controller does, from the joints measured there."""
         self.contact_check_every = contact_check_every
         """Steps between checks for an unexpected contact (10: every 10 ms at 1 kHz)."""
         self.period_deadline = period_deadline
@@ -235,14 +237,14 @@ class PybulletExecutor(Executor):
     ) -> int:
         """Servo along desired in the child, collecting the tracking errors; returns the
         number of steps that ran (fewer than desired after a stop); raises at a fault."""
-        dt, period = self.time_step, self.steps_per_period
+        dt, period, every = self.time_step, self.steps_per_period, self.tool_sample_every
         end = 0
+        commanded_tool = self._tool_positions(desired[::every])
         stream = self._stream(
             "track",
             desired,
             velocity,
             period,
-            self.tool_sample_every,
             self.contact_check_every,
             PERIODS_PER_PART,
             during=lambda steps: (
@@ -273,10 +275,23 @@ class PybulletExecutor(Executor):
                 if len(positions):
                     deviation = np.abs(positions - desired[first:end])
                     errors.extend(np.max(deviation, axis=1).tolist())
-                tool_errors.extend(result.tool_errors)
+                # the sampled steps of the part (a multiple of every) whose joints are known
+                sampled = np.arange(-(-first // every) * every, end, every)
+                sampled = sampled[finite[sampled - first]]
+                if sampled.size:
+                    actual = self._tool_positions(positions[sampled - first])
+                    gaps = np.linalg.norm(actual - commanded_tool[sampled // every], axis=1)
+                    tool_errors.extend(gaps.tolist())
                 if result.fault is not None:
                     raise ExecutorFault(result.fault, self._measured)
         return end
+
+    def _tool_positions(self, joints: FloatArray) -> FloatArray:
+        """World positions (N x 3) of the tool at N configurations."""
+        base = self.world_T_base
+        positions: FloatArray = self.model.fk_many(joints)[:, :3, 3] @ base.rotation.T
+        positions += base.translation
+        return positions
 
     def _settle(self, goal: FloatArray, t: float) -> int:
         """Hold goal until the joints settle (at most settle_time); returns the steps taken."""

@@ -26,6 +26,9 @@ from robobasis.core.kinematics.frames import (
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.urdf_text import with_negligible_inertials
 
+JointStates = tuple[tuple[float, float, tuple[float, ...], float], ...]
+"""pybullet's joint reading: (position, velocity, reaction wrench, motor torque) per joint."""
+
 GRAVITY = 9.81
 FK_TOLERANCE = 1e-6
 """Largest disagreement (m) between pybullet's and Pinocchio's tool position at connect."""
@@ -155,10 +158,26 @@ class PybulletWorld:
         return np.array(q), np.array(v)
 
     def joint_lists(self) -> tuple[list[float], list[float]]:
-        """(positions, velocities) of the model's joints as Python floats: what a servo loop
-        checks at every step, without making two arrays a step (a quarter of joints()'s cost)."""
-        states = p.getJointStates(self.body, self.joint_indices, physicsClientId=self.client)
+        """(positions, velocities) of the model's joints as Python floats (without making two
+        arrays: a quarter of joints()'s cost)."""
+        states = self.joint_states()
         return [s[0] for s in states], [s[1] for s in states]
+
+    def joint_states(self) -> JointStates:
+        """pybullet's own reading of the model's joints, as it gives it: every reading of
+        this world goes through here."""
+        states: JointStates = p.getJointStates(
+            self.body, self.joint_indices, physicsClientId=self.client
+        )
+        return states
+
+    def servo(self, positions: list[float], velocities: list[float]) -> JointStates:
+        """One servo cycle: command, one step, the joints measured after it. A motion's
+        loop reads its checks straight from pybullet's tuples: two lists a step cost a
+        tenth of the step."""
+        self.command(positions, velocities)
+        self.step()
+        return self.joint_states()
 
     def tool_pose(self) -> pin.SE3:
         """World pose of the tool's link frame."""
@@ -271,5 +290,6 @@ class PybulletWorld:
         """One time step, the robot under ideal gravity compensation (as industrial
         controllers hold an arm): its links feel no weight. That is what applying each link's
         weight upward at its centre of mass did, for a sixth of the step's cost on the UR5."""
-        self._weigh_other_bodies()
+        if self._weighed or not self._scene_fixed:
+            self._weigh_other_bodies()
         p.stepSimulation(physicsClientId=self.client)
