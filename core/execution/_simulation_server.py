@@ -126,7 +126,12 @@ class SimulationServer:
         object): its inputs and result travel, not every pybullet call it makes."""
         return function(self.world.client, *args, **kwargs)
 
-    def begin_motion(self) -> None:
+    def reading(self) -> tuple[FloatArray, FloatArray, pin.SE3]:
+        """(positions, velocities, tool pose) in one request: what a motion's end reads."""
+        q, v = self.world.joints()
+        return q, v, self.world.tool_pose()
+
+    def _note_resting_contacts(self) -> None:
         """Remember what touches now (a first link turning on the table it stands on): the
         robot's resting contact; any other contact of a moving link is unexpected."""
         p.performCollisionDetection(physicsClientId=self.world.client)
@@ -143,8 +148,10 @@ class SimulationServer:
         """Servo along desired (steps, dof) with feed-forward velocity, one simulation step
         per row; a result per `periods_per_part` periods of `period` steps (the last part
         shorter); ends early at a fault (the last result says it) or when the halt flag is
-        raised. The progress counter holds the steps completed, after every period."""
+        raised. The progress counter holds the steps completed, after every period. The
+        contacts the robot starts in are its resting contacts."""
         self._progress.value = 0
+        self._note_resting_contacts()
         commands, speeds = desired.tolist(), velocity.tolist()
         # the part being gathered: its first step, readings and periods
         first_of_part, readings, periods = 0, list[JointStates](), 0

@@ -202,7 +202,6 @@ class PybulletExecutor(Executor):
         errors: list[float] = []
         tool_errors: list[float] = []
         self._resume()
-        self._call("begin_motion", during="the start of the motion")
         # every step's command at once: the child runs ahead while this process reads
         samples = trajectory.samples(np.arange(n_motion + 1) * dt)
         desired, velocity = samples[1:], np.diff(samples, axis=0) / dt
@@ -214,13 +213,12 @@ class PybulletExecutor(Executor):
             settle_steps = self._settle(goal, n_motion * dt)
         finally:
             self._latest = None
-        state = self._state()
+        self._measured, _, tool = self._call("reading", during="the final reading")
         elapsed = (n_motion + settle_steps) * dt
         self._time += elapsed
-        tool = self._call("tool_pose", during="the final tool reading")
         goal_tool = self.world_T_base * self.model.fk(goal)
         return ExecutionReport(
-            final_positions=state.positions,
+            final_positions=self._measured,
             duration=elapsed,
             max_tracking_error=max(errors, default=0.0),
             rms_tracking_error=float(np.sqrt(np.mean(np.square(errors)))) if errors else 0.0,
