@@ -331,8 +331,9 @@ class _Loader:
                     self.fail(ep.name, source, f"import failed: {_describe(exc)}")
                     continue
                 if ep.dist is not None:
-                    name = names.setdefault(id(ep.dist), ep.dist.name)
-                    if name == BUILTIN_DISTRIBUTION:
+                    if id(ep.dist) not in names:  # not setdefault: it would parse every time
+                        names[id(ep.dist)] = ep.dist.name
+                    if names[id(ep.dist)] == BUILTIN_DISTRIBUTION:
                         self.builtin.add(ep.name)
                 self.register(plugin, ep.name, source)
 
