@@ -85,7 +85,7 @@ def test_tool_tracking_error_matches_pybullets_own_tool_link(simulated: Any) -> 
             world.step()
             if k % every == 0:
                 commanded = robot.fk_world(q).translation
-                gaps.append(float(np.linalg.norm(np.array(world.tool_position()) - commanded)))
+                gaps.append(float(np.linalg.norm(world.tool_pose().translation - commanded)))
         robot.executor.execute(time_parameterize(np.array([goal, start]), robot.model.limits))
     finally:
         world.close()

@@ -120,8 +120,7 @@ def test_in_a_fixed_scene_the_bodies_found_on_entry_fall_as_before(
 
 
 def test_the_float_readings_equal_the_array_readings(registry: RobotRegistry) -> None:
-    """joint_lists gives joints()'s numbers as Python floats; tool_position is
-    tool_pose()'s translation."""
+    """joint_lists gives joints()'s numbers as Python floats."""
     robot = registry.robot("ur5")
     world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
     try:
@@ -132,11 +131,8 @@ def test_the_float_readings_equal_the_array_readings(registry: RobotRegistry) ->
             world.step()
         positions, velocities = world.joint_lists()
         as_arrays = world.joints()
-        tool = world.tool_position()
-        pose = world.tool_pose()
     finally:
         world.close()
     assert all(type(x) is float for x in positions + velocities)
     assert positions == as_arrays[0].tolist() and velocities == as_arrays[1].tolist()
     assert np.abs(velocities).max() > 0.01  # it was moving
-    assert list(tool) == pose.translation.tolist()

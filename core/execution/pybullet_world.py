@@ -186,14 +186,6 @@ class PybulletWorld:
         )
         return pin.SE3(quaternion_xyzw_to_matrix(state[5]), np.array(state[4]))
 
-    def tool_position(self) -> tuple[float, float, float]:
-        """World position of the tool's link frame (tool_pose's translation, for less)."""
-        state = p.getLinkState(
-            self.body, self.tool_link, computeForwardKinematics=True, physicsClientId=self.client
-        )
-        x, y, z = state[4]
-        return x, y, z
-
     def check_kinematics(self, configurations: list[FloatArray]) -> float:
         """Largest tool-position disagreement with Pinocchio over the configurations (m)."""
         saved, _ = self.joints()
