@@ -303,14 +303,14 @@ def test_an_internal_error_is_one_line_and_logged_with_its_traceback(
 ) -> None:
     """A bug (an exception that is no RobobasisError) is one line on stderr naming the log
     file, exit status 3; the traceback is in the log file, and on stderr with --debug."""
-    from robobasis import cli
+    from robobasis.cli import robots
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
 
     def broken(args: Any) -> int:
         raise ZeroDivisionError("deliberately broken for the test")
 
-    monkeypatch.setattr(cli, "cmd_robots", broken)
+    monkeypatch.setattr(robots, "cmd_robots", broken)
     code = main(["robots"])
     lines = capsys.readouterr().err.strip().splitlines()
     assert code == 3 and len(lines) == 1

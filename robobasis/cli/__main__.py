@@ -1,0 +1,5 @@
+"""`python -m robobasis.cli`: the command line, as `python -m robobasis`."""
+
+from robobasis.cli import entry
+
+entry()
