@@ -195,7 +195,10 @@ def report(kind: str, registry: RobotRegistry, *, peers: bool = False) -> dict[s
 
 def reach_with_skill(registry: RobotRegistry, robot_name: str, repeats: int = 7) -> dict[str, Any]:
     """The reach behavior along a learned skill (the demonstration above) on the kinematic
-    executor, from home each time: rollout, path IK, timing, collision checks, execution."""
+    executor, from home each time: rollout, path IK, timing, collision checks, execution.
+    The median is of the reaches after the first, which reuse the skill's forcing terms as
+    any reach with a skill used before at that speed does (to any goal); first_reach_ms is
+    the first, which also reads the skill's file and evaluates its kernels."""
     import tempfile
 
     from robobasis.core.learning.skills import Skill, SkillLibrary
@@ -222,6 +225,7 @@ def reach_with_skill(registry: RobotRegistry, robot_name: str, repeats: int = 7)
     return {
         "robot": robot_name,
         "reach_with_skill_median_ms": float(np.median(elapsed[1:]) * 1e3),
+        "first_reach_ms": elapsed[0] * 1e3,
         "status": outcome.status,
         "position_error_m": outcome.position_error,
         "target_ms": 10.0,

@@ -51,6 +51,7 @@ def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegist
     row = reach_with_skill(registry, "ur5", repeats=1)
     assert row["status"] == "succeeded" and row["position_error_m"] < 1e-6
     assert row["reach_with_skill_median_ms"] > 0 and row["target_ms"] == 10.0
+    assert row["first_reach_ms"] > 0
 
 
 def test_executor_benchmark_times_the_executor_beside_the_plain_loops(

@@ -230,3 +230,49 @@ def test_accelerations_are_the_derivative_of_the_velocities() -> None:
     peak = np.abs(r.accelerations).max()
     assert peak > 0.1
     assert np.abs(r.accelerations[1:-1] - numeric).max() < 5e-3 * peak
+
+
+def test_rollouts_at_one_speed_reuse_their_forcing_terms(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A second rollout at the same speed, to another start and goal, evaluates no kernels
+    and gives bit for bit what a primitive that never rolled out gives; another tau
+    evaluates its own."""
+    import robobasis.core.learning.dmp as dmp_module
+
+    calls: list[int] = []
+    evaluate = dmp_module.forcing
+
+    def counted(params: DMPParameters, s: np.ndarray, weights: np.ndarray) -> np.ndarray:
+        calls.append(len(s))
+        return evaluate(params, s, weights)
+
+    used = PositionDMP.fit(T, X)
+    used.rollout(goal=X[-1] + 0.05, dt=DT)
+    monkeypatch.setattr(dmp_module, "forcing", counted)
+    start, goal = X[0] - 0.02, X[-1] + np.array([0.03, -0.04, 0.02])
+    again = used.rollout(start, goal, dt=DT)
+    assert calls == []
+    fresh = PositionDMP.fit(T, X).rollout(start, goal, dt=DT)
+    assert calls  # the fresh primitive evaluated its kernels
+    np.testing.assert_array_equal(again.positions, fresh.positions)
+    np.testing.assert_array_equal(again.velocities, fresh.velocities)
+    calls.clear()
+    used.rollout(start, goal, tau=1.5, dt=DT * 1.5)
+    assert calls
+
+
+def test_weights_are_read_only_and_new_weights_give_new_forcing_terms() -> None:
+    """The weights cannot be changed in place (forcing terms made from them are kept); a
+    primitive given new weights rolls out as one made with them."""
+    dmp = PositionDMP.fit(T, X)
+    with pytest.raises(ValueError, match="read-only"):
+        dmp.weights[0, 0] = 1.0
+    goal = X[-1] + 0.05
+    dmp.rollout(goal=goal, dt=DT)
+    other = PositionDMP.fit(T, X[::-1].copy())
+    dmp.weights = other.weights
+    made_with_them = PositionDMP(
+        dmp.parameters, other.weights, dmp.start, dmp.goal, dmp.duration, dmp.amplitude
+    )
+    np.testing.assert_array_equal(
+        dmp.rollout(goal=goal, dt=DT).positions, made_with_them.rollout(goal=goal, dt=DT).positions
+    )

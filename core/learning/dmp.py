@@ -154,6 +154,11 @@ def _derivatives(times: FloatArray, values: FloatArray) -> tuple[FloatArray, Flo
     return velocity, np.gradient(velocity, times, axis=0, edge_order=2)
 
 
+FORCING_MEMO = 16
+"""Phase grids whose forcing terms a primitive keeps (a reach's rollout asks for 3-5 grids,
+one per extension; 16 hold those of a few speeds)."""
+
+
 class _Primitive:
     """What a fitted DMP holds: its parameters, weights and the demonstration's ends."""
 
@@ -166,14 +171,33 @@ class _Primitive:
         duration: float,
     ) -> None:
         self.parameters = parameters
-        self.weights = np.asarray(weights, dtype=float)
-        """n_kernels x d."""
+        self.weights = np.array(weights, dtype=float)
+        """n_kernels x d, read-only: the forcing terms kept (`_forcing`) were made from them."""
+        self.weights.flags.writeable = False
         self.start = np.asarray(start, dtype=float)
         """The demonstration's start (a position, or a 3 x 3 rotation)."""
         self.goal = np.asarray(goal, dtype=float)
         """The demonstration's goal (likewise)."""
         self.duration = float(duration)
         """The demonstration's duration (s): tau = 1 reproduces it."""
+        self._forcing_kept: dict[bytes, tuple[FloatArray, FloatArray]] = {}
+
+    def _forcing(self, s: FloatArray) -> FloatArray:
+        """forcing(parameters, s, weights), read-only, kept for the last FORCING_MEMO phase
+        grids. The phase depends on neither the start nor the goal, so every rollout at one
+        speed evaluates the kernels at the same phases: a reach to a new goal with a skill
+        used before reuses its forcing terms (the kernels were 60 % of a rollout). An entry
+        holds the weights it was made from: weights set anew make new entries."""
+        key = s.tobytes()
+        kept = self._forcing_kept.get(key)
+        if kept is not None and kept[0] is self.weights:
+            return kept[1]
+        f = forcing(self.parameters, s, self.weights)
+        f.flags.writeable = False
+        if len(self._forcing_kept) >= FORCING_MEMO:
+            del self._forcing_kept[next(iter(self._forcing_kept))]  # the oldest
+        self._forcing_kept[key] = (self.weights, f)
+        return f
 
 
 class PositionDMP(_Primitive):
@@ -237,7 +261,7 @@ class PositionDMP(_Primitive):
         """r(t): the input of the critically damped filter x'' + 2w x' + w^2 x = w^2 r."""
         params = self.parameters
         s = np.exp(-params.alpha * t / tau)
-        f = forcing(params, s, self.weights)
+        f = self._forcing(s)
         if params.formulation == "hoffmann":
             return np.asarray(goal - (goal - start) * s[:, None] + f)
         # a displacement dimension was fitted with exactly g - x0 of the demonstration; a
@@ -381,7 +405,7 @@ class OrientationDMP(_Primitive):
         limit = math.ceil(max_duration * T / step) + 1
         t_all: FloatArray = np.arange(limit, dtype=float) * step
         s_all = np.exp(-params.alpha * t_all / T)
-        f_all = forcing(params, s_all, self.weights)
+        f_all = self._forcing(s_all)
         eta = np.zeros(3)  # tau * angular velocity
         rotations, rates = [R.copy()], [np.zeros(3)]
         converged = False
