@@ -260,9 +260,9 @@ def test_rollouts_at_one_speed_reuse_their_forcing_terms(monkeypatch: pytest.Mon
     assert calls
 
 
-def test_weights_are_read_only_and_new_weights_give_new_forcing_terms() -> None:
+def test_weights_are_read_only_and_new_weights_or_parameters_give_new_forcing_terms() -> None:
     """The weights cannot be changed in place (forcing terms made from them are kept); a
-    primitive given new weights rolls out as one made with them."""
+    primitive given new weights, then new parameters, rolls out as one made with them."""
     dmp = PositionDMP.fit(T, X)
     with pytest.raises(ValueError, match="read-only"):
         dmp.weights[0, 0] = 1.0
@@ -270,6 +270,13 @@ def test_weights_are_read_only_and_new_weights_give_new_forcing_terms() -> None:
     dmp.rollout(goal=goal, dt=DT)
     other = PositionDMP.fit(T, X[::-1].copy())
     dmp.weights = other.weights
+    made_with_them = PositionDMP(
+        dmp.parameters, other.weights, dmp.start, dmp.goal, dmp.duration, dmp.amplitude
+    )
+    np.testing.assert_array_equal(
+        dmp.rollout(goal=goal, dt=DT).positions, made_with_them.rollout(goal=goal, dt=DT).positions
+    )
+    dmp.parameters = dmp.parameters.model_copy(update={"width": 0.5})
     made_with_them = PositionDMP(
         dmp.parameters, other.weights, dmp.start, dmp.goal, dmp.duration, dmp.amplitude
     )

@@ -180,23 +180,24 @@ class _Primitive:
         """The demonstration's goal (likewise)."""
         self.duration = float(duration)
         """The demonstration's duration (s): tau = 1 reproduces it."""
-        self._forcing_kept: dict[bytes, tuple[FloatArray, FloatArray]] = {}
+        self._forcing_kept: dict[bytes, tuple[DMPParameters, FloatArray, FloatArray]] = {}
 
     def _forcing(self, s: FloatArray) -> FloatArray:
-        """forcing(parameters, s, weights), read-only, kept for the last FORCING_MEMO phase
+        """forcing(parameters, s, weights), read-only, kept for up to FORCING_MEMO phase
         grids. The phase depends on neither the start nor the goal, so every rollout at one
         speed evaluates the kernels at the same phases: a reach to a new goal with a skill
         used before reuses its forcing terms (the kernels were 60 % of a rollout). An entry
-        holds the weights it was made from: weights set anew make new entries."""
+        holds the parameters and weights it was made from: ones set anew make new entries."""
         key = s.tobytes()
         kept = self._forcing_kept.get(key)
-        if kept is not None and kept[0] is self.weights:
-            return kept[1]
+        if kept is not None and kept[0] is self.parameters and kept[1] is self.weights:
+            return kept[2]
         f = forcing(self.parameters, s, self.weights)
         f.flags.writeable = False
-        if len(self._forcing_kept) >= FORCING_MEMO:
-            del self._forcing_kept[next(iter(self._forcing_kept))]  # the oldest
-        self._forcing_kept[key] = (self.weights, f)
+        memo = self._forcing_kept
+        if len(memo) >= FORCING_MEMO:  # full: start afresh, in one assignment (a skill may
+            memo = self._forcing_kept = {}  # roll out in two threads at once)
+        memo[key] = (self.parameters, self.weights, f)
         return f
 
 
