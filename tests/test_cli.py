@@ -441,3 +441,22 @@ def test_run_replay_into_a_file_is_refused_before_anything_runs(
     assert code == 2
     assert f"replay folder {blocker}: a file, not a folder" in err
     assert "[1/" not in out and not results.exists()
+
+
+def test_every_command_names_a_function_of_its_module() -> None:
+    """Each command's function, imported only when the command runs, exists in the module
+    the parser names: a misspelt name fails here, not in a user's first run of it."""
+    import argparse
+    import importlib
+
+    from robobasis.cli import build_parser
+    from robobasis.cli._parser import Command
+
+    parser = build_parser()
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    assert len(commands.choices) == 13
+    for name, command_parser in commands.choices.items():
+        command = command_parser.get_default("func")
+        assert isinstance(command, Command), name
+        module = importlib.import_module(f"robobasis.cli.{command.module}")
+        assert callable(getattr(module, command.function)), name
