@@ -224,15 +224,22 @@ def test_fk_of_many_configurations_matches_a_separate_model(
     model: RobotModel, rng: np.random.Generator
 ) -> None:
     """fk_many's poses are, row by row, those of a Pinocchio model built separately from the
-    URDF text, within 1e-12."""
+    URDF text, within 1e-12: composed at once (BATCH_ROWS rows and more) and one by one
+    (fewer), where they are fk's own."""
     from robobasis.benchmarks.ik import IndependentFK
+    from robobasis.core.kinematics.model import BATCH_ROWS
 
     check = IndependentFK(model)
-    joints = np.array([model.random_configuration(rng) for _ in range(50)])
-    poses = model.fk_many(joints)
-    assert poses.shape == (50, 4, 4)
-    expected = np.array([check.pose(q).homogeneous for q in joints])
-    assert np.abs(poses - expected).max() < 1e-12
+    for rows in (1, BATCH_ROWS - 1, BATCH_ROWS, 3 * BATCH_ROWS):
+        joints = np.array([model.random_configuration(rng) for _ in range(rows)])
+        poses = model.fk_many(joints)
+        assert poses.shape == (rows, 4, 4)
+        expected = np.array([check.pose(q).homogeneous for q in joints])
+        assert np.abs(poses - expected).max() < 1e-12
+    few = joints[: BATCH_ROWS - 1]
+    np.testing.assert_array_equal(
+        model.fk_many(few), np.array([model.fk(q).homogeneous for q in few])
+    )
 
 
 _SLIDE_AND_TILT = """<robot name="slide_tilt">
@@ -262,7 +269,7 @@ def test_fk_of_many_configurations_covers_slides_and_unaligned_axes(
     separate = pin.buildModelFromXML(_SLIDE_AND_TILT)
     data = separate.createData()
     tool = separate.getFrameId("tool")
-    joints = np.array([model.random_configuration(rng) for _ in range(20)])
+    joints = np.array([model.random_configuration(rng) for _ in range(100)])  # composed
     for q, pose in zip(joints, model.fk_many(joints), strict=True):
         pin.framesForwardKinematics(separate, data, q)
         assert np.abs(pose - data.oMf[tool].homogeneous).max() < 1e-12

@@ -47,6 +47,10 @@ def _read_only(values: ArrayLike) -> FloatArray:
 
 DEFAULT_ACCELERATION_PER_VELOCITY = 2.0
 """Assumed acceleration limit per unit of velocity limit (full speed in 0.5 s)."""
+BATCH_ROWS = 64
+"""fk_many composes this many configurations or more at once (BatchFK); fewer get one fk
+each. BatchFK's passes cost ~0.25 ms whatever the count, an fk ~5 us: on the UR5, 5 rows
+took 262 us at once against 28 one by one, 200 rows 547 against 951."""
 
 
 _FRAME_PREFERENCE = (
@@ -352,7 +356,8 @@ class RobotModel:
 
     def fk_many(self, joints: ArrayLike) -> FloatArray:
         """Tool poses in the base frame of N configurations (N x dof), as N x 4 x 4
-        homogeneous matrices: `fk` of each row, composed for all rows at once."""
+        homogeneous matrices: `fk` of each row, composed for all rows at once (from
+        BATCH_ROWS rows on; fewer are `fk`'s own)."""
         arr = np.asarray(joints, dtype=float)
         if arr.ndim != 2 or arr.shape[1] != self.dof:
             raise InvalidValue(
@@ -365,7 +370,7 @@ class RobotModel:
                 f"{self.name}: joint values must be finite, got {arr[row].tolist()} (row {row})"
             )
         batch = self._batch_fk
-        if batch is None:  # a joint kind BatchFK does not compose: one call per row
+        if batch is None or len(arr) < BATCH_ROWS:  # None: a joint kind BatchFK cannot compose
             return np.array([self.fk(q).homogeneous for q in arr]).reshape(-1, 4, 4)
         return batch.poses(arr)
 
