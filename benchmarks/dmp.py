@@ -198,7 +198,8 @@ def reach_with_skill(registry: RobotRegistry, robot_name: str, repeats: int = 7)
     executor, from home each time: rollout, path IK, timing, collision checks, execution.
     The median is of the reaches after the first, which reuse the skill's forcing terms as
     any reach with a skill used before at that speed does (to any goal); first_reach_ms is
-    the first, which also reads the skill's file and evaluates its kernels."""
+    the first, which also pays for every first use: the skill's file and kernels, and what
+    the robot builds once (its collision model, the IK's seed table, modules imported)."""
     import tempfile
 
     from robobasis.core.learning.skills import Skill, SkillLibrary
