@@ -60,7 +60,7 @@ class FreezingWorld(_Counting):
 
 class _Misreading(PybulletWorld):
     """Measures right for 30 readings, then `misread` what it measures (every reading goes
-    through joint_states: `joints`, `joint_lists` and `servo` included)."""
+    through joint_states: `joints` and `servo` included)."""
 
     readings = 0
 

@@ -120,16 +120,17 @@ def test_in_a_fixed_scene_the_bodies_found_on_entry_fall_as_before(
 
 
 def test_the_float_readings_equal_the_array_readings(registry: RobotRegistry) -> None:
-    """joint_lists gives joints()'s numbers as Python floats."""
+    """servo's reading (what the servo loop checks) gives joints()'s numbers as Python
+    floats."""
     robot = registry.robot("ur5")
     world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
     try:
         q = robot.adapter.home_configuration(robot.model)
         world.set_joints(q)
         for _ in range(50):
-            world.command(q + 0.3, np.zeros(len(q)))
-            world.step()
-        positions, velocities = world.joint_lists()
+            states = world.servo((q + 0.3).tolist(), [0.0] * len(q))
+        positions = [s[0] for s in states]
+        velocities = [s[1] for s in states]
         as_arrays = world.joints()
     finally:
         world.close()

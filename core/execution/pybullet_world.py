@@ -154,14 +154,8 @@ class PybulletWorld:
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         """(positions, velocities) of the model's joints."""
-        q, v = self.joint_lists()
-        return np.array(q), np.array(v)
-
-    def joint_lists(self) -> tuple[list[float], list[float]]:
-        """(positions, velocities) of the model's joints as Python floats (without making two
-        arrays: a quarter of joints()'s cost)."""
         states = self.joint_states()
-        return [s[0] for s in states], [s[1] for s in states]
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def joint_states(self) -> JointStates:
         """pybullet's own reading of the model's joints, as it gives it: every reading of
