@@ -237,7 +237,7 @@ class PybulletExecutor(Executor):
         number of steps that ran (fewer than desired after a stop); raises at a fault."""
         dt, period, every = self.time_step, self.steps_per_period, self.tool_sample_every
         end = 0
-        commanded_tool = self._tool_positions(desired[::every])
+        commanded_tool: FloatArray | None = None  # made once the child has started
         stream = self._stream(
             "track",
             desired,
@@ -277,6 +277,8 @@ class PybulletExecutor(Executor):
                 sampled = np.arange(-(-first // every) * every, end, every)
                 sampled = sampled[finite[sampled - first]]
                 if sampled.size:
+                    if commanded_tool is None:  # while the child steps on
+                        commanded_tool = self._tool_positions(desired[::every])
                     actual = self._tool_positions(positions[sampled - first])
                     gaps = np.linalg.norm(actual - commanded_tool[sampled // every], axis=1)
                     tool_errors.extend(gaps.tolist())
