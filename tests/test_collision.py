@@ -3,6 +3,7 @@ against pybullet's own query, and no collision missed between the checked sample
 
 from __future__ import annotations
 
+import collections
 import itertools
 from typing import Any
 
@@ -307,6 +308,79 @@ def _exact_contact(checker: CollisionChecker, world_T_base: Any, q: np.ndarray) 
         ):
             return True
     return False
+
+
+def _hull_contacts_one_by_one(
+    checker: CollisionChecker, world_T_base: Any, q: np.ndarray
+) -> collections.Counter[frozenset[str]]:
+    """The checked (link, link or obstacle) pairs whose first-stage shapes (hulls, primitives,
+    the obstacles' own) are within the padding at q, every shape pair collided with coal
+    directly (no broadphase), counted by name (a link may have several shapes)."""
+    import coal
+    import pinocchio as pin
+
+    robot_geometry = checker.geometry
+    model = checker.model.pin_model
+    data, geom_data = model.createData(), robot_geometry.geometry.createData()
+    pin.updateGeometryPlacements(model, data, robot_geometry.geometry, geom_data, q)
+    root_T_world = checker.model.root_T_base * world_T_base.inverse()
+    placed = [
+        (s.link, robot_geometry.geometry.geometryObjects[k].geometry, geom_data.oMg[k])
+        for k, s in enumerate(robot_geometry.shapes)
+    ] + [(o.name, o.shape, root_T_world * o.pose) for o in checker.obstacles]
+    checked = {frozenset(pair) for pair in checker.checked_pairs()}
+    request = coal.CollisionRequest()
+    request.security_margin = checker.padding
+    found: collections.Counter[frozenset[str]] = collections.Counter()
+    for (a, shape_a, pose_a), (b, shape_b, pose_b) in itertools.combinations(placed, 2):
+        if frozenset((a, b)) not in checked or a == b:
+            continue
+        if coal.collide(
+            shape_a,
+            coal.Transform3s(pose_a.rotation, pose_a.translation),
+            shape_b,
+            coal.Transform3s(pose_b.rotation, pose_b.translation),
+            request,
+            coal.CollisionResult(),
+        ):
+            found[frozenset((a, b))] += 1
+    return found
+
+
+def test_hull_contacts_are_every_checked_pair_in_contact(registry: RobotRegistry) -> None:
+    """The first stage's contacts, found among the pairs whose padded boxes overlap, are
+    exactly the checked pairs whose shapes coal finds within the padding one pair at a time:
+    Baxter's 500 self pairs, and the UR5 among 10 boxes, the floor and a second UR5, on 150
+    random configurations each (the boxes only choose which pairs to query)."""
+    import pinocchio as pin
+    from robobasis.core.planning.obstacles import robot_obstacles, world_obstacles
+
+    baxter, ur5 = registry.robot("baxter"), registry.robot("ur5")
+    self_only = CollisionChecker(
+        baxter.collision_geometry,
+        baxter.world_T_base,
+        allowed=set(baxter.collision_geometry.adjacent),
+        mounted=set(),
+    )
+    twin_base = ur5.world_T_base * pin.SE3(
+        pin.utils.rpyToMatrix(0, 0, np.pi), np.array([0.7, 0, 0])
+    )
+    rng = np.random.default_rng(12)
+    among = CollisionChecker(
+        ur5.collision_geometry,
+        ur5.world_T_base,
+        world_obstacles(_boxes_around(ur5, rng))
+        + robot_obstacles("twin", ur5.collision_geometry, twin_base, ur5.home + 0.3)
+        + ur5.collision_checker().obstacles,
+        allowed=ur5.collision_checker().allowed,
+    )
+    for robot, checker in ((baxter, self_only), (ur5, among)):
+        contacts = 0
+        for q in robot.model.random_configurations(rng, 150):
+            ours = collections.Counter(frozenset(c) for c in checker.hull_contacts(q))
+            assert ours == _hull_contacts_one_by_one(checker, robot.world_T_base, q)
+            contacts += sum(ours.values())
+        assert contacts >= 150  # pairs in contact were there to find
 
 
 def test_the_first_contact_found_agrees_with_every_pair_on_exact_meshes(

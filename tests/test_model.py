@@ -172,6 +172,17 @@ def test_within_limits_is_numpys_comparison(model: RobotModel, rng: np.random.Ge
         assert model.within_limits(q) is not bool(model.limit_violations(q))  # they agree
 
 
+def test_many_random_configurations_are_the_draws_of_one_at_a_time(model: RobotModel) -> None:
+    """random_configurations(rng, n) gives, row by row, the configurations n calls of
+    random_configuration give from the same generator state, all inside the limits."""
+    many = model.random_configurations(np.random.default_rng(5), 50)
+    rng = np.random.default_rng(5)
+    one_at_a_time = np.array([model.random_configuration(rng) for _ in range(50)])
+    assert many.shape == (50, model.dof)
+    np.testing.assert_array_equal(many, one_at_a_time)
+    assert all(model.within_limits(q) for q in many)
+
+
 def test_joint_limits_are_read_only(ur5_model: RobotModel) -> None:
     """Writing into a model's limits raises instead of changing every robot of the adapter."""
     with pytest.raises(ValueError, match="read-only"):

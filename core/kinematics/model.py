@@ -341,6 +341,12 @@ class RobotModel:
         """A configuration drawn uniformly inside the position limits."""
         return rng.uniform(self.limits.lower, self.limits.upper)
 
+    def random_configurations(self, rng: np.random.Generator, count: int) -> FloatArray:
+        """count x dof configurations drawn uniformly inside the position limits: the same
+        draws, row by row, as count calls of random_configuration, at a fraction of the
+        cost (each call costs ~25 us)."""
+        return rng.uniform(self.limits.lower, self.limits.upper, (count, self.dof))
+
     def fk(self, q: ArrayLike) -> pin.SE3:
         """Pose of the tool frame in the base frame."""
         # _tool_placement inlined: fk is the innermost call of every path check
