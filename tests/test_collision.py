@@ -8,6 +8,7 @@ import itertools
 from typing import Any
 
 import numpy as np
+import pytest
 from robobasis.behaviors.reach import Reach
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.planning.collision import CollisionChecker, Obstacle
@@ -308,6 +309,31 @@ def _exact_contact(checker: CollisionChecker, world_T_base: Any, q: np.ndarray) 
         ):
             return True
     return False
+
+
+def test_the_allowed_self_pairs_are_kept_for_the_next_process(
+    registry: RobotRegistry, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """cached_self_pairs samples MoveIt's allowed pairs once: with the in-memory copy gone,
+    as in a new process, they are read from the cache folder, the same set
+    allowed_self_pairs computes; another padding or home is sampled anew, never read from
+    the entry of the old."""
+    from robobasis.core.planning import collision
+
+    robot = registry.robot("ur5")
+    geometry, padding = robot.collision_geometry, 0.00437  # a padding no other test uses
+    computed = collision.allowed_self_pairs(geometry, padding, robot.home)
+    assert collision.cached_self_pairs(geometry, padding, robot.home) == computed
+    collision._ALLOWED.clear()
+
+    def sampled_again(*args: Any) -> set[frozenset[str]]:
+        raise AssertionError("sampled again")
+
+    monkeypatch.setattr(collision, "allowed_self_pairs", sampled_again)
+    assert collision.cached_self_pairs(geometry, padding, robot.home) == computed
+    for other_padding, other_home in ((0.00439, robot.home), (padding, robot.home + 0.01)):
+        with pytest.raises(AssertionError, match="sampled again"):
+            collision.cached_self_pairs(geometry, other_padding, other_home)
 
 
 def _hull_contacts_one_by_one(

@@ -4,6 +4,9 @@ measured against the shapes' own vertices and coal's distances."""
 from __future__ import annotations
 
 import itertools
+import re
+import struct
+from pathlib import Path
 
 import coal
 import numpy as np
@@ -141,3 +144,63 @@ def test_the_ur5_upper_arm_and_base_close_in_at_their_smaller_bound(
         dq = rng.uniform(-1.0, 1.0, robot.dof)
         dq *= STEP / np.abs(dq).max()
         assert abs(distance(q + dq) - distance(q)) <= rate * STEP
+
+
+def test_the_digest_names_the_shapes_as_built(registry: RobotRegistry) -> None:
+    """Two builds of one model's geometry have one digest (a cache entry keyed by it is read
+    again); the same URDF with one collision cylinder's radius 1 mm larger, or a
+    joint limit changed, has another (an entry made for the old robot is never read)."""
+    from robobasis.core.kinematics.model import RobotModel
+
+    model = registry.robot("hp3jc").model
+    digest = RobotGeometry(model).digest
+    assert RobotGeometry(model).digest == digest
+
+    def variant(xml: str) -> str:
+        rebuilt = RobotModel.from_urdf(xml, model.base_frame, model.tool_frame, name="hp3jc")
+        assert rebuilt.joint_names == model.joint_names
+        return RobotGeometry(rebuilt).digest
+
+    xml = model.urdf_xml
+    assert variant(xml) == digest  # the same text rebuilt: the same robot
+    wider = '<cylinder radius="0.08" length="0.02"/>'
+    assert xml.count(wider) >= 1
+    assert variant(xml.replace(wider, '<cylinder radius="0.081" length="0.02"/>', 1)) != digest
+    lowest = 'lower="-2.9670597283903604"'
+    assert lowest in xml
+    assert variant(xml.replace(lowest, 'lower="-2.9"', 1)) != digest
+
+
+def test_the_digest_changes_with_a_mesh_file_under_the_same_urdf(
+    registry: RobotRegistry, tmp_path: Path
+) -> None:
+    """The UR5 with its shoulder's collision mesh in a file of its own: the mesh scaled by
+    0.1 % in place (the URDF text unchanged) gives its geometry another digest."""
+    import os
+
+    from robobasis.core.kinematics.model import RobotModel
+
+    model = registry.robot("ur5").model
+    xml = model.urdf_xml
+    shipped = next(
+        m for m in re.findall(r'filename="([^"]+\.stl)"', xml) if m.endswith("/shoulder.stl")
+    )
+    mesh = tmp_path / "shoulder.stl"
+    mesh.write_bytes(Path(shipped).read_bytes())
+    xml = xml.replace(f'filename="{shipped}"', f'filename="{mesh}"')
+
+    def digest() -> str:
+        rebuilt = RobotModel.from_urdf(xml, model.base_frame, model.tool_frame, name="ur5")
+        return RobotGeometry(rebuilt).digest
+
+    before = digest()
+    data = bytearray(mesh.read_bytes())  # binary STL: 80-byte header, count, 50 B a triangle
+    (count,) = struct.unpack_from("<I", data, 80)
+    for k in range(count):
+        offset = 84 + 50 * k + 12  # the three vertices after the normal
+        vertices = struct.unpack_from("<9f", data, offset)
+        struct.pack_into("<9f", data, offset, *(v * 1.001 for v in vertices))
+    mesh.write_bytes(bytes(data))
+    stat = mesh.stat()
+    os.utime(mesh, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**10))  # a later file
+    assert digest() != before

@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import bisect
 import functools
+import json
 import math
 import weakref
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Literal, NamedTuple
 
 import coal
@@ -26,7 +28,10 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
+from robobasis.core.fileio.cache import cached_text
+from robobasis.core.kinematics import model as model_module
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.planning import geometry as geometry_module
 from robobasis.core.planning.geometry import RobotGeometry, bounding_radius
 
 DEFAULT_PADDING = 0.005
@@ -185,12 +190,37 @@ _MOUNTED = weakref.WeakKeyDictionary()
 def cached_self_pairs(
     geometry: RobotGeometry, padding: float, home: ArrayLike
 ) -> set[frozenset[str]]:
-    """allowed_self_pairs, computed once per robot model, padding and home."""
-    key = (padding, np.asarray(home, dtype=float).tobytes())
+    """allowed_self_pairs, computed once per robot model, padding and home, and kept on disk
+    for the next process, as MoveIt's setup assistant writes them into the SRDF once (the
+    sampling takes 30-110 ms a robot). The entry is keyed by everything the pairs depend
+    on: the shapes and the kinematic model as built (`RobotGeometry.digest`), the padding,
+    the home configuration, the code that samples and collides, the libraries' versions."""
+    home = np.asarray(home, dtype=float)
+    key = (padding, home.tobytes())
     per_model = _ALLOWED.setdefault(geometry, {})
     if key not in per_model:
-        per_model[key] = allowed_self_pairs(geometry, padding, home)
+        text = cached_text(
+            "self-collision-pairs",
+            _self_pairs_inputs(geometry, padding, home),
+            lambda: json.dumps(
+                sorted(sorted(p) for p in allowed_self_pairs(geometry, padding, home))
+            ),
+        )
+        per_model[key] = {frozenset(pair) for pair in json.loads(text)}
     return per_model[key]
+
+
+def _self_pairs_inputs(geometry: RobotGeometry, padding: float, home: FloatArray) -> list[str]:
+    """Everything allowed_self_pairs' answer depends on, as text."""
+    # the code: this module's, the shapes' and the model's (which draws the samples)
+    files = (__file__, geometry_module.__file__, model_module.__file__)
+    sources = [Path(f).read_text(encoding="utf-8") for f in files if f is not None]
+    versions = [
+        f"numpy {np.__version__}",
+        f"pinocchio {pin.__version__}",
+        f"coal {coal.__version__}",
+    ]
+    return [geometry.digest, repr(padding), home.tobytes().hex(), *sources, *versions]
 
 
 def cached_mounted_links(

@@ -14,6 +14,8 @@ slower still).
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
 import re
 import weakref
@@ -23,6 +25,7 @@ from typing import NamedTuple
 import coal
 import numpy as np
 import pinocchio as pin
+from numpy.typing import NDArray
 from robobasis.core.kinematics.errors import ModelError
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel, frame_id
@@ -90,6 +93,23 @@ class RobotGeometry:
         """Per model joint: an upper bound of the distance from its parent's origin to its."""
         self.reach = self._joint_reach()
         """Per joint: an upper bound of the distance from its axis to any point it moves (m)."""
+
+    @functools.cached_property
+    def digest(self) -> str:
+        """SHA-256 of everything a check of these shapes depends on: the URDF, the kinematic
+        model (joints, placements, limits), and every shape as it is checked (its joint,
+        placement and points: a hull's, a mesh's vertices and triangles, a primitive's
+        parameters). What a cache of results about this geometry is keyed by: a mesh file
+        changed under the same URDF, or a hull built otherwise, changes it."""
+        digest = hashlib.sha256(self.model.urdf_xml.encode())
+        digest.update(self.model.pin_model.saveToString().encode())
+        for k, obj in enumerate(self.geometry.geometryObjects):
+            digest.update(f"{obj.name}|{obj.parentJoint}|".encode())
+            digest.update(obj.placement.homogeneous.tobytes())
+            for shape in (obj.geometry, self.meshes.get(k)):
+                if shape is not None:
+                    digest.update(_shape_bytes(shape))
+        return digest.hexdigest()
 
     @property
     def moving(self) -> list[int]:
@@ -195,12 +215,28 @@ always confirmed on the mesh."""
 def _mesh_volume(mesh: coal.BVHModelBase) -> float:
     """The volume a closed triangle mesh encloses (signed tetrahedra from the origin); an open
     mesh gives some smaller or larger number, which only changes how it is checked."""
-    vertices = np.asarray(mesh.vertices())
-    triangles = np.array(
-        [[t[0], t[1], t[2]] for t in (mesh.tri_indices(i) for i in range(mesh.num_tris))]
-    )
+    vertices, triangles = _mesh_arrays(mesh)
     a, b, c = (vertices[triangles[:, i]] for i in range(3))
     return abs(float(np.einsum("ij,ij->", a, np.cross(b, c)))) / 6
+
+
+def _mesh_arrays(mesh: coal.BVHModelBase) -> tuple[FloatArray, NDArray[np.int64]]:
+    """(vertices N x 3, triangles M x 3 vertex indices) of a mesh."""
+    triangles = [[t[0], t[1], t[2]] for t in (mesh.tri_indices(i) for i in range(mesh.num_tris))]
+    return np.asarray(mesh.vertices()), np.array(triangles, dtype=np.int64).reshape(-1, 3)
+
+
+def _shape_bytes(shape: coal.CollisionGeometry) -> bytes:
+    """What a shape is, as bytes: its type and its points (a hull's), vertices and triangles
+    (a mesh's) or parameters (a primitive's, as coal serialises it)."""
+    kind = type(shape).__name__.encode()
+    if isinstance(shape, coal.ConvexBase):
+        return kind + np.asarray(shape.points()).tobytes()
+    if isinstance(shape, coal.BVHModelBase):
+        vertices, triangles = _mesh_arrays(shape)
+        return kind + vertices.tobytes() + triangles.tobytes()
+    shape.computeLocalAABB()  # serialised too: the same whether or not it was computed before
+    return kind + str(shape.saveToString()).encode()
 
 
 def _hull_volume(mesh: coal.BVHModelBase) -> float:
