@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import itertools
+import subprocess
+import sys
 
 import numpy as np
 import pinocchio as pin
@@ -203,22 +205,23 @@ def test_kernels_are_made_once_per_parameter_set_and_cannot_be_changed() -> None
 
 def test_an_extended_rollout_is_one_filter_run() -> None:
     """A rollout that runs on past twice the demonstration's duration (its filter continued
-    from its state for each extension) is one filter run over all of its steps."""
+    from its state for each extension) is one run of the exact discrete filter over all of
+    its steps: scipy.signal.lfilter's, to its rounding (tests/test_filter.py)."""
     import math
 
-    from robobasis.core.learning.dmp import _filter_coefficients
+    from robobasis.core.learning._filter import coefficients
     from scipy.signal import lfilter
 
     dmp = PositionDMP.fit(T, X)
     goal = X[-1] + 0.1
     r = dmp.rollout(goal=goal, dt=DT, goal_threshold=1e-7)
     assert len(r.times) > 2 * len(T)
-    b_x, b_v, a = _filter_coefficients(math.sqrt(dmp.parameters.stiffness) / dmp.duration, DT)
+    b_x, b_v, a = coefficients(math.sqrt(dmp.parameters.stiffness) / dmp.duration, DT)
     reference = dmp._reference(r.times + DT / 2, dmp.duration, dmp.start, goal) - dmp.start
     np.testing.assert_allclose(
-        r.positions, lfilter(b_x, a, reference, axis=0) + dmp.start, rtol=0, atol=1e-14
+        r.positions, lfilter(b_x, a, reference, axis=0) + dmp.start, rtol=0, atol=1e-13
     )
-    np.testing.assert_allclose(r.velocities, lfilter(b_v, a, reference, axis=0), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(r.velocities, lfilter(b_v, a, reference, axis=0), rtol=0, atol=1e-13)
 
 
 def test_accelerations_are_the_derivative_of_the_velocities() -> None:
@@ -283,3 +286,20 @@ def test_weights_are_read_only_and_new_weights_or_parameters_give_new_forcing_te
     np.testing.assert_array_equal(
         dmp.rollout(goal=goal, dt=DT).positions, made_with_them.rollout(goal=goal, dt=DT).positions
     )
+
+
+def test_a_rollout_does_not_import_scipy_signal() -> None:
+    """Fitting and rolling out a DMP, in a fresh process, leaves scipy.signal (0.75 s of
+    imports, with scipy.stats behind it) unloaded."""
+    probe = (
+        "import sys\n"
+        "from robobasis.benchmarks.dmp import demonstration\n"
+        "from robobasis.core.learning.dmp import PositionDMP\n"
+        "t, x = demonstration()\n"
+        "rollout = PositionDMP.fit(t, x).rollout(goal=x[-1] + 0.05)\n"
+        "assert rollout.converged and len(rollout.times) > 1000\n"
+        "print(sorted(m for m in ('scipy.signal', 'scipy.stats') if m in sys.modules))\n"
+    )
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["[]"]

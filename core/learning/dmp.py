@@ -19,7 +19,7 @@ of all dimensions come from one regularized least-squares solve over all samples
 Both forms are a critically damped filter x'' + 2 w x' + w^2 x = w^2 r(t), w = sqrt(K) /
 tau, driven by a known r(t) (the phase is s = exp(-alpha t / tau)). A rollout therefore
 integrates exactly: the zero-order-hold discretisation of w^2 / (p + w)^2, fed with r at
-each step's midpoint, runs as one IIR filter over all dimensions (scipy.signal.lfilter).
+each step's midpoint, runs as one IIR filter over all dimensions (core/learning/_filter.py).
 
 Orientation (after Ude et al. 2014): the same transformation system on the rotation vector
 e = log(R_g R^T) (twice the quaternion log of g * conj(q)), integrated on SO(3) with the
@@ -40,6 +40,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.learning._filter import CriticallyDampedFilter
 from robobasis.schemas.skill import DMPParameters
 
 AMPLITUDE_EPS = 1e-6
@@ -129,16 +130,6 @@ class Rollout:
         never asks; it cost a third of the rollout's kernel evaluations)."""
         w = self._omega
         return w * w * (self._reference(self.times) - self.positions) - 2 * w * self.velocities
-
-
-def _filter_coefficients(omega: float, dt: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Exact ZOH discretisation of w^2/(p+w)^2 (position) and of its derivative (velocity)."""
-    p = math.exp(-omega * dt)
-    wt = omega * dt
-    b_position = np.array([0.0, 1.0 - p - wt * p, p * p - p + wt * p])
-    b_velocity = omega * omega * dt * p * np.array([0.0, 1.0, -1.0])
-    a = np.array([1.0, -2.0 * p, p * p])
-    return b_position, b_velocity, a
 
 
 def _fit_weights(params: DMPParameters, s: FloatArray, target: FloatArray) -> FloatArray:
@@ -296,12 +287,10 @@ class PositionDMP(_Primitive):
             tau > 0 and math.isfinite(tau)
         ):
             raise InvalidValue("start, goal and tau must be finite (tau > 0)")
-        from scipy.signal import lfilter  # here: importing scipy.signal costs 0.3-1 s
-
         T = self.duration * tau
         step = dt if dt is not None else T / 1000.0
         omega = math.sqrt(self.parameters.stiffness) / T
-        b_x, b_v, a = _filter_coefficients(omega, step)
+        filters = CriticallyDampedFilter(omega, step, self.dims)
         n = math.ceil(T / step) + 1
         limit = math.ceil(max_duration * T / step) + 1
         # Output k depends on inputs before k; the filter starts at rest at x0, and each
@@ -309,16 +298,13 @@ class PositionDMP(_Primitive):
         # state. (Doubling instead computed 2004 samples of the benchmark's skill to keep
         # 1466; the kernels of the unkept ones were a quarter of its rollout's time.)
         extension = max(1, n // 2)
-        rest = np.zeros((len(a) - 1, self.dims))
-        state_y, state_v = rest, rest
         y_parts: list[FloatArray] = []
         v_parts: list[FloatArray] = []
         done_to = 0
         while True:
             t_new = np.arange(done_to, n, dtype=float) * step
             r = self._reference(t_new + step / 2, T, x0, g) - x0  # deviation form: rest at 0
-            y_new, state_y = lfilter(b_x, a, r, axis=0, zi=state_y)
-            v_new, state_v = lfilter(b_v, a, r, axis=0, zi=state_v)
+            y_new, v_new = filters.run(r)
             y_parts.append(y_new)
             v_parts.append(v_new)
             done_to = n
