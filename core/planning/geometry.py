@@ -70,11 +70,12 @@ class RobotGeometry:
             for obj in geometry.geometryObjects
         ]
         shaped = {s.link for s in self.shapes}
-        self.missing = [link for link in _visible_moving_links(model) if link not in shaped]
+        urdf = ET.fromstring(model.urdf_xml)  # parsed once (Baxter's: ~7 ms)
+        self.missing = [link for link in _visible_moving_links(model, urdf) if link not in shaped]
         """Links a joint moves that are drawn and carry mass (10 g or more) but have no
         collision shape: reported by `robobasis robots` and the contract. (A sensor frame of
         0.1 g, like Baxter's hand camera link, is not a body to collide with.)"""
-        self.adjacent = _adjacent_links(model.urdf_xml)
+        self.adjacent = _adjacent_links(urdf)
         """Pairs of links joined by one URDF joint."""
         self.radii = [
             bounding_radius(obj.geometry, obj.placement) for obj in geometry.geometryObjects
@@ -264,12 +265,12 @@ def bounding_radius(shape: coal.CollisionGeometry, placement: pin.SE3) -> float:
     return float(np.linalg.norm(centre) + shape.aabb_radius)
 
 
-def _visible_moving_links(model: RobotModel) -> list[str]:
+def _visible_moving_links(model: RobotModel, urdf: ET.Element) -> list[str]:
     """Links a joint moves that the URDF draws (a link with only a frame has no volume)."""
     m = model.pin_model
     drawn = {
         str(link.get("name"))
-        for link in ET.fromstring(model.urdf_xml).iter("link")
+        for link in urdf.iter("link")
         if link.find("visual") is not None and _mass(link) >= MIN_BODY_MASS
     }
     return [
@@ -288,8 +289,7 @@ def _mass(link: ET.Element) -> float:
     return float(mass.get("value", "0")) if mass is not None else float("inf")
 
 
-def _adjacent_links(urdf_xml: str) -> set[frozenset[str]]:
-    root = ET.fromstring(urdf_xml)
+def _adjacent_links(root: ET.Element) -> set[frozenset[str]]:
     pairs = set()
     for joint in root.iter("joint"):
         parent, child = joint.find("parent"), joint.find("child")
