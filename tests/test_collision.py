@@ -273,7 +273,6 @@ def test_a_colliding_ik_branch_gives_way_to_a_free_one(connected: Any) -> None:
 def _exact_contact(checker: CollisionChecker, world_T_base: Any, q: np.ndarray) -> bool:
     """Whether any checked pair is within the padding at q, every pair collided on its exact
     shapes with coal directly (no hulls, no broadphase)."""
-    import coal
     import pinocchio as pin
 
     robot_geometry = checker.geometry
@@ -294,21 +293,25 @@ def _exact_contact(checker: CollisionChecker, world_T_base: Any, q: np.ndarray) 
         obstacle = by_name[name]
         return obstacle.exact or obstacle.shape, root_T_world * obstacle.pose
 
+    return any(_within(*placed(a), *placed(b), checker.padding) for a, b in checker.checked_pairs())
+
+
+def _within(shape_a: Any, pose_a: Any, shape_b: Any, pose_b: Any, padding: float) -> bool:
+    """Whether coal, asked directly, finds the two placed shapes closer than padding."""
+    import coal
+
     request = coal.CollisionRequest()
-    request.security_margin = checker.padding
-    for a, b in checker.checked_pairs():
-        (shape_a, pose_a), (shape_b, pose_b) = placed(a), placed(b)
-        result = coal.CollisionResult()
-        if coal.collide(
+    request.security_margin = padding
+    return bool(
+        coal.collide(
             shape_a,
             coal.Transform3s(pose_a.rotation, pose_a.translation),
             shape_b,
             coal.Transform3s(pose_b.rotation, pose_b.translation),
             request,
-            result,
-        ):
-            return True
-    return False
+            coal.CollisionResult(),
+        )
+    )
 
 
 def test_the_allowed_self_pairs_are_kept_for_the_next_process(
@@ -342,7 +345,6 @@ def _hull_contacts_one_by_one(
     """The checked (link, link or obstacle) pairs whose first-stage shapes (hulls, primitives,
     the obstacles' own) are within the padding at q, every shape pair collided with coal
     directly (no broadphase), counted by name (a link may have several shapes)."""
-    import coal
     import pinocchio as pin
 
     robot_geometry = checker.geometry
@@ -355,21 +357,11 @@ def _hull_contacts_one_by_one(
         for k, s in enumerate(robot_geometry.shapes)
     ] + [(o.name, o.shape, root_T_world * o.pose) for o in checker.obstacles]
     checked = {frozenset(pair) for pair in checker.checked_pairs()}
-    request = coal.CollisionRequest()
-    request.security_margin = checker.padding
     found: collections.Counter[frozenset[str]] = collections.Counter()
     for (a, shape_a, pose_a), (b, shape_b, pose_b) in itertools.combinations(placed, 2):
-        if frozenset((a, b)) not in checked or a == b:
-            continue
-        if coal.collide(
-            shape_a,
-            coal.Transform3s(pose_a.rotation, pose_a.translation),
-            shape_b,
-            coal.Transform3s(pose_b.rotation, pose_b.translation),
-            request,
-            coal.CollisionResult(),
-        ):
-            found[frozenset((a, b))] += 1
+        pair, padding = frozenset((a, b)), checker.padding
+        if a != b and pair in checked and _within(shape_a, pose_a, shape_b, pose_b, padding):
+            found[pair] += 1
     return found
 
 
