@@ -72,6 +72,7 @@ class CriticallyDampedFilter:
                 part[:, 1] -= a2 * before[:, 1]
         band = np.empty((3, n), order="F")  # the diagonal (unit, not read), then a1 and a2
         band[0], band[1], band[2] = 1.0, a1, a2
+        # (its info is nonzero only for an illegal argument: a unit diagonal never fails)
         solved, _ = _dtbtrs()(band, rhs.T, uplo="L", diag="U", overwrite_b=1)
         outputs = solved.T.reshape(2, dims, n)
         self._inputs = extended[:, -2:].copy()
