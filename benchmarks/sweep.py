@@ -13,6 +13,7 @@ run slower each, and no sweep can scale past that.
 
 from __future__ import annotations
 
+import math
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -95,16 +96,20 @@ def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str,
     return {"benchmark": "sweep", "machine": machine(), "results": results}
 
 
-def machine_ceiling(solves: int = 1000) -> float:
-    """Throughput of two processes at once over one, on the same CPU-bound work."""
+def machine_ceiling(solves: int = 1000, rounds: int = 3) -> float:
+    """Throughput of two processes at once over one, on the same CPU-bound work: the best
+    time of each over `rounds`, one and two taking turns (measured once, a slow minute
+    under one of them read a ceiling of 1.02x beside a sweep that scaled 2.09x)."""
+    one, two = math.inf, math.inf
     with ProcessPoolExecutor(max_workers=2, initializer=_make_solver) as pool:
         list(pool.map(_busy, [10, 10]))  # both workers started
-        t0 = time.perf_counter()
-        pool.submit(_busy, solves).result()
-        one = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        list(pool.map(_busy, [solves, solves]))
-        two = time.perf_counter() - t0
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            pool.submit(_busy, solves).result()
+            one = min(one, time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            list(pool.map(_busy, [solves, solves]))
+            two = min(two, time.perf_counter() - t0)
     return 2 * one / two
 
 
