@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from robobasis.core.fileio.cache import cache_folder, cached_text
+from robobasis.core.fileio.cache import cache_folder, cached_text, distribution_versions
 
 
 @pytest.fixture
@@ -75,3 +75,14 @@ def test_an_unwritable_folder_only_costs_the_making(
     assert cached_text("kind", ["x"], make) == "text"
     assert cached_text("kind", ["x"], make) == "text"
     assert make.calls == 2
+
+
+def test_distribution_versions_name_each_library_or_its_absence() -> None:
+    """Each name gets its installed version, or 'absent': an entry made without a library
+    is never read once it is installed."""
+    import numpy
+
+    assert distribution_versions(["numpy", "no-such-distribution-xyz"]) == [
+        f"numpy {numpy.__version__}",
+        "no-such-distribution-xyz absent",
+    ]

@@ -48,8 +48,22 @@ def cached_text(kind: str, inputs: Iterable[str], make: Callable[[], str]) -> st
     return text
 
 
+def distribution_versions(names: Iterable[str]) -> list[str]:
+    """'name version' of each installed distribution ('name absent' if it is not): the part
+    of a cache entry's inputs that names the libraries which made its text."""
+    from importlib import metadata  # here: the CLI imports this module for every command
+
+    versions = []
+    for name in names:
+        try:
+            versions.append(f"{name} {metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{name} absent")
+    return versions
+
+
 def _checksum(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-__all__ = ["cache_folder", "cached_text"]
+__all__ = ["cache_folder", "cached_text", "distribution_versions"]

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import itertools
 import math
-from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
-from robobasis.core.fileio.cache import cached_text
+from robobasis.core.fileio.cache import cached_text, distribution_versions
 from robobasis.core.kinematics import frames
 from robobasis.core.kinematics.frames import FloatArray, se3
 from robobasis.schemas.dh import DHJoint, DHTable
@@ -183,12 +182,7 @@ numpy's types format the numbers)."""
 
 def _urdf_inputs(table: DHTable, robot_name: str) -> list[str]:
     """Everything dh_to_urdf's text depends on."""
-    versions = []
-    for name in URDF_WRITERS:
-        try:
-            versions.append(f"{name} {metadata.version(name)}")
-        except metadata.PackageNotFoundError:
-            versions.append(f"{name} absent")
+    versions = distribution_versions(URDF_WRITERS)
     # this module's code, and that of frames.se3, which turns the tool offset into a matrix
     sources = [Path(f).read_text(encoding="utf-8") for f in (__file__, frames.__file__)]
     return [table.model_dump_json(), robot_name, *sources, *versions]
