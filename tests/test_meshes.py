@@ -90,3 +90,36 @@ def test_a_missing_mesh_file_is_named(tmp_path: Path) -> None:
         ReplayError, match=f"one: the mesh of visual tip, {missing}, does not exist"
     ):
         visual_parts(model)
+
+
+def test_a_reduced_mesh_is_kept_for_the_next_process(
+    ur5_model: RobotModel, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A mesh reduced once is read back from the cache folder, with the in-memory copy gone
+    as in a new process: the same arrays, without reading the file with trimesh again; the
+    file rewritten (one byte of its header changed) is read and reduced anew."""
+    from robobasis.core.replay import meshes
+
+    shipped = next(p.mesh.key.split("@")[0] for p in visual_parts(ur5_model) if p.mesh)
+    copy = tmp_path / Path(shipped).name
+    copy.write_bytes(Path(shipped).read_bytes())
+    first = meshes.load_mesh(str(copy))
+    meshes.load_mesh.cache_clear()
+
+    def read_again(path: str, scale: tuple[float, float, float]) -> str:
+        raise AssertionError("read again")
+
+    monkeypatch.setattr(meshes, "_read_and_reduce", read_again)
+    again = meshes.load_mesh(str(copy))
+    assert again.key == first.key
+    for ours, theirs in ((again.vertices, first.vertices), (again.faces, first.faces)):
+        assert ours.dtype == theirs.dtype
+        np.testing.assert_array_equal(ours, theirs)
+    assert again.colors is not None and first.colors is not None
+    np.testing.assert_array_equal(again.colors, first.colors)
+    content = bytearray(copy.read_bytes())
+    content[0] ^= 1  # a comment or header byte: the mesh may not even change, the file does
+    copy.write_bytes(bytes(content))
+    meshes.load_mesh.cache_clear()
+    with pytest.raises(AssertionError, match="read again"):
+        meshes.load_mesh(str(copy))

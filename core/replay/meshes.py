@@ -6,18 +6,23 @@ Pinocchio joint that moves its link, as `pin.buildGeomFromUrdf` would (a locked 
 links ride on the joint before it). Meshes are reduced for the browser: vertices welded
 within WELD and each file brought down to about MESH_TRIANGLES triangles by quadric
 decimation (fast-simplification), which keeps the outline of the link to a few millimetres;
-a file is read and reduced once per process, however many links or robots use it.
+a file is read and reduced once per process, however many links or robots use it, and the
+reduced mesh is kept in the cache folder (core/fileio/cache) for the next process: reading
+and reducing Baxter's meshes takes 2.6 s of every replay written.
 """
 
 from __future__ import annotations
 
+import base64
 import functools
+import hashlib
 import io
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from robobasis.core.fileio.cache import cached_text, distribution_versions
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.replay.errors import ReplayError
@@ -136,9 +141,34 @@ def _rgba(material: object, named: dict[str, object]) -> tuple[float, float, flo
     return (r, g, b, a)
 
 
+MESH_READERS = ("trimesh", "pycollada", "fast-simplification", "numpy")
+"""The distributions whose versions can change a reduced mesh (trimesh reads Collada files
+with pycollada)."""
+
+
 @functools.lru_cache(maxsize=256)
 def load_mesh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> Mesh:
-    """A mesh file (STL, OBJ, Collada, ...) as one reduced mesh with its colors per vertex."""
+    """A mesh file (STL, OBJ, Collada, ...) as one reduced mesh with its colors per vertex:
+    from the cache folder when the same file bytes, scale, code (this module's) and versions
+    of MESH_READERS reduced it before."""
+    try:
+        content = Path(path).read_bytes()
+    except OSError as exc:
+        raise ReplayError(f"cannot read the mesh {path}: {exc}") from exc
+    inputs = [
+        hashlib.sha256(content).hexdigest(),
+        repr(scale),
+        Path(__file__).read_text(encoding="utf-8"),
+        *distribution_versions(MESH_READERS),
+    ]
+    text = cached_text("replay-meshes", inputs, lambda: _read_and_reduce(path, scale))
+    arrays = np.load(io.BytesIO(base64.b64decode(text)))
+    return Mesh(f"{path}@{scale}", arrays["vertices"], arrays["faces"], arrays["colors"])
+
+
+def _read_and_reduce(path: str, scale: tuple[float, float, float]) -> str:
+    """load_mesh's work, as the text the cache keeps: read the file with trimesh, reduce
+    each submesh, and write the vertices, faces and colors as a .npz file in base64."""
     import trimesh
 
     try:
@@ -157,12 +187,14 @@ def load_mesh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) ->
         faces.append(f + offset)
         colors.append(np.tile(_main_color(piece), (len(v), 1)))
         offset += len(v)
-    return Mesh(
-        f"{path}@{scale}",
-        np.vstack(vertices).astype(np.float32),
-        np.vstack(faces).astype(np.uint32),
-        np.vstack(colors).astype(np.float32),
+    buffer = io.BytesIO()  # the cache's text: a .npz file in base64
+    np.savez(
+        buffer,
+        vertices=np.vstack(vertices).astype(np.float32),
+        faces=np.vstack(faces).astype(np.uint32),
+        colors=np.vstack(colors).astype(np.float32),
     )
+    return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
 def _reduced(vertices: FloatArray, faces: np.ndarray, target: int) -> tuple[FloatArray, np.ndarray]:
