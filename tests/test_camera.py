@@ -60,6 +60,32 @@ def test_depth_becomes_metric_points_in_the_world(scene: int) -> None:
     assert np.all(np.abs(cube[:, 0] - 0.55) < 0.045) and np.all(np.abs(cube[:, 1] - 0.12) < 0.045)
 
 
+def test_a_frame_is_pybullets_full_render(scene: int) -> None:
+    """The frame (rendered without the segmentation mask nothing reads) has the colours and
+    depth of pybullet's render with every buffer, pixel for pixel."""
+    from robobasis.core.perception.camera import FAR, NEAR, view_matrix
+
+    frame = render(scene, CAMERA)
+    k = KINECT
+    _, _, rgba, depth_buffer, _ = p.getCameraImage(
+        k.width,
+        k.height,
+        viewMatrix=view_matrix(CAMERA),
+        projectionMatrix=p.computeProjectionMatrixFOV(
+            fov=k.vertical_fov_deg, aspect=k.width / k.height, nearVal=NEAR, farVal=FAR
+        ),
+        renderer=p.ER_TINY_RENDERER,
+        physicsClientId=scene,
+    )
+    full = np.asarray(rgba, dtype=np.uint8).reshape(k.height, k.width, 4)[:, :, :3]
+    np.testing.assert_array_equal(frame.rgb, full)
+    d = np.asarray(depth_buffer, dtype=float).reshape(k.height, k.width)
+    seen = d < 1.0 - 1e-7
+    assert seen.mean() > 0.5  # the table fills most of the view
+    expected = (FAR * NEAR / (FAR - (FAR - NEAR) * d)).astype(np.float32)
+    np.testing.assert_array_equal(frame.depth[seen], expected[seen])
+
+
 def test_depth_noise_follows_the_kinect_model(scene: int) -> None:
     """With noise on, depth scatters by the model's sigma at that range (about 2-3 mm)."""
     clean = render(scene, CAMERA).depth
