@@ -6,6 +6,8 @@ from __future__ import annotations
 import itertools
 import re
 import struct
+import subprocess
+import sys
 from pathlib import Path
 
 import coal
@@ -204,3 +206,15 @@ def test_the_digest_changes_with_a_mesh_file_under_the_same_urdf(
     stat = mesh.stat()
     os.utime(mesh, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**10))  # a later file
     assert digest() != before
+
+
+def test_the_digest_is_the_same_in_another_process(registry: RobotRegistry) -> None:
+    """A new process builds the UR5's geometry with the same digest: what lets it read the
+    entries this one wrote."""
+    probe = (
+        "from robobasis.core.framework.registry import RobotRegistry\n"
+        "print(RobotRegistry.load(None).robot('ur5').collision_geometry.digest)\n"
+    )
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == registry.robot("ur5").collision_geometry.digest
