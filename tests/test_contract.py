@@ -167,16 +167,28 @@ def test_registration_check_rejects_a_broken_plugin_with_the_fix() -> None:
 
 
 def test_contract_command_runs_the_suite_on_an_installed_adapter() -> None:
-    """`robobasis contract ur5` runs every clause and prints the summary."""
+    """`robobasis contract ur5` runs every clause and prints the summary, with robobasis's
+    own pytest plugin only: the environment's entry-point plugins (here the dev extra's
+    hypothesis and anyio) are not loaded, and the variable that keeps them out is restored."""
+    from importlib import metadata
+
+    installed = {e.value.split(":")[0] for e in metadata.entry_points(group="pytest11")}
+    assert installed  # the check below means something
+    probe = (
+        "import os, sys\n"
+        "from robobasis.cli import main\n"
+        "code = main(['contract', 'ur5'])\n"
+        f"print('loaded:', sorted(m for m in {sorted(installed)!r} if m in sys.modules))\n"
+        "print('variable:', os.environ.get('PYTEST_DISABLE_PLUGIN_AUTOLOAD'))\n"
+        "sys.exit(code)\n"
+    )
     done = subprocess.run(
-        [sys.executable, "-m", "robobasis", "contract", "ur5"],
-        capture_output=True,
-        text=True,
-        timeout=300,
+        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert "contract of adapter 'ur5':" in done.stdout
     assert done.stdout.count("PASSED") == 14
+    assert "loaded: []" in done.stdout and "variable: None" in done.stdout
 
 
 def _with_override(monkeypatch: pytest.MonkeyPatch, name: str, broken: Any) -> None:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
+from collections.abc import Iterator
 from typing import Any
 
 from robobasis.cli import _common
@@ -49,28 +52,46 @@ def cmd_contract(args: argparse.Namespace) -> int:
     registry.adapter(args.adapter)  # its registration checks: PluginError if they fail
     path = config_path(args.plugins)
     results = _ClauseResults()
-    code = pytest.main(
-        [
-            "-p",
-            "robobasis.testing.pytest_plugin",
-            "--robobasis-adapter",
-            args.adapter,
-            *(["--robobasis-plugins", str(path.resolve())] if path is not None else []),
-            "--pyargs",
-            "robobasis.testing.suite",
-            "-o",
-            "python_files=suite.py",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            "--no-header",
-            "-o",
-            "addopts=",
-        ],
-        plugins=[results],
-    )
+    with _no_plugin_autoload():
+        code = pytest.main(
+            [
+                "-p",
+                "robobasis.testing.pytest_plugin",
+                "--robobasis-adapter",
+                args.adapter,
+                *(["--robobasis-plugins", str(path.resolve())] if path is not None else []),
+                "--pyargs",
+                "robobasis.testing.suite",
+                "-o",
+                "python_files=suite.py",
+                "-q",
+                "-p",
+                "no:cacheprovider",
+                "--no-header",
+                "-o",
+                "addopts=",
+            ],
+            plugins=[results],
+        )
     print(f"\ncontract of adapter '{args.adapter}':")
     for outcome, clause, detail in results.rows:
         line = f"  {outcome:<7} {clause}"
         print(line + (f"\n          {detail}" if detail and outcome != "PASSED" else ""))
     return int(code)
+
+
+@contextlib.contextmanager
+def _no_plugin_autoload() -> Iterator[None]:
+    """pytest without the environment's entry-point plugins, only robobasis's own: a
+    clause's verdict must not depend on which pytest plugins are installed (the dev extra's
+    hypothesis plugin also cost 2 s of a 7 s run, its modules rewritten on import)."""
+    name = "PYTEST_DISABLE_PLUGIN_AUTOLOAD"
+    before = os.environ.get(name)
+    os.environ[name] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ[name]
+        else:
+            os.environ[name] = before
