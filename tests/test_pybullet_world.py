@@ -137,3 +137,48 @@ def test_the_float_readings_equal_the_array_readings(registry: RobotRegistry) ->
     assert all(type(x) is float for x in positions + velocities)
     assert positions == as_arrays[0].tolist() and velocities == as_arrays[1].tolist()
     assert np.abs(velocities).max() > 0.01  # it was moving
+
+
+def test_the_fixed_scene_servo_is_the_servo(registry: RobotRegistry) -> None:
+    """The servo cycle a fixed scene hands its loop (bound once where there is nothing to
+    lock or weigh) reads, step for step, what servo reads from the same state on the same
+    commands; with a free body to weigh, or in a world class that changes a part of the
+    cycle (as the fault tests' worlds do), the loop gets servo itself."""
+
+    class Stepping(PybulletWorld):
+        def step(self) -> None:
+            super().step()
+
+    stepping = Stepping(registry.robot("ur5").model, pin.SE3.Identity(), time_step=1e-3)
+    try:
+        with stepping.fixed_scene() as servo:
+            assert servo == stepping.servo
+    finally:
+        stepping.close()
+    robot = registry.robot("ur5")
+    world = PybulletWorld(robot.model, pin.SE3.Identity(), time_step=1e-3)
+    q = robot.adapter.home_configuration(robot.model)
+    commands = [(q + 0.4 * np.sin(k / 60.0)).tolist() for k in range(300)]
+    zero = [0.0] * len(q)
+    try:
+        world.set_joints(q)
+        with world.fixed_scene() as servo:
+            assert servo != world.servo  # the bound cycle, under test here
+            bound = [servo(c, zero) for c in commands]
+        world.set_joints(q)
+        method = [world.servo(c, zero) for c in commands]
+        body = p.createMultiBody(
+            baseMass=1.0,
+            baseCollisionShapeIndex=p.createCollisionShape(
+                p.GEOM_SPHERE, radius=0.05, physicsClientId=world.client
+            ),
+            basePosition=[2.0, 0.0, 1.0],
+            physicsClientId=world.client,
+        )
+        with world.fixed_scene() as servo:
+            assert servo == world.servo  # a body to weigh: the method, which weighs it
+        p.removeBody(body, physicsClientId=world.client)
+    finally:
+        world.close()
+    assert bound == method
+    assert max(abs(s[1]) for states in method for s in states) > 0.1  # it was moving

@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 import pinocchio as pin
 from robobasis.core._pybullet import p
-from robobasis.core.execution.pybullet_world import JointStates, PybulletWorld
+from robobasis.core.execution.pybullet_world import JointStates, PybulletWorld, Servo
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.kinematics.model import RobotModel
 
@@ -156,12 +156,13 @@ class SimulationServer:
         # the part being gathered: its first step, readings and periods
         first_of_part, readings, periods = 0, list[JointStates](), 0
         fault = None
-        with self.world.fixed_scene():  # no request can change the scene during a stream
+        with self.world.fixed_scene() as servo:  # no request changes the scene in a stream
             for first in range(0, len(commands), period):
                 if self._halt.value:
                     break
                 done = len(readings)
                 fault = self._period(
+                    servo,
                     first,
                     (commands[first : first + period], speeds[first : first + period]),
                     readings,
@@ -190,6 +191,7 @@ class SimulationServer:
 
     def _period(
         self,
+        servo: Servo,
         first_step: int,
         commanded: tuple[list[list[float]], list[list[float]]],
         readings: list[JointStates],
@@ -199,7 +201,6 @@ class SimulationServer:
         step's joint reading to readings; returns the fault that ended the period early,
         or None."""
         world = self.world
-        servo = world.servo
         bounds = self._bounds
         # Python floats from command to check: numpy arrays of six numbers cost more to make
         # than the arithmetic on them (arrays are made once, for the part)
@@ -261,10 +262,10 @@ class SimulationServer:
         self._progress.value = 0
         taken = sent = periods = 0
         settled = False
-        with self.world.fixed_scene():
+        with self.world.fixed_scene() as servo:
             while taken < max_steps and not settled and not self._halt.value:
                 steps, settled, reached = self._hold(
-                    goal, min(period, max_steps - taken), tolerance
+                    servo, goal, min(period, max_steps - taken), tolerance
                 )
                 taken += steps
                 self._heartbeat(taken, reached.tolist() if np.isfinite(reached).all() else None)
@@ -284,14 +285,13 @@ class SimulationServer:
         self._progress.value = steps
 
     def _hold(
-        self, goal: FloatArray, max_steps: int, tolerance: float
+        self, servo: Servo, goal: FloatArray, max_steps: int, tolerance: float
     ) -> tuple[int, bool, FloatArray]:
         """Hold goal for max_steps (>= 1), or until settled; returns (steps taken, settled,
         the joints measured after the last step)."""
-        world = self.world
         target, zero = goal.tolist(), [0.0] * self.model.dof
         for steps in range(1, max_steps + 1):
-            states = world.servo(target, zero)
+            states = servo(target, zero)
             # a NaN fails the comparisons: a diverged simulation never settles
             if all(
                 abs(position - aim) < tolerance and abs(speed) < tolerance
@@ -306,8 +306,9 @@ class SimulationServer:
         which stay commanded."""
         world = self.world
         here, _ = world.joints()
-        with world.fixed_scene():
-            _, _, rest = self._hold(here, max(1, int(BRAKE_TIME / world.time_step)), tolerance)
+        with world.fixed_scene() as servo:
+            brake_steps = max(1, int(BRAKE_TIME / world.time_step))
+            _, _, rest = self._hold(servo, here, brake_steps, tolerance)
         world.command(rest, np.zeros(self.model.dof))
         return rest
 

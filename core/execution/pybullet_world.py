@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -28,8 +28,12 @@ from robobasis.core.kinematics.urdf_text import with_negligible_inertials
 
 JointStates = tuple[tuple[float, float, tuple[float, ...], float], ...]
 """pybullet's joint reading: (position, velocity, reaction wrench, motor torque) per joint."""
+Servo = Callable[[list[float], list[float]], JointStates]
+"""One servo cycle: command (positions, velocities), one step, the joints measured after."""
 
 GRAVITY = 9.81
+_CYCLE = ("servo", "command", "step", "joint_states")
+"""The methods a servo cycle goes through: a subclass changing one gets the cycle unbound."""
 FK_TOLERANCE = 1e-6
 """Largest disagreement (m) between pybullet's and Pinocchio's tool position at connect."""
 
@@ -233,17 +237,47 @@ class PybulletWorld:
             ]
 
     @contextlib.contextmanager
-    def fixed_scene(self) -> Iterator[None]:
+    def fixed_scene(self) -> Iterator[Servo]:
         """Steps inside weigh the bodies and masses found on entry, without looking again
         every step (the look cost a servo step a tenth of its time): for a loop that adds,
         removes and changes no body, as the simulation server's motions, which run one
-        request at a time."""
+        request at a time. Yields the loop's servo cycle: `servo` itself, or where there is
+        nothing to lock or weigh (the usual arm) and the class changes none of the cycle's
+        parts (a test's faulty world does), the same three pybullet calls bound once (the
+        methods' lookups and calls cost ~3 us of a 40-57 us step)."""
         self._find_weighed(again=True)
         self._scene_fixed = True
+        cls = type(self)
+        plain = all(getattr(cls, part) is getattr(PybulletWorld, part) for part in _CYCLE)
         try:
-            yield
+            if plain and not self._weighed and not self.locked_indices:
+                yield self._bound_servo()
+            else:
+                yield self.servo
         finally:
             self._scene_fixed = False
+
+    def _bound_servo(self) -> Servo:
+        """servo for a robot with no locked joint in a scene with nothing to weigh."""
+        body, joints, client, efforts = self.body, self.joint_indices, self.client, self._efforts
+        command, step, read = p.setJointMotorControlArray, p.stepSimulation, p.getJointStates
+        position_control = p.POSITION_CONTROL
+
+        def servo(positions: list[float], velocities: list[float]) -> JointStates:
+            command(
+                body,
+                joints,
+                position_control,
+                targetPositions=positions,
+                targetVelocities=velocities,
+                forces=efforts,
+                physicsClientId=client,
+            )
+            step(physicsClientId=client)
+            states: JointStates = read(body, joints, physicsClientId=client)
+            return states
+
+        return servo
 
     def command(
         self, positions: FloatArray | list[float], velocities: FloatArray | list[float]
