@@ -31,6 +31,12 @@ class URGeometry(NamedTuple):
 
 
 UR5_GEOMETRY = URGeometry(d1=0.089159, a2=-0.425, a3=-0.39225, d4=0.10915, d5=0.09465, d6=0.0823)
+WRIST_SINGULAR = 1e-8
+"""|sin q5| below which the wrist counts as stretched and q6 is the seed's, measured from
+(sin q6 sin q5, cos q6 sin q5), whose length is |sin q5| with an error of ~1e-16: sin q5
+from cos q5 carries sqrt(eps) ~ 1.5e-8 of rounding (a pose of q5 = 0 gives 4e-8 there), and
+q6 taken from that noise left the pose with no branch or wrong ones. The seed's q6 is off
+the pose by at most this much times its error."""
 # base_link = Rz(pi) * DH base
 _BASE_LINK_T_DH = pin.SE3(np.diag([-1.0, -1.0, 1.0]), np.zeros(3))
 _DH_T_BASE_LINK = _BASE_LINK_T_DH.inverse()
@@ -63,7 +69,7 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
         # sin(q6) s5 and cos(q6) s5: q6 is their angle, for either sign of s5
         u, w = r11 * c1 - r01 * s1, r00 * s1 - r10 * c1
         for q5, s5 in ((q5a, s5a), (-q5a, -s5a)):
-            if abs(s5) < 1e-10:  # a wrist singularity: q6 is free, the seed's
+            if math.hypot(u, w) < WRIST_SINGULAR:  # q6 is free: the seed's
                 q6 = q6_hint
             elif s5 > 0:
                 q6 = math.atan2(u, w)
@@ -94,6 +100,22 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
     return solutions
 
 
+def _stretched_wrist(T: FloatArray, g: URGeometry) -> bool:
+    """Whether `_ur_branches` takes q6 from the seed for some branch of the DH-frame pose T
+    (a stretched wrist: another seed's q6 may give branches where this one's gave none)."""
+    (r00, r01, r02, px), (r10, r11, r12, py), _, _ = T.tolist()
+    wx, wy = px - g.d6 * r02, py - g.d6 * r12
+    r = math.hypot(wx, wy)
+    if r < abs(g.d4):
+        return False
+    psi, phi = math.atan2(wy, wx), math.acos(g.d4 / r)
+    for q1 in (psi + phi + math.pi / 2, psi - phi + math.pi / 2):
+        s1, c1 = math.sin(q1), math.cos(q1)
+        if math.hypot(r11 * c1 - r01 * s1, r00 * s1 - r10 * c1) < WRIST_SINGULAR:
+            return True
+    return False
+
+
 def ur_ik_branches(T: FloatArray, g: URGeometry, q6_hint: float = 0.0) -> FloatArray:
     """All closed-form solutions (rows, radians in [-pi, pi)) of a DH-frame tool pose T.
 
@@ -121,3 +143,6 @@ class URAnalyticIK(ClosedFormIK):
     def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
         dh_target = (_DH_T_BASE_LINK * target).homogeneous
         return _ur_branches(dh_target, self.geometry, float(seed[5]))
+
+    def _seed_decides(self, target: pin.SE3) -> bool:
+        return _stretched_wrist((_DH_T_BASE_LINK * target).homogeneous, self.geometry)

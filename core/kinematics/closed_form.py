@@ -4,7 +4,8 @@ inside the limits, the numeric solver for what the closed form does not cover.
 A subclass gives the branches of a pose (`_branches`); the template picks among them for a
 single solve (`solve_pose`, whose guard then measures the result by FK) and along a path
 (`solve_path` and the keyed path, stepped by the branch nearest the last solution: the
-continuous one). Position-only targets go to the numeric solver.
+continuous one). Position-only targets go to the numeric solver, and so does a pose at a
+singularity where the seed's value of the free joint fits no branch (`_seed_decides`).
 """
 
 from __future__ import annotations
@@ -76,6 +77,12 @@ class ClosedFormIK(LevenbergMarquardtIK):
         """Every solution of target (base frame), in any multiple of 2 pi; seed breaks the
         ties a singularity leaves."""
 
+    def _seed_decides(self, target: pin.SE3) -> bool:
+        """Whether `_branches` took a joint from the seed (a singularity, where a joint is
+        free), so that no branch from this seed does not mean none from another. False by
+        default."""
+        return False
+
     def _solve_pose(
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None
     ) -> IKResult:
@@ -85,6 +92,8 @@ class ClosedFormIK(LevenbergMarquardtIK):
         q = nearest_within_limits(branches, seed, lim.lower, lim.upper)
         if q is not None:
             return IKResult(True, q, 0.0, 0.0, 1, 0, REASON_CONVERGED)
+        if self._seed_decides(target):  # the seed's value of the free joint fits nowhere
+            return super()._solve_pose(target, seed, posture)
         reason = (
             f"{REASON_UNREACHABLE}: all {len(branches)} solutions leave the joint limits"
             if branches
