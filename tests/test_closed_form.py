@@ -10,7 +10,11 @@ import pinocchio as pin
 import pytest
 from robobasis.adapters.ur5 import UR5Adapter
 from robobasis.adapters.ur5.analytic_ik import URAnalyticIK
-from robobasis.core.kinematics.closed_form import nearest_within_limits
+from robobasis.core.kinematics.closed_form import (
+    chained_nearest,
+    nearest_within_limits,
+    nearest_within_limits_many,
+)
 
 
 def test_nearest_branch_respects_the_limits() -> None:
@@ -61,12 +65,87 @@ def test_half_a_turn_from_the_seed_turns_the_negative_way() -> None:
     assert found is not None and np.isclose(found[0], math.pi)
 
 
+def _random_branches(rng: np.random.Generator, rows: int, count: int, n: int) -> np.ndarray:
+    """rows x count x n branches in [-pi, pi), about a fifth of them absent (NaN), with
+    joints exactly half a turn from 0 here and there (the tie)."""
+    branches = rng.uniform(-math.pi, math.pi, (rows, count, n))
+    branches[rng.random((rows, count)) < 0.2] = np.nan
+    ties = rng.random(branches.shape) < 0.05
+    branches[ties] = rng.choice([math.pi, -math.pi], int(ties.sum()))
+    return branches
+
+
+def _scalar_or_nan(
+    row: np.ndarray, seed: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> np.ndarray:
+    """The scalar pick of a row's existing branches, NaN where none fits."""
+    pick = nearest_within_limits(row[~np.isnan(row).any(axis=1)], seed, lower, upper)
+    return np.full(len(seed), np.nan) if pick is None else pick
+
+
+def test_the_batched_picks_are_the_scalar_ones_to_the_bit(rng: np.random.Generator) -> None:
+    """Row by row, nearest_within_limits_many picks what nearest_within_limits picks from
+    the existing branches, bit for bit, and says where none fits (limits narrower and
+    wider than a turn, absent branches, seeds at 0 for the half-turn tie)."""
+    for _ in range(40):
+        n = int(rng.integers(1, 8))
+        lower = -rng.uniform(0.5, 7.0, n)
+        upper = rng.uniform(0.5, 7.0, n)
+        branches = _random_branches(rng, 50, int(rng.integers(1, 9)), n)
+        seeds = rng.uniform(lower, upper, (50, n))
+        seeds[::7] = 0.0
+        picks, found = nearest_within_limits_many(branches, seeds, lower, upper)
+        expected = np.array(
+            [_scalar_or_nan(b, s, lower, upper) for b, s in zip(branches, seeds, strict=True)]
+        )
+        assert np.array_equal(found, ~np.isnan(expected).any(axis=1))
+        assert np.array_equal(picks, expected, equal_nan=True)
+
+
+def test_the_chained_picks_are_the_scalar_chain_to_the_bit(rng: np.random.Generator) -> None:
+    """Along random walks that wrap past half a turn and switch branches, chained_nearest
+    gives each row's scalar pick from the row before's (the first from the seed), bit for
+    bit, and stops before the first row where no branch fits."""
+    n, count = 6, 8
+    lower, upper = np.full(n, -2 * math.pi), np.full(n, 2 * math.pi)
+    lower[2], upper[2] = -math.pi, math.pi  # a joint whose limits the walk leaves
+    for trial in range(30):
+        walk = np.cumsum(rng.normal(0, 0.15, (60, n)), axis=0)
+        branches = (
+            np.mod(
+                walk[:, None, :]
+                + rng.uniform(-3, 3, (1, count, n)) * (np.arange(count) > 0)[:, None]
+                + math.pi,
+                2 * math.pi,
+            )
+            - math.pi
+        )
+        branches[rng.random((60, count)) < 0.1] = np.nan  # branches come and go
+        if trial % 3 == 0:
+            branches[40] = np.nan  # a row where nothing exists
+        seed = walk[0] + rng.normal(0, 0.01, n)
+        seed = np.clip(seed, lower, upper)
+        expected = []
+        previous = seed
+        for row in branches:
+            pick = _scalar_or_nan(row, previous, lower, upper)
+            if np.isnan(pick).any():
+                break
+            expected.append(pick)
+            previous = pick
+        chained = chained_nearest(branches, seed, lower, upper)
+        assert np.array_equal(chained, np.array(expected).reshape(-1, n))
+        if trial % 3 == 0:
+            assert len(chained) <= 40
+
+
 def test_a_wrong_closed_form_never_reaches_a_path_or_a_pose(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """A closed form that returns a wrong branch (every joint off by 0.05 rad) is caught by
-    FK: a path's steps fall back to the numeric solver and still meet the path, and a single
-    solve is reported unreachable instead of succeeding."""
+    """A closed form that returns a wrong branch (every joint off by 0.05 rad, one pose at a
+    time or many at once) is caught by FK: a path's steps fall back to the numeric solver
+    and still meet the path, and a single solve is reported unreachable instead of
+    succeeding."""
     adapter = UR5Adapter()
     model = adapter.model()
     solver = adapter.make_ik_solver(model)
@@ -76,7 +155,13 @@ def test_a_wrong_closed_form_never_reaches_a_path_or_a_pose(
     def wrong(self: URAnalyticIK, target: pin.SE3, seed: np.ndarray) -> list[tuple[float, ...]]:
         return [tuple(v + 0.05 for v in row) for row in right(self, target, seed)]
 
+    right_many = URAnalyticIK._branches_many
+
+    def wrong_many(self: URAnalyticIK, targets: np.ndarray) -> np.ndarray:
+        return right_many(self, targets) + 0.05
+
     monkeypatch.setattr(URAnalyticIK, "_branches", wrong)
+    monkeypatch.setattr(URAnalyticIK, "_branches_many", wrong_many)
     home = adapter.home_configuration(model)
     path = home + np.linspace(0, 0.3, 20)[:, None]
     targets = [model.fk(q) for q in path]

@@ -16,7 +16,7 @@ from robobasis.adapters.ur5.analytic_ik import (
 )
 from robobasis.benchmarks.ik import IndependentFK
 from robobasis.core.kinematics.dh import dh_forward_kinematics
-from robobasis.core.kinematics.ik import IKResult, LevenbergMarquardtIK
+from robobasis.core.kinematics.ik import IKResult, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
@@ -108,6 +108,72 @@ def test_a_path_is_followed_in_closed_form_on_the_continuous_branch(
     monkeypatch.undo()
     numeric = LevenbergMarquardtIK(model).solve_path(targets, path[0])
     assert numeric.success and np.allclose(numeric.joints, path, atol=1e-3)
+
+
+def test_the_batched_branches_are_the_scalar_ones(
+    ur5_model: RobotModel, rng: np.random.Generator
+) -> None:
+    """Of random poses, _branches_many gives the scalar _branches in their order (to 1e-12
+    rad: numpy's and math's trigonometry may differ in the last bit), NaN rows for the
+    branches that do not exist; out of reach every row is NaN, and so at a stretched
+    wrist (q5 = 0, where the scalar takes q6 from the seed) but nowhere else."""
+    solver = URAnalyticIK(ur5_model)
+    configurations = [ur5_model.random_configuration(rng) for _ in range(200)]
+    for q in configurations[:40]:
+        q[4] = 0.0
+    targets = [ur5_model.fk(q) for q in configurations]
+    targets.append(pin.SE3(np.eye(3), np.array([2.0, 0.0, 0.3])))
+    batched = solver._branches_many(np.array([t.homogeneous for t in targets]))
+    assert batched.shape == (len(targets), 8, 6)
+    assert np.isnan(batched[-1]).all()
+    left_to_the_seed = np.asarray(np.isnan(batched[:-1]).all(axis=(1, 2)))
+    assert left_to_the_seed[:40].sum() >= 20 and not left_to_the_seed[40:].any()
+    for target, rows in zip(targets[:-1], batched[:-1], strict=True):
+        if np.isnan(rows).all():
+            continue
+        scalar = np.array(solver._branches(target, np.zeros(6))).reshape(-1, 6)
+        existing = rows[~np.isnan(rows).any(axis=1)]
+        assert existing.shape == scalar.shape
+        assert np.allclose(existing, scalar, atol=1e-12, rtol=0)
+        assert np.isnan(rows).all(axis=1).sum() == 8 - len(scalar)  # whole rows or none
+
+
+def test_a_run_of_waypoints_solved_together_is_the_chain_of_single_steps(
+    ur5_model: RobotModel, rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """_path_steps along a path of poses (across half a turn of the wrist, a waypoint whose
+    batched branches are wrong, so that FK sends it to the single step) equals _path_step
+    taken waypoint after waypoint from the one before's solution (1e-12 rad)."""
+    solver = URAnalyticIK(ur5_model)
+    lim = ur5_model.limits
+    a = rng.uniform(lim.lower * 0.4, lim.upper * 0.4)
+    path = a + np.linspace(0, 1, 40)[:, None] * np.array([0.6, -0.4, 0.5, 0.8, 0.7, 4.0])
+    targets = [ur5_model.fk(q) for q in path]
+    right = URAnalyticIK._branches_many
+
+    def wrong_at_seven(self: URAnalyticIK, poses: np.ndarray) -> np.ndarray:
+        branches = right(self, poses)
+        branches[7] += 0.05
+        return branches
+
+    monkeypatch.setattr(URAnalyticIK, "_branches_many", wrong_at_seven)
+    single: list[object] = []
+    step = URAnalyticIK._path_step
+
+    def counted(self: URAnalyticIK, *args: Any) -> IKResult:
+        single.append(args)
+        return step(self, *args)
+
+    monkeypatch.setattr(URAnalyticIK, "_path_step", counted)
+    together = solver._path_steps(targets, path[0], False)
+    assert len(single) == 1  # the wrong waypoint only
+    one_by_one = IKSolver._path_steps(solver, targets, path[0], False)
+    assert len(together) == len(one_by_one) == len(targets)
+    assert all(r.success for r in together)
+    assert np.allclose(
+        [r.joints for r in together], [r.joints for r in one_by_one], atol=1e-12, rtol=0
+    )
+    assert np.allclose([r.joints for r in together], path, atol=1e-6)
 
 
 def test_a_stretched_wrist_is_solved_from_any_seed(

@@ -116,6 +116,66 @@ def _stretched_wrist(T: FloatArray, g: URGeometry) -> bool:
     return False
 
 
+def _ur_branches_many(T: FloatArray, g: URGeometry) -> FloatArray:
+    """`_ur_branches` of N DH-frame tool poses (N x 4 x 4) at once: N x 8 x 6, the branches
+    in the scalar's order (q1's two, then q5's, then q3's), a NaN row for one that does not
+    exist, and every row of a pose NaN at a wrist singularity (where the scalar takes q6
+    from the seed). The same formulas, on arrays with an axis per branch choice (N x 2 x 2
+    x 2, broadcast), the rotation's products as matrix products: numpy's per-call cost, not
+    the arithmetic, is most of the time."""
+    d1, a2, a3, d4, d5, d6 = g
+    R, p = T[:, :3, :3], T[:, :3, 3]
+    px, py = p[:, 0, None, None, None], p[:, 1, None, None, None]  # N x 1 x 1 x 1
+    with np.errstate(invalid="ignore", divide="ignore"):  # a missing branch is NaN
+        wx, wy = px - d6 * R[:, 0, 2, None, None, None], py - d6 * R[:, 1, 2, None, None, None]
+        phi = np.arccos(d4 / np.hypot(wx, wy))  # NaN out of reach (|d4| > the radius)
+        psi = np.arctan2(wy, wx)
+        q1 = np.concatenate([psi + phi + math.pi / 2, psi - phi + math.pi / 2], axis=1)
+        s1, c1 = np.sin(q1), np.cos(q1)  # N x 2 x 1 x 1
+        c5 = (px * s1 - py * c1 - d4) / d6
+        c5[np.abs(c5) > 1.0 + 1e-12] = np.nan
+        np.clip(c5, -1.0, 1.0, out=c5)
+        u = R[:, 1, 1, None, None, None] * c1 - R[:, 0, 1, None, None, None] * s1
+        w = R[:, 0, 0, None, None, None] * s1 - R[:, 1, 0, None, None, None] * c1
+        q5a, s5a = np.arccos(c5), np.sqrt((1.0 - c5) * (1.0 + c5))
+        q5 = np.concatenate([q5a, -q5a], axis=2)  # N x 2 x 2 x 1
+        s5 = np.concatenate([s5a, -s5a], axis=2)
+        q6 = np.where(s5 > 0, np.arctan2(u, w), np.arctan2(-u, -w))
+        s6, c6 = np.sin(q6), np.cos(q6)
+        # frame 4's origin and the approach vector, in the base: R times (3 x 4 per pose)
+        offset = np.stack([d5 * s6, d5 * c6, np.broadcast_to(-d6, s6.shape)], axis=1)
+        w4 = R @ offset.reshape(-1, 3, 4) + p[:, :, None]
+        c5_4 = np.broadcast_to(c5, q5.shape)
+        approach = np.stack([c6 * c5_4, -s6 * c5_4, -s5], axis=1)
+        v = R @ approach.reshape(-1, 3, 4)
+        c1_4, s1_4 = (np.broadcast_to(t, q5.shape).reshape(-1, 4) for t in (c1, s1))
+        x = (c1_4 * w4[:, 0] + s1_4 * w4[:, 1]).reshape(q5.shape)
+        y = (w4[:, 2] - d1).reshape(q5.shape)
+        q234 = np.arctan2(v[:, 2], c1_4 * v[:, 0] + s1_4 * v[:, 1]).reshape(q5.shape)
+        c3 = (x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+        c3[np.abs(c3) > 1.0 + 1e-12] = np.nan
+        np.clip(c3, -1.0, 1.0, out=c3)
+        q3a, s3a = np.arccos(c3), np.sqrt((1.0 - c3) * (1.0 + c3))
+        q3 = np.concatenate([q3a, -q3a], axis=3)  # N x 2 x 2 x 2
+        s3 = np.concatenate([s3a, -s3a], axis=3)
+        q2 = np.arctan2(y, x) - np.arctan2(a3 * s3, a2 + a3 * c3)
+        shape = q2.shape
+        branches = np.stack(
+            [
+                np.broadcast_to(q1, shape),
+                q2,
+                q3,
+                q234 - q2 - q3,
+                np.broadcast_to(q5, shape),
+                np.broadcast_to(q6, shape),
+            ],
+            axis=-1,
+        ).reshape(len(T), 8, 6)
+    branches[np.isnan(branches).any(axis=2)] = np.nan  # a branch exists whole or not at all
+    branches[(np.hypot(u, w) < WRIST_SINGULAR).reshape(len(T), -1).any(axis=1)] = np.nan
+    return branches
+
+
 def ur_ik_branches(T: FloatArray, g: URGeometry, q6_hint: float = 0.0) -> FloatArray:
     """All closed-form solutions (rows, radians in [-pi, pi)) of a DH-frame tool pose T.
 
@@ -146,3 +206,7 @@ class URAnalyticIK(ClosedFormIK):
 
     def _seed_decides(self, target: pin.SE3) -> bool:
         return _stretched_wrist((_DH_T_BASE_LINK * target).homogeneous, self.geometry)
+
+    def _branches_many(self, targets: FloatArray) -> FloatArray:
+        dh_targets = _DH_T_BASE_LINK.homogeneous @ targets
+        return _ur_branches_many(dh_targets, self.geometry)

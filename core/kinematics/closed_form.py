@@ -5,17 +5,22 @@ A subclass gives the branches of a pose (`_branches`); the template picks among 
 single solve (`solve_pose`, whose guard then measures the result by FK) and along a path
 (`solve_path` and the keyed path, stepped by the branch nearest the last solution: the
 continuous one). Position-only targets go to the numeric solver, and so does a pose at a
-singularity where the seed's value of the free joint fits no branch (`_seed_decides`).
+singularity where the seed's value of the free joint fits no branch (`_seed_decides`). A
+subclass that also gives the branches of many poses at once (`_branches_many`) has a path's
+runs of waypoints solved together (`_path_steps`): the picks are chained in numpy
+(`chained_nearest`), not one waypoint after another in Python.
 """
 
 from __future__ import annotations
 
 import math
 from abc import abstractmethod
+from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
-from robobasis.core.kinematics.frames import FloatArray, pose_errors
+from numpy.typing import NDArray
+from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_errors_many
 from robobasis.core.kinematics.ik import (
     REASON_CONVERGED,
     REASON_UNREACHABLE,
@@ -26,6 +31,9 @@ from robobasis.core.kinematics.ik import (
 TWO_PI = 2 * math.pi
 HALF_TURN_TIE = 1e-9
 """How near half a turn (rad) a joint's two ways to a branch count as equally near."""
+BATCH_FROM = 4
+"""Waypoints in a run from which `_path_steps` solves them together (below, one by one is
+faster: numpy's per-call cost on a few rows is more than the scalar closed form's)."""
 
 
 def nearest_within_limits(
@@ -38,25 +46,29 @@ def nearest_within_limits(
     nearest the seed that keeps it inside its limits; None when no branch fits them.
 
     A joint half a turn from the seed (within HALF_TURN_TIE) could turn either way at the
-    same distance: it turns the negative way, whatever the rounding of its value says."""
+    same distance: it turns the negative way, whatever the rounding of its value says.
+    Each joint's value is its branch's plus n times 2 pi, so that the same branch and
+    shifts give the same value to the bit from any seed (`chained_nearest` relies on it)."""
     # Python floats, the constants and each joint's (seed, lower, upper) bound once: the
     # loop runs up to 8 x 7 times per solve (16 -> 12 us on 8 UR5 branches).
     joints = list(zip(seed.tolist(), lower.tolist(), upper.tolist(), strict=True))
     rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
-    pi, two_pi, tie = math.pi, TWO_PI, math.pi - HALF_TURN_TIE
+    two_pi, tie = TWO_PI, math.pi - HALF_TURN_TIE
+    floor = math.floor
     best: list[float] | None = None
     best_d = math.inf
     for row in rows:
         shifted = []
         d = 0.0
         for q, (s, lo, hi) in zip(row, joints, strict=True):
-            v = s + (q - s + pi) % two_pi - pi
-            if v - s > tie:
-                v -= two_pi
+            n = floor((s - q) / two_pi + 0.5)  # the turns that bring q within pi of s
+            if q + n * two_pi - s > tie:
+                n -= 1
+            v = q + n * two_pi
             if v > hi:
-                v -= two_pi
+                v = q + (n - 1) * two_pi
             elif v < lo:
-                v += two_pi
+                v = q + (n + 1) * two_pi
             if not lo <= v <= hi:
                 break
             d += (v - s) * (v - s)
@@ -69,6 +81,72 @@ def nearest_within_limits(
     return None if best is None else np.array(best)
 
 
+def nearest_within_limits_many(
+    branches: FloatArray, seeds: FloatArray, lower: FloatArray, upper: FloatArray
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """`nearest_within_limits` of each row at once: branches K x B x n (a NaN row: a branch
+    that does not exist), seeds K x n. The picks (K x n, NaN where no branch fits) and
+    whether one fits. The scalar's arithmetic, operation for operation: the same picks to
+    the bit."""
+    s = seeds[:, None, :]
+    with np.errstate(invalid="ignore"):  # NaN branches stay NaN and fit nowhere
+        n = np.floor((s - branches) / TWO_PI + 0.5)
+        n -= branches + n * TWO_PI - s > math.pi - HALF_TURN_TIE
+        v = branches + n * TWO_PI
+        n -= v > upper
+        n += v < lower
+        v = branches + n * TWO_PI
+        gap = v - s
+        gap *= gap
+        gap[(v < lower) | (v > upper)] = math.inf  # a joint outside: its branch does not fit
+        d = gap[:, :, 0].copy()  # summed joint by joint, in the scalar's order
+        for j in range(1, gap.shape[2]):
+            d += gap[:, :, j]
+    d[np.isnan(d)] = math.inf  # a branch that does not exist
+    best = np.argmin(d, axis=1)  # the first of equals, as the scalar's strict <
+    rows = np.arange(len(d))
+    found = np.isfinite(d[rows, best])
+    picks = v[rows, best]
+    picks[~found] = math.nan
+    return picks, found
+
+
+def chained_nearest(
+    branches: FloatArray, seed: FloatArray, lower: FloatArray, upper: FloatArray
+) -> FloatArray:
+    """Along a path: row k's `nearest_within_limits` from row k-1's pick, row 0's from the
+    seed, as far as every row has a pick (L x n, L <= K rows of branches K x B x n; row L,
+    if any, has no branch that fits).
+
+    Speculated, then checked, a round at a time: every row is first picked from the
+    round's start (where the path stays within half a turn of it, and its nearest branch
+    stays the nearest, those are the chained picks), then from the row before's guess.
+    Where the two agree to the bit, the guess before was the chained pick (by induction
+    from the start, which is exact), so the agreeing rows and the first that disagrees are
+    the chained picks; the next round starts after them."""
+    picks: list[FloatArray] = []
+    previous = seed
+    start, count = 0, len(branches)
+    while start < count:
+        rest = branches[start:]
+        from_start = np.broadcast_to(previous, (len(rest), len(previous)))
+        guess, _ = nearest_within_limits_many(rest, from_start, lower, upper)
+        chained, found = nearest_within_limits_many(
+            rest, np.vstack([previous[None], guess[:-1]]), lower, upper
+        )
+        agree = (guess == chained).all(axis=1)  # a NaN (no pick) never agrees
+        settled = len(rest) if agree.all() else int(np.argmin(agree))
+        stuck = settled < len(rest) and not found[settled]  # no branch fits that row
+        if settled < len(rest) and not stuck:
+            settled += 1  # picked from the row before's guess, which was exact
+        picks.append(chained[:settled])
+        start += settled
+        if stuck:
+            break
+        previous = chained[settled - 1]
+    return np.concatenate(picks) if picks else np.zeros((0, len(seed)))
+
+
 class ClosedFormIK(LevenbergMarquardtIK):
     """Pose IK from a closed form (see the module); the numeric solver for positions."""
 
@@ -76,6 +154,13 @@ class ClosedFormIK(LevenbergMarquardtIK):
     def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
         """Every solution of target (base frame), in any multiple of 2 pi; seed breaks the
         ties a singularity leaves."""
+
+    def _branches_many(self, targets: FloatArray) -> FloatArray | None:
+        """Every solution of each target (N x 4 x 4, base frame) as N x B x dof, a NaN row
+        for a branch a target does not have, and all of a target's rows NaN where the
+        seed would break a tie (a singularity: `_branches` decides it). None (the
+        default): no such form, the targets are solved one at a time."""
+        return None
 
     def _seed_decides(self, target: pin.SE3) -> bool:
         """Whether `_branches` took a joint from the seed (a singularity, where a joint is
@@ -119,5 +204,56 @@ class ClosedFormIK(LevenbergMarquardtIK):
                     )
         return super()._path_step(target, q, position_only)
 
+    def _path_steps(
+        self, targets: Sequence[pin.SE3], q: FloatArray, position_only: bool
+    ) -> list[IKResult]:
+        # The closed form of all the run's targets, the picks chained in numpy and measured
+        # by one batched FK; a waypoint the batch cannot settle (no branch fits, FK off, a
+        # singularity) is `_path_step`'s, and the batch goes on after it.
+        if position_only or len(targets) < BATCH_FROM:
+            return super()._path_steps(targets, q, position_only)
+        poses = np.array([target.homogeneous for target in targets])
+        branches = self._branches_many(poses)
+        if branches is None:
+            return super()._path_steps(targets, q, position_only)
+        lim, opts = self.model.limits, self.options
+        results: list[IKResult] = []
+        while len(results) < len(targets):
+            first = len(results)
+            picks = chained_nearest(branches[first:], q, lim.lower, lim.upper)
+            if len(picks):
+                position_error, rotation_error = pose_errors_many(
+                    self.model.fk_many(picks),
+                    poses[first : first + len(picks), :3, 3],
+                    poses[first : first + len(picks), :3, :3],
+                )
+                assert rotation_error is not None  # a pose target has a rotation
+                met = (position_error <= opts.position_tolerance) & (
+                    rotation_error <= opts.rotation_tolerance
+                )
+                kept = len(picks) if met.all() else int(np.argmin(met))
+                errors = zip(
+                    position_error[:kept].tolist(), rotation_error[:kept].tolist(), strict=True
+                )
+                for qk, (p_err, r_err) in zip(picks[:kept], errors, strict=True):
+                    results.append(IKResult(True, qk, p_err, r_err, 1, 0, REASON_CONVERGED))
+                if kept:
+                    q = picks[kept - 1]
+            if len(results) == len(targets):
+                break
+            step = self._path_step(targets[len(results)], q, position_only)
+            results.append(step)
+            if not step.success:
+                break
+            q = step.joints
+        return results
 
-__all__ = ["HALF_TURN_TIE", "ClosedFormIK", "nearest_within_limits"]
+
+__all__ = [
+    "BATCH_FROM",
+    "HALF_TURN_TIE",
+    "ClosedFormIK",
+    "chained_nearest",
+    "nearest_within_limits",
+    "nearest_within_limits_many",
+]

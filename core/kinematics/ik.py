@@ -181,8 +181,7 @@ class IKSolver(ABC):
         q = np.minimum(np.maximum(q, lim.lower), lim.upper)
         dof = self.model.dof
         solved: list[FloatArray] = []
-        for k, target in enumerate(targets):
-            result = self._path_step(target, q, position_only)
+        for k, result in enumerate(self._path_steps(targets, q, position_only)):
             if not result.success:
                 return PathIKResult(False, np.array(solved).reshape(-1, dof), k, result.reason)
             jump = float(np.max(np.abs(result.joints - q)))
@@ -229,6 +228,21 @@ class IKSolver(ABC):
         if position_only:
             return self._solve_position(np.asarray(target.translation), q, None)
         return self._solve_pose(target, q, None)
+
+    def _path_steps(
+        self, targets: Sequence[pin.SE3], q: FloatArray, position_only: bool
+    ) -> list[IKResult]:
+        """`_path_step` along the targets, each from the one before's solution (the first
+        from q), up to the first that fails: the same results, however a solver finds
+        them (a closed form solves a run together)."""
+        results = []
+        for target in targets:
+            result = self._path_step(target, q, position_only)
+            results.append(result)
+            if not result.success:
+                break
+            q = np.asarray(result.joints)
+        return results
 
     @abstractmethod
     def _solve_pose(
