@@ -12,7 +12,12 @@ from robobasis.benchmarks.dmp import demonstration
 from robobasis.benchmarks.ik import IndependentFK
 from robobasis.core.framework.registry import RobotRegistry
 from robobasis.core.kinematics.ik import IKSolver
-from robobasis.core.kinematics.path_ik import PATH_TOLERANCE, _Path, solve_keyed_path
+from robobasis.core.kinematics.path_ik import (
+    PATH_TOLERANCE,
+    _Path,
+    least_squares,
+    solve_keyed_path,
+)
 from robobasis.core.learning.skills import Skill
 
 
@@ -259,3 +264,32 @@ def _check_key_velocities(
             twist = np.concatenate([twist, turn])
         expected = np.linalg.lstsq(J, twist, rcond=1e-9)[0]
         assert np.allclose(velocity, expected, rtol=1e-9, atol=1e-12), k
+
+
+@pytest.mark.parametrize("shape", [(6, 7), (3, 6), (6, 6), (6, 5)])
+def test_stacked_least_squares_is_lstsq_row_by_row(shape: tuple[int, int]) -> None:
+    """least_squares of stacks mixing well conditioned rows, rows conditioned up to 1e7
+    and rank-deficient ones (a singular value 0 or below rcond) is numpy's lstsq with
+    rcond 1e-9 row by row, for wide (least-norm), square and tall systems; a stack of only
+    rank-deficient rows too."""
+    rng = np.random.default_rng(9)
+    m, n = shape
+    rank = min(m, n)
+    conditions = [1.0, 10.0, 1e3, 1e5, 1e7, np.inf, 1e12]
+    stacks = []
+    for condition in conditions * 4:
+        u, _ = np.linalg.qr(rng.normal(size=(m, m)))
+        v, _ = np.linalg.qr(rng.normal(size=(n, n)))
+        sigma = np.geomspace(1.0, 1.0 / condition if np.isfinite(condition) else 1.0, rank)
+        if not np.isfinite(condition):
+            sigma[-1] = 0.0
+        stacks.append((u[:, :rank] * sigma) @ v[:, :rank].T * rng.uniform(0.1, 3.0))
+    J = np.array(stacks)
+    b = rng.normal(size=(len(J), m))
+    # all the rows, then the rank-deficient ones alone (no usable inverse at all)
+    for rows, rhs in ((J, b), (J[5::7], b[5::7])):
+        got = least_squares(rows, rhs)
+        for Jk, bk, xk in zip(rows, rhs, got, strict=True):
+            expected = np.linalg.lstsq(Jk, bk, rcond=1e-9)[0]
+            scale = max(np.abs(expected).max(), 1.0)
+            assert np.allclose(xk, expected, rtol=0, atol=1e-7 * scale)

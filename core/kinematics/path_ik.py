@@ -45,6 +45,10 @@ between keys is far closer to the path than the chord (measured on the benchmark
 
 LSTSQ_RCOND = 1e-9
 """Singular values below this fraction of the largest count as zero in a key's velocity."""
+NORMAL_CONDITION = 1e8
+"""Condition number of a key's Gram matrix J J^T (the square of J's) below which its
+velocity comes from the normal equations (relative error ~1e-8 at the bound), above which
+from the SVD."""
 
 
 def in_tolerances(
@@ -147,7 +151,7 @@ class _Path:
         timed path), solved at solved[k] (each key once, as a key is solved once): the
         least-squares (for a redundant arm, least-norm) solution of J dq = the path's
         velocity there, from the neighbouring waypoints. The new keys are solved together:
-        one SVD of their stacked Jacobians, lstsq's solution with its rcond."""
+        their stacked Jacobians in one `least_squares`, lstsq's solution with its rcond."""
         new = sorted({k for k in keys if k not in self._velocities})
         if new:
             self._velocities.update(zip(new, self._solve_velocities(new, solved), strict=True))
@@ -165,11 +169,7 @@ class _Path:
         else:
             turns = self.rotations[after] @ self.rotations[before].transpose(0, 2, 1)
             twist = np.hstack([twist, rotation_logs(turns) / span])
-        u, sigma, vt = np.linalg.svd(J, full_matrices=False)
-        kept = sigma > LSTSQ_RCOND * sigma[:, :1]  # relative to each key's largest
-        inverse = np.where(kept, 1.0 / np.where(kept, sigma, 1.0), 0.0)
-        along = np.einsum("kij,ki->kj", u, twist) * inverse
-        return np.asarray(np.einsum("kji,kj->ki", vt, along))
+        return least_squares(J, twist)
 
     def fill_and_check(
         self,
@@ -218,6 +218,44 @@ class _Path:
             rows = score[firsts[s] : firsts[s] + counts[s]]
             off[int(a[s])] = int(at[firsts[s] + int(np.argmax(rows))])  # the first at the worst
         return off
+
+
+def least_squares(J: FloatArray, b: FloatArray) -> FloatArray:
+    """Per row k, the least-squares (for more columns than rows, least-norm) solution of
+    J[k] x = b[k] that lstsq gives with rcond LSTSQ_RCOND: K x n from J (K x m x n) and b
+    (K x m).
+
+    By the normal equations (the Gram matrix G of the smaller side, inverted as one
+    stack: a quarter of the stacked SVD's time) where G's condition number is surely
+    below NORMAL_CONDITION (||G|| ||G^-1|| in Frobenius norms bounds it): there every
+    singular value is far above rcond, so lstsq's answer is the exact one, met to ~1e-8.
+    The rows above it, or a stack with a singular G, go to the SVD."""
+    wide = J.shape[1] <= J.shape[2]
+    Jt = J.transpose(0, 2, 1)
+    G = J @ Jt if wide else Jt @ J
+    try:
+        inverse = np.linalg.inv(G)
+    except np.linalg.LinAlgError:
+        return _svd_least_squares(J, b)
+    bound = np.einsum("kij,kij->k", G, G) * np.einsum("kij,kij->k", inverse, inverse)
+    if wide:
+        x = (Jt @ (inverse @ b[:, :, None]))[:, :, 0]
+    else:
+        x = (inverse @ (Jt @ b[:, :, None]))[:, :, 0]
+    poor = ~(bound < NORMAL_CONDITION**2)  # a NaN bound is poor too
+    if poor.any():
+        x[poor] = _svd_least_squares(J[poor], b[poor])
+    return np.asarray(x)
+
+
+def _svd_least_squares(J: FloatArray, b: FloatArray) -> FloatArray:
+    """`least_squares` by the stacked SVD: singular values below LSTSQ_RCOND of each row's
+    largest count as zero, as in lstsq."""
+    u, sigma, vt = np.linalg.svd(J, full_matrices=False)
+    kept = sigma > LSTSQ_RCOND * sigma[:, :1]  # relative to each key's largest
+    inverse = np.where(kept, 1.0 / np.where(kept, sigma, 1.0), 0.0)
+    along = np.einsum("kij,ki->kj", u, b) * inverse
+    return np.asarray(np.einsum("kji,kj->ki", vt, along))
 
 
 def _scores(
@@ -291,4 +329,11 @@ def _failed(solved: dict[int, FloatArray], k: int, dof: int, reason: str) -> Pat
     return PathIKResult(False, np.array(before).reshape(-1, dof), k, reason)
 
 
-__all__ = ["INITIAL_KEY_SPACING", "PATH_TOLERANCE", "in_tolerances", "solve_keyed_path"]
+__all__ = [
+    "INITIAL_KEY_SPACING",
+    "NORMAL_CONDITION",
+    "PATH_TOLERANCE",
+    "in_tolerances",
+    "least_squares",
+    "solve_keyed_path",
+]
