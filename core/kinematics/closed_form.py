@@ -54,21 +54,21 @@ def nearest_within_limits(
     joints = list(zip(seed.tolist(), lower.tolist(), upper.tolist(), strict=True))
     rows = branches.tolist() if isinstance(branches, np.ndarray) else branches
     two_pi, tie = TWO_PI, math.pi - HALF_TURN_TIE
-    floor = math.floor
     best: list[float] | None = None
     best_d = math.inf
     for row in rows:
         shifted = []
         d = 0.0
         for q, (s, lo, hi) in zip(row, joints, strict=True):
-            n = floor((s - q) / two_pi + 0.5)  # the turns that bring q within pi of s
-            if q + n * two_pi - s > tie:
-                n -= 1
+            n = ((s - q) / two_pi + 0.5) // 1.0  # the turns that bring q within pi of s
             v = q + n * two_pi
+            if v - s > tie:
+                n -= 1.0
+                v = q + n * two_pi
             if v > hi:
-                v = q + (n - 1) * two_pi
+                v = q + (n - 1.0) * two_pi
             elif v < lo:
-                v = q + (n + 1) * two_pi
+                v = q + (n + 1.0) * two_pi
             if not lo <= v <= hi:
                 break
             d += (v - s) * (v - s)
