@@ -218,3 +218,31 @@ def test_the_digest_is_the_same_in_another_process(registry: RobotRegistry) -> N
     run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == registry.robot("ur5").collision_geometry.digest
+
+
+@pytest.mark.parametrize("name", ["ur5", "baxter"])
+def test_a_fixed_mesh_is_kept_as_a_mesh_where_it_fills_less_than_tight_hull(
+    registry: RobotRegistry, name: str
+) -> None:
+    """A fixed link's mesh stays a mesh (its hull would block the space around it) exactly
+    where its volume, summed here in numpy over its own triangles, is under TIGHT_HULL of
+    its hull's; Baxter keeps two (torso 0.51, pedestal 0.27), the UR5's base becomes its
+    hull (0.85)."""
+    from robobasis.core.planning.geometry import TIGHT_HULL, _mesh_arrays
+
+    model = registry.robot(name).model
+    built = RobotGeometry(model)
+    raw = pin.buildGeomFromUrdfString(model.pin_model, model.urdf_xml, pin.GeometryType.COLLISION)
+    kept = 0
+    for k, obj in enumerate(raw.geometryObjects):
+        mesh = obj.geometry
+        if obj.parentJoint != 0 or not isinstance(mesh, coal.BVHModelBase):
+            continue
+        vertices, triangles = _mesh_arrays(mesh)
+        a, b, c = (vertices[triangles[:, i]] for i in range(3))
+        volume = abs(float(np.einsum("ij,ij->", a, np.cross(b, c)))) / 6
+        mesh.buildConvexHull(True, "Qt")
+        as_mesh = volume < TIGHT_HULL * float(mesh.convex.computeVolume())
+        assert isinstance(built.geometry.geometryObjects[k].geometry, coal.BVHModelBase) == as_mesh
+        kept += as_mesh
+    assert kept == {"ur5": 0, "baxter": 2}[name]

@@ -214,11 +214,10 @@ always confirmed on the mesh."""
 
 
 def _mesh_volume(mesh: coal.BVHModelBase) -> float:
-    """The volume a closed triangle mesh encloses (signed tetrahedra from the origin); an open
-    mesh gives some smaller or larger number, which only changes how it is checked."""
-    vertices, triangles = _mesh_arrays(mesh)
-    a, b, c = (vertices[triangles[:, i]] for i in range(3))
-    return abs(float(np.einsum("ij,ij->", a, np.cross(b, c)))) / 6
+    """The volume a closed triangle mesh encloses (coal's sum of signed tetrahedra from the
+    origin, in C++: reading Baxter's torso's 9159 triangles into numpy took 20-35 ms); an
+    open mesh gives some smaller or larger number, which only changes how it is checked."""
+    return abs(float(mesh.computeVolume()))
 
 
 def _mesh_arrays(mesh: coal.BVHModelBase) -> tuple[FloatArray, NDArray[np.int64]]:
