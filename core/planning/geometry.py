@@ -20,6 +20,7 @@ import math
 import re
 import weakref
 import xml.etree.ElementTree as ET
+from pathlib import Path
 from typing import NamedTuple
 
 import coal
@@ -99,7 +100,7 @@ class RobotGeometry:
     def digest(self) -> str:
         """SHA-256 of everything a check of these shapes depends on: the URDF, the kinematic
         model (joints, placements, limits), and every shape as it is checked (its joint,
-        placement and points: a hull's, a mesh's vertices and triangles, a primitive's
+        placement and points: a hull's points, a mesh's file and scale, a primitive's
         parameters). What a cache of results about this geometry is keyed by: a mesh file
         changed under the same URDF, or a hull built otherwise, changes it."""
         digest = hashlib.sha256(self.model.urdf_xml.encode())
@@ -109,7 +110,7 @@ class RobotGeometry:
             digest.update(obj.placement.homogeneous.tobytes())
             for shape in (obj.geometry, self.meshes.get(k)):
                 if shape is not None:
-                    digest.update(_shape_bytes(shape))
+                    digest.update(_shape_bytes(shape, obj))
         return digest.hexdigest()
 
     @property
@@ -226,15 +227,22 @@ def _mesh_arrays(mesh: coal.BVHModelBase) -> tuple[FloatArray, NDArray[np.int64]
     return np.asarray(mesh.vertices()), np.array(triangles, dtype=np.int64).reshape(-1, 3)
 
 
-def _shape_bytes(shape: coal.CollisionGeometry) -> bytes:
-    """What a shape is, as bytes: its type and its points (a hull's), vertices and triangles
-    (a mesh's) or parameters (a primitive's, as coal serialises it)."""
+def _shape_bytes(shape: coal.CollisionGeometry, source: pin.GeometryObject) -> bytes:
+    """What a shape is, as bytes: its type and its points (a hull's), a mesh's file and
+    scale (what it is loaded from, which coal's version in every cache key pins) or, with
+    no file to read, its vertices and triangles, or parameters (a primitive's, as coal
+    serialises it). The file, not the triangles: coal hands those out one Python call
+    each, 20 ms for Baxter's torso, where hashing its 0.7 MB file takes 2."""
     kind = type(shape).__name__.encode()
     if isinstance(shape, coal.ConvexBase):
         return kind + np.asarray(shape.points()).tobytes()
     if isinstance(shape, coal.BVHModelBase):
-        vertices, triangles = _mesh_arrays(shape)
-        return kind + vertices.tobytes() + triangles.tobytes()
+        try:
+            loaded_from = Path(source.meshPath).read_bytes()
+        except OSError:  # a mesh built in memory: its arrays
+            vertices, triangles = _mesh_arrays(shape)
+            return kind + vertices.tobytes() + triangles.tobytes()
+        return kind + loaded_from + np.asarray(source.meshScale, dtype=float).tobytes()
     shape.computeLocalAABB()  # serialised too: the same whether or not it was computed before
     return kind + str(shape.saveToString()).encode()
 
