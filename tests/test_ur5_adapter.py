@@ -79,6 +79,21 @@ def test_closed_form_is_used_and_agrees_with_the_numeric_solver(rng: np.random.G
     assert_agrees_with_the_numeric_solver(closed, rng, poses=20)
 
 
+def _counted_path_steps(
+    monkeypatch: pytest.MonkeyPatch, solver_class: type[LevenbergMarquardtIK]
+) -> list[object]:
+    """The arguments of every call of solver_class._path_step from now on (it still runs)."""
+    calls: list[object] = []
+    step = solver_class._path_step
+
+    def counted(solver: LevenbergMarquardtIK, *args: Any) -> IKResult:
+        calls.append(args)
+        return step(solver, *args)
+
+    monkeypatch.setattr(solver_class, "_path_step", counted)
+    return calls
+
+
 def test_a_path_is_followed_in_closed_form_on_the_continuous_branch(
     rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -92,14 +107,7 @@ def test_a_path_is_followed_in_closed_form_on_the_continuous_branch(
     a, b = rng.uniform(lim.lower * 0.5, lim.upper * 0.5, (2, 6))
     path = a + np.linspace(0, 1, 60)[:, None] * (b - a)
     targets = [model.fk(q) for q in path]
-    numeric_steps: list[object] = []
-    numeric_step = LevenbergMarquardtIK._path_step
-
-    def counted(solver: LevenbergMarquardtIK, *args: Any) -> IKResult:
-        numeric_steps.append(args)
-        return numeric_step(solver, *args)
-
-    monkeypatch.setattr(LevenbergMarquardtIK, "_path_step", counted)
+    numeric_steps = _counted_path_steps(monkeypatch, LevenbergMarquardtIK)
     result = closed.solve_path(targets, path[0])
     assert result.success and not numeric_steps
     assert np.allclose(result.joints, path, atol=1e-6)
@@ -157,14 +165,7 @@ def test_a_run_of_waypoints_solved_together_is_the_chain_of_single_steps(
         return branches
 
     monkeypatch.setattr(URAnalyticIK, "_branches_many", wrong_at_seven)
-    single: list[object] = []
-    step = URAnalyticIK._path_step
-
-    def counted(self: URAnalyticIK, *args: Any) -> IKResult:
-        single.append(args)
-        return step(self, *args)
-
-    monkeypatch.setattr(URAnalyticIK, "_path_step", counted)
+    single = _counted_path_steps(monkeypatch, URAnalyticIK)
     together = solver._path_steps(targets, path[0], False)
     assert len(single) == 1  # the wrong waypoint only
     one_by_one = IKSolver._path_steps(solver, targets, path[0], False)
