@@ -128,3 +128,28 @@ def test_another_tool_frame_falls_back_to_the_numeric_solver() -> None:
     arm = make_adapter()
     solver = arm.make_ik_solver(arm.model().with_tool_frame("joint_t_link"))
     assert type(solver) is LevenbergMarquardtIK
+
+
+def test_an_aligned_wrist_is_solved_from_any_seed_with_a_short_joint_6(
+    rng: np.random.Generator,
+) -> None:
+    """The PUMA 560 with joint 6 cut to +-2.5 rad (less than a turn): poses with joint 5 at
+    0 (joints 4 and 6 aligned, joint 4 the seed's) are solved from random seeds, checked on
+    a separately built model. Where the seed's joint 4 leaves joint 6 outside its limits
+    the numeric solver takes the pose (9 of 300 were called out of reach before)."""
+    data = tomllib.loads(PUMA.read_text())
+    data["joints"][5]["lower"], data["joints"][5]["upper"] = -2.5, 2.5
+    adapter = DHAdapter("puma560", DHTable.model_validate(data))
+    model = adapter.model()
+    solver = adapter.make_ik_solver(model)
+    assert isinstance(solver, SphericalWristIK)
+    check = IndependentFK(model)
+    for _ in range(150):
+        q = model.random_configuration(rng)
+        q[4] = 0.0
+        target = model.fk(q)
+        result = solver.solve_pose(target, model.random_configuration(rng))
+        assert result.success, result.reason
+        reached = check.pose(result.joints)
+        assert np.linalg.norm(reached.translation - target.translation) < 1e-6
+        assert np.linalg.norm(pin.log3(reached.rotation.T @ target.rotation)) < 1e-6

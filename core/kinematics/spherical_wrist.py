@@ -11,7 +11,9 @@ Structure required (`spherical_wrist_geometry` says which row breaks it):
   alpha4 = -alpha5 = +-90 deg, alpha6 = 0.
 
 Up to eight branches: shoulder front or back, elbow up or down, wrist flipped or not. At a
-wrist singularity (joints 4 and 6 aligned) joint 4 keeps the seed's value.
+wrist singularity (joints 4 and 6 aligned) joint 4 keeps the seed's value; where that
+leaves joint 6 outside its limits (a joint 6 of less than a turn), the numeric solver takes
+the pose (`_seed_decides`), which another joint 4 may reach.
 """
 
 from __future__ import annotations
@@ -31,6 +33,9 @@ from robobasis.schemas.dh import DHTable
 
 _RIGHT = math.pi / 2
 _EPS = 1e-9
+WRIST_ALIGNED = 1e-9
+"""sin of joint 5 below which joints 4 and 6 count as aligned: joint 4 is then the seed's
+(read from R36's entries directly, exact to ~1e-16, unlike a sine from a cosine)."""
 
 
 class WristGeometry(NamedTuple):
@@ -99,6 +104,19 @@ def spherical_wrist_branches(
 ) -> list[tuple[float, ...]]:
     """Every closed-form solution (joint values, offsets removed, not wrapped) of a 4 x 4
     tool pose in the DH base frame; none when it is out of reach."""
+    return _branches(pose, g, q4_hint)[0]
+
+
+def wrist_aligned(pose: FloatArray, g: WristGeometry) -> bool:
+    """Whether some branch of the pose has joints 4 and 6 aligned (joint 5 at 0 or a half
+    turn), where joint 4 is the seed's and joint 6 takes the rest."""
+    return _branches(pose, g, 0.0)[1]
+
+
+def _branches(
+    pose: FloatArray, g: WristGeometry, q4_hint: float
+) -> tuple[list[tuple[float, ...]], bool]:
+    """The branches, and whether a wrist of one of them was aligned."""
     # R06 and the flange position as Python floats: scalar arithmetic from here on (on a
     # few dozen numbers, numpy's per-call cost is more than the arithmetic)
     (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = (
@@ -110,13 +128,14 @@ def spherical_wrist_branches(
     # joint 2's axis is joint 1's z turned by alpha1: the wrist centre sits d2 + d3 along it
     k = g.out_of_plane / -math.sin(g.alpha1)
     if rho < abs(k) - _EPS or rho < _EPS:
-        return []
+        return [], False
     psi = math.atan2(wy, wx)
     lean = math.asin(max(-1.0, min(1.0, k / rho)))
     # u: from joint 3's origin to the wrist centre, in joint 3's frame before its rotation
     u = (g.a3, -g.d4 * math.sin(g.alpha3))
     u_len, beta = math.hypot(*u), math.atan2(u[1], u[0])
     out: list[tuple[float, ...]] = []
+    aligned = False
     off = g.offsets
     ca1, sa1 = math.cos(g.alpha1), math.sin(g.alpha1)
     ca3, sa3 = math.cos(g.alpha3), math.sin(g.alpha3)
@@ -151,21 +170,23 @@ def spherical_wrist_branches(
             c23, s23 = math.cos(theta2 + theta3), math.sin(theta2 + theta3)
             e0, e1 = -s23 * ca3, c23 * ca3
             f0, f1 = s23 * sa3, -c23 * sa3
+            r36 = (
+                c23 * b02 + s23 * b12,
+                e0 * b02 + e1 * b12 + sa3 * b22,
+                f0 * b02 + f1 * b12 + ca3 * b22,
+                f0 * b00 + f1 * b10 + ca3 * b20,
+                f0 * b01 + f1 * b11 + ca3 * b21,
+            )
+            aligned = aligned or math.hypot(r36[0], r36[1]) < WRIST_ALIGNED
             wrist = _wrist(
-                (
-                    c23 * b02 + s23 * b12,
-                    e0 * b02 + e1 * b12 + sa3 * b22,
-                    f0 * b02 + f1 * b12 + ca3 * b22,
-                    f0 * b00 + f1 * b10 + ca3 * b20,
-                    f0 * b01 + f1 * b11 + ca3 * b21,
-                ),
+                r36,
                 math.atan2(e0 * b00 + e1 * b10 + sa3 * b20, c23 * b00 + s23 * b10),
                 g,
                 q4_hint,
             )
             arm = (theta1 - off[0], theta2 - off[1], theta3 - off[2])
             out.extend((*arm, t4 - off[3], t5 - off[4], t6 - off[5]) for t4, t5, t6 in wrist)
-    return out
+    return out, aligned
 
 
 def _wrist(
@@ -180,7 +201,7 @@ def _wrist(
     r02, r12, r22, r20, r21 = r
     sign = 1.0 if g.alpha4 > 0 else -1.0
     sin_b = math.hypot(r02, r12)
-    if sin_b < 1e-9:  # joints 4 and 6 aligned: keep joint 4, joint 6 takes the rest
+    if sin_b < WRIST_ALIGNED:  # joints 4 and 6 aligned: keep joint 4, joint 6 takes the rest
         t4 = q4_hint + g.offsets[3]
         # b = 0: R36 = Rz(t4 + t6); b = pi: R36 = Rz(t4 - t6) Ry(pi), whose x column is
         # -(cos, sin) of t4 - t6
@@ -223,10 +244,15 @@ class SphericalWristIK(ClosedFormIK):
     def _branches(self, target: pin.SE3, seed: FloatArray) -> list[tuple[float, ...]]:
         return spherical_wrist_branches(target.homogeneous, self.geometry, float(seed[3]))
 
+    def _seed_decides(self, target: pin.SE3) -> bool:
+        return wrist_aligned(target.homogeneous, self.geometry)
+
 
 __all__ = [
+    "WRIST_ALIGNED",
     "SphericalWristIK",
     "WristGeometry",
     "spherical_wrist_branches",
     "spherical_wrist_geometry",
+    "wrist_aligned",
 ]
