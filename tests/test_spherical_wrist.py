@@ -22,7 +22,10 @@ from robobasis.core.kinematics.spherical_wrist import (
 )
 from robobasis.schemas.dh import DHTable
 
-from ._closed_form import assert_agrees_with_the_numeric_solver
+from ._closed_form import (
+    assert_agrees_with_the_numeric_solver,
+    assert_singular_wrists_solved_from_any_seed,
+)
 
 PUMA = Path(__file__).parent.parent / "docs" / "puma560.dh.toml"
 
@@ -143,13 +146,4 @@ def test_an_aligned_wrist_is_solved_from_any_seed_with_a_short_joint_6(
     model = adapter.model()
     solver = adapter.make_ik_solver(model)
     assert isinstance(solver, SphericalWristIK)
-    check = IndependentFK(model)
-    for _ in range(150):
-        q = model.random_configuration(rng)
-        q[4] = 0.0
-        target = model.fk(q)
-        result = solver.solve_pose(target, model.random_configuration(rng))
-        assert result.success, result.reason
-        reached = check.pose(result.joints)
-        assert np.linalg.norm(reached.translation - target.translation) < 1e-6
-        assert np.linalg.norm(pin.log3(reached.rotation.T @ target.rotation)) < 1e-6
+    assert_singular_wrists_solved_from_any_seed(solver, rng, 150)

@@ -14,13 +14,15 @@ from robobasis.adapters.ur5.analytic_ik import (
     URAnalyticIK,
     ur_ik_branches,
 )
-from robobasis.benchmarks.ik import IndependentFK
 from robobasis.core.kinematics.dh import dh_forward_kinematics
 from robobasis.core.kinematics.ik import IKResult, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
-from ._closed_form import assert_agrees_with_the_numeric_solver
+from ._closed_form import (
+    assert_agrees_with_the_numeric_solver,
+    assert_singular_wrists_solved_from_any_seed,
+)
 
 
 def _ur5_dh() -> DHTable:
@@ -184,17 +186,7 @@ def test_a_stretched_wrist_is_solved_from_any_seed(
     the seed's) are solved from random seeds, checked on a separately built model: where
     the seed's q6 fits no branch, the numeric solver takes over instead of the pose being
     called out of reach (9 of 300 were, before)."""
-    solver = URAnalyticIK(ur5_model)
-    check = IndependentFK(ur5_model)
-    for _ in range(150):
-        q = ur5_model.random_configuration(rng)
-        q[4] = 0.0
-        target = ur5_model.fk(q)
-        result = solver.solve_pose(target, ur5_model.random_configuration(rng))
-        assert result.success, result.reason
-        reached = check.pose(result.joints)
-        assert np.linalg.norm(reached.translation - target.translation) < 1e-6
-        assert np.linalg.norm(pin.log3(reached.rotation.T @ target.rotation)) < 1e-6
+    assert_singular_wrists_solved_from_any_seed(URAnalyticIK(ur5_model), rng, 150)
 
 
 def test_other_tool_frame_falls_back_to_the_numeric_solver() -> None:
