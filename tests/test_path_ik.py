@@ -11,7 +11,7 @@ import pytest
 from robobasis.benchmarks.dmp import demonstration
 from robobasis.benchmarks.ik import IndependentFK
 from robobasis.core.framework.registry import RobotRegistry
-from robobasis.core.kinematics.ik import IKSolver
+from robobasis.core.kinematics.ik import IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.path_ik import (
     PATH_TOLERANCE,
     _Path,
@@ -50,6 +50,13 @@ class _Counting:
 
     def close(self) -> None:
         del self._solver._path_step  # the class's method again
+
+
+def _keyed_solver(solver: IKSolver) -> IKSolver:
+    """solver, or the numeric one on its model where solver solves whole paths at once (the
+    UR5's closed form, which takes no keys): what a test of the keys' machinery needs."""
+    dense = type(solver)._solve_dense is not IKSolver._solve_dense
+    return LevenbergMarquardtIK(solver.model) if dense else solver
 
 
 @pytest.mark.parametrize("name", ["ur5", "baxter", "hp3jc"])
@@ -97,21 +104,20 @@ def test_a_graded_rollout_is_solved_on_its_own_times(registry: RobotRegistry, na
 
     robot, positions, rotations = _rollout_in_base(registry, name)
     model, home = robot.model, robot.adapter.home_configuration(robot.model)
+    solver = _keyed_solver(robot.ik)
     times = np.arange(len(positions), dtype=float) * 0.004
     kept = graded(times, in_tolerances(positions, rotations), 0.15)
     assert len(kept) < len(positions) / 4
     solves = []
     for timing in (times[kept], None):
-        counter = _Counting(robot.ik)
+        counter = _Counting(solver)
         try:
-            result = solve_keyed_path(
-                robot.ik, positions[kept], rotations[kept], home, times=timing
-            )
+            result = solve_keyed_path(solver, positions[kept], rotations[kept], home, times=timing)
         finally:
             counter.close()
         solves.append(counter.solves)
     assert solves[0] < solves[1], solves
-    result = solve_keyed_path(robot.ik, positions[kept], rotations[kept], home, times=times[kept])
+    result = solve_keyed_path(solver, positions[kept], rotations[kept], home, times=times[kept])
     assert result.success, result.reason
     check = IndependentFK(model)
     for q, p, R in zip(result.joints, positions[kept], rotations[kept], strict=True):
@@ -120,9 +126,9 @@ def test_a_graded_rollout_is_solved_on_its_own_times(registry: RobotRegistry, na
         assert np.linalg.norm(pin.log3(pose.rotation.T @ R)) <= PATH_TOLERANCE[1]
         assert model.within_limits(q)
     assert np.linalg.norm(check.pose(result.joints[-1]).translation - positions[-1]) < 1e-6
-    even = solve_keyed_path(robot.ik, positions[::3], rotations[::3], home)
+    even = solve_keyed_path(solver, positions[::3], rotations[::3], home)
     indexed = solve_keyed_path(
-        robot.ik,
+        solver,
         positions[::3],
         rotations[::3],
         home,
@@ -148,12 +154,13 @@ def test_a_tight_tolerance_adds_keys_until_it_holds(registry: RobotRegistry) -> 
     """At 1 um and 10 urad the interpolation between the first keys misses: the worst
     waypoints become keys until every waypoint is within the tolerance."""
     robot, positions, rotations = _rollout_in_base(registry, "ur5")
+    solver = _keyed_solver(robot.ik)
     tight = (1e-6, 1e-5)
     loose = solve_keyed_path(
-        robot.ik, positions, rotations, robot.adapter.home_configuration(robot.model)
+        solver, positions, rotations, robot.adapter.home_configuration(robot.model)
     )
     result = solve_keyed_path(
-        robot.ik,
+        solver,
         positions,
         rotations,
         robot.adapter.home_configuration(robot.model),
@@ -293,3 +300,64 @@ def test_stacked_least_squares_is_lstsq_row_by_row(shape: tuple[int, int]) -> No
             expected = np.linalg.lstsq(Jk, bk, rcond=1e-9)[0]
             scale = max(np.abs(expected).max(), 1.0)
             assert np.allclose(xk, expected, rtol=0, atol=1e-7 * scale)
+
+
+def test_a_closed_form_solves_every_waypoint_as_a_dense_solve_does(
+    registry: RobotRegistry,
+) -> None:
+    """The UR5's keyed path solves every waypoint by its closed form: along a skill's
+    rollout the joints are solve_path's (1e-12 rad) and each waypoint is met within 1e-6 m
+    and 1e-6 rad on a separately built model; a line out of the arm's reach fails where
+    solve_path fails, for the same reason, with the same solutions before."""
+    robot, positions, rotations = _rollout_in_base(registry, "ur5")
+    model, home = robot.model, robot.adapter.home_configuration(robot.model)
+    keyed = solve_keyed_path(robot.ik, positions, rotations, home)
+    targets = [pin.SE3(R, p) for R, p in zip(rotations, positions, strict=True)]
+    dense = robot.ik.solve_path(targets, home)
+    assert keyed.success and dense.success
+    assert np.allclose(keyed.joints, dense.joints, atol=1e-12, rtol=0)
+    check = IndependentFK(model)
+    for q, p, R in zip(keyed.joints, positions, rotations, strict=True):
+        pose = check.pose(q)
+        assert np.linalg.norm(pose.translation - p) < 1e-6
+        assert np.linalg.norm(pin.log3(pose.rotation.T @ R)) < 1e-6
+    start = model.fk(home)
+    line = start.translation + np.linspace(0.0, 1.0, 60)[:, None] * np.array([1.5, 0.0, 0.0])
+    turn = np.broadcast_to(start.rotation, (60, 3, 3))
+    keyed = solve_keyed_path(robot.ik, line, turn, home)
+    dense = robot.ik.solve_path([pin.SE3(start.rotation, p) for p in line], home)
+    assert not keyed.success and not dense.success
+    assert keyed.failed_index == dense.failed_index and keyed.reason == dense.reason
+    assert keyed.failed_index is not None and np.linalg.norm(line[keyed.failed_index]) > 0.8
+    assert np.allclose(keyed.joints, dense.joints, atol=1e-12, rtol=0)
+
+
+def test_a_branch_switch_fails_the_dense_path_where_solve_path_fails(
+    registry: RobotRegistry, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Where the continuous branch is gone from the closed form's answers (removed from
+    waypoint 30 on), the nearest left is another arm posture: the keyed path of the UR5
+    fails there with a joint jump, at solve_path's waypoint and with its reason."""
+    from robobasis.adapters.ur5.analytic_ik import URAnalyticIK
+
+    robot = registry.robot("ur5")
+    model = robot.model
+    home = robot.adapter.home_configuration(model)
+    path = home + np.linspace(0.0, 0.4, 50)[:, None] * np.array([1.0, 0.5, -0.5, 0.3, 0.2, 0.1])
+    poses = model.fk_many(path)
+    right = URAnalyticIK._branches_many
+
+    def without_the_path_s(self: URAnalyticIK, targets: np.ndarray) -> np.ndarray:
+        branches = right(self, targets)
+        if len(targets) == len(path):  # the whole path's call
+            for k in range(30, len(path)):
+                gaps = np.abs((branches[k] - path[k] + np.pi) % (2 * np.pi) - np.pi).max(axis=1)
+                branches[k, np.nanargmin(gaps)] = np.nan
+        return branches
+
+    monkeypatch.setattr(URAnalyticIK, "_branches_many", without_the_path_s)
+    keyed = solve_keyed_path(robot.ik, poses[:, :3, 3], poses[:, :3, :3], home)
+    dense = robot.ik.solve_path([pin.SE3(T) for T in poses], home)
+    assert not keyed.success and keyed.failed_index == 30 and "joint jump" in keyed.reason
+    assert (keyed.failed_index, keyed.reason) == (dense.failed_index, dense.reason)
+    assert np.allclose(keyed.joints, path[:30], atol=1e-6)

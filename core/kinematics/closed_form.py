@@ -26,6 +26,7 @@ from robobasis.core.kinematics.ik import (
     REASON_UNREACHABLE,
     IKResult,
     LevenbergMarquardtIK,
+    PathIKResult,
 )
 
 TWO_PI = 2 * math.pi
@@ -207,46 +208,100 @@ class ClosedFormIK(LevenbergMarquardtIK):
     def _path_steps(
         self, targets: Sequence[pin.SE3], q: FloatArray, position_only: bool
     ) -> list[IKResult]:
-        # The closed form of all the run's targets, the picks chained in numpy and measured
-        # by one batched FK; a waypoint the batch cannot settle (no branch fits, FK off, a
-        # singularity) is `_path_step`'s, and the batch goes on after it.
         if position_only or len(targets) < BATCH_FROM:
             return super()._path_steps(targets, q, position_only)
-        poses = np.array([target.homogeneous for target in targets])
+        chain = self._chained(np.array([target.homogeneous for target in targets]), q)
+        if chain is None:
+            return super()._path_steps(targets, q, position_only)
+        joints, position_error, rotation_error, failure = chain
+        errors = zip(position_error.tolist(), rotation_error.tolist(), strict=True)
+        results = [
+            IKResult(True, qk, p_err, r_err, 1, 0, REASON_CONVERGED)
+            for qk, (p_err, r_err) in zip(joints, errors, strict=True)
+        ]
+        return results if failure is None else [*results, failure]
+
+    def _solve_dense(
+        self, poses: FloatArray, seed: FloatArray, max_joint_step: float
+    ) -> PathIKResult | None:
+        # A closed form solves every waypoint of a skill's path (~250) in the time the keys
+        # (~35), their velocities and the curves' check took: and each one exactly.
+        chain = self._chained(poses, seed)
+        if chain is None:
+            return None
+        joints, _, _, failure = chain
+        jumps = np.abs(np.diff(np.vstack([seed[None], joints]), axis=0)).max(axis=1)
+        jumps[:1] = 0.0  # the first waypoint may be as far from the seed as it is
+        over = np.flatnonzero(jumps > max_joint_step)
+        if over.size:
+            k = int(over[0])
+            reason = f"joint jump of {jumps[k]:.3f} rad (a singularity or a joint limit on the way)"
+            return PathIKResult(False, joints[:k], k, reason)
+        if failure is not None:
+            return PathIKResult(False, joints, len(joints), failure.reason)
+        return PathIKResult(True, joints, None, REASON_CONVERGED)
+
+    def _chained(
+        self, poses: FloatArray, q: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, IKResult | None] | None:
+        """`_path_step` along the poses (N x 4 x 4), each from the one before's solution:
+        the solutions (L x dof) and their position and rotation errors, up to the first
+        waypoint that fails (its result; None if none did). The closed form of all the
+        poses at once, the picks chained in numpy and measured by one batched FK; a
+        waypoint the batch cannot settle (no branch fits, FK off, a singularity) is
+        `_path_step`'s, and the batch goes on after it. None: no `_branches_many`."""
         branches = self._branches_many(poses)
         if branches is None:
-            return super()._path_steps(targets, q, position_only)
-        lim, opts = self.model.limits, self.options
-        results: list[IKResult] = []
-        while len(results) < len(targets):
-            first = len(results)
-            picks = chained_nearest(branches[first:], q, lim.lower, lim.upper)
+            return None
+        lim, opts, dof = self.model.limits, self.options, self.model.dof
+        joints, position_errors, rotation_errors = [], [], []
+        done = 0
+        while done < len(poses):
+            picks = chained_nearest(branches[done:], q, lim.lower, lim.upper)
             if len(picks):
                 position_error, rotation_error = pose_errors_many(
                     self.model.fk_many(picks),
-                    poses[first : first + len(picks), :3, 3],
-                    poses[first : first + len(picks), :3, :3],
+                    poses[done : done + len(picks), :3, 3],
+                    poses[done : done + len(picks), :3, :3],
                 )
                 assert rotation_error is not None  # a pose target has a rotation
                 met = (position_error <= opts.position_tolerance) & (
                     rotation_error <= opts.rotation_tolerance
                 )
                 kept = len(picks) if met.all() else int(np.argmin(met))
-                errors = zip(
-                    position_error[:kept].tolist(), rotation_error[:kept].tolist(), strict=True
-                )
-                for qk, (p_err, r_err) in zip(picks[:kept], errors, strict=True):
-                    results.append(IKResult(True, qk, p_err, r_err, 1, 0, REASON_CONVERGED))
+                joints.append(picks[:kept])
+                position_errors.append(position_error[:kept])
+                rotation_errors.append(rotation_error[:kept])
+                done += kept
                 if kept:
                     q = picks[kept - 1]
-            if len(results) == len(targets):
+            if done == len(poses):
                 break
-            step = self._path_step(targets[len(results)], q, position_only)
-            results.append(step)
+            step = self._path_step(pin.SE3(poses[done]), q, False)
             if not step.success:
-                break
+                return _stacked(joints, position_errors, rotation_errors, dof, step)
+            joints.append(step.joints[None])
+            position_errors.append(np.array([step.position_error]))
+            rotation_errors.append(np.array([step.rotation_error]))
+            done += 1
             q = step.joints
-        return results
+        return _stacked(joints, position_errors, rotation_errors, dof, None)
+
+
+def _stacked(
+    joints: list[FloatArray],
+    position_errors: list[FloatArray],
+    rotation_errors: list[FloatArray],
+    dof: int,
+    failure: IKResult | None,
+) -> tuple[FloatArray, FloatArray, FloatArray, IKResult | None]:
+    """_chained's pieces as one array each."""
+    return (
+        np.concatenate(joints).reshape(-1, dof) if joints else np.zeros((0, dof)),
+        np.concatenate(position_errors) if position_errors else np.zeros(0),
+        np.concatenate(rotation_errors) if rotation_errors else np.zeros(0),
+        failure,
+    )
 
 
 __all__ = [

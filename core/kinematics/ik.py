@@ -244,6 +244,16 @@ class IKSolver(ABC):
             q = np.asarray(result.joints)
         return results
 
+    def _solve_dense(
+        self, poses: FloatArray, seed: FloatArray, max_joint_step: float
+    ) -> PathIKResult | None:
+        """Every waypoint of a pose path (N x 4 x 4, base frame) from the one before's
+        solution, the first from seed, as `solve_path` solves them (the same failures:
+        a waypoint out of reach, a joint jump above max_joint_step after the first), where
+        the solver does that faster than a keyed path's keys and curves; None (the
+        default) where it does not."""
+        return None
+
     @abstractmethod
     def _solve_pose(
         self, target: pin.SE3, seed: FloatArray, posture: FloatArray | None

@@ -20,7 +20,10 @@ then checked by FK against the path tolerance and the joint limits:
    the segments a new key split are checked again, all of a round's at once.
 
 Keys are met to the solver's own tolerances (the last waypoint, the reach's target, is a
-key); every other waypoint is met within `tolerance`.
+key); every other waypoint is met within `tolerance`. A solver that solves a whole pose
+path at once faster than that (`IKSolver._solve_dense`: the UR5's closed form, ~250
+waypoints in a third of the keyed path's time) meets every waypoint to its own tolerances
+instead.
 """
 
 from __future__ import annotations
@@ -75,7 +78,9 @@ def solve_keyed_path(
     tolerance: tuple[float, float] = PATH_TOLERANCE,
     times: ArrayLike | None = None,
 ) -> PathIKResult:
-    """Joints for every waypoint, IK at the keys only (see the module).
+    """Joints for every waypoint, IK at the keys only (see the module), or at every
+    waypoint where the solver solves a whole path at once in less time
+    (`IKSolver._solve_dense`: a closed form with `_branches_many`, the UR5's).
 
     positions: N x 3 tool positions in the base frame; rotations: N x 3 x 3 tool rotations,
     or None for the position only; times: when the path passes each waypoint (increasing),
@@ -86,13 +91,19 @@ def solve_keyed_path(
     if n == 0:
         return PathIKResult(True, np.zeros((0, model.dof)), None, REASON_CONVERGED)
     position_only = rotations is None
+    at = np.arange(n, dtype=float) if times is None else _checked_times(times, n)
+    start = np.clip(model.joint_vector(seed), model.limits.lower, model.limits.upper)
+    if rotations is not None:
+        poses = np.zeros((n, 4, 4))
+        poses[:, :3, :3], poses[:, :3, 3], poses[:, 3, 3] = rotations, positions, 1.0
+        dense = solver._solve_dense(poses, start, max_joint_step)
+        if dense is not None:  # every waypoint solved exactly, in less time than the keys
+            return dense
     features = in_tolerances(positions, rotations, tolerance)
     if rotations is None:
         rotations = np.broadcast_to(np.eye(3), (n, 3, 3))
-    at = np.arange(n, dtype=float) if times is None else _checked_times(times, n)
     path = _Path(model, positions, rotations, position_only, tolerance, at)
     keys = set(simplified(at, features, INITIAL_KEY_SPACING).tolist())
-    start = np.clip(model.joint_vector(seed), model.limits.lower, model.limits.upper)
     solved: dict[int, FloatArray] = {}
     joints = np.empty((n, model.dof))
     checked: set[tuple[int, int]] = set()  # segments (key, next key) found within tolerance
