@@ -185,7 +185,7 @@ def test_a_stretched_wrist_is_solved_from_any_seed(
     """Poses with the wrist stretched (q5 = 0, where q6 is free and the closed form takes
     the seed's) are solved from random seeds, checked on a separately built model: where
     the seed's q6 fits no branch, the numeric solver takes over instead of the pose being
-    called out of reach (9 of 300 were, before)."""
+    called out of reach (7 of 300 were, before)."""
     assert_singular_wrists_solved_from_any_seed(URAnalyticIK(ur5_model), rng, 150)
 
 
