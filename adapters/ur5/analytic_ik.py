@@ -43,7 +43,20 @@ _DH_T_BASE_LINK = _BASE_LINK_T_DH.inverse()
 
 
 def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[float, ...]]:
-    """Closed-form solutions of a DH-frame tool pose T (up to eight; angles unwrapped).
+    """Closed-form solutions of a DH-frame tool pose T (up to eight; angles unwrapped)."""
+    return _ur_solutions(T, g, q6_hint)[0]
+
+
+def _stretched_wrist(T: FloatArray, g: URGeometry) -> bool:
+    """Whether `_ur_branches` takes q6 from the seed for some branch of the DH-frame pose T
+    (a stretched wrist: another seed's q6 may give branches where this one's gave none)."""
+    return _ur_solutions(T, g, 0.0)[1]
+
+
+def _ur_solutions(
+    T: FloatArray, g: URGeometry, q6_hint: float
+) -> tuple[list[tuple[float, ...]], bool]:
+    """`_ur_branches`, and whether a branch took q6 from the hint.
 
     Scalar math: on 8 x 6 numbers numpy's per-call overhead costs more than the arithmetic.
     Each pair of branches shares its trigonometry: q5 and -q5 have the same cosine and
@@ -56,9 +69,10 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
     wx, wy = px - d6 * r02, py - d6 * r12
     r = math.hypot(wx, wy)
     if r < abs(d4):
-        return []
+        return [], False
     psi, phi = math.atan2(wy, wx), math.acos(d4 / r)
     solutions: list[tuple[float, ...]] = []
+    seeded = False
     for q1 in (psi + phi + math.pi / 2, psi - phi + math.pi / 2):
         s1, c1 = math.sin(q1), math.cos(q1)
         c5 = (px * s1 - py * c1 - d4) / d6
@@ -70,7 +84,7 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
         u, w = r11 * c1 - r01 * s1, r00 * s1 - r10 * c1
         for q5, s5 in ((q5a, s5a), (-q5a, -s5a)):
             if math.hypot(u, w) < WRIST_SINGULAR:  # q6 is free: the seed's
-                q6 = q6_hint
+                q6, seeded = q6_hint, True
             elif s5 > 0:
                 q6 = math.atan2(u, w)
             else:
@@ -97,23 +111,7 @@ def _ur_branches(T: FloatArray, g: URGeometry, q6_hint: float) -> list[tuple[flo
             for q3, s3 in ((q3a, s3a), (-q3a, -s3a)):
                 q2 = toward - math.atan2(a3 * s3, a2 + a3 * c3)
                 solutions.append((q1, q2, q3, q234 - q2 - q3, q5, q6))
-    return solutions
-
-
-def _stretched_wrist(T: FloatArray, g: URGeometry) -> bool:
-    """Whether `_ur_branches` takes q6 from the seed for some branch of the DH-frame pose T
-    (a stretched wrist: another seed's q6 may give branches where this one's gave none)."""
-    (r00, r01, r02, px), (r10, r11, r12, py), _, _ = T.tolist()
-    wx, wy = px - g.d6 * r02, py - g.d6 * r12
-    r = math.hypot(wx, wy)
-    if r < abs(g.d4):
-        return False
-    psi, phi = math.atan2(wy, wx), math.acos(g.d4 / r)
-    for q1 in (psi + phi + math.pi / 2, psi - phi + math.pi / 2):
-        s1, c1 = math.sin(q1), math.cos(q1)
-        if math.hypot(r11 * c1 - r01 * s1, r00 * s1 - r10 * c1) < WRIST_SINGULAR:
-            return True
-    return False
+    return solutions, seeded
 
 
 def _ur_branches_many(T: FloatArray, g: URGeometry) -> FloatArray:
