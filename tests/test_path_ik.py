@@ -20,6 +20,8 @@ from robobasis.core.kinematics.path_ik import (
 )
 from robobasis.core.learning.skills import Skill
 
+from ._closed_form import one_step_at_a_time
+
 
 def _rollout_in_base(registry: RobotRegistry, name: str) -> tuple[Any, np.ndarray, np.ndarray]:
     """A skill's rollout (the benchmark's demonstration) from home to a target, base frame."""
@@ -302,18 +304,25 @@ def test_stacked_least_squares_is_lstsq_row_by_row(shape: tuple[int, int]) -> No
             assert np.allclose(xk, expected, rtol=0, atol=1e-7 * scale)
 
 
-def test_a_closed_form_solves_every_waypoint_as_a_dense_solve_does(
+def _poses(positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """N x 4 x 4 poses of positions and rotations."""
+    poses = np.zeros((len(positions), 4, 4))
+    poses[:, :3, :3], poses[:, :3, 3], poses[:, 3, 3] = rotations, positions, 1.0
+    return poses
+
+
+def test_a_closed_form_solves_every_waypoint_as_single_steps_do(
     registry: RobotRegistry,
 ) -> None:
     """The UR5's keyed path solves every waypoint by its closed form: along a skill's
-    rollout the joints are solve_path's (1e-12 rad) and each waypoint is met within 1e-6 m
-    and 1e-6 rad on a separately built model; a line out of the arm's reach fails where
-    solve_path fails, for the same reason, with the same solutions before."""
+    rollout the joints are those of single steps one after another (1e-12 rad), each
+    waypoint met within 1e-6 m and 1e-6 rad on a separately built model; a line out of the
+    arm's reach fails where the single steps fail, for the same reason, with the same
+    solutions before."""
     robot, positions, rotations = _rollout_in_base(registry, "ur5")
     model, home = robot.model, robot.adapter.home_configuration(robot.model)
     keyed = solve_keyed_path(robot.ik, positions, rotations, home)
-    targets = [pin.SE3(R, p) for R, p in zip(rotations, positions, strict=True)]
-    dense = robot.ik.solve_path(targets, home)
+    dense = one_step_at_a_time(robot.ik, _poses(positions, rotations), home)
     assert keyed.success and dense.success
     assert np.allclose(keyed.joints, dense.joints, atol=1e-12, rtol=0)
     check = IndependentFK(model)
@@ -325,19 +334,20 @@ def test_a_closed_form_solves_every_waypoint_as_a_dense_solve_does(
     line = start.translation + np.linspace(0.0, 1.0, 60)[:, None] * np.array([1.5, 0.0, 0.0])
     turn = np.broadcast_to(start.rotation, (60, 3, 3))
     keyed = solve_keyed_path(robot.ik, line, turn, home)
-    dense = robot.ik.solve_path([pin.SE3(start.rotation, p) for p in line], home)
+    dense = one_step_at_a_time(robot.ik, _poses(line, turn), home)
     assert not keyed.success and not dense.success
     assert keyed.failed_index == dense.failed_index and keyed.reason == dense.reason
     assert keyed.failed_index is not None and np.linalg.norm(line[keyed.failed_index]) > 0.8
     assert np.allclose(keyed.joints, dense.joints, atol=1e-12, rtol=0)
 
 
-def test_a_branch_switch_fails_the_dense_path_where_solve_path_fails(
+def test_a_branch_switch_fails_the_dense_path_there(
     registry: RobotRegistry, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Where the continuous branch is gone from the closed form's answers (removed from
     waypoint 30 on), the nearest left is another arm posture: the keyed path of the UR5
-    fails there with a joint jump, at solve_path's waypoint and with its reason."""
+    fails there with a joint jump, with the joints of the path before it, and solve_path
+    (the same dense solve) says the same."""
     from robobasis.adapters.ur5.analytic_ik import URAnalyticIK
 
     robot = registry.robot("ur5")

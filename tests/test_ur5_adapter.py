@@ -15,13 +15,14 @@ from robobasis.adapters.ur5.analytic_ik import (
     ur_ik_branches,
 )
 from robobasis.core.kinematics.dh import dh_forward_kinematics
-from robobasis.core.kinematics.ik import IKResult, IKSolver, LevenbergMarquardtIK
+from robobasis.core.kinematics.ik import IKResult, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.schemas.dh import DHJoint, DHTable
 
 from ._closed_form import (
     assert_agrees_with_the_numeric_solver,
     assert_singular_wrists_solved_from_any_seed,
+    one_step_at_a_time,
 )
 
 
@@ -148,35 +149,33 @@ def test_the_batched_branches_are_the_scalar_ones(
         assert np.isnan(rows).all(axis=1).sum() == 8 - len(scalar)  # whole rows or none
 
 
-def test_a_run_of_waypoints_solved_together_is_the_chain_of_single_steps(
+def test_a_path_solved_at_once_is_the_chain_of_single_steps(
     ur5_model: RobotModel, rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """_path_steps along a path of poses (across half a turn of the wrist, a waypoint whose
+    """_solve_dense along a path of poses (across half a turn of the wrist, a waypoint whose
     batched branches are wrong, so that FK sends it to the single step) equals _path_step
     taken waypoint after waypoint from the one before's solution (1e-12 rad)."""
     solver = URAnalyticIK(ur5_model)
     lim = ur5_model.limits
     a = rng.uniform(lim.lower * 0.4, lim.upper * 0.4)
     path = a + np.linspace(0, 1, 40)[:, None] * np.array([0.6, -0.4, 0.5, 0.8, 0.7, 4.0])
-    targets = [ur5_model.fk(q) for q in path]
+    poses = ur5_model.fk_many(path)
     right = URAnalyticIK._branches_many
 
-    def wrong_at_seven(self: URAnalyticIK, poses: np.ndarray) -> np.ndarray:
-        branches = right(self, poses)
+    def wrong_at_seven(self: URAnalyticIK, targets: np.ndarray) -> np.ndarray:
+        branches = right(self, targets)
         branches[7] += 0.05
         return branches
 
     monkeypatch.setattr(URAnalyticIK, "_branches_many", wrong_at_seven)
     single = _counted_path_steps(monkeypatch, URAnalyticIK)
-    together = solver._path_steps(targets, path[0], False)
+    together = solver._solve_dense(poses, path[0], 0.25)
+    assert together is not None and together.success
     assert len(single) == 1  # the wrong waypoint only
-    one_by_one = IKSolver._path_steps(solver, targets, path[0], False)
-    assert len(together) == len(one_by_one) == len(targets)
-    assert all(r.success for r in together)
-    assert np.allclose(
-        [r.joints for r in together], [r.joints for r in one_by_one], atol=1e-12, rtol=0
-    )
-    assert np.allclose([r.joints for r in together], path, atol=1e-6)
+    one_by_one = one_step_at_a_time(solver, poses, path[0])
+    assert one_by_one.success
+    assert np.allclose(together.joints, one_by_one.joints, atol=1e-12, rtol=0)
+    assert np.allclose(together.joints, path, atol=1e-6)
 
 
 def test_a_stretched_wrist_is_solved_from_any_seed(

@@ -6,16 +6,15 @@ single solve (`solve_pose`, whose guard then measures the result by FK) and alon
 (`solve_path` and the keyed path, stepped by the branch nearest the last solution: the
 continuous one). Position-only targets go to the numeric solver, and so does a pose at a
 singularity where the seed's value of the free joint fits no branch (`_seed_decides`). A
-subclass that also gives the branches of many poses at once (`_branches_many`) has a path's
-runs of waypoints solved together (`_path_steps`): the picks are chained in numpy
-(`chained_nearest`), not one waypoint after another in Python.
+subclass that also gives the branches of many poses at once (`_branches_many`) has a whole
+path solved together (`_solve_dense`): the picks are chained in numpy (`chained_nearest`),
+not one waypoint after another in Python.
 """
 
 from __future__ import annotations
 
 import math
 from abc import abstractmethod
-from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -32,9 +31,6 @@ from robobasis.core.kinematics.ik import (
 TWO_PI = 2 * math.pi
 HALF_TURN_TIE = 1e-9
 """How near half a turn (rad) a joint's two ways to a branch count as equally near."""
-BATCH_FROM = 4
-"""Waypoints in a run from which `_path_steps` solves them together (below, one by one is
-faster: numpy's per-call cost on a few rows is more than the scalar closed form's)."""
 
 
 def nearest_within_limits(
@@ -205,22 +201,6 @@ class ClosedFormIK(LevenbergMarquardtIK):
                     )
         return super()._path_step(target, q, position_only)
 
-    def _path_steps(
-        self, targets: Sequence[pin.SE3], q: FloatArray, position_only: bool
-    ) -> list[IKResult]:
-        if position_only or len(targets) < BATCH_FROM:
-            return super()._path_steps(targets, q, position_only)
-        chain = self._chained(np.array([target.homogeneous for target in targets]), q)
-        if chain is None:
-            return super()._path_steps(targets, q, position_only)
-        joints, position_error, rotation_error, failure = chain
-        errors = zip(position_error.tolist(), rotation_error.tolist(), strict=True)
-        results = [
-            IKResult(True, qk, p_err, r_err, 1, 0, REASON_CONVERGED)
-            for qk, (p_err, r_err) in zip(joints, errors, strict=True)
-        ]
-        return results if failure is None else [*results, failure]
-
     def _solve_dense(
         self, poses: FloatArray, seed: FloatArray, max_joint_step: float
     ) -> PathIKResult | None:
@@ -229,7 +209,7 @@ class ClosedFormIK(LevenbergMarquardtIK):
         chain = self._chained(poses, seed)
         if chain is None:
             return None
-        joints, _, _, failure = chain
+        joints, failure = chain
         jumps = np.abs(np.diff(np.vstack([seed[None], joints]), axis=0)).max(axis=1)
         jumps[:1] = 0.0  # the first waypoint may be as far from the seed as it is
         over = np.flatnonzero(jumps > max_joint_step)
@@ -243,18 +223,19 @@ class ClosedFormIK(LevenbergMarquardtIK):
 
     def _chained(
         self, poses: FloatArray, q: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, IKResult | None] | None:
+    ) -> tuple[FloatArray, IKResult | None] | None:
         """`_path_step` along the poses (N x 4 x 4), each from the one before's solution:
-        the solutions (L x dof) and their position and rotation errors, up to the first
-        waypoint that fails (its result; None if none did). The closed form of all the
-        poses at once, the picks chained in numpy and measured by one batched FK; a
-        waypoint the batch cannot settle (no branch fits, FK off, a singularity) is
-        `_path_step`'s, and the batch goes on after it. None: no `_branches_many`."""
+        the solutions (L x dof) up to the first waypoint that fails, and its result (None
+        if none did). The closed form of all the poses at once, the picks chained in numpy
+        and measured by one batched FK; a waypoint the batch cannot settle (no branch fits,
+        FK off, a singularity) is `_path_step`'s, and the batch goes on after it. None: no
+        `_branches_many`."""
         branches = self._branches_many(poses)
         if branches is None:
             return None
         lim, opts, dof = self.model.limits, self.options, self.model.dof
-        joints, position_errors, rotation_errors = [], [], []
+        joints: list[FloatArray] = []
+        failure = None
         done = 0
         while done < len(poses):
             picks = chained_nearest(branches[done:], q, lim.lower, lim.upper)
@@ -270,8 +251,6 @@ class ClosedFormIK(LevenbergMarquardtIK):
                 )
                 kept = len(picks) if met.all() else int(np.argmin(met))
                 joints.append(picks[:kept])
-                position_errors.append(position_error[:kept])
-                rotation_errors.append(rotation_error[:kept])
                 done += kept
                 if kept:
                     q = picks[kept - 1]
@@ -279,33 +258,15 @@ class ClosedFormIK(LevenbergMarquardtIK):
                 break
             step = self._path_step(pin.SE3(poses[done]), q, False)
             if not step.success:
-                return _stacked(joints, position_errors, rotation_errors, dof, step)
+                failure = step
+                break
             joints.append(step.joints[None])
-            position_errors.append(np.array([step.position_error]))
-            rotation_errors.append(np.array([step.rotation_error]))
             done += 1
             q = step.joints
-        return _stacked(joints, position_errors, rotation_errors, dof, None)
-
-
-def _stacked(
-    joints: list[FloatArray],
-    position_errors: list[FloatArray],
-    rotation_errors: list[FloatArray],
-    dof: int,
-    failure: IKResult | None,
-) -> tuple[FloatArray, FloatArray, FloatArray, IKResult | None]:
-    """_chained's pieces as one array each."""
-    return (
-        np.concatenate(joints).reshape(-1, dof) if joints else np.zeros((0, dof)),
-        np.concatenate(position_errors) if position_errors else np.zeros(0),
-        np.concatenate(rotation_errors) if rotation_errors else np.zeros(0),
-        failure,
-    )
+        return (np.concatenate(joints).reshape(-1, dof) if joints else np.zeros((0, dof))), failure
 
 
 __all__ = [
-    "BATCH_FROM",
     "HALF_TURN_TIE",
     "ClosedFormIK",
     "chained_nearest",

@@ -170,7 +170,8 @@ class IKSolver(ABC):
 
         Each step is the damped least-squares (minimum-norm) joint change from the previous
         solution, which is what keeps a redundant arm's joint path continuous; a solver may
-        take a faster route for a waypoint next to the last (see `_path_step`).
+        take a faster route for a waypoint next to the last (see `_path_step`), or for the
+        whole path at once (see `_solve_dense`).
 
         A waypoint whose solution lies more than max_joint_step (rad) from the previous one
         means the solver switched branch (a singularity or a limit on the way): the path
@@ -180,21 +181,31 @@ class IKSolver(ABC):
         lim = self.model.limits
         q = np.minimum(np.maximum(q, lim.lower), lim.upper)
         dof = self.model.dof
-        solved: list[FloatArray] = []
-        for k, result in enumerate(self._path_steps(targets, q, position_only)):
-            if not result.success:
-                return PathIKResult(False, np.array(solved).reshape(-1, dof), k, result.reason)
-            jump = float(np.max(np.abs(result.joints - q)))
-            if k > 0 and jump > max_joint_step:
-                return PathIKResult(
-                    False,
-                    np.array(solved).reshape(-1, dof),
-                    k,
-                    f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
-                )
-            q = np.asarray(result.joints)
-            solved.append(q)
-        joints = np.array(solved).reshape(-1, dof)
+        dense = None
+        if len(targets) and not position_only:
+            poses = np.array([target.homogeneous for target in targets])
+            dense = self._solve_dense(poses, q, max_joint_step)
+        if dense is not None:
+            if not dense.success:
+                return dense
+            joints = dense.joints
+        else:
+            solved: list[FloatArray] = []
+            for k, target in enumerate(targets):
+                result = self._path_step(target, q, position_only)
+                if not result.success:
+                    return PathIKResult(False, np.array(solved).reshape(-1, dof), k, result.reason)
+                jump = float(np.max(np.abs(result.joints - q)))
+                if k > 0 and jump > max_joint_step:
+                    return PathIKResult(
+                        False,
+                        np.array(solved).reshape(-1, dof),
+                        k,
+                        f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
+                    )
+                q = np.asarray(result.joints)
+                solved.append(q)
+            joints = np.array(solved).reshape(-1, dof)
         bad = self._verify_path(targets, joints, position_only)
         if bad is not None:
             return PathIKResult(False, joints[:bad], bad, f"{REASON_UNREACHABLE}: verification")
@@ -228,21 +239,6 @@ class IKSolver(ABC):
         if position_only:
             return self._solve_position(np.asarray(target.translation), q, None)
         return self._solve_pose(target, q, None)
-
-    def _path_steps(
-        self, targets: Sequence[pin.SE3], q: FloatArray, position_only: bool
-    ) -> list[IKResult]:
-        """`_path_step` along the targets, each from the one before's solution (the first
-        from q), up to the first that fails: the same results, however a solver finds
-        them (a closed form solves a run together)."""
-        results = []
-        for target in targets:
-            result = self._path_step(target, q, position_only)
-            results.append(result)
-            if not result.success:
-                break
-            q = np.asarray(result.joints)
-        return results
 
     def _solve_dense(
         self, poses: FloatArray, seed: FloatArray, max_joint_step: float

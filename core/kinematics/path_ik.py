@@ -10,7 +10,7 @@ then checked by FK against the path tolerance and the joint limits:
 
 1. keys: the waypoints that Ramer-Douglas-Peucker keeps so that the chords between them (in
    position, and in rotation-matrix entries) stay within INITIAL_KEY_SPACING tolerances;
-2. each key is solved from the previous key's solution (IKSolver._path_steps); a joint jump
+2. each key is solved from the previous key's solution (IKSolver._path_step); a joint jump
    above max_joint_step between keys with waypoints between them gets the middle waypoint
    as a new key, and only between neighbouring waypoints is it the branch switch that fails
    the path, as in IKSolver.solve_path;
@@ -298,39 +298,29 @@ def _solve_keys(
     solved: dict[int, FloatArray],
     max_joint_step: float,
 ) -> PathIKResult | bool:
-    """Solve the keys not solved yet, in order, each run of them between solved ones
-    together (IKSolver._path_steps); True if keys were added, a failed result if the path
-    cannot be followed, else False."""
-    ordered = sorted(keys)
+    """Solve the keys not solved yet, in order; True if keys were added, a failed result if
+    the path cannot be followed, else False."""
     previous, previous_key = start, -1
-    i = 0
-    while i < len(ordered):
-        if ordered[i] in solved:
-            previous, previous_key = solved[ordered[i]], ordered[i]
-            i += 1
-            continue
-        run_end = i
-        while run_end < len(ordered) and ordered[run_end] not in solved:
-            run_end += 1
-        run = ordered[i:run_end]
-        results = solver._path_steps([path.target(k) for k in run], previous, path.position_only)
-        for k, result in zip(run, results, strict=False):
-            if not result.success:
-                return _failed(solved, k, len(start), result.reason)
-            jump = float(np.max(np.abs(result.joints - previous)))
-            if k > 0 and jump > max_joint_step:
-                if k - previous_key > 1:
-                    keys.add((k + previous_key) // 2)
-                    return True
-                return _failed(
-                    solved,
-                    k,
-                    len(start),
-                    f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
-                )
-            solved[k] = np.asarray(result.joints)
+    for k in sorted(keys):
+        if k in solved:
             previous, previous_key = solved[k], k
-        i = run_end
+            continue
+        result = solver._path_step(path.target(k), previous, path.position_only)
+        if not result.success:
+            return _failed(solved, k, len(start), result.reason)
+        jump = float(np.max(np.abs(result.joints - previous)))
+        if k > 0 and jump > max_joint_step:
+            if k - previous_key > 1:
+                keys.add((k + previous_key) // 2)
+                return True
+            return _failed(
+                solved,
+                k,
+                len(start),
+                f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
+            )
+        solved[k] = np.asarray(result.joints)
+        previous, previous_key = solved[k], k
     return False
 
 
