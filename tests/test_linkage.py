@@ -7,6 +7,7 @@ import tracemalloc
 
 import numpy as np
 import pytest
+from robobasis.core.perception import _slab_pairs
 from robobasis.core.perception._linkage import CROWDED, FLOAT_KEYS, single_linkage_labels
 from scipy.cluster.hierarchy import fcluster, linkage
 
@@ -40,6 +41,19 @@ def test_labels_are_scipys_single_linkage(kind: str, seed: int) -> None:
     sparse, medium, near-planar and clumped clouds (voxel pairs decided by their
     representatives and point by point both occur in them)."""
     points = _cloud(kind, np.random.default_rng(seed))
+    expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
+    assert _same_partition(single_linkage_labels(points, 0.02), expected)
+
+
+@pytest.mark.parametrize("kind", ["sparse", "medium", "planar", "clumps"])
+def test_labels_from_many_slabs_in_threads_are_scipys_single_linkage(
+    kind: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With slabs of 200 points, on two cores, the partition is still scipy's single
+    linkage: the pairs across slab edges are all found."""
+    monkeypatch.setattr(_slab_pairs, "SLAB_POINTS", 200)
+    monkeypatch.setattr(_slab_pairs, "_cores", lambda: 2)
+    points = _cloud(kind, np.random.default_rng(7))
     expected = fcluster(linkage(points, method="single"), t=0.02, criterion="distance")
     assert _same_partition(single_linkage_labels(points, 0.02), expected)
 

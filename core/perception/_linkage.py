@@ -16,7 +16,8 @@ sparse cloud most voxels hold one point, whose radius is zero. Both leave few pa
 decide. Where voxels are crowded (fewer than CROWDED per point), face neighbours are linked
 first, by looking each one up among the sorted cell keys. That joins most voxels into one
 group, so the representatives' pairs need listing only from the voxels outside it: a
-uniform cloud of 1e6 points has 4e6 such pairs in all.
+uniform cloud of 1e6 points has 4e6 such pairs in all. The representatives' pairs are
+listed slab by slab along x, on every core (`SlabPairs`).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from robobasis.core.kinematics.frames import FloatArray
+from robobasis.core.perception._slab_pairs import SlabPairs
 
 BLOCK = 50_000
 """Representatives whose candidate pairs are listed at once (bounds the memory)."""
@@ -43,8 +45,6 @@ fraction resolved to 2^-20 (a 5 m cloud at 2 cm has ~1e8 cells)."""
 def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.intp]:
     """A cluster label per point: two points share one when a chain of points, each within
     `distance` of the next, joins them."""
-    from scipy.spatial import cKDTree  # here: scipy.spatial costs 0.3-0.5 s to import
-
     side = distance / math.sqrt(3.0)
     scaled = points - _column_extreme(points, np.min)
     scaled /= side
@@ -66,24 +66,22 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     reps = np.take(grouped, starts[:-1], axis=0)
     radius = _radii(grouped, reps, starts, counts)
 
+    rep_cells = np.take(cells, by_voxel[starts[:-1]], axis=0)
+    pairs = SlabPairs(reps, rep_cells[:, 0], side)
     groups = _UnionFind(voxels)
     if voxels <= CROWDED * len(points):
         # Crowded voxels: a face neighbour's representative is about a side away. Linking
         # those first joins most voxels into one group, and of the pairs of representatives
         # within the distance only those with an end outside that group are left to list.
-        groups.union_pairs(
-            _face_pairs(np.take(cells, by_voxel[starts[:-1]], axis=0), reps, distance)
-        )
+        groups.union_pairs(_face_pairs(rep_cells, reps, distance))
         roots = groups.labels()
         if np.all(roots == roots[0]):
             return roots[voxel_of]
-        tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)
         outside = np.flatnonzero(roots != np.bincount(roots).argmax())
-        near = cKDTree(reps[outside]).sparse_distance_matrix(tree, distance, output_type="ndarray")
-        groups.union_pairs(np.column_stack([outside[near["i"]], near["j"]]))
+        i, j, _ = pairs.near(outside, distance)
+        groups.union_pairs(np.column_stack([outside[i], j]))
     else:
-        tree = cKDTree(reps, balanced_tree=False, compact_nodes=False)  # builds 3x faster
-        groups.union_pairs(tree.query_pairs(distance, output_type="ndarray"))
+        groups.union_pairs(pairs.within(distance))
     # the voxels of more than one point: a one-point voxel's pairs are its representative's
     # (decided above) or found from the other end. In blocks of that many: a sparse cloud's
     # few thousand take one (blocks of every voxel took 0.36 s of 1.9 on 1e6 points, most
@@ -95,12 +93,10 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
         if np.all(roots == roots[0]):
             break  # a single group already
         block = multi[low : low + BLOCK]
-        near = cKDTree(reps[block]).sparse_distance_matrix(tree, reach, output_type="ndarray")
-        a, b = block[near["i"]], near["j"]
+        asked, b, gap = pairs.near(block, reach)
+        a = block[asked]
         between = (
-            (roots[a] != roots[b])
-            & (near["v"] > distance)
-            & (near["v"] <= distance + radius[a] + radius[b])
+            (roots[a] != roots[b]) & (gap > distance) & (gap <= distance + radius[a] + radius[b])
         )
         for i, j in zip(a[between].tolist(), b[between].tolist(), strict=True):
             if groups.find(i) != groups.find(j) and _touch(
