@@ -46,7 +46,8 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     """A cluster label per point: two points share one when a chain of points, each within
     `distance` of the next, joins them."""
     side = distance / math.sqrt(3.0)
-    scaled = points - _column_extreme(points, np.min)
+    corner = _column_extreme(points, np.min)
+    scaled = points - corner
     scaled /= side
     floors = np.floor(scaled)
     cells = floors.astype(np.int64)
@@ -56,6 +57,7 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     nearness = np.einsum("ij,ij->i", scaled, scaled) / 3.0
     del scaled, floors
     by_voxel, starts = _grouped(cells, nearness)
+    del cells
     voxels = len(starts) - 1
     counts = np.diff(starts)
     voxel_of = np.empty(len(points), dtype=np.intp)
@@ -66,7 +68,9 @@ def single_linkage_labels(points: FloatArray, distance: float) -> NDArray[np.int
     reps = np.take(grouped, starts[:-1], axis=0)
     radius = _radii(grouped, reps, starts, counts)
 
-    rep_cells = np.take(cells, by_voxel[starts[:-1]], axis=0)
+    # the representatives' cells, by the same arithmetic as every point's above (bitwise
+    # equal): a gather of the points' cells cost 2-3x as much
+    rep_cells = np.floor((reps - corner) / side).astype(np.int64)
     pairs = SlabPairs(reps, rep_cells[:, 0], side)
     groups = _UnionFind(voxels)
     if voxels <= CROWDED * len(points):
