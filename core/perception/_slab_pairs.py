@@ -22,7 +22,9 @@ from numpy.typing import NDArray
 from robobasis.core.kinematics.frames import FloatArray
 
 SLAB_POINTS = 32_768
-"""Points per slab (about): the fastest on 1e6 points here, of 2^13-2^17."""
+"""Points per slab (about). On the 1e6-point clouds of `robobasis bench vision` here,
+2^13-2^15 points took within 10 % of each other, 2^16-2^17 up to 20 % longer (sparse
+cloud); a uniform cloud's time hardly moved."""
 
 _Result = TypeVar("_Result")
 
