@@ -53,7 +53,7 @@ class SlabPairs:
             found.sort(axis=1)
             return np.asarray(found[found[:, 0] < stop - start] + start)  # this slab's own
 
-        parts = list(self._map(pairs, distance))
+        parts = self._map(pairs, distance)
         return np.vstack(parts) if parts else np.zeros((0, 2), dtype=np.intp)
 
     def near(
@@ -83,7 +83,7 @@ class SlabPairs:
                 np.asarray(found["v"], dtype=float),
             )
 
-        parts = list(self._map(pairs, distance))
+        parts = self._map(pairs, distance)
         if not parts:  # no points
             return pairs(0, 0)
         i, j, v = zip(*parts, strict=True)
@@ -103,25 +103,25 @@ class SlabPairs:
         """(start, stop) point ranges of whole x cells, each ~SLAB_POINTS points and at
         least two margins wide (narrower slabs would repeat most of their neighbours')."""
         n = len(self.points)
-        widest = 2 * self._margin(distance)
+        narrowest = 2 * self._margin(distance)
         start = 0
         while start < n:
             stop = min(start + SLAB_POINTS, n)
             if stop < n:
-                stop = self._index(max(self.x_cells[stop], self.x_cells[start] + widest))
+                stop = self._index(max(self.x_cells[stop], self.x_cells[start] + narrowest))
             if n - stop < SLAB_POINTS // 2:
                 stop = n  # no sliver at the end
             yield start, stop
             start = stop
 
-    def _map(self, job: Callable[[int, int], _Result], distance: float) -> Iterator[_Result]:
-        """job(start, stop) over the slabs, in one thread per core when there are several."""
+    def _map(self, job: Callable[[int, int], _Result], distance: float) -> list[_Result]:
+        """job(start, stop) of every slab, in one thread per core when there are several."""
         slabs = list(self._slabs(distance))
         workers = min(len(slabs), _cores())
         if workers <= 1:
-            return (job(start, stop) for start, stop in slabs)
+            return [job(start, stop) for start, stop in slabs]
         with ThreadPoolExecutor(workers) as pool:
-            return iter(list(pool.map(lambda slab: job(*slab), slabs)))
+            return list(pool.map(lambda slab: job(*slab), slabs))
 
 
 def _cores() -> int:
