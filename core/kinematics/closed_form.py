@@ -26,6 +26,7 @@ from robobasis.core.kinematics.ik import (
     IKResult,
     LevenbergMarquardtIK,
     PathIKResult,
+    joint_jump_reason,
 )
 
 TWO_PI = 2 * math.pi
@@ -215,8 +216,7 @@ class ClosedFormIK(LevenbergMarquardtIK):
         over = np.flatnonzero(jumps > max_joint_step)
         if over.size:
             k = int(over[0])
-            reason = f"joint jump of {jumps[k]:.3f} rad (a singularity or a joint limit on the way)"
-            return PathIKResult(False, joints[:k], k, reason)
+            return PathIKResult(False, joints[:k], k, joint_jump_reason(float(jumps[k])))
         if failure is not None:
             return PathIKResult(False, joints, len(joints), failure.reason)
         return PathIKResult(True, joints, None, REASON_CONVERGED)

@@ -27,6 +27,12 @@ REASON_CONVERGED = "converged"
 REASON_UNREACHABLE = "unreachable"
 REASON_INVALID = "invalid target"
 
+
+def joint_jump_reason(jump: float) -> str:
+    """Why a path failed where its solution jumped by jump (rad) between two waypoints."""
+    return f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)"
+
+
 TABLE_RESTARTS = 4
 """Restarts from the seed table's configurations nearest the target, before the others."""
 
@@ -198,10 +204,7 @@ class IKSolver(ABC):
                 jump = float(np.max(np.abs(result.joints - q)))
                 if k > 0 and jump > max_joint_step:
                     return PathIKResult(
-                        False,
-                        np.array(solved).reshape(-1, dof),
-                        k,
-                        f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
+                        False, np.array(solved).reshape(-1, dof), k, joint_jump_reason(jump)
                     )
                 q = np.asarray(result.joints)
                 solved.append(q)

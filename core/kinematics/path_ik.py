@@ -35,7 +35,12 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core.errors import InvalidValue
 from robobasis.core.kinematics.frames import FloatArray, pose_errors_many, rotation_logs
-from robobasis.core.kinematics.ik import REASON_CONVERGED, IKSolver, PathIKResult
+from robobasis.core.kinematics.ik import (
+    REASON_CONVERGED,
+    IKSolver,
+    PathIKResult,
+    joint_jump_reason,
+)
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.polyline import simplified
 
@@ -313,12 +318,7 @@ def _solve_keys(
             if k - previous_key > 1:
                 keys.add((k + previous_key) // 2)
                 return True
-            return _failed(
-                solved,
-                k,
-                len(start),
-                f"joint jump of {jump:.3f} rad (a singularity or a joint limit on the way)",
-            )
+            return _failed(solved, k, len(start), joint_jump_reason(jump))
         solved[k] = np.asarray(result.joints)
         previous, previous_key = solved[k], k
     return False
