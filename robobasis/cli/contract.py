@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
-import os
-from collections.abc import Iterator
 from typing import Any
 
 from robobasis.cli import _common
@@ -52,7 +49,11 @@ def cmd_contract(args: argparse.Namespace) -> int:
     registry.adapter(args.adapter)  # its registration checks: PluginError if they fail
     path = config_path(args.plugins)
     results = _ClauseResults()
-    with _no_plugin_autoload():
+    # pytest without the environment's entry-point plugins, only robobasis's own: a clause's
+    # verdict must not depend on which pytest plugins are installed (the dev extra's
+    # hypothesis plugin also cost 2 s of a 7 s run, its modules rewritten on import)
+    with pytest.MonkeyPatch.context() as environment:
+        environment.setenv("PYTEST_DISABLE_PLUGIN_AUTOLOAD", "1")
         code = pytest.main(
             [
                 "-p",
@@ -78,20 +79,3 @@ def cmd_contract(args: argparse.Namespace) -> int:
         line = f"  {outcome:<7} {clause}"
         print(line + (f"\n          {detail}" if detail and outcome != "PASSED" else ""))
     return int(code)
-
-
-@contextlib.contextmanager
-def _no_plugin_autoload() -> Iterator[None]:
-    """pytest without the environment's entry-point plugins, only robobasis's own: a
-    clause's verdict must not depend on which pytest plugins are installed (the dev extra's
-    hypothesis plugin also cost 2 s of a 7 s run, its modules rewritten on import)."""
-    name = "PYTEST_DISABLE_PLUGIN_AUTOLOAD"
-    before = os.environ.get(name)
-    os.environ[name] = "1"
-    try:
-        yield
-    finally:
-        if before is None:
-            del os.environ[name]
-        else:
-            os.environ[name] = before
