@@ -8,7 +8,9 @@ one target: what was measured, the reference (a peer library, the raw Pinocchio 
 plain stepping loop, the import floor) where the target is a ratio, the limit on the ratio or
 on the figure itself, and `met`. An IK row meets its target only at 100 % success (a faster
 solver that misses targets is not faster), and its p95 row bounds the tail (<= 3x the
-median). The whole run took 1 min 49 s on our 2-core VM, half of it the sweep.
+median). Where the machine or the dependencies alone stop short of a ratio target, its
+row's name says how far they go. The whole run took 1 min 49 s on our 2-core VM, half of it
+the sweep.
 """
 
 from __future__ import annotations
@@ -154,7 +156,8 @@ def _startup(report: Mapping[str, Any]) -> list[TargetRow]:
     (row,) = report["results"]
     return [
         _ratio_row(
-            "robobasis fk ur5 0 0 0 0 0 0, whole process",
+            "robobasis fk ur5 0 0 0 0 0 0, whole process (numpy, pinocchio and plugins.toml's "
+            f"pydantic models, imported alone: {row['config_models_ratio']:.2f}x)",
             row["fk_process_s"],
             "s",
             'python -c "import numpy, pinocchio"',
@@ -252,9 +255,11 @@ def _sweep(report: Mapping[str, Any]) -> list[TargetRow]:
 
 def _executor(report: Mapping[str, Any]) -> list[TargetRow]:
     (row,) = report["results"]
+    reading = row["plain_loop_with_readings_us_per_step"] / row["plain_loop_us_per_step"]
     return [
         _ratio_row(
-            f"pybullet executor on {row['robot']}, per simulated step",
+            f"pybullet executor on {row['robot']}, per simulated step (the plain loop reading "
+            f"the joints every step, as the executor's checks must: {reading:.2f}x)",
             row["executor_us_per_step"],
             "us",
             "plain pybullet stepping loop",

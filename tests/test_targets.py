@@ -38,7 +38,7 @@ def test_every_target_has_a_row(report: dict[str, Any]) -> None:
     named peer, fk and jacobian per robot, reach with a skill on ur5 and baxter, the sweep,
     the executor, frame detection and time and memory per cloud layout."""
     names = [r["target"] for r in report["results"]]
-    assert names[0] == "robobasis fk ur5 0 0 0 0 0 0, whole process"
+    assert names[0].startswith("robobasis fk ur5 0 0 0 0 0 0, whole process")
     for robot, peer in targets.IK_PEERS.items():
         assert _row(report, f"IK {robot} median")["against"] == peer
         assert _row(report, f"IK {robot} p95")["limit"] == 3.0
@@ -56,6 +56,21 @@ def test_every_target_has_a_row(report: dict[str, Any]) -> None:
     assert report["of"] == len(names) == 1 + 2 * 3 + 2 * 3 + 2 + 1 + 1 + 1 + 8
     assert report["met"] == sum(r["met"] for r in report["results"])
     strict_json.dumps(report)  # the --json output, with no NaN in it
+
+
+def test_the_ratio_rows_name_their_floors(report: dict[str, Any]) -> None:
+    """The startup, sweep and executor rows say in their names how far the machine or the
+    dependencies alone go: the imports of plugins.toml's models, two processes side by side,
+    a plain loop that reads the joints every step."""
+    (startup,) = report["reports"]["startup"]["results"]
+    assert _row(report, "robobasis fk")["target"].endswith(
+        f"imported alone: {startup['config_models_ratio']:.2f}x)"
+    )
+    ceiling = report["reports"]["sweep"]["results"][-1]["machine_ceiling_2_processes"]
+    assert f"two-process ceiling {ceiling:.2f}x" in _row(report, "sweep")["target"]
+    (loop,) = report["reports"]["executor"]["results"]
+    reading = loop["plain_loop_with_readings_us_per_step"] / loop["plain_loop_us_per_step"]
+    assert _row(report, "pybullet executor")["target"].endswith(f"must: {reading:.2f}x)")
 
 
 def test_met_follows_each_rows_bound(report: dict[str, Any]) -> None:
