@@ -182,3 +182,55 @@ def test_the_fixed_scene_servo_is_the_servo(registry: RobotRegistry) -> None:
         world.close()
     assert bound == method
     assert max(abs(s[1]) for states in method for s in states) > 0.1  # it was moving
+
+
+def test_locked_joints_are_fixed_and_every_link_sits_where_pinocchio_puts_it(
+    registry: RobotRegistry,
+) -> None:
+    """Baxter's locked joints (the other arm, the head, the fingers) are fixed joints in
+    the simulation, with no motor to hold them, and its arm joints the only revolute ones
+    driven: at a random arm configuration every one of its links sits, relative to the
+    tool, where Pinocchio's model of the whole URDF (locked joints at their values) puts
+    it."""
+    robot = registry.robot("baxter")
+    model = robot.model
+    world = PybulletWorld(model, pin.SE3.Identity(), time_step=1e-3)
+    q = model.random_configuration(np.random.default_rng(3))
+    try:
+        c = world.client
+        kinds = {
+            p.getJointInfo(world.body, i, physicsClientId=c)[1].decode(): p.getJointInfo(
+                world.body, i, physicsClientId=c
+            )[2]
+            for i in range(p.getNumJoints(world.body, physicsClientId=c))
+        }
+        world.set_joints(q)
+        frames = {
+            name: pin.XYZQUATToSE3(
+                np.array([*state[4], *state[5]])  # the link frame, not the inertial one
+            )
+            for i, name in world.link_names.items()
+            if (
+                state := p.getLinkState(
+                    world.body, i, computeForwardKinematics=True, physicsClientId=c
+                )
+            )
+        }
+    finally:
+        world.close()
+    assert model.locked_joints and all(kinds[j] == p.JOINT_FIXED for j in model.locked_joints)
+    assert all(kinds[j] == p.JOINT_REVOLUTE for j in model.joint_names)
+    full = pin.buildModelFromXML(model.urdf_xml)
+    data = full.createData()
+    values = pin.neutral(full)
+    arm = dict(zip(model.joint_names, q.tolist(), strict=True))
+    for name, value in {**model.locked_joints, **arm}.items():
+        values[full.joints[full.getJointId(name)].idx_q] = value
+    pin.framesForwardKinematics(full, data, values)
+    tool = model.tool_frame
+    expected = {name: data.oMf[full.getFrameId(name)] for name in frames}
+    for name, placement in frames.items():
+        ours = frames[tool].actInv(placement)
+        theirs = expected[tool].actInv(expected[name])
+        assert np.abs(ours.homogeneous - theirs.homogeneous).max() < 1e-6, name
+    assert len(frames) > 40

@@ -1,7 +1,8 @@
 """One pybullet simulation (DIRECT, headless) holding a robot at its world pose.
 
 The robot body is the same URDF text the kinematic model was built from (package:// meshes
-already resolved to absolute paths, so the file loads from anywhere). Poses are read from
+already resolved to absolute paths, so the file loads from anywhere), its locked joints
+fixed at their values (`with_joints_fixed`). Poses are read from
 link frames (getLinkState indices 4 and 5), not inertial frames, and checked against
 Pinocchio when the world is built.
 """
@@ -24,7 +25,7 @@ from robobasis.core.kinematics.frames import (
     quaternion_xyzw_to_matrix,
 )
 from robobasis.core.kinematics.model import RobotModel
-from robobasis.core.kinematics.urdf_text import with_negligible_inertials
+from robobasis.core.kinematics.urdf_text import with_joints_fixed, with_negligible_inertials
 
 JointStates = tuple[tuple[float, float, tuple[float, ...], float], ...]
 """pybullet's joint reading: (position, velocity, reaction wrench, motor torque) per joint."""
@@ -63,7 +64,12 @@ class PybulletWorld:
     def _load(self) -> None:
         c = self.client
         urdf = Path(self._folder.name) / f"{self.model.name}.urdf"
-        urdf.write_text(with_negligible_inertials(self.model.urdf_xml))
+        # locked joints fixed at their values: no motor to hold them, every step
+        urdf.write_text(
+            with_joints_fixed(
+                with_negligible_inertials(self.model.urdf_xml), self.model.locked_joints
+            )
+        )
         # the body's base is the URDF root; the model's base frame sits root_T_base from it
         position, orientation = pose_to_pybullet(
             self.world_T_base * self.model.root_T_base.inverse()
@@ -92,8 +98,6 @@ class PybulletWorld:
             joints[info[1].decode()] = i
             links[info[12].decode()] = i
         self.joint_indices = [joints[name] for name in self.model.joint_names]
-        self.locked_indices = [joints[name] for name in self.model.locked_joints]
-        self.locked_values = list(self.model.locked_joints.values())
         if self.model.tool_frame not in links:
             raise ExecutorError(
                 f"pybullet has no link '{self.model.tool_frame}' in {self.model.name}'s URDF "
@@ -113,8 +117,6 @@ class PybulletWorld:
         self._bodies: tuple[int, ...] = ()
         self._weighed: list[tuple[int, int, float]] = []
         self._scene_fixed = False
-        for index, value in zip(self.locked_indices, self.locked_values, strict=True):
-            p.resetJointState(self.body, index, value, physicsClientId=c)
 
     def _moving_links(self) -> set[int]:
         c = self.client
@@ -242,7 +244,7 @@ class PybulletWorld:
         every step (the look cost a servo step a tenth of its time): for a loop that adds,
         removes and changes no body, as the simulation server's motions, which run one
         request at a time. Yields the loop's servo cycle: `servo` itself, or where there is
-        nothing to lock or weigh (the usual arm) and the class changes none of the cycle's
+        nothing to weigh (the usual scene) and the class changes none of the cycle's
         parts (a test's faulty world does), the same three pybullet calls bound once (the
         methods' lookups and calls cost ~3 us of a 40-57 us step)."""
         self._find_weighed(again=True)
@@ -250,7 +252,7 @@ class PybulletWorld:
         cls = type(self)
         plain = all(getattr(cls, part) is getattr(PybulletWorld, part) for part in _CYCLE)
         try:
-            if plain and not self._weighed and not self.locked_indices:
+            if plain and not self._weighed:
                 yield self._bound_servo()
             else:
                 yield self.servo
@@ -258,7 +260,7 @@ class PybulletWorld:
             self._scene_fixed = False
 
     def _bound_servo(self) -> Servo:
-        """servo for a robot with no locked joint in a scene with nothing to weigh."""
+        """servo for a robot in a scene with nothing to weigh."""
         body, joints, client, efforts = self.body, self.joint_indices, self.client, self._efforts
         command, step, read = p.setJointMotorControlArray, p.stepSimulation, p.getJointStates
         position_control = p.POSITION_CONTROL
@@ -296,15 +298,6 @@ class PybulletWorld:
             forces=self._efforts,
             physicsClientId=c,
         )
-        if self.locked_indices:
-            p.setJointMotorControlArray(
-                self.body,
-                self.locked_indices,
-                p.POSITION_CONTROL,
-                targetPositions=self.locked_values,
-                forces=[1000.0] * len(self.locked_indices),
-                physicsClientId=c,
-            )
 
     def step(self) -> None:
         """One time step, the robot under ideal gravity compensation (as industrial

@@ -1,9 +1,11 @@
 """Edits of URDF text that robobasis makes before Pinocchio or pybullet read it: a fixed tool
-link at an offset from the chain's last link, and negligible inertials for frame-only links."""
+link at an offset from the chain's last link, negligible inertials for frame-only links, and
+locked joints made fixed at their values."""
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 
 import numpy as np
 import pinocchio as pin
@@ -55,3 +57,63 @@ def with_negligible_inertials(xml: str) -> str:
             ET.SubElement(inertial, "inertia", axes)
             changed = True
     return ET.tostring(root, encoding="unicode") if changed else xml
+
+
+ONE_AXIS_JOINTS = ("revolute", "continuous", "prismatic")
+"""The joint types a single value (an angle or a length) places, which with_joints_fixed
+can fix."""
+
+
+def with_joints_fixed(xml: str, values: Mapping[str, float]) -> str:
+    """The URDF with each joint named in values fixed at its value (rad for a revolute or
+    continuous joint, m for a prismatic one): the joint's motion at that value folded into
+    its origin, so that every link sits where the moving joint at that value put it.
+
+    For pybullet, where a locked joint held by a position motor is a constraint the solver
+    meets every step: Baxter's twelve (the other arm, the head, the fingers) took half of
+    each step's time, and a fixed joint holds its value exactly. The joints keep their names
+    and indices; only their type changes."""
+    if not values:
+        return xml
+    root = ET.fromstring(xml)
+    # the robot's own joints: a <transmission> names joints in <joint> elements too
+    joints = {joint.get("name"): joint for joint in root.findall("joint")}
+    for name, value in values.items():
+        joint = joints.get(name)
+        if joint is None:
+            raise ModelError(
+                f"unknown joint '{name}' to fix; available: {', '.join(str(j) for j in joints)}"
+            )
+        kind = joint.get("type")
+        if kind not in ONE_AXIS_JOINTS:
+            raise ModelError(
+                f"joint '{name}' is {kind}: only {', '.join(ONE_AXIS_JOINTS)} joints are fixed "
+                "at a value"
+            )
+        axis_element = joint.find("axis")
+        axis = _floats(axis_element, "xyz", "1 0 0")
+        axis /= np.linalg.norm(axis)
+        origin = joint.find("origin")
+        if origin is None:
+            origin = ET.SubElement(joint, "origin")
+        placement = pin.SE3(
+            pin.rpy.rpyToMatrix(_floats(origin, "rpy", "0 0 0")), _floats(origin, "xyz", "0 0 0")
+        )
+        if kind == "prismatic":
+            motion = pin.SE3(np.eye(3), axis * value)
+        else:
+            motion = pin.SE3(pin.exp3(axis * value), np.zeros(3))
+        placement = placement * motion
+        origin.set("xyz", " ".join(f"{v:.17g}" for v in placement.translation))
+        origin.set("rpy", " ".join(f"{v:.17g}" for v in pin.rpy.matrixToRpy(placement.rotation)))
+        joint.set("type", "fixed")
+        for part in ("axis", "limit", "dynamics", "safety_controller", "mimic"):
+            for element in joint.findall(part):
+                joint.remove(element)
+    return ET.tostring(root, encoding="unicode")
+
+
+def _floats(element: ET.Element | None, attribute: str, default: str) -> np.ndarray:
+    """The attribute's space-separated numbers (URDF's xyz and rpy), or the default's."""
+    text = default if element is None else element.get(attribute, default)
+    return np.array([float(v) for v in text.split()])
