@@ -8,6 +8,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 import pybullet as p
+import pytest
 from robobasis.core.execution.pybullet_world import GRAVITY, PybulletWorld
 from robobasis.core.framework.registry import RobotRegistry
 
@@ -184,26 +185,26 @@ def test_the_fixed_scene_servo_is_the_servo(registry: RobotRegistry) -> None:
     assert max(abs(s[1]) for states in method for s in states) > 0.1  # it was moving
 
 
+@pytest.mark.parametrize("merged", [True, False], ids=["merged", "every link"])
 def test_locked_joints_are_fixed_and_every_link_sits_where_pinocchio_puts_it(
-    registry: RobotRegistry,
+    registry: RobotRegistry, merged: bool
 ) -> None:
     """Baxter's locked joints (the other arm, the head, the fingers) are fixed joints in
     the simulation, with no motor to hold them, and its arm joints the only revolute ones
-    driven: at a random arm configuration every one of its links sits, relative to the
-    tool, where Pinocchio's model of the whole URDF (locked joints at their values) puts
-    it."""
+    driven. At a random arm configuration every link of the body, and the tool, sit
+    relative to the base where Pinocchio's model of the whole URDF (locked joints at their
+    values) puts them: with the fixed links merged, a link per arm joint; without, all 56."""
     robot = registry.robot("baxter")
     model = robot.model
-    world = PybulletWorld(model, pin.SE3.Identity(), time_step=1e-3)
+    world = PybulletWorld(model, pin.SE3.Identity(), time_step=1e-3, merge_fixed_links=merged)
     q = model.random_configuration(np.random.default_rng(3))
     try:
         c = world.client
-        kinds = {
-            p.getJointInfo(world.body, i, physicsClientId=c)[1].decode(): p.getJointInfo(
-                world.body, i, physicsClientId=c
-            )[2]
+        info = [
+            p.getJointInfo(world.body, i, physicsClientId=c)
             for i in range(p.getNumJoints(world.body, physicsClientId=c))
-        }
+        ]
+        kinds = {joint[1].decode(): joint[2] for joint in info}
         world.set_joints(q)
         frames = {
             name: pin.XYZQUATToSE3(
@@ -216,10 +217,16 @@ def test_locked_joints_are_fixed_and_every_link_sits_where_pinocchio_puts_it(
                 )
             )
         }
+        frames["tool"] = world.tool_pose()
+        base = world.world_T_base * model.root_T_base.inverse()  # where the URDF root is
     finally:
         world.close()
-    assert model.locked_joints and all(kinds[j] == p.JOINT_FIXED for j in model.locked_joints)
     assert all(kinds[j] == p.JOINT_REVOLUTE for j in model.joint_names)
+    if merged:
+        assert sorted(kinds) == sorted(model.joint_names)
+    else:
+        assert all(kinds[j] == p.JOINT_FIXED for j in model.locked_joints)
+        assert len(frames) == 57
     full = pin.buildModelFromXML(model.urdf_xml)
     data = full.createData()
     values = pin.neutral(full)
@@ -227,10 +234,7 @@ def test_locked_joints_are_fixed_and_every_link_sits_where_pinocchio_puts_it(
     for name, value in {**model.locked_joints, **arm}.items():
         values[full.joints[full.getJointId(name)].idx_q] = value
     pin.framesForwardKinematics(full, data, values)
-    tool = model.tool_frame
-    expected = {name: data.oMf[full.getFrameId(name)] for name in frames}
     for name, placement in frames.items():
-        ours = frames[tool].actInv(placement)
-        theirs = expected[tool].actInv(expected[name])
-        assert np.abs(ours.homogeneous - theirs.homogeneous).max() < 1e-6, name
-    assert len(frames) > 40
+        expected = data.oMf[full.getFrameId(model.tool_frame if name == "tool" else name)]
+        error = base.actInv(placement).homogeneous - expected.homogeneous
+        assert np.abs(error).max() < 1e-6, name

@@ -45,14 +45,26 @@ def pose_to_pybullet(pose: pin.SE3) -> tuple[list[float], list[float]]:
 
 
 class PybulletWorld:
-    """A DIRECT pybullet client with one robot loaded at world_T_base."""
+    """A DIRECT pybullet client with one robot loaded at world_T_base.
+
+    merge_fixed_links: each link fixed to another merged into it (pybullet's
+    URDF_MERGE_FIXED_LINKS), leaving a link per moving joint, its shapes and mass those of
+    every link it carries: the same rigid bodies in fewer links, a step on Baxter (56 links,
+    7 moving) 27 us against 76 us. False keeps every URDF link, for checks made link by
+    link (robobasis.testing.collision_oracle)."""
 
     def __init__(
-        self, model: RobotModel, world_T_base: pin.SE3, *, time_step: float = 1e-3
+        self,
+        model: RobotModel,
+        world_T_base: pin.SE3,
+        *,
+        time_step: float = 1e-3,
+        merge_fixed_links: bool = True,
     ) -> None:
         self.model = model
         self.world_T_base = world_T_base
         self.time_step = time_step
+        self.merge_fixed_links = merge_fixed_links
         self.client = p.connect(p.DIRECT)
         self._folder = tempfile.TemporaryDirectory(prefix="robobasis-pybullet-")
         try:
@@ -74,14 +86,18 @@ class PybulletWorld:
         position, orientation = pose_to_pybullet(
             self.world_T_base * self.model.root_T_base.inverse()
         )
+        flags = p.URDF_USE_INERTIA_FROM_FILE
+        if self.merge_fixed_links:
+            flags |= p.URDF_MERGE_FIXED_LINKS
         try:
-            with silenced():  # Bullet prints a b3Warning for each link without inertia
+            # Bullet prints a b3Warning for each link without inertia, and each merge
+            with silenced():
                 self.body = p.loadURDF(
                     str(urdf),
                     position,
                     orientation,
                     useFixedBase=True,
-                    flags=p.URDF_USE_INERTIA_FROM_FILE,
+                    flags=flags,
                     physicsClientId=c,
                 )
         except p.error as exc:
@@ -98,13 +114,10 @@ class PybulletWorld:
             joints[info[1].decode()] = i
             links[info[12].decode()] = i
         self.joint_indices = [joints[name] for name in self.model.joint_names]
-        if self.model.tool_frame not in links:
-            raise ExecutorError(
-                f"pybullet has no link '{self.model.tool_frame}' in {self.model.name}'s URDF "
-                "(tool frames must be links for the simulator)"
-            )
-        self.tool_link = links[self.model.tool_frame]
+        self.tool_link, self._tool_offset = self._tool_on(joints, links)
         self.link_names = {i: name for name, i in links.items()}
+        """The body's links by index: where fixed links were merged, a contact with one of
+        them is named by the link it was merged into."""
         self.moving_links = self._moving_links()
         """Links the model's joints move: a contact of one of them with another body is
         never expected."""
@@ -117,6 +130,22 @@ class PybulletWorld:
         self._bodies: tuple[int, ...] = ()
         self._weighed: list[tuple[int, int, float]] = []
         self._scene_fixed = False
+
+    def _tool_on(self, joints: dict[str, int], links: dict[str, int]) -> tuple[int, pin.SE3 | None]:
+        """The link the tool rides on and the tool's fixed placement in it (None: the tool
+        frame is that link's own). A merged tool link is found through Pinocchio's frame:
+        its parent joint, whose child link pybullet kept, and the placement there."""
+        tool = self.model.tool_frame
+        if tool in links:
+            return links[tool], None
+        frame = self.model.pin_model.frames[self.model.tool_frame_id]
+        carrier = self.model.pin_model.names[frame.parentJoint]
+        if carrier not in joints:
+            raise ExecutorError(
+                f"pybullet has no link for the tool frame '{tool}' of {self.model.name}, nor "
+                f"for the joint '{carrier}' that carries it"
+            )
+        return joints[carrier], frame.placement.copy()
 
     def _moving_links(self) -> set[int]:
         c = self.client
@@ -184,7 +213,8 @@ class PybulletWorld:
         state = p.getLinkState(
             self.body, self.tool_link, computeForwardKinematics=True, physicsClientId=self.client
         )
-        return pin.SE3(quaternion_xyzw_to_matrix(state[5]), np.array(state[4]))
+        pose = pin.SE3(quaternion_xyzw_to_matrix(state[5]), np.array(state[4]))
+        return pose if self._tool_offset is None else pose * self._tool_offset
 
     def check_kinematics(self, configurations: list[FloatArray]) -> float:
         """Largest tool-position disagreement with Pinocchio over the configurations (m)."""

@@ -85,7 +85,7 @@ def self_collision_agreement(robot: Robot, samples: int = 200, seed: int = 3) ->
     """Our hull verdicts (within the padding or not) against Bullet's for every checked pair
     of links, on random configurations."""
     checker = robot.collision_checker()
-    world = PybulletWorld(robot.model, robot.world_T_base)
+    world = PybulletWorld(robot.model, robot.world_T_base, merge_fixed_links=False)
     try:
         c = world.client
         index = _links(world.body, c)
@@ -156,7 +156,7 @@ def obstacle_agreement(
         allowed=set(),
         self_collision=False,
     )
-    sim = PybulletWorld(robot.model, robot.world_T_base)
+    sim = PybulletWorld(robot.model, robot.world_T_base, merge_fixed_links=False)
     try:
         c = sim.client
         bodies = {name: (_primitive(obj, c), -1) for name, obj in world.objects.items()}
@@ -210,7 +210,7 @@ def link_distance(
     """Bullet's closest distance (m, its hull margins added back) between a link of the
     robot at joints and a link of another robot at other_joints, each at its place in the
     world; 1 m or more is reported as 1.0."""
-    sim = PybulletWorld(robot.model, robot.world_T_base)
+    sim = PybulletWorld(robot.model, robot.world_T_base, merge_fixed_links=False)
     try:
         sim.set_joints(np.asarray(joints, dtype=float))
         body, links = _load_other(sim, other, other_joints)
