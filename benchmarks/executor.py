@@ -1,21 +1,23 @@
 """`robobasis bench executor`: the pybullet executor beside a plain pybullet stepping loop.
 
 Protocol: the UR5 moves from home by (0.6, -0.3, 0.4, 0.3, 0.5, 0.6) rad at half its speed
-limits (one time-parameterized trajectory). The executor runs it as every behavior does:
-its simulation in a supervised child process that streams the 10 ms control periods'
-results five at a time (the watchdog's heartbeat, a step counter in shared memory, every
-period), gravity compensation and the controller's checks (limits, runaway, contacts) at
-every step, then settling. The plain loop is the same PybulletWorld's
-robot in this process, stepped by bare pybullet calls along the same trajectory (position
-control, stepSimulation, nothing else);
-"with readings" adds the joint reading of every step that any controller needs. Times are
-per simulated step (the executor's include its settling steps), best of `rounds`, the three
-taking turns round by round; the ratio is the target's (<= 1.3).
+limits (one time-parameterized trajectory); Baxter's arm, seven joints, by the same and
+0.4 rad (its goal held inside the limits), for its figures beside the UR5's. The executor
+runs it as every behavior does: its simulation in a supervised child process that streams
+the 10 ms control periods' results five at a time (the watchdog's heartbeat, a step
+counter in shared memory, every period), gravity compensation and the controller's checks
+(limits, runaway, contacts) at every step, then settling. The plain loop is the same
+PybulletWorld's robot in this process, stepped by bare pybullet calls along the same
+trajectory (position control, stepSimulation, nothing else); "with readings" adds the
+joint reading of every step that any controller needs. Times are per simulated step (the
+executor's include its settling steps), best of `rounds`, the three taking turns round by
+round; the UR5's ratio is the target's (<= 1.3).
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -26,18 +28,32 @@ from robobasis.core.framework.registry import RobotRegistry
 
 from .ik import machine
 
-MOVE = np.array([0.6, -0.3, 0.4, 0.3, 0.5, 0.6])
+MOVE = np.array([0.6, -0.3, 0.4, 0.3, 0.5, 0.6, 0.4])
+"""The motion from home, joint by joint (rad): a robot with n joints moves the first n."""
+ROBOTS = ("ur5", "baxter")
+TARGET_ROBOT = "ur5"
+"""The robot the target's ratio is measured on."""
 
 
-def run(registry: RobotRegistry, rounds: int = 5) -> dict[str, Any]:
-    """The report: microseconds per simulated step of the executor and the plain loops."""
-    robot = registry.robot("ur5").reconfigured(executor="pybullet")
+def run(registry: RobotRegistry, rounds: int = 5, robots: Sequence[str] = ROBOTS) -> dict[str, Any]:
+    """The report: microseconds per simulated step of the executor and the plain loops, a
+    row per robot."""
+    return {
+        "benchmark": "executor",
+        "machine": machine(),
+        "results": [_robot(registry, name, rounds) for name in robots],
+    }
+
+
+def _robot(registry: RobotRegistry, name: str, rounds: int) -> dict[str, Any]:
+    robot = registry.robot(name).reconfigured(executor="pybullet")
     model = robot.model
     home = robot.adapter.home_configuration(model)
-    trajectory = time_parameterize(np.array([home, home + MOVE]), model.limits, speed_scale=0.5)
+    goal = np.clip(home + MOVE[: model.dof], model.limits.lower, model.limits.upper)
+    trajectory = time_parameterize(np.array([home, goal]), model.limits, speed_scale=0.5)
     executor = robot.executor
     if not isinstance(executor, PybulletExecutor):
-        raise TypeError(f"the ur5's pybullet executor is a {type(executor).__name__}")
+        raise TypeError(f"the {name}'s pybullet executor is a {type(executor).__name__}")
     dt = executor.time_step
     steps = int(np.ceil(trajectory.duration / dt))
     desired = np.array([trajectory.sample((k + 1) * dt) for k in range(steps)])
@@ -62,21 +78,15 @@ def run(registry: RobotRegistry, rounds: int = 5) -> dict[str, Any]:
     plain, with_readings = min(plain_us), min(readings_us)
     best = min(executor_us)
     return {
-        "benchmark": "executor",
-        "machine": machine(),
-        "results": [
-            {
-                "robot": "ur5",
-                "time_step_s": dt,
-                "motion_steps": steps,
-                "executor_us_per_step": best,
-                "plain_loop_us_per_step": plain,
-                "plain_loop_with_readings_us_per_step": with_readings,
-                "ratio_to_plain_loop": best / plain,
-                "ratio_to_loop_with_readings": best / with_readings,
-                "target_ratio": 1.3,
-            }
-        ],
+        "robot": name,
+        "time_step_s": dt,
+        "motion_steps": steps,
+        "executor_us_per_step": best,
+        "plain_loop_us_per_step": plain,
+        "plain_loop_with_readings_us_per_step": with_readings,
+        "ratio_to_plain_loop": best / plain,
+        "ratio_to_loop_with_readings": best / with_readings,
+        **({"target_ratio": 1.3} if name == TARGET_ROBOT else {}),
     }
 
 

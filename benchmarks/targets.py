@@ -254,7 +254,7 @@ def _sweep(report: Mapping[str, Any]) -> list[TargetRow]:
 
 
 def _executor(report: Mapping[str, Any]) -> list[TargetRow]:
-    (row,) = report["results"]
+    (row,) = (r for r in report["results"] if "target_ratio" in r)
     reading = row["plain_loop_with_readings_us_per_step"] / row["plain_loop_us_per_step"]
     return [
         _ratio_row(

@@ -57,15 +57,20 @@ def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegist
 def test_executor_benchmark_times_the_executor_beside_the_plain_loops(
     registry: RobotRegistry,
 ) -> None:
-    """One round gives the executor's and both plain loops' time per step on the same
-    motion, and the ratios between them."""
+    """One round gives, on the UR5 and on Baxter, the executor's and both plain loops' time
+    per step on the same motion, and the ratios between them; the target is the UR5's."""
     from robobasis.benchmarks import executor
 
-    (row,) = executor.run(registry, rounds=1)["results"]
-    assert row["motion_steps"] > 100 and row["target_ratio"] == 1.3
-    for key in ("executor", "plain_loop", "plain_loop_with_readings"):
-        assert row[f"{key}_us_per_step"] > 0
-    assert row["ratio_to_plain_loop"] == row["executor_us_per_step"] / row["plain_loop_us_per_step"]
-    assert row["ratio_to_loop_with_readings"] == (
-        row["executor_us_per_step"] / row["plain_loop_with_readings_us_per_step"]
-    )
+    rows = executor.run(registry, rounds=1)["results"]
+    assert [row["robot"] for row in rows] == ["ur5", "baxter"]
+    assert [row.get("target_ratio") for row in rows] == [1.3, None]
+    for row in rows:
+        assert row["motion_steps"] > 100
+        for key in ("executor", "plain_loop", "plain_loop_with_readings"):
+            assert row[f"{key}_us_per_step"] > 0
+        assert row["ratio_to_plain_loop"] == (
+            row["executor_us_per_step"] / row["plain_loop_us_per_step"]
+        )
+        assert row["ratio_to_loop_with_readings"] == (
+            row["executor_us_per_step"] / row["plain_loop_with_readings_us_per_step"]
+        )

@@ -68,7 +68,7 @@ def test_the_ratio_rows_name_their_floors(report: dict[str, Any]) -> None:
     )
     ceiling = report["reports"]["sweep"]["results"][-1]["machine_ceiling_2_processes"]
     assert f"two-process ceiling {ceiling:.2f}x" in _row(report, "sweep")["target"]
-    (loop,) = report["reports"]["executor"]["results"]
+    (loop,) = (r for r in report["reports"]["executor"]["results"] if r["robot"] == "ur5")
     reading = loop["plain_loop_with_readings_us_per_step"] / loop["plain_loop_us_per_step"]
     assert _row(report, "pybullet executor")["target"].endswith(f"must: {reading:.2f}x)")
 

@@ -35,7 +35,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         elif args.suite == "executor":
             from robobasis.benchmarks import executor as executor_bench
 
-            data = executor_bench.run(registry)
+            data = executor_bench.run(registry, robots=args.robots or executor_bench.ROBOTS)
         elif args.suite == "startup":
             from robobasis.benchmarks import startup as startup_bench
 
