@@ -2,9 +2,9 @@
 
 The robot body is the same URDF text the kinematic model was built from (package:// meshes
 already resolved to absolute paths, so the file loads from anywhere), its locked joints
-fixed at their values (`with_joints_fixed`). Poses are read from
-link frames (getLinkState indices 4 and 5), not inertial frames, and checked against
-Pinocchio when the world is built.
+fixed at their values (`with_joints_fixed`) and, by default, its fixed links merged into
+the links that carry them. Poses are read from link frames (getLinkState indices 4 and 5),
+not inertial frames, and checked against Pinocchio when the world is built.
 """
 
 from __future__ import annotations
