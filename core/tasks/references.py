@@ -8,6 +8,7 @@ ${VAR...} the current for_each item (VAR is `item` unless the step names another
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Iterator
 from typing import Any
@@ -81,8 +82,9 @@ def schema_at(
     model: type[BaseModel], path: list[str | int]
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """The JSON Schema (and its $defs) of the value at path in model; UnresolvedReference names the
-    first part the model does not have, with the fields it has."""
-    root = model.model_json_schema(mode="serialization")
+    first part the model does not have, with the fields it has. Both are the model's own,
+    shared by every call: read them, do not change them."""
+    root = _serialization_schema(model)
     defs = root.get("$defs", {})
     schema: dict[str, Any] = root
     for k, part in enumerate(path):
@@ -99,6 +101,14 @@ def schema_at(
             raise UnresolvedReference(f"{where} has no field '{part}'{listed}")
         schema = found
     return schema, defs
+
+
+@functools.cache
+def _serialization_schema(model: type[BaseModel]) -> dict[str, Any]:
+    """The model's JSON Schema (serialization mode), made once: pydantic builds it anew at
+    every call, and the main job's 85 steps asked for their 114 references' in 0.41 s of a
+    0.52 s validation."""
+    return model.model_json_schema(mode="serialization")
 
 
 def _options(schema: dict[str, Any], defs: dict[str, Any]) -> list[dict[str, Any]]:
