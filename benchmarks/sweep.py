@@ -3,8 +3,11 @@
 The kinematic sweep is sweeps/reach_grid.yaml (reach with the tool down, home before each
 point, the three built-in robots) on a finer grid of the same box: `kinematic_points` points
 (10,125 by default, a 15 x 15 x 15 grid per robot). The pybullet sweep is the UR5 on a
-5 x 5 x 4 grid. Each runs with 1 and 2 workers; speedup = (rate with 2) / (rate with 1). The
-times include starting the worker processes, building the robots in them and the plots.
+5 x 5 x 4 grid. Each runs four times, with 1, 2, 2 and 1 workers, and a rate is the points
+of its two runs over their seconds; speedup = (rate with 2) / (rate with 1). The order
+cancels a drift of the machine's speed that is steady over the four runs: run once each,
+one after the other, a sweep read 2.33x beside a ceiling of 1.22x. The times include
+starting the worker processes, building the robots in them and the plots.
 
 The machine's own ceiling is measured beside it: the same CPU-bound work (UR5 IK solves) in
 one process, then in two at once. On a VM whose two vCPUs share a core's resources the two
@@ -28,6 +31,8 @@ from robobasis.core.tasks.sweep_report import write_plots
 from .ik import machine
 
 REACH_GRID_ROBOTS = ["hp3jc", "ur5", "baxter"]
+ORDER = (1, 2, 2, 1)
+"""Workers of the runs of each sweep, in turn."""
 REACH_GRID_BOX = {"x": (0.25, 0.41), "y": (-0.10, 0.10), "z": (0.05, 0.26)}
 
 
@@ -64,29 +69,35 @@ def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str,
         folder = Path(tmp)
         for executor, robots, grid_side, z_side in sweeps:
             spec = _spec(folder, executor, robots, grid_side, z_side)
-            rates = {}
-            for workers in (1, 2):
+            runs: dict[int, list[tuple[int, float, float, int]]] = {1: [], 2: []}
+            for k, workers in enumerate(ORDER):
                 t0 = time.perf_counter()
                 records = run_sweep(
                     spec,
-                    folder / f"{executor}-{workers}.jsonl",
+                    folder / f"{executor}-{k}.jsonl",
                     workers=workers,
                     progress=lambda: None,
                     notes=lambda _: None,
                 )
                 t1 = time.perf_counter()
-                write_plots(records, folder / f"{executor}-{workers}-plots")
+                write_plots(records, folder / f"{executor}-{k}-plots")
                 elapsed = time.perf_counter() - t0
-                rates[workers] = len(records) / elapsed
+                succeeded = sum(r["status"] == "succeeded" for r in records)
+                runs[workers].append((len(records), elapsed, elapsed - (t1 - t0), succeeded))
+            rates = {}
+            for workers, done in runs.items():
+                points, seconds = sum(r[0] for r in done), sum(r[1] for r in done)
+                rates[workers] = points / seconds
                 results.append(
                     {
                         "executor": executor,
-                        "points": len(records),
+                        "points": done[0][0],
                         "workers": workers,
-                        "seconds": elapsed,
-                        "plots_seconds": elapsed - (t1 - t0),
+                        "runs": len(done),
+                        "seconds": [r[1] for r in done],
+                        "plots_seconds": [r[2] for r in done],
                         "points_per_second": rates[workers],
-                        "succeeded": sum(r["status"] == "succeeded" for r in records),
+                        "succeeded": min(r[3] for r in done),
                     }
                 )
             results.append(

@@ -9,8 +9,8 @@ plain stepping loop, the import floor) where the target is a ratio, the limit on
 on the figure itself, and `met`. An IK row meets its target only at 100 % success (a faster
 solver that misses targets is not faster), and its p95 row bounds the tail (<= 3x the
 median). Where the machine or the dependencies alone stop short of a ratio target, its
-row's name says how far they go. The whole run took 1 min 49 s on our 2-core VM, half of it
-the sweep.
+row's name says how far they go. The whole run took 3 min 28 s on our 2-core VM, two thirds
+of it the sweep's four runs.
 """
 
 from __future__ import annotations
