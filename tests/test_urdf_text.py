@@ -92,3 +92,10 @@ def test_a_joint_no_single_value_places_is_refused() -> None:
         ModelError, match="joint 'turn' is floating: only revolute, continuous, prismatic"
     ):
         with_joints_fixed(text, {"turn": 0.1})
+
+
+def test_a_joint_without_an_axis_is_refused() -> None:
+    """An axis of zero length moves nothing: an error naming the joint and the axis."""
+    text = SLIDER.replace('<axis xyz="1 2 -2"/>', '<axis xyz="0 0 0"/>')
+    with pytest.raises(ModelError, match=r"joint 'slide' has no axis to move along: xyz \[0"):
+        with_joints_fixed(text, {"slide": 0.1})

@@ -90,9 +90,11 @@ def with_joints_fixed(xml: str, values: Mapping[str, float]) -> str:
                 f"joint '{name}' is {kind}: only {', '.join(ONE_AXIS_JOINTS)} joints are fixed "
                 "at a value"
             )
-        axis_element = joint.find("axis")
-        axis = _floats(axis_element, "xyz", "1 0 0")
-        axis /= np.linalg.norm(axis)
+        axis = _floats(joint.find("axis"), "xyz", "1 0 0")
+        length = float(np.linalg.norm(axis))
+        if not length > 0:
+            raise ModelError(f"joint '{name}' has no axis to move along: xyz {axis.tolist()}")
+        axis /= length
         origin = joint.find("origin")
         if origin is None:
             origin = ET.SubElement(joint, "origin")
