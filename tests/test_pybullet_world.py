@@ -238,3 +238,37 @@ def test_locked_joints_are_fixed_and_every_link_sits_where_pinocchio_puts_it(
         expected = data.oMf[full.getFrameId(model.tool_frame if name == "tool" else name)]
         error = base.actInv(placement).homogeneous - expected.homogeneous
         assert np.abs(error).max() < 1e-6, name
+
+
+def test_a_contact_on_a_merged_link_names_the_link_it_touches(registry: RobotRegistry) -> None:
+    """A small box at the tip of Baxter's right finger touches the merged link that carries
+    the hand (right_wrist); the contact is named by the finger link itself, as the world
+    with every link (pybullet's own verdict, the oracle) names it."""
+    robot = registry.robot("baxter")
+    names = []
+    for merged in (False, True):
+        world = PybulletWorld(robot.model, pin.SE3.Identity(), merge_fixed_links=merged)
+        try:
+            c = world.client
+            world.set_joints(robot.home)
+            if not merged:  # the box goes where the finger tip is, found on every link
+                tip = next(i for i, n in world.link_names.items() if n == "r_gripper_l_finger_tip")
+                at = p.getLinkState(
+                    world.body, tip, computeForwardKinematics=True, physicsClientId=c
+                )[4]
+            box = p.createMultiBody(
+                0.0,
+                p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.004] * 3, physicsClientId=c),
+                basePosition=at,
+                physicsClientId=c,
+            )
+            p.performCollisionDetection(physicsClientId=c)
+            contacts = world.unexpected_contacts()
+            assert contacts and all(other == box for _, other in contacts)
+            names.append({world.contact_names(contact)[0] for contact in contacts})
+            if merged:
+                assert {world.link_names[link] for link, _ in contacts} == {"right_wrist"}
+        finally:
+            world.close()
+    every_link, merged_names = names
+    assert merged_names <= every_link and "right_wrist" not in merged_names

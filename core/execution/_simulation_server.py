@@ -91,7 +91,7 @@ class SimulationServer:
         self._halt = halt
         self._progress = progress
         self._joints = joints
-        self.resting: set[tuple[str, str]] = set()
+        self.resting: set[tuple[int, int]] = set()
         lim = model.limits
         self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
         """Measured joint speeds above these are a fault (or not a number)."""
@@ -244,7 +244,7 @@ class SimulationServer:
         touching = [c for c in self.world.unexpected_contacts() if c not in self.resting]
         if not touching:
             return None
-        link, other = touching[0]
+        link, other = self.world.contact_names(touching[0])
         return f"unexpected contact: {link} / {other} at t = {t:.3f} s; motion stopped"
 
     def settle(

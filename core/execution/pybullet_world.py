@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 from robobasis.core._pybullet import p, silenced
+from robobasis.core.execution._merged_links import carried_links, touching_link
 from robobasis.core.execution.errors import ExecutorError
 from robobasis.core.kinematics.frames import (
     FloatArray,
@@ -77,15 +78,15 @@ class PybulletWorld:
         c = self.client
         urdf = Path(self._folder.name) / f"{self.model.name}.urdf"
         # locked joints fixed at their values: no motor to hold them, every step
-        urdf.write_text(
-            with_joints_fixed(
-                with_negligible_inertials(self.model.urdf_xml), self.model.locked_joints
-            )
+        self._urdf = with_joints_fixed(
+            with_negligible_inertials(self.model.urdf_xml), self.model.locked_joints
         )
+        urdf.write_text(self._urdf)
         # the body's base is the URDF root; the model's base frame sits root_T_base from it
         position, orientation = pose_to_pybullet(
             self.world_T_base * self.model.root_T_base.inverse()
         )
+        self._base = position, orientation
         flags = p.URDF_USE_INERTIA_FROM_FILE
         if self.merge_fixed_links:
             flags |= p.URDF_MERGE_FIXED_LINKS
@@ -116,8 +117,10 @@ class PybulletWorld:
         self.joint_indices = [joints[name] for name in self.model.joint_names]
         self.tool_link, self._tool_offset = self._tool_on(joints, links)
         self.link_names = {i: name for name, i in links.items()}
-        """The body's links by index: where fixed links were merged, a contact with one of
-        them is named by the link it was merged into."""
+        """The body's links by index (where fixed links were merged, the carriers)."""
+        self._carried = carried_links(self._urdf, links) if self.merge_fixed_links else {}
+        """Per merged link carrying other links' shapes, those links: what a contact on it
+        may touch (`contact_names`)."""
         self.moving_links = self._moving_links()
         """Links the model's joints move: a contact of one of them with another body is
         never expected."""
@@ -164,17 +167,31 @@ class PybulletWorld:
                 k = parent[k]
         return moving
 
-    def unexpected_contacts(self) -> list[tuple[str, str]]:
-        """(robot link, other body) of every contact of a moving link with another body in
-        this simulation (the robot's own links do not collide in pybullet by default)."""
+    def unexpected_contacts(self) -> list[tuple[int, int]]:
+        """(robot link index, other body id) of every contact of a moving link with another
+        body in this simulation (the robot's own links do not collide in pybullet by
+        default), in pybullet's order; `contact_names` words one."""
         out = []
         for point in p.getContactPoints(bodyA=self.body, physicsClientId=self.client):
             other, link = point[2], point[3]
             if other != self.body and link in self.moving_links:
-                info = p.getBodyInfo(other, physicsClientId=self.client)
-                name = info[1].decode() or info[0].decode() or f"body {other}"
-                out.append((self.link_names.get(link, f"link {link}"), name))
+                out.append((link, other))
         return out
+
+    def contact_names(self, contact: tuple[int, int]) -> tuple[str, str]:
+        """(robot link, other body) of a contact by name: on a merged link, the URDF link
+        among those it carries that is nearest the other body (see _merged_links)."""
+        link, other = contact
+        c = self.client
+        name = self.link_names.get(link, f"link {link}")
+        carried = self._carried.get(link)
+        if carried:
+            positions = [s[0] for s in self.joint_states()]
+            joints = dict(zip(self.model.joint_names, positions, strict=True))
+            folder = Path(self._folder.name)
+            name = touching_link(c, self._urdf, folder, self._base, joints, carried, other) or name
+        info = p.getBodyInfo(other, physicsClientId=c)
+        return name, info[1].decode() or info[0].decode() or f"body {other}"
 
     def close(self) -> None:
         """Disconnect the client and remove the temporary URDF."""
