@@ -265,7 +265,7 @@ def test_a_contact_on_a_merged_link_names_the_link_it_touches(registry: RobotReg
             p.performCollisionDetection(physicsClientId=c)
             contacts = world.unexpected_contacts()
             assert contacts and all(other == box for _, other in contacts)
-            names.append({world.contact_names(contact)[0] for contact in contacts})
+            names.append({world.contact_names(contact)[0] for contact in set(contacts)})
             if merged:
                 assert {world.link_names[link] for link, _ in contacts} == {"right_wrist"}
         finally:
