@@ -9,13 +9,15 @@ import functools
 import numpy as np
 import pybullet as p
 import pytest
-from robobasis.core.perception.camera import DepthNoise, RGBDFrame, render
+from robobasis.core.perception.camera import KINECT, DepthNoise, RGBDFrame, render
 from robobasis.core.perception.detection import (
+    COARSE_STRIDE,
     MAX_FIT_POINTS,
     SATURATION,
     SCRATCH_BYTES,
     VALUE,
     _fit_subset,
+    _grid,
     _median,
     cluster,
     detect,
@@ -111,6 +113,74 @@ def test_a_frame_of_float_or_strided_colors_is_read_as_its_uint8_twin(scene) -> 
         twin = RGBDFrame(rgb, frame.depth, frame.intrinsics, frame.camera_pose)
         again = detect_in_frame(twin, hue_range("red"), shape="cube", size=0.05)
         assert again.centre is not None and np.array_equal(again.centre, found.centre)
+
+
+RED, WHITE = (220, 20, 30), (255, 255, 255)
+
+
+def _drawn_frame(strokes: list[tuple[slice, slice]]) -> RGBDFrame:
+    """A 640 x 480 white frame, red where the strokes (row and column slices) paint, a metre
+    of depth everywhere but a strip of no reading along the bottom."""
+    rgb = np.full((KINECT.height, KINECT.width, 3), WHITE, dtype=np.uint8)
+    for rows, cols in strokes:
+        rgb[rows, cols] = RED
+    depth = np.ones((KINECT.height, KINECT.width), dtype=np.float32)
+    depth[-6:] = np.nan
+    return RGBDFrame(rgb, depth, KINECT, np.eye(4))
+
+
+def _whole_frame_blob_sizes(frame: RGBDFrame) -> list[int]:
+    """The oracle: the pixel counts of the painted blobs with a reading, by OpenCV's
+    connected components over the whole frame (no HSV, no window), largest first."""
+    import cv2
+
+    red = (frame.rgb == RED).all(axis=-1)
+    crop = (red & np.isfinite(frame.depth)).view(np.uint8)
+    count, _, stats, _ = cv2.connectedComponentsWithStats(crop, connectivity=8)
+    return sorted((int(stats[k, cv2.CC_STAT_AREA]) for k in range(1, count)), reverse=True)
+
+
+@pytest.mark.parametrize("shape", [(480, 640), (481, 641), (7, 5)])
+def test_the_coarse_grid_is_the_strided_view(
+    rng: np.random.Generator, shape: tuple[int, int]
+) -> None:
+    """The coarse grid of a frame is rgb[::2, ::2] exactly, whether OpenCV shrinks it (even
+    sides, uint8, C order) or numpy copies it (odd sides, floats, Fortran order)."""
+    rgb = rng.integers(0, 256, size=(*shape, 3)).astype(np.uint8)
+    for image in (rgb, rgb.astype(float), np.asfortranarray(rgb)):
+        grid = _grid(image, COARSE_STRIDE)
+        assert grid.dtype == np.uint8 and grid.flags.c_contiguous
+        assert np.array_equal(grid, rgb[::COARSE_STRIDE, ::COARSE_STRIDE])
+
+
+def test_a_blob_reaching_far_off_the_grid_is_found_whole() -> None:
+    """A small square with a tail one pixel thin along odd rows and columns, winding across
+    the frame to its edges (through the strip without depth too), and a second square: the
+    blobs found are the whole frame's, pixel for pixel, though only the squares touch the
+    coarse grid."""
+    frame = _drawn_frame(
+        [
+            (np.s_[200:204], np.s_[300:304]),  # the square the grid sees
+            (np.s_[201:202], np.s_[303:602]),  # east along row 201
+            (np.s_[21:202], np.s_[601:602]),  # north along column 601
+            (np.s_[21:22], np.s_[0:602]),  # west along row 21 to the frame's edge
+            (np.s_[21:480], np.s_[3:4]),  # south along column 3 to the bottom
+            (np.s_[100:110], np.s_[100:120]),  # a second blob
+        ]
+    )
+    found = detect_in_frame(frame, hue_range("red"), min_pixels=1)
+    assert [count for count, _ in found.blobs] == _whole_frame_blob_sizes(frame)
+    assert found.blobs[0][0] > 1500
+
+
+def test_a_thin_blob_off_the_grid_alone_is_not_looked_for() -> None:
+    """A line one pixel thin is a blob when it lies on a grid row (row 100), and is not
+    looked for when it lies between (row 101) with nothing else of the color in the frame,
+    as COARSE_STRIDE says."""
+    on_grid = detect_in_frame(_drawn_frame([(np.s_[100:101], np.s_[50:150])]), hue_range("red"))
+    assert [count for count, _ in on_grid.blobs] == [100]
+    off_grid = detect_in_frame(_drawn_frame([(np.s_[101:102], np.s_[50:150])]), hue_range("red"))
+    assert off_grid.blobs == [] and off_grid.centre is None
 
 
 @pytest.mark.parametrize("n", [MAX_FIT_POINTS + 1, 708, 1100])

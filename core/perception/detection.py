@@ -81,8 +81,12 @@ def _hsv_mask_u8(
     hue: tuple[float, float],
     saturation: tuple[float, float],
     value: tuple[float, float],
+    *,
+    reuse: bool = True,
 ) -> np.ndarray:
-    """OpenCV's mask (255 inside the range, else 0, as uint8) of an H x W x 3 uint8 image."""
+    """OpenCV's mask (255 inside the range, else 0, as uint8) of an H x W x 3 uint8 image;
+    reuse: convert into this thread's kept HSV image (for images of the same shape call
+    after call; a window whose shape changes every frame gets a fresh one)."""
     import cv2  # here: OpenCV costs 0.3 s to import, which commands without a camera skip
 
     s_lo, s_hi = round(saturation[0] * 255), round(saturation[1] * 255)
@@ -96,7 +100,7 @@ def _hsv_mask_u8(
         # one quantum (2 degrees) at a band's edge.
         conversion = cv2.COLOR_BGR2HSV
         h_lo, h_hi = 240 - h_hi, 600 - h_lo
-    hsv = cv2.cvtColor(image, conversion, dst=_scratch(image.shape))
+    hsv = cv2.cvtColor(image, conversion, dst=_scratch(image.shape) if reuse else None)
 
     def band(a: float, b: float) -> np.ndarray:
         return cv2.inRange(
@@ -117,6 +121,71 @@ def _fit_subset(n: int) -> np.ndarray:
     indices = np.random.default_rng(0).choice(n, MAX_FIT_POINTS, replace=False)
     indices.flags.writeable = False
     return indices
+
+
+COARSE_STRIDE = 2
+"""A frame's color is looked for first on every second row and column (a quarter of the
+pixels: the mask of a 640 x 480 frame took 0.74 ms, a quarter's 0.2 ms), then in full around
+what was found. A blob is found when one of its pixels lies on that grid, as every blob
+holding a 2 x 2 square of pixels does; a blob with none there (a line one pixel thin along
+an odd row or column) is found only beside one that has."""
+
+
+def _grid(rgb: np.ndarray, step: int) -> np.ndarray:
+    """rgb[::step, ::step] as contiguous uint8: by OpenCV's nearest-pixel shrink (0.17 ms for
+    a 640 x 480 frame against numpy's 0.6-0.9 ms copy of the strided view) when both sides
+    are multiples of the step, which is when its sampling is exactly that view's."""
+    import cv2
+
+    rows, cols = rgb.shape[:2]
+    if rows % step or cols % step or rgb.dtype != np.uint8 or not rgb.flags.c_contiguous:
+        return _as_u8(rgb[::step, ::step])
+    shrink = 1 / step
+    return np.asarray(cv2.resize(rgb, None, fx=shrink, fy=shrink, interpolation=cv2.INTER_NEAREST))
+
+
+def _color_window(
+    rgb: np.ndarray,
+    hue: tuple[float, float],
+    saturation: tuple[float, float],
+    value: tuple[float, float],
+) -> tuple[np.ndarray, int, int] | None:
+    """The full mask (uint8) of a window of the image holding every blob of the color with a
+    pixel on the coarse grid, and the window's first row and column; None when no pixel of
+    the grid has the color.
+
+    The window starts as the grid's matches' bounding box, a stride wider on each side, and
+    grows on every side where a pixel of its outermost row or column has the color (short of
+    the image's edge): once none has, no blob with a pixel inside reaches out of it, since
+    an inner pixel's 8 neighbours all lie in the window."""
+    import cv2
+
+    step = COARSE_STRIDE
+    coarse = _hsv_mask_u8(_grid(rgb, step), hue, saturation, value)
+    c0, r0, width, height = cv2.boundingRect(coarse)
+    if width == 0:
+        return None
+    rows, cols = rgb.shape[:2]
+    top, left = max((r0 - 1) * step, 0), max((c0 - 1) * step, 0)
+    bottom = min((r0 + height) * step + 1, rows)
+    right = min((c0 + width) * step + 1, cols)
+    while True:
+        mask = _hsv_mask_u8(
+            _as_u8(rgb[top:bottom, left:right]), hue, saturation, value, reuse=False
+        )
+        grow = max(16, (bottom - top) // 2, (right - left) // 2)  # geometric: few rounds
+        edges = (
+            top > 0 and mask[0].any(),
+            bottom < rows and mask[-1].any(),
+            left > 0 and mask[:, 0].any(),
+            right < cols and mask[:, -1].any(),
+        )
+        if not any(edges):
+            return mask, top, left
+        top = max(top - grow, 0) if edges[0] else top
+        bottom = min(bottom + grow, rows) if edges[1] else bottom
+        left = max(left - grow, 0) if edges[2] else left
+        right = min(right + grow, cols) if edges[3] else right
 
 
 class Detection(NamedTuple):
@@ -227,13 +296,13 @@ def detect_in_frame(
     """The largest blob of the color, its 3-D points and centre (camera frame)."""
     import cv2
 
-    color = _hsv_mask_u8(_as_u8(frame.rgb), hue, saturation, value)
-    c0, r0, width, height = cv2.boundingRect(color)
-    if width == 0:
+    found = _color_window(frame.rgb, hue, saturation, value)
+    if found is None:
         return FrameDetection([], None, None, 0, None)
-    # the rest looks only at the region that holds the color: most of a frame is not
-    window = np.s_[r0 : r0 + height, c0 : c0 + width]
-    crop = (color[window] > 0) & np.isfinite(frame.depth[window])
+    # the rest looks only at the window that holds the color: most of a frame is not
+    color, r0, c0 = found
+    window = np.s_[r0 : r0 + color.shape[0], c0 : c0 + color.shape[1]]
+    crop = (color > 0) & np.isfinite(frame.depth[window])
     count, labels, stats, _ = cv2.connectedComponentsWithStats(crop.view(np.uint8), connectivity=8)
     order = sorted(
         (k for k in range(1, count) if stats[k, cv2.CC_STAT_AREA] >= min_pixels),
