@@ -128,7 +128,7 @@ COARSE_STRIDE = 2
 pixels: the mask of a 640 x 480 frame took 0.74 ms, a quarter's 0.2 ms), then in full around
 what was found. A blob is found when one of its pixels lies on that grid, as every blob
 holding a 2 x 2 square of pixels does; a blob with none there (a line one pixel thin along
-an odd row or column) is found only beside one that has."""
+an odd row or column) is found only when it lies in the window of blobs that have one."""
 
 
 def _grid(rgb: np.ndarray, step: int) -> np.ndarray:
