@@ -9,7 +9,8 @@ counter in shared memory, every period), gravity compensation and the controller
 (limits, runaway, contacts) at every step, then settling. The plain loop is the same
 PybulletWorld's robot in this process, stepped by bare pybullet calls along the same
 trajectory (position control, stepSimulation, nothing else); "with readings" adds the
-joint reading of every step that any controller needs. Times are per simulated step (the
+joint reading of every step that any controller needs: pybullet's getJointStates, its
+tuples as the executor reads them (no arrays made of them). Times are per simulated step (the
 executor's include its settling steps), best of `rounds`, the three taking turns round by
 round; the UR5's ratio is the target's (<= 1.3).
 """
@@ -116,6 +117,6 @@ def _loop(
             physicsClientId=client,
         )
         p.stepSimulation(physicsClientId=client)
-        if readings:
-            world.joints()
+        if readings:  # pybullet's tuples, as the executor reads them (no arrays per step)
+            world.joint_states()
     return (time.perf_counter() - t0) / len(desired) * 1e6
