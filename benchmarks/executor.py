@@ -10,9 +10,10 @@ counter in shared memory, every period), gravity compensation and the controller
 PybulletWorld's robot in this process, stepped by bare pybullet calls along the same
 trajectory (position control, stepSimulation, nothing else); "with readings" adds the
 joint reading of every step that any controller needs: pybullet's getJointStates, its
-tuples as the executor reads them (no arrays made of them). Times are per simulated step (the
-executor's include its settling steps), best of `rounds`, the three taking turns round by
-round; the UR5's ratio is the target's (<= 1.3).
+tuples as the executor reads them (no arrays made of them); "with checks" holds each
+reading against the joints' position and speed bounds too, as the executor's check does
+every step. Times are per simulated step (the executor's include its settling steps), best
+of `rounds`, the four taking turns round by round; the UR5's ratio is the target's (<= 1.3).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from robobasis.core.execution._simulation_server import joint_bounds
 from robobasis.core.execution.pybullet_executor import PybulletExecutor
 from robobasis.core.execution.pybullet_world import PybulletWorld
 from robobasis.core.execution.trajectory import time_parameterize
@@ -60,9 +62,10 @@ def _robot(registry: RobotRegistry, name: str, rounds: int) -> dict[str, Any]:
     desired = np.array([trajectory.sample((k + 1) * dt) for k in range(steps)])
     velocity = np.diff(np.vstack([home, desired]), axis=0) / dt
     world = PybulletWorld(model, robot.world_T_base, time_step=dt)
-    # the three take turns round by round: this VM's speed drifts by up to 1.6x within a
+    # the four take turns round by round: this VM's speed drifts by up to 1.6x within a
     # minute, and measured one after the other the ratio moved with it
-    executor_us, plain_us, readings_us = [], [], []
+    bounds = joint_bounds(model)
+    executor_us, plain_us, readings_us, checks_us = [], [], [], []
     try:
         for _ in range(rounds):
             executor.disconnect()
@@ -73,10 +76,11 @@ def _robot(registry: RobotRegistry, name: str, rounds: int) -> dict[str, Any]:
             executor_us.append(wall / (report.duration / dt) * 1e6)
             plain_us.append(_loop(world, home, desired, velocity, readings=False))
             readings_us.append(_loop(world, home, desired, velocity, readings=True))
+            checks_us.append(_loop(world, home, desired, velocity, readings=True, checks=bounds))
     finally:
         executor.disconnect()
         world.close()
-    plain, with_readings = min(plain_us), min(readings_us)
+    plain, with_readings, with_checks = min(plain_us), min(readings_us), min(checks_us)
     best = min(executor_us)
     return {
         "robot": name,
@@ -85,8 +89,10 @@ def _robot(registry: RobotRegistry, name: str, rounds: int) -> dict[str, Any]:
         "executor_us_per_step": best,
         "plain_loop_us_per_step": plain,
         "plain_loop_with_readings_us_per_step": with_readings,
+        "plain_loop_with_checks_us_per_step": with_checks,
         "ratio_to_plain_loop": best / plain,
         "ratio_to_loop_with_readings": best / with_readings,
+        "ratio_to_loop_with_checks": best / with_checks,
         **({"target_ratio": 1.3} if name == TARGET_ROBOT else {}),
     }
 
@@ -98,8 +104,11 @@ def _loop(
     velocity: np.ndarray,
     *,
     readings: bool,
+    checks: list[tuple[float, float, float]] | None = None,
 ) -> float:
-    """Microseconds per step of a plain stepping loop along desired, from home."""
+    """Microseconds per step of a plain stepping loop along desired, from home; checks
+    (readings implied): each reading is held against these bounds (`joint_bounds`), as the
+    executor's limit and runaway check holds it, every step."""
     from robobasis.core._pybullet import p
 
     body, joints, client = world.body, world.joint_indices, world.client
@@ -117,6 +126,13 @@ def _loop(
             physicsClientId=client,
         )
         p.stepSimulation(physicsClientId=client)
-        if readings:  # pybullet's tuples, as the executor reads them (no arrays per step)
+        # pybullet's tuples, as the executor reads them (no arrays made per step)
+        if checks is not None:
+            for (position, speed, _, _), (lowest, highest, fastest) in zip(
+                world.joint_states(), checks, strict=True
+            ):
+                if not (lowest <= position <= highest and abs(speed) <= fastest):
+                    raise RuntimeError(f"the plain loop left the joint bounds at {position}")
+        elif readings:
             world.joint_states()
     return (time.perf_counter() - t0) / len(desired) * 1e6

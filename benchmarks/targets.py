@@ -255,11 +255,14 @@ def _sweep(report: Mapping[str, Any]) -> list[TargetRow]:
 
 def _executor(report: Mapping[str, Any]) -> list[TargetRow]:
     (row,) = (r for r in report["results"] if "target_ratio" in r)
-    reading = row["plain_loop_with_readings_us_per_step"] / row["plain_loop_us_per_step"]
+    plain = row["plain_loop_us_per_step"]
+    reading = row["plain_loop_with_readings_us_per_step"] / plain
+    checking = row["plain_loop_with_checks_us_per_step"] / plain
     return [
         _ratio_row(
             f"pybullet executor on {row['robot']}, per simulated step (the plain loop reading "
-            f"the joints every step, as the executor's checks must: {reading:.2f}x)",
+            f"the joints every step: {reading:.2f}x; reading and checking them, as the "
+            f"executor must: {checking:.2f}x)",
             row["executor_us_per_step"],
             "us",
             "plain pybullet stepping loop",

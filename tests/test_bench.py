@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import numpy as np
+import pinocchio as pin
+import pytest
 from robobasis.benchmarks import ik as ik_bench
 from robobasis.core.framework.registry import RobotRegistry
 
@@ -54,10 +57,36 @@ def test_reach_with_a_skill_is_timed_on_a_successful_reach(registry: RobotRegist
     assert row["first_reach_ms"] > 0
 
 
+def test_the_checked_plain_loop_holds_every_reading_against_the_bounds(
+    registry: RobotRegistry,
+) -> None:
+    """The floor loop with checks compares each step's reading with the executor's own
+    bounds: it runs through the benchmark's motion within them, and stops at the first
+    reading past a bound drawn inside the motion."""
+    from robobasis.benchmarks.executor import MOVE, _loop
+    from robobasis.core.execution._simulation_server import joint_bounds
+    from robobasis.core.execution.pybullet_world import PybulletWorld
+
+    model = registry.robot("ur5").model
+    home = registry.robot("ur5").adapter.home_configuration(model)
+    desired = home + np.linspace(0.0, 1.0, 1000)[:, None] * MOVE[: model.dof]
+    velocity = np.zeros_like(desired)
+    bounds = joint_bounds(model)
+    world = PybulletWorld(model, pin.SE3.Identity(), time_step=0.001)
+    try:
+        assert _loop(world, home, desired, velocity, readings=True, checks=bounds) > 0
+        lowest, _, fastest = bounds[0]
+        tight = [(lowest, float(home[0]) + 0.05, fastest), *bounds[1:]]
+        with pytest.raises(RuntimeError, match="left the joint bounds"):
+            _loop(world, home, desired, velocity, readings=True, checks=tight)
+    finally:
+        world.close()
+
+
 def test_executor_benchmark_times_the_executor_beside_the_plain_loops(
     registry: RobotRegistry,
 ) -> None:
-    """One round gives, on the UR5 and on Baxter, the executor's and both plain loops' time
+    """One round gives, on the UR5 and on Baxter, the executor's and the three plain loops' time
     per step on the same motion, and the ratios between them; the target is the UR5's."""
     from robobasis.benchmarks import executor
 
@@ -66,11 +95,11 @@ def test_executor_benchmark_times_the_executor_beside_the_plain_loops(
     assert [row.get("target_ratio") for row in rows] == [1.3, None]
     for row in rows:
         assert row["motion_steps"] > 100
-        for key in ("executor", "plain_loop", "plain_loop_with_readings"):
+        loops = ("plain_loop", "plain_loop_with_readings", "plain_loop_with_checks")
+        for key in ("executor", *loops):
             assert row[f"{key}_us_per_step"] > 0
-        assert row["ratio_to_plain_loop"] == (
-            row["executor_us_per_step"] / row["plain_loop_us_per_step"]
-        )
-        assert row["ratio_to_loop_with_readings"] == (
-            row["executor_us_per_step"] / row["plain_loop_with_readings_us_per_step"]
-        )
+        ratios = ("plain_loop", "loop_with_readings", "loop_with_checks")
+        for loop, ratio in zip(loops, ratios, strict=True):
+            assert row[f"ratio_to_{ratio}"] == (
+                row["executor_us_per_step"] / row[f"{loop}_us_per_step"]
+            )

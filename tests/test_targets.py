@@ -61,7 +61,7 @@ def test_every_target_has_a_row(report: dict[str, Any]) -> None:
 def test_the_ratio_rows_name_their_floors(report: dict[str, Any]) -> None:
     """The startup, sweep and executor rows say in their names how far the machine or the
     dependencies alone go: the imports of plugins.toml's models, two processes side by side,
-    a plain loop that reads the joints every step."""
+    a plain loop that reads the joints every step, and one that checks them too."""
     (startup,) = report["reports"]["startup"]["results"]
     assert _row(report, "robobasis fk")["target"].endswith(
         f"imported alone: {startup['config_models_ratio']:.2f}x)"
@@ -69,8 +69,13 @@ def test_the_ratio_rows_name_their_floors(report: dict[str, Any]) -> None:
     ceiling = report["reports"]["sweep"]["results"][-1]["machine_ceiling_2_processes"]
     assert f"two-process ceiling {ceiling:.2f}x" in _row(report, "sweep")["target"]
     (loop,) = (r for r in report["reports"]["executor"]["results"] if r["robot"] == "ur5")
-    reading = loop["plain_loop_with_readings_us_per_step"] / loop["plain_loop_us_per_step"]
-    assert _row(report, "pybullet executor")["target"].endswith(f"must: {reading:.2f}x)")
+    plain = loop["plain_loop_us_per_step"]
+    reading = loop["plain_loop_with_readings_us_per_step"] / plain
+    checking = loop["plain_loop_with_checks_us_per_step"] / plain
+    assert _row(report, "pybullet executor")["target"].endswith(
+        f"every step: {reading:.2f}x; reading and checking them, as the executor must: "
+        f"{checking:.2f}x)"
+    )
 
 
 def test_met_follows_each_rows_bound(report: dict[str, Any]) -> None:

@@ -73,6 +73,20 @@ class PeriodResult(NamedTuple):
     ran)."""
 
 
+def joint_bounds(model: RobotModel) -> list[tuple[float, float, float]]:
+    """(lowest position, highest position, fastest speed) of each joint, as floats: a
+    measured joint outside them, or not a number, is a fault of the motion."""
+    lim = model.limits
+    return list(
+        zip(
+            (lim.lower - LIMIT_SLACK).tolist(),
+            (lim.upper + LIMIT_SLACK).tolist(),
+            (RUNAWAY_SPEED * lim.velocity).tolist(),
+            strict=True,
+        )
+    )
+
+
 class SimulationServer:
     """The requests the parent may make, as methods."""
 
@@ -92,18 +106,9 @@ class SimulationServer:
         self._progress = progress
         self._joints = joints
         self.resting: set[tuple[int, int]] = set()
-        lim = model.limits
-        self._fastest = (RUNAWAY_SPEED * lim.velocity).tolist()
+        self._bounds = joint_bounds(model)
+        self._fastest = [fastest for _, _, fastest in self._bounds]
         """Measured joint speeds above these are a fault (or not a number)."""
-        self._bounds = list(
-            zip(
-                (lim.lower - LIMIT_SLACK).tolist(),
-                (lim.upper + LIMIT_SLACK).tolist(),
-                self._fastest,
-                strict=True,
-            )
-        )
-        """(lowest position, highest position, fastest speed) of each joint, as floats."""
 
     def joints(self) -> tuple[FloatArray, FloatArray]:
         return self.world.joints()
