@@ -21,7 +21,7 @@ import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import yaml
@@ -34,6 +34,16 @@ REACH_GRID_ROBOTS = ["hp3jc", "ur5", "baxter"]
 ORDER = (1, 2, 2, 1)
 """Workers of the runs of each sweep, in turn."""
 REACH_GRID_BOX = {"x": (0.25, 0.41), "y": (-0.10, 0.10), "z": (0.05, 0.26)}
+
+
+class _Run(NamedTuple):
+    """One run of a sweep."""
+
+    points: int
+    seconds: float
+    """The whole run, plots included."""
+    plots_seconds: float
+    succeeded: int
 
 
 def _spec(folder: Path, executor: str, robots: list[str], side: int, z_side: int) -> Path:
@@ -69,7 +79,7 @@ def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str,
         folder = Path(tmp)
         for executor, robots, grid_side, z_side in sweeps:
             spec = _spec(folder, executor, robots, grid_side, z_side)
-            runs: dict[int, list[tuple[int, float, float, int]]] = {1: [], 2: []}
+            runs: dict[int, list[_Run]] = {1: [], 2: []}
             for k, workers in enumerate(ORDER):
                 t0 = time.perf_counter()
                 records = run_sweep(
@@ -83,21 +93,20 @@ def run(kinematic_points: int = 10_000, pybullet_points: int = 100) -> dict[str,
                 write_plots(records, folder / f"{executor}-{k}-plots")
                 elapsed = time.perf_counter() - t0
                 succeeded = sum(r["status"] == "succeeded" for r in records)
-                runs[workers].append((len(records), elapsed, elapsed - (t1 - t0), succeeded))
+                runs[workers].append(_Run(len(records), elapsed, elapsed - (t1 - t0), succeeded))
             rates = {}
             for workers, done in runs.items():
-                points, seconds = sum(r[0] for r in done), sum(r[1] for r in done)
-                rates[workers] = points / seconds
+                rates[workers] = sum(r.points for r in done) / sum(r.seconds for r in done)
                 results.append(
                     {
                         "executor": executor,
-                        "points": done[0][0],
+                        "points": done[0].points,
                         "workers": workers,
                         "runs": len(done),
-                        "seconds": [r[1] for r in done],
-                        "plots_seconds": [r[2] for r in done],
+                        "seconds": [r.seconds for r in done],
+                        "plots_seconds": [r.plots_seconds for r in done],
                         "points_per_second": rates[workers],
-                        "succeeded": min(r[3] for r in done),
+                        "succeeded": min(r.succeeded for r in done),
                     }
                 )
             results.append(
