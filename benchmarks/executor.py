@@ -126,13 +126,14 @@ def _loop(
             physicsClientId=client,
         )
         p.stepSimulation(physicsClientId=client)
-        # pybullet's tuples, as the executor reads them (no arrays made per step)
+        # pybullet's tuples by the bare call, as the executor's servo reads them (no
+        # arrays made per step)
         if checks is not None:
             for (position, speed, _, _), (lowest, highest, fastest) in zip(
-                world.joint_states(), checks, strict=True
+                p.getJointStates(body, joints, physicsClientId=client), checks, strict=True
             ):
                 if not (lowest <= position <= highest and abs(speed) <= fastest):
                     raise RuntimeError(f"the plain loop left the joint bounds at {position}")
         elif readings:
-            world.joint_states()
+            p.getJointStates(body, joints, physicsClientId=client)
     return (time.perf_counter() - t0) / len(desired) * 1e6
