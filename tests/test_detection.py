@@ -18,7 +18,6 @@ from robobasis.core.perception.detection import (
     VALUE,
     _fit_subset,
     _grid,
-    _median,
     cluster,
     detect,
     detect_in_frame,
@@ -195,6 +194,17 @@ def test_the_fit_subset_is_default_rng_0_s_choice_every_time(n: int) -> None:
         _fit_subset(n)[0] = 0
 
 
+def test_the_fit_subset_of_n_does_not_depend_on_the_sizes_drawn_before() -> None:
+    """Each size's subset is drawn from the seed-0 state, whichever sizes were drawn
+    before it (the one generator is reset, never carried on)."""
+    sizes = [900, MAX_FIT_POINTS + 3, 4000, 900 + 1]
+    expected = {n: np.random.default_rng(0).choice(n, MAX_FIT_POINTS, replace=False) for n in sizes}
+    for order in (sizes, sizes[::-1]):
+        _fit_subset.cache_clear()
+        for n in order:
+            assert np.array_equal(_fit_subset(n), expected[n])
+
+
 def test_the_reused_hsv_image_never_leaks_into_a_returned_mask(
     rng: np.random.Generator,
 ) -> None:
@@ -304,12 +314,3 @@ def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> N
     stray = np.array([[0.5, 0, 0], [0, 0.4, 0]])
     kept = reject_outliers(np.vstack([body, stray]), 3.0)
     assert kept.shape[0] >= 95 and np.abs(kept).max() < 0.1
-
-
-@pytest.mark.parametrize("n", [1, 2, 3, 4, 101, 800, 801])
-def test_the_partition_median_is_numpy_s(rng: np.random.Generator, n: int) -> None:
-    """The outlier test's median equals np.median exactly, for odd and even counts and per
-    column of a blob."""
-    blob, values = rng.normal(size=(n, 3)), rng.normal(size=n)
-    assert np.array_equal(_median(blob), np.median(blob, axis=0))
-    assert _median(values) == np.median(values)

@@ -12,6 +12,7 @@ from robobasis.core.perception.shape_fit import (
     _box_distances,
     _cross,
     _CubeFits,
+    _median,
     fit_sphere,
     fit_upright_cube,
 )
@@ -173,3 +174,12 @@ def test_the_small_cross_product_is_numpy_s(rng: np.random.Generator) -> None:
     for _ in range(20):
         a, b = rng.normal(size=3), rng.normal(size=3)
         assert np.allclose(_cross(a, b), np.cross(a, b), atol=1e-15)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 101, 800, 801])
+def test_the_partition_median_is_numpy_s(rng: np.random.Generator, n: int) -> None:
+    """The median of the cube fit's start and of the outlier test equals np.median exactly,
+    for odd and even counts and per column of a blob."""
+    blob, values = rng.normal(size=(n, 3)), rng.normal(size=n)
+    assert np.array_equal(_median(blob), np.median(blob, axis=0))
+    assert _median(values) == np.median(values)

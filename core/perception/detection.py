@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.perception._linkage import single_linkage_labels
 from robobasis.core.perception.camera import RGBDFrame
-from robobasis.core.perception.shape_fit import fit_sphere, fit_upright_cube
+from robobasis.core.perception.shape_fit import _median, fit_sphere, fit_upright_cube
 
 Shape = Literal["cube", "sphere"]
 MAX_FIT_POINTS = 150
@@ -114,11 +114,19 @@ def _hsv_mask_u8(
     return np.asarray(cv2.bitwise_or(upper, band(0, h_hi), dst=upper))
 
 
+_SUBSET_DRAW = np.random.default_rng(0)
+_SUBSET_START = _SUBSET_DRAW.bit_generator.state
+_SUBSET_LOCK = threading.Lock()
+
+
 @functools.lru_cache(maxsize=4096)
 def _fit_subset(n: int) -> np.ndarray:
     """The indices of the shape fit's fixed random subset of n points: default_rng(0)'s
-    choice, made once per n (a generator and its choice cost 0.1 ms of a frame's 2)."""
-    indices = np.random.default_rng(0).choice(n, MAX_FIT_POINTS, replace=False)
+    choice, made once per n. One generator is reset to its seed-0 state for each n (a new
+    generator's seeding cost a frame 0.1-0.2 ms of its 2, where blob sizes seldom repeat)."""
+    with _SUBSET_LOCK:
+        _SUBSET_DRAW.bit_generator.state = _SUBSET_START
+        indices = _SUBSET_DRAW.choice(n, MAX_FIT_POINTS, replace=False)
     indices.flags.writeable = False
     return indices
 
@@ -233,14 +241,6 @@ def reject_outliers(points: FloatArray, mad_factor: float) -> FloatArray:
     return np.asarray(points[deviation <= mad_factor * 1.4826 * mad])
 
 
-def _median(values: FloatArray) -> FloatArray:
-    """np.median along the first axis, exactly (the mean of the middle two of an even
-    count), by one partial sort: np.median's own checks cost 50 us a call on a blob."""
-    n = len(values)
-    middle = np.partition(values, [(n - 1) // 2, n // 2], axis=0)
-    return np.asarray((middle[(n - 1) // 2] + middle[n // 2]) / 2)
-
-
 def detect(
     cloud: FloatArray,
     hue: tuple[float, float],
@@ -323,6 +323,6 @@ def detect_in_frame(
     if shape == "sphere":
         centre, residual = fit_sphere(subset, size)
     else:
-        up = frame.camera_pose[:3, :3].T @ np.array([0.0, 0.0, 1.0])  # world up, camera frame
+        up = frame.camera_pose[2, :3].copy()  # world up in the camera frame: R^T e_z
         centre, residual = fit_upright_cube(subset, size, up)
     return FrameDetection(blobs, centre, surface, len(points), residual)

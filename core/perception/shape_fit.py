@@ -13,6 +13,14 @@ import numpy as np
 from robobasis.core.kinematics.frames import FloatArray
 
 
+def _median(values: FloatArray) -> FloatArray:
+    """np.median along the first axis, exactly (the mean of the middle two of an even
+    count), by one partial sort: np.median's own checks cost 25-50 us a call on a blob."""
+    n = len(values)
+    middle = np.partition(values, [(n - 1) // 2, n // 2], axis=0)
+    return np.asarray((middle[(n - 1) // 2] + middle[n // 2]) / 2)
+
+
 def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
     """Centre of a sphere of known radius through the points (camera frame: the centre lies
     behind the visible surface); Gauss-Newton from the surface centroid pushed back."""
@@ -33,7 +41,9 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
 ITERATIONS = 15
 """Levenberg-Marquardt iterations of a cube fit in all."""
 SETTLED_STEP = 1e-5
-"""A step of the centre this small (m, far below the depth noise) ends a fit."""
+"""A step of the centre this small (m, far below the depth noise) ends a fit. Not more:
+at 1e-4 a fit of the test cell's yellow cube stopped 1.7 mm short of its minimum, still
+creeping toward it in steps under 0.1 mm (fits elsewhere took one evaluation fewer)."""
 
 
 def _box_distances(
@@ -190,7 +200,7 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     if max(abs(s - side) for s in sides) <= FOOTPRINT_TOLERANCE * side:
         yaw = math.radians(angle) % (math.pi / 2)
         heights = columns[2]
-        top = float(np.median(heights[heights > heights.max() - 0.2 * side]))
+        top = float(_median(heights[heights > heights.max() - 0.2 * side]))
         starts = np.array([[cx, cy, top - half, yaw]])
     else:
         flat = columns[:2] - columns[:2].mean(axis=1, keepdims=True)
