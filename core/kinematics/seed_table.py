@@ -45,8 +45,10 @@ class SeedTable:
         features = np.hstack(
             [poses[:, :3, 3], ROTATION_WEIGHT * poses[:, :3, :3].reshape(entries, 9)]
         )
-        # squared distance to w, less |w|^2 (the same for every entry): |f|^2 - 2 f.w
-        self._minus_twice = -2.0 * features
+        # squared distance to w, less |w|^2 (the same for every entry): |f|^2 - 2 f.w; the
+        # features stored feature by feature (12 x entries), so that w @ it reads them in
+        # order (half the time of the entries x 12 matrix times w), the position's rows first
+        self._minus_twice = np.ascontiguousarray(-2.0 * features.T)
         self._squared = np.einsum("ij,ij->i", features, features)
         self._position_squared = np.einsum("ij,ij->i", features[:, :3], features[:, :3])
 
@@ -55,10 +57,10 @@ class SeedTable:
         a position (3 values) for position-only IK; nearest first."""
         if isinstance(target, pin.SE3):
             wanted = np.concatenate([target.translation, ROTATION_WEIGHT * target.rotation.ravel()])
-            distance = self._minus_twice @ wanted
+            distance = wanted @ self._minus_twice
             distance += self._squared
         else:
-            distance = self._minus_twice[:, :3] @ np.asarray(target, dtype=float)
+            distance = np.asarray(target, dtype=float) @ self._minus_twice[:3]
             distance += self._position_squared
         count = min(count, len(distance))
         if count > _ARGMIN_COUNT:
@@ -66,7 +68,7 @@ class SeedTable:
             return np.asarray(self.configurations[closest[np.argsort(distance[closest])]])
         chosen = []
         for _ in range(count):  # a few argmins cost less than one argpartition over the table
-            k = int(np.argmin(distance))
+            k = int(distance.argmin())  # the method: np.argmin's dispatch costs 2 us more
             chosen.append(k)
             distance[k] = np.inf
         return np.asarray(self.configurations[chosen])
