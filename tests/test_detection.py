@@ -172,6 +172,27 @@ def test_a_blob_reaching_far_off_the_grid_is_found_whole() -> None:
     assert found.blobs[0][0] > 1500
 
 
+@pytest.mark.parametrize(
+    "tail",
+    [
+        (np.s_[61:202], np.s_[301:302]),  # north along column 301
+        (np.s_[201:402], np.s_[301:302]),  # south
+        (np.s_[201:202], np.s_[301:502]),  # east along row 201
+        (np.s_[201:202], np.s_[101:302]),  # west
+    ],
+    ids=["north", "south", "east", "west"],
+)
+def test_a_tail_off_the_grid_is_followed_toward_each_side(
+    tail: tuple[slice, slice],
+) -> None:
+    """A square in mid-frame with a tail one pixel thin along an odd row or column, two
+    hundred pixels toward one side and short of the frame's edge: the window grows that way
+    until the whole tail is in, whichever side it is."""
+    frame = _drawn_frame([(np.s_[200:204], np.s_[300:304]), tail])
+    found = detect_in_frame(frame, hue_range("red"), min_pixels=1)
+    assert [count for count, _ in found.blobs] == _whole_frame_blob_sizes(frame)
+
+
 def test_a_thin_blob_off_the_grid_alone_is_not_looked_for() -> None:
     """A line one pixel thin is a blob when it lies on a grid row (row 100), and is not
     looked for when it lies between (row 101) with nothing else of the color in the frame,

@@ -182,11 +182,14 @@ def _color_window(
             _as_u8(rgb[top:bottom, left:right]), hue, saturation, value, reuse=False
         )
         grow = max(16, (bottom - top) // 2, (right - left) // 2)  # geometric: few rounds
+        # a side's outermost row or column holds the color where the mask's bounding box
+        # reaches it (one OpenCV call, not four numpy reductions)
+        x, y, width, height = cv2.boundingRect(mask)
         edges = (
-            top > 0 and mask[0].any(),
-            bottom < rows and mask[-1].any(),
-            left > 0 and mask[:, 0].any(),
-            right < cols and mask[:, -1].any(),
+            top > 0 and height > 0 and y == 0,
+            bottom < rows and height > 0 and y + height == bottom - top,
+            left > 0 and width > 0 and x == 0,
+            right < cols and width > 0 and x + width == right - left,
         )
         if not any(edges):
             return mask, top, left
@@ -312,8 +315,11 @@ def detect_in_frame(
         return FrameDetection([], None, None, 0, None)
     v, u = np.nonzero(crop)
     all_points = frame.pixel_points(v + r0, u + c0)
-    pixel_labels = labels[v, u]
-    grouped = {k: all_points[pixel_labels == k] for k in order}
+    if count == 2:  # one blob (and the background): every pixel of the crop is the blob's
+        grouped = {k: all_points for k in order}
+    else:
+        pixel_labels = labels[v, u]
+        grouped = {k: all_points[pixel_labels == k] for k in order}
     blobs = [(int(stats[k, cv2.CC_STAT_AREA]), grouped[k].mean(axis=0)) for k in order]
     points = reject_outliers(grouped[order[0]], outlier_mad)
     surface = points.mean(axis=0)
