@@ -9,7 +9,8 @@ nine sets of 300 Baxter targets (seeds 0-7 and 11) no solve failed, and the 95th
 percentile was 0.80-0.97 ms (with a weight of 0.1: 0.9-1.05 ms, and one target of seed 7
 unsolved). The search is a brute-force distance over the table, not a k-d tree (scipy.spatial's
 import alone costs 0.3 s): one matrix-vector product, |f|^2 - 2 f.w + |w|^2, and argmin per
-entry returned (~25 us for 5000 entries; the differences f - w and an argpartition took 160-200).
+entry returned (40 us for the 4 nearest of 5000 entries on this project's machine, where the
+differences f - w and an argpartition took 160-200).
 """
 
 from __future__ import annotations
