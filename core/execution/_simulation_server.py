@@ -381,6 +381,10 @@ def _portable(exc: BaseException) -> BaseException:
         return RuntimeError(described)
 
 
+_POSITION, _SPEED = operator.itemgetter(0), operator.itemgetter(1)
+"""A joint state's position and speed (pybullet's fields 0 and 1)."""
+
+
 def _columns(readings: list[JointStates], dof: int = 0) -> tuple[FloatArray, FloatArray]:
     """(positions, velocities), each (len(readings), dof), of consecutive joint readings
     (dof: the width when there are none)."""
@@ -394,9 +398,6 @@ def _columns(readings: list[JointStates], dof: int = 0) -> tuple[FloatArray, Flo
         np.fromiter(map(_POSITION, joints), float, count).reshape(shape),
         np.fromiter(map(_SPEED, joints), float, count).reshape(shape),
     )
-
-
-_POSITION, _SPEED = operator.itemgetter(0), operator.itemgetter(1)
 
 
 def _last_finite(readings: list[JointStates]) -> list[float] | None:
