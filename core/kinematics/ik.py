@@ -8,17 +8,17 @@ target was met within the tolerances. An unreachable target is an ordinary faile
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field
+from robobasis.core._lapack import lapack
 from robobasis.core.kinematics.frames import FloatArray, pose_errors, pose_errors_many
 from robobasis.core.kinematics.model import RobotModel
 from robobasis.core.kinematics.seed_table import seed_table
@@ -396,7 +396,7 @@ class LevenbergMarquardtIK(IKSolver):
         # The attempts' LAPACK routines first, imported on a process's first solve: scipy's
         # import (0.2-0.5 s) is not time spent on restarts, and counted it ended the first
         # solve after its first attempt, a reachable target reported unreachable.
-        _lapack()
+        lapack()
         start = time.perf_counter()
         best_q, best_err = seed, math.inf
         iterations = 0
@@ -457,7 +457,7 @@ class LevenbergMarquardtIK(IKSolver):
         # in one call, dposv solves it): each numpy expression costs ~1-2 us of overhead on
         # 7 x 7 arrays, most of an iteration. Products are ndarray.dot, which costs half of
         # the @ operator's dispatch on arrays this small.
-        dsyrk, dposv = _lapack()
+        dsyrk, dposv = lapack()
         opts = self.options
         lows, highs, eye = self._lows, self._highs, self._eye
         damping, stall_limit, max_step = opts.damping, opts.stall_iterations, opts.max_step
@@ -539,15 +539,6 @@ class LevenbergMarquardtIK(IKSolver):
                     values[i] = v
             q = np.array(values)
         return q, err2, opts.max_iterations, False
-
-
-@functools.cache
-def _lapack() -> tuple[Callable[..., Any], Callable[..., Any]]:
-    """scipy's dsyrk and dposv, imported on first use: scipy.linalg costs 0.2-0.5 s."""
-    from scipy.linalg.blas import dsyrk
-    from scipy.linalg.lapack import dposv
-
-    return dsyrk, dposv
 
 
 def _pose_residual(

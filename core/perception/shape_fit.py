@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from robobasis.core._lapack import lapack
 from robobasis.core.kinematics.frames import FloatArray
 
 
@@ -41,7 +42,8 @@ def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
 ITERATIONS = 15
 """Levenberg-Marquardt iterations of a cube fit in all."""
 SETTLED_STEP = 1e-5
-"""A step of the centre this small (m, far below the depth noise) ends a fit. Not more:
+"""A step of the centre this small (m, far below the depth noise) is a fit's last, taken
+without evaluating the distances again. Not more:
 at 1e-4 a fit of the test cell's yellow cube stopped 1.7 mm short of its minimum, still
 creeping toward it in steps under 0.1 mm (fits elsewhere took one evaluation fewer)."""
 
@@ -91,14 +93,20 @@ def _box_distances(
 
 def _damped_steps(J: FloatArray, r: FloatArray, mu: list[float]) -> FloatArray:
     """The k fits' Levenberg-Marquardt steps (k x 4): (H + mu diag(H)) step = -J r with
-    H = J J^T. One fit (the footprint start's) is solved by 2-D calls, which cost half of
-    numpy's stacked ones on a 4 x 4 system."""
+    H = J J^T. One fit (the footprint start's) is solved by LAPACK's Cholesky solve called
+    directly (8 us a step against numpy's 20), k fits by numpy's stacked solve."""
     if len(J) == 1:
         J0 = J[0]
-        H = J0 @ J0.T
+        H = J0.dot(J0.T)
         diagonal = H.reshape(-1)[::5]  # a view: Marquardt's damping of the diagonal
         diagonal += mu[0] * (diagonal + 1e-12)
-        return np.linalg.solve(H, -(J0 @ r[0]))[None]
+        gradient = J0.dot(r[0])
+        _, step, info = lapack()[1](H, np.negative(gradient, out=gradient))
+        if info == 0:
+            return np.asarray(step)[None]
+        # not positive definite to rounding (a NaN point, or no point constraining some
+        # parameter at mu = 0): numpy's general solve, which raises when it is singular
+        return np.linalg.solve(H, gradient)[None]
     H = J @ J.transpose(0, 2, 1)
     diagonal = H.reshape(len(H), -1)[:, ::5]
     diagonal += np.array(mu)[:, None] * (diagonal + 1e-12)
@@ -130,18 +138,30 @@ class _CubeFits:
             if all(settled):
                 break
             step = _damped_steps(J, r, mu)
+            # A step of the centre under SETTLED_STEP is its fit's last, taken untried: the
+            # distances are not evaluated again for it (4-5 % of a frame's detection), so
+            # the cost kept is the one before it. Near the minimum such a step is most of
+            # the way left: stopping short of it ended fits up to 0.013 mm away.
+            moved = np.einsum("ki,ki->k", step[:, :3], step[:, :3]).tolist()
+            last = [
+                not done and squared < SETTLED_STEP**2
+                for done, squared in zip(settled, moved, strict=True)
+            ]
+            if any(last):
+                params = params + step * np.array(last, dtype=float)[:, None]
+                settled = [done or end for done, end in zip(settled, last, strict=True)]
+                if all(settled):
+                    break
             trial = params + step
             r2, J2 = _box_distances(trial, self.columns, self.half)
             cost2 = np.einsum("kn,kn->k", r2, r2)
-            moved = np.einsum("ki,ki->k", step[:, :3], step[:, :3]).tolist()
             better = []
             for i, (old, new) in enumerate(zip(cost.tolist(), cost2.tolist(), strict=True)):
                 improved = new < old and not settled[i]
                 better.append(improved)
                 if improved:
                     mu[i] *= 0.3
-                    gain = (old - new) / max(old, 1e-300)
-                    settled[i] = math.sqrt(moved[i]) < SETTLED_STEP or gain < 1e-6
+                    settled[i] = (old - new) / max(old, 1e-300) < 1e-6
                 elif not settled[i]:
                     mu[i] *= 10
             if all(better):
