@@ -199,13 +199,14 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     to up) gives the centre's horizontal position and the yaw modulo 90 degrees, which is
     all of a cube's yaw; the top face's height (the median of the points within a fifth of
     the side below the highest), less half the side, gives its height. One fit from there
-    ends after about 5 evaluations of the distances. When the footprint is not that square
-    (a cube cut off by the image's edge or hidden in part), the fit starts from the surface
-    centroid pushed back, with two yaws 45 degrees apart (the points' spread gives the yaw
-    modulo 90 degrees, not which of the two diagonals it is), both stepped at once to the
-    end: the lower cost wins. (Two such fits took about 8 evaluations each; picking the
-    better start after a few iterations had saved a third but ended fits up to 2.5 mm
-    away. The footprint start ends where they do, to 0.02 mm, on a cube seen whole.)"""
+    ends after 4 evaluations of the distances on the bench's frames. When the footprint is
+    not that square (a cube cut off by the image's edge or hidden in part), the fit starts
+    from the surface centroid pushed back, with two yaws 45 degrees apart (the points'
+    spread gives the yaw modulo 90 degrees, not which of the two diagonals it is), both
+    stepped at once to the end: the lower cost wins. (Two such fits took about 8
+    evaluations each; picking the better start after a few iterations had saved a third but
+    ended fits up to 2.5 mm away. The footprint start ends where they do, to 0.02 mm, on a
+    cube seen whole.)"""
     import cv2  # here: loaded already by any frame detection; a fit alone pays it once
 
     half = side / 2
