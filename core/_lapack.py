@@ -12,8 +12,9 @@ from typing import Any
 
 @functools.cache
 def lapack() -> tuple[Callable[..., Any], Callable[..., Any]]:
-    """(dsyrk, dposv): H = alpha A^T A + beta C into its upper triangle, and the solution
-    of H x = b for a symmetric positive definite H read from its upper triangle."""
+    """(dsyrk, dposv): the upper triangle of alpha A A^T + beta C (of alpha A^T A + beta C
+    with trans=1), and (c, x, info) of H x = b for a symmetric positive definite H read
+    from its upper triangle (info > 0: H is not positive definite)."""
     from scipy.linalg.blas import dsyrk
     from scipy.linalg.lapack import dposv
 
