@@ -335,3 +335,18 @@ def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> N
     stray = np.array([[0.5, 0, 0], [0, 0.4, 0]])
     kept = reject_outliers(np.vstack([body, stray]), 3.0)
     assert kept.shape[0] >= 95 and np.abs(kept).max() < 0.1
+
+
+def test_the_kept_points_are_those_within_the_mad_bound_in_order(
+    rng: np.random.Generator,
+) -> None:
+    """reject_outliers keeps, in their order, exactly the points whose distance from the
+    median point lies within 3 scaled MADs of the median distance (np.median's figures)."""
+    points = np.vstack([rng.normal(scale=0.01, size=(801, 3)), rng.uniform(-1, 1, (40, 3))])
+    rng.shuffle(points)
+    dist = np.linalg.norm(points - np.median(points, axis=0), axis=1)
+    deviation = np.abs(dist - np.median(dist))
+    wanted = points[deviation <= 3.0 * 1.4826 * np.median(deviation)]
+    kept = reject_outliers(points, 3.0)
+    assert 780 < len(kept) < len(points)
+    np.testing.assert_array_equal(kept, wanted)

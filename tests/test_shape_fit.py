@@ -10,6 +10,7 @@ import pytest
 from robobasis.core.perception import shape_fit
 from robobasis.core.perception.shape_fit import (
     _box_distances,
+    _centroid,
     _cross,
     _CubeFits,
     _damped_steps,
@@ -242,3 +243,12 @@ def test_the_partition_median_is_numpy_s(rng: np.random.Generator, n: int) -> No
     blob, values = rng.normal(size=(n, 3)), rng.normal(size=n)
     assert np.array_equal(_median(blob), np.median(blob, axis=0))
     assert _median(values) == np.median(values)
+
+
+@pytest.mark.parametrize("n", [1, 2, 150, 1001])
+def test_the_centroid_is_numpy_s_mean(rng: np.random.Generator, n: int) -> None:
+    """_centroid is np.mean of the rows to rounding, and NaN for no points (as np.mean,
+    without its warning)."""
+    points = rng.normal(size=(n, 3)) + np.array([0.3, -0.1, 0.9])
+    assert np.allclose(_centroid(points), points.mean(axis=0), rtol=0, atol=1e-15)
+    assert np.isnan(_centroid(np.zeros((0, 3)))).all() and _centroid(np.zeros((0, 3))).shape == (3,)

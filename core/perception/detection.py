@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 from robobasis.core.kinematics.frames import FloatArray
 from robobasis.core.perception._linkage import single_linkage_labels
 from robobasis.core.perception.camera import RGBDFrame
-from robobasis.core.perception.shape_fit import _median, fit_sphere, fit_upright_cube
+from robobasis.core.perception.shape_fit import _centroid, _median, fit_sphere, fit_upright_cube
 
 Shape = Literal["cube", "sphere"]
 MAX_FIT_POINTS = 150
@@ -237,11 +237,13 @@ def reject_outliers(points: FloatArray, mad_factor: float) -> FloatArray:
         return points
     offset = points - _median(points)
     dist = np.sqrt(np.einsum("ij,ij->i", offset, offset))
-    deviation = np.abs(dist - _median(dist))
+    deviation = dist - _median(dist)
+    np.abs(deviation, out=deviation)
     mad = _median(deviation)
     if mad == 0:
         return points
-    return np.asarray(points[deviation <= mad_factor * 1.4826 * mad])
+    # compress, not a boolean index: a third of its time on the rows of a blob
+    return np.compress(deviation <= mad_factor * 1.4826 * mad, points, axis=0)
 
 
 def detect(
@@ -320,9 +322,9 @@ def detect_in_frame(
     else:
         pixel_labels = labels[v, u]
         grouped = {k: all_points[pixel_labels == k] for k in order}
-    blobs = [(int(stats[k, cv2.CC_STAT_AREA]), grouped[k].mean(axis=0)) for k in order]
+    blobs = [(int(stats[k, cv2.CC_STAT_AREA]), _centroid(grouped[k])) for k in order]
     points = reject_outliers(grouped[order[0]], outlier_mad)
-    surface = points.mean(axis=0)
+    surface = _centroid(points)
     if shape is None or size is None:
         return FrameDetection(blobs, surface, surface, len(points), None)
     subset = points if len(points) <= MAX_FIT_POINTS else points[_fit_subset(len(points))]

@@ -16,10 +16,27 @@ from robobasis.core.kinematics.frames import FloatArray
 
 def _median(values: FloatArray) -> FloatArray:
     """np.median along the first axis, exactly (the mean of the middle two of an even
-    count), by one partial sort: np.median's own checks cost 25-50 us a call on a blob."""
+    count), by one partial sort: np.median's own checks cost 25-50 us a call on a blob.
+    The columns of an n x 3 blob are sorted as the rows of their own transposed copy, whose
+    values lie next to each other (15 us on a thousand points against 22 in place)."""
     n = len(values)
-    middle = np.partition(values, [(n - 1) // 2, n // 2], axis=0)
-    return np.asarray((middle[(n - 1) // 2] + middle[n // 2]) / 2)
+    lower, upper = (n - 1) // 2, n // 2
+    if values.ndim == 1:
+        middle = np.partition(values, [lower, upper])
+        return np.asarray((middle[lower] + middle[upper]) / 2)
+    columns = np.array(values.T, order="C")  # always a copy: partitioned in place
+    columns.partition([lower, upper], axis=1)
+    return np.asarray((columns[:, lower] + columns[:, upper]) / 2)
+
+
+def _centroid(points: FloatArray) -> FloatArray:
+    """The mean of the rows of points (n x 3), by one matrix-vector product: np.mean along
+    the first axis costs 17-25 us on a blob of a thousand points, the product 2-4 us (the
+    same to rounding, 2e-16 m)."""
+    n = len(points)
+    if n == 0:
+        return np.full(points.shape[1:], math.nan)
+    return np.asarray(np.full(n, 1.0 / n).dot(points))
 
 
 def fit_sphere(points: FloatArray, radius: float) -> tuple[FloatArray, float]:
@@ -210,7 +227,7 @@ def fit_upright_cube(points: FloatArray, side: float, up: FloatArray) -> tuple[F
     import cv2  # here: loaded already by any frame detection; a fit alone pays it once
 
     half = side / 2
-    centroid = points.mean(axis=0)
+    centroid = _centroid(points)
     view = centroid / np.linalg.norm(centroid)
     x0 = _cross(up, view)
     x0 = x0 / np.linalg.norm(x0) if np.linalg.norm(x0) > 1e-6 else _cross(up, _X)
