@@ -340,13 +340,18 @@ def test_outliers_far_from_the_median_are_dropped(rng: np.random.Generator) -> N
 def test_the_kept_points_are_those_within_the_mad_bound_in_order(
     rng: np.random.Generator,
 ) -> None:
-    """reject_outliers keeps, in their order, exactly the points whose distance from the
-    median point lies within 3 scaled MADs of the median distance (np.median's figures)."""
-    points = np.vstack([rng.normal(scale=0.01, size=(801, 3)), rng.uniform(-1, 1, (40, 3))])
+    """reject_outliers keeps exactly, in their order, the points whose distance from the
+    median point lies within mad_factor scaled MADs of the median distance (np.median's
+    figures), on a body whose distances spread evenly, so that many lie near the bound."""
+    directions = rng.normal(size=(2000, 3))
+    directions /= np.linalg.norm(directions, axis=1)[:, None]
+    body = directions * rng.uniform(0, 0.05, (2000, 1))
+    points = np.vstack([body, rng.uniform(0.3, 1.0, (40, 3))])
     rng.shuffle(points)
     dist = np.linalg.norm(points - np.median(points, axis=0), axis=1)
     deviation = np.abs(dist - np.median(dist))
-    wanted = points[deviation <= 3.0 * 1.4826 * np.median(deviation)]
-    kept = reject_outliers(points, 3.0)
-    assert 780 < len(kept) < len(points)
-    np.testing.assert_array_equal(kept, wanted)
+    for factor in (1.0, 3.0):
+        wanted = points[deviation <= factor * 1.4826 * np.median(deviation)]
+        kept = reject_outliers(points, factor)
+        assert len(kept) < len(points)
+        np.testing.assert_array_equal(kept, wanted)
