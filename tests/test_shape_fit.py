@@ -125,50 +125,6 @@ def test_a_single_fit_s_step_solves_its_damped_normal_equations(
         _damped_steps(np.zeros((1, 4, 150)), np.ones((1, 150)), [0.0])
 
 
-@pytest.mark.parametrize("yaw", [0.1, 0.5, 0.9, 1.3])
-def test_a_step_under_the_settled_size_is_taken_untried(
-    rng: np.random.Generator, up: np.ndarray, yaw: float, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """The distances are evaluated at the start and after each step of at least
-    SETTLED_STEP, not after the last, smaller one, which is taken from the last point that
-    lowered the cost; the centre is then within 0.02 mm of the fit run on to its end (no
-    step size ends it, 60 iterations)."""
-    steps: list[np.ndarray] = []
-    evaluated: list[tuple[np.ndarray, float]] = []  # (params, cost) at every evaluation
-    damped, distances = shape_fit._damped_steps, shape_fit._box_distances
-
-    def recorded_steps(J: np.ndarray, r: np.ndarray, mu: list[float]) -> np.ndarray:
-        steps.append(damped(J, r, mu)[0])
-        return steps[-1][None]
-
-    def recorded(
-        params: np.ndarray, columns: np.ndarray, half: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        distance, jac = distances(params, columns, half)
-        evaluated.append((params[0].copy(), float(np.einsum("kn,kn->k", distance, distance)[0])))
-        return distance, jac
-
-    monkeypatch.setattr(shape_fit, "_damped_steps", recorded_steps)
-    monkeypatch.setattr(shape_fit, "_box_distances", recorded)
-    frame, centre = _frame(up), np.array([0.05, -0.02, 0.7])
-    points = _visible_faces(centre, yaw, up, rng)
-    fits = _CubeFits(
-        np.array([[*(frame.T @ centre + 0.003), yaw + 0.05]]), frame.T @ points.T, HALF
-    )
-    fits.iterate(shape_fit.ITERATIONS)
-    sizes = [float(np.linalg.norm(step[:3])) for step in steps]
-    assert sizes[-1] < shape_fit.SETTLED_STEP
-    assert all(size >= shape_fit.SETTLED_STEP for size in sizes[:-1])
-    assert len(evaluated) == len(steps)  # the start, and every step but the last
-    kept = [params for params, cost in evaluated if cost == fits.cost[0]][-1]
-    assert np.allclose(fits.params[0], kept + steps[-1], rtol=0, atol=1e-15)
-    found, _ = fit_upright_cube(points, 2 * HALF, up)
-    monkeypatch.setattr(shape_fit, "SETTLED_STEP", 0.0)
-    monkeypatch.setattr(shape_fit, "ITERATIONS", 60)
-    converged, _ = fit_upright_cube(points, 2 * HALF, up)
-    assert np.linalg.norm(found - converged) < 2e-5
-
-
 def _visible_faces(
     centre: np.ndarray, yaw: float, up: np.ndarray, rng: np.random.Generator
 ) -> np.ndarray:
@@ -216,6 +172,50 @@ def test_the_footprint_start_ends_where_the_two_yaw_start_does(
     from_two_yaws, _ = fit_upright_cube(points, 2 * HALF, up)
     assert starts == [1, 2]
     assert np.linalg.norm(from_footprint - from_two_yaws) < 2e-5
+
+
+@pytest.mark.parametrize("yaw", [0.1, 0.5, 0.9, 1.3])
+def test_a_step_under_the_settled_size_is_taken_untried(
+    rng: np.random.Generator, up: np.ndarray, yaw: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The distances are evaluated at the start and after each step of at least
+    SETTLED_STEP, not after the last, smaller one, which is taken from the last point that
+    lowered the cost; the centre is then within 0.02 mm of the fit run on to its end (no
+    step size ends it, 60 iterations)."""
+    steps: list[np.ndarray] = []
+    evaluated: list[tuple[np.ndarray, float]] = []  # (params, cost) at every evaluation
+    damped, distances = shape_fit._damped_steps, shape_fit._box_distances
+
+    def recorded_steps(J: np.ndarray, r: np.ndarray, mu: list[float]) -> np.ndarray:
+        steps.append(damped(J, r, mu)[0])
+        return steps[-1][None]
+
+    def recorded(
+        params: np.ndarray, columns: np.ndarray, half: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        distance, jac = distances(params, columns, half)
+        evaluated.append((params[0].copy(), float(np.einsum("kn,kn->k", distance, distance)[0])))
+        return distance, jac
+
+    monkeypatch.setattr(shape_fit, "_damped_steps", recorded_steps)
+    monkeypatch.setattr(shape_fit, "_box_distances", recorded)
+    frame, centre = _frame(up), np.array([0.05, -0.02, 0.7])
+    points = _visible_faces(centre, yaw, up, rng)
+    fits = _CubeFits(
+        np.array([[*(frame.T @ centre + 0.003), yaw + 0.05]]), frame.T @ points.T, HALF
+    )
+    fits.iterate(shape_fit.ITERATIONS)
+    sizes = [float(np.linalg.norm(step[:3])) for step in steps]
+    assert sizes[-1] < shape_fit.SETTLED_STEP
+    assert all(size >= shape_fit.SETTLED_STEP for size in sizes[:-1])
+    assert len(evaluated) == len(steps)  # the start, and every step but the last
+    kept = [params for params, cost in evaluated if cost == fits.cost[0]][-1]
+    assert np.allclose(fits.params[0], kept + steps[-1], rtol=0, atol=1e-15)
+    found, _ = fit_upright_cube(points, 2 * HALF, up)
+    monkeypatch.setattr(shape_fit, "SETTLED_STEP", 0.0)
+    monkeypatch.setattr(shape_fit, "ITERATIONS", 60)
+    converged, _ = fit_upright_cube(points, 2 * HALF, up)
+    assert np.linalg.norm(found - converged) < 2e-5
 
 
 def test_a_sphere_s_centre_comes_back_from_its_near_side(rng: np.random.Generator) -> None:
