@@ -111,7 +111,7 @@ def _box_distances(
 def _damped_steps(J: FloatArray, r: FloatArray, mu: list[float]) -> FloatArray:
     """The k fits' Levenberg-Marquardt steps (k x 4): (H + mu diag(H)) step = -J r with
     H = J J^T. One fit (the footprint start's) is solved by LAPACK's Cholesky solve called
-    directly (8 us a step against numpy's 20), k fits by numpy's stacked solve."""
+    directly (10 us a step against 19 for numpy's solve), k fits by numpy's stacked solve."""
     if len(J) == 1:
         J0 = J[0]
         H = J0.dot(J0.T)
