@@ -13,8 +13,10 @@ import pinocchio as pin
 import pytest
 from robobasis.core.framework.adapter import RobotAdapter
 from robobasis.core.framework.registry import RobotRegistry
+from robobasis.core.kinematics import ik as ik_module
 from robobasis.core.kinematics.ik import IKOptions, IKResult, IKSolver, LevenbergMarquardtIK
 from robobasis.core.kinematics.model import RobotModel
+from robobasis.core.kinematics.seed_table import seed_table
 
 
 def test_pose_round_trip_on_random_reachable_poses(
@@ -223,6 +225,79 @@ def test_seed_selects_the_nearby_solution(ur5_model: RobotModel, rng: np.random.
         q = np.clip(q, ur5_model.limits.lower + 0.05, ur5_model.limits.upper - 0.05)
         result = ik.solve_pose(ur5_model.fk(q), q + 0.02)
         assert np.allclose(result.joints, q, atol=1e-5)
+
+
+def _far_problems(
+    model: RobotModel, rng: np.random.Generator, count: int
+) -> list[tuple[pin.SE3, np.ndarray]]:
+    """Reachable pose targets and random seeds whose tool is farther than FAR_SEED from them."""
+    problems: list[tuple[pin.SE3, np.ndarray]] = []
+    while len(problems) < count:
+        target = model.fk(model.random_configuration(rng))
+        seed = model.random_configuration(rng)
+        error = pin.log6(model.fk(seed).actInv(target)).vector
+        if float(error @ error) > ik_module.FAR_SEED:
+            problems.append((target, seed))
+    return problems
+
+
+def test_a_far_seed_starts_from_the_table_entry_nearest_it(
+    baxter_model: RobotModel, rng: np.random.Generator
+) -> None:
+    """A seed far from the target: the first attempt starts from the one of the table's
+    entries nearest the target that is nearest the seed (its largest joint's move), and
+    its solution is the answer when it converges."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    checked = 0
+    for target, seed in _far_problems(baxter_model, rng, 12):
+        entries = seed_table(baxter_model).nearest(target, ik_module.TABLE_RESTARTS)
+        first = entries[int(np.argmin(np.abs(entries - seed).max(axis=1)))]
+        q, _, _, converged = ik._attempt_pose(baxter_model.in_root(target), first, None)
+        if not converged:
+            continue
+        result = ik.solve_pose(target, seed)
+        assert result.success and result.restarts == 0
+        assert np.array_equal(result.joints, q)
+        checked += 1
+    assert checked >= 6  # about three in four first attempts converge
+
+
+def test_a_warm_seed_starts_from_itself(baxter_model: RobotModel, rng: np.random.Generator) -> None:
+    """A seed near a solution is no far seed: the solve starts from it and returns the
+    solution next to it."""
+    ik = LevenbergMarquardtIK(baxter_model)
+    lim = baxter_model.limits
+    for _ in range(10):
+        q = np.clip(baxter_model.random_configuration(rng), lim.lower + 0.1, lim.upper - 0.1)
+        seed = q + rng.uniform(-0.05, 0.05, baxter_model.dof)
+        target = baxter_model.fk(q)
+        wanted, _, _, converged = ik._attempt_pose(baxter_model.in_root(target), seed, None)
+        result = ik.solve_pose(target, seed)
+        assert converged and result.restarts == 0
+        assert np.array_equal(result.joints, wanted)
+        assert np.abs(result.joints - seed).max() < 0.2
+
+
+def test_far_seeds_solve_in_fewer_iterations_from_the_table(
+    baxter_model: RobotModel, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """60 Baxter poses from far random seeds: all solved, in fewer iterations in all than
+    when every solve starts from its seed, with solutions about as near the seeds."""
+    problems = _far_problems(baxter_model, np.random.default_rng(5), 60)
+    ik = LevenbergMarquardtIK(baxter_model)
+
+    def solve() -> tuple[int, float]:
+        results = [ik.solve_pose(target, seed) for target, seed in problems]
+        assert all(r.success for r in results)
+        seeds = [seed for _, seed in problems]
+        moves = [np.abs(r.joints - seed).max() for r, seed in zip(results, seeds, strict=True)]
+        return sum(r.iterations for r in results), float(np.mean(moves))
+
+    iterations, move = solve()
+    monkeypatch.setattr(ik_module, "FAR_SEED", math.inf)
+    iterations_from_seeds, move_from_seeds = solve()
+    assert iterations < 0.85 * iterations_from_seeds
+    assert move < 1.1 * move_from_seeds
 
 
 def test_solve_path_verifies_every_waypoint_by_fk(

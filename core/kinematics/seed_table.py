@@ -48,20 +48,24 @@ class SeedTable:
         )
         # squared distance to w, less |w|^2 (the same for every entry): |f|^2 - 2 f.w; the
         # features stored feature by feature (12 x entries), so that w @ it reads them in
-        # order (half the time of the entries x 12 matrix times w), the position's rows first
-        self._minus_twice = np.ascontiguousarray(-2.0 * features.T)
-        self._squared = np.einsum("ij,ij->i", features, features)
-        self._position_squared = np.einsum("ij,ij->i", features[:, :3], features[:, :3])
+        # order (half the time of the entries x 12 matrix times w), the position's rows
+        # first; in single precision, which halves the memory the product reads (a lookup
+        # 9 us against 13): distances of order 1 to ~1e-7, and an entry's rank only decides
+        # where an attempt starts (the same entries on the IK benchmark's 300 targets)
+        self._minus_twice = np.ascontiguousarray(-2.0 * features.T, dtype=np.float32)
+        self._squared = np.einsum("ij,ij->i", features, features).astype(np.float32)
+        position = features[:, :3]
+        self._position_squared = np.einsum("ij,ij->i", position, position).astype(np.float32)
 
     def nearest(self, target: pin.SE3 | FloatArray, count: int) -> FloatArray:
         """The `count` configurations whose tool is nearest target (base frame): a pose, or
         a position (3 values) for position-only IK; nearest first."""
         if isinstance(target, pin.SE3):
             wanted = np.concatenate([target.translation, ROTATION_WEIGHT * target.rotation.ravel()])
-            distance = wanted @ self._minus_twice
+            distance = wanted.astype(np.float32) @ self._minus_twice
             distance += self._squared
         else:
-            distance = np.asarray(target, dtype=float) @ self._minus_twice[:3]
+            distance = np.asarray(target, dtype=np.float32) @ self._minus_twice[:3]
             distance += self._position_squared
         count = min(count, len(distance))
         if count > _ARGMIN_COUNT:
