@@ -1,5 +1,6 @@
 """Configurations spread over a robot's joint space with their tool poses: where an IK
-restart starts, near the target in the task space instead of anywhere.
+restart starts, near the target in the task space instead of anywhere (and where a solve
+from a seed far from a pose target starts first: `ik.FAR_SEED`).
 
 A restart from a random configuration converges less often the farther it starts (Baxter:
 47 % of solves from a random seed need one, 1.2-1.6 restarts each). The table's entry
@@ -9,8 +10,9 @@ nine sets of 300 Baxter targets (seeds 0-7 and 11) no solve failed, and the 95th
 percentile was 0.80-0.97 ms (with a weight of 0.1: 0.9-1.05 ms, and one target of seed 7
 unsolved). The search is a brute-force distance over the table, not a k-d tree (scipy.spatial's
 import alone costs 0.3 s): one matrix-vector product, |f|^2 - 2 f.w + |w|^2, and argmin per
-entry returned (40 us for the 4 nearest of 5000 entries on this project's machine, where the
-differences f - w and an argpartition took 160-200).
+entry returned (40 us for the 4 nearest of 5000 entries on this project's machine of
+2026-12-23, where the differences f - w and an argpartition took 160-200; 9 us on the
+faster one of 2026-12-24, with the features in single precision).
 """
 
 from __future__ import annotations
