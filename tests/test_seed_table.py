@@ -36,6 +36,26 @@ def test_the_nearest_entries_are_nearest_on_a_separate_model(registry: RobotRegi
                 assert all(model.within_limits(q) for q in found)
 
 
+def test_single_precision_keeps_the_ranks_of_a_full_table(registry: RobotRegistry) -> None:
+    """On the full table, the 4 entries returned for 100 pose targets are, in order, the
+    nearest by distances computed in double precision on a separately built model: the
+    single-precision features change no answer."""
+    model = registry.robot("baxter").model
+    table = seed_table(model)
+    check = IndependentFK(model)
+    poses = [check.pose(q) for q in table.configurations]
+    positions = np.array([p.translation for p in poses])
+    rotations = np.array([p.rotation for p in poses])
+    rng = np.random.default_rng(21)
+    for _ in range(100):
+        target = check.pose(model.random_configuration(rng))
+        gaps = np.sum((positions - target.translation) ** 2, axis=1) + ROTATION_WEIGHT**2 * (
+            np.sum((rotations - target.rotation) ** 2, axis=(1, 2))
+        )
+        expected = table.configurations[np.argsort(gaps, kind="stable")[:4]]
+        assert np.array_equal(table.nearest(target, 4), expected)
+
+
 def test_the_table_is_not_the_stream_of_a_small_integer_seed(registry: RobotRegistry) -> None:
     """No table configuration is one that default_rng(0..99) draws first: a benchmark or a
     test drawing its targets that way would find them in the table, solved in 1 iteration."""

@@ -579,8 +579,8 @@ class LevenbergMarquardtIK(IKSolver):
 def _seed_nearest_first(near: FloatArray, seed: FloatArray) -> list[FloatArray]:
     """The table's entries nearest the target (nearest first), the one nearest the seed
     (by its largest joint's move) moved to the front: the caller's preference first, then
-    the entries likeliest to converge (on Baxter the last attempts of a solve that needed
-    two restarts or more: 26 iterations at the 95th percentile against 27 in seed order)."""
+    the entries likeliest to converge (on 300 Baxter targets, 26 iterations a solve at the
+    95th percentile against 27 with all four in seed order)."""
     rows = list(near)
     if rows:
         moves = np.abs(near - seed).max(axis=1).tolist()

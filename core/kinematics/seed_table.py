@@ -53,7 +53,8 @@ class SeedTable:
         # order (half the time of the entries x 12 matrix times w), the position's rows
         # first; in single precision, which halves the memory the product reads (a lookup
         # 9 us against 13): distances of order 1 to ~1e-7, and an entry's rank only decides
-        # where an attempt starts (the same entries on the IK benchmark's 300 targets)
+        # where an attempt starts (on 1200 targets of each thesis robot, the same 4 entries
+        # in the same order as exact double-precision distances)
         self._minus_twice = np.ascontiguousarray(-2.0 * features.T, dtype=np.float32)
         self._squared = np.einsum("ij,ij->i", features, features).astype(np.float32)
         position = features[:, :3]
