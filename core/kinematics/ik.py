@@ -517,7 +517,9 @@ class LevenbergMarquardtIK(IKSolver):
                 if since >= stall_limit:
                     return q, err2, it + 1, False
             lam = damping * err2 + 1e-6
-            H = dsyrk(1.0, J, beta=lam, c=eye, trans=1)  # the upper triangle dposv reads
+            # the upper triangle dposv reads; (alpha, a, beta, c, trans) by position: f2py's
+            # keyword parsing cost 0.25 us of the call's 1.1
+            H = dsyrk(1.0, J, lam, eye, 1)
             b = e.dot(J)
             dq = dposv(H, b)[1]
             if pinned:
