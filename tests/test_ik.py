@@ -232,13 +232,15 @@ def _far_problems(
 ) -> list[tuple[pin.SE3, np.ndarray]]:
     """Reachable pose targets and random seeds whose tool is farther than FAR_SEED from them."""
     problems: list[tuple[pin.SE3, np.ndarray]] = []
-    while len(problems) < count:
+    for _ in range(10 * count):  # about four in five random seeds are far on Baxter
         target = model.fk(model.random_configuration(rng))
         seed = model.random_configuration(rng)
         error = pin.log6(model.fk(seed).actInv(target)).vector
         if float(error @ error) > ik_module.FAR_SEED:
             problems.append((target, seed))
-    return problems
+            if len(problems) == count:
+                return problems
+    pytest.fail(f"fewer than {count} of {10 * count} random seeds were far from their target")
 
 
 def test_a_far_seed_starts_from_the_table_entry_nearest_it(
