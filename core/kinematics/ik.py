@@ -433,7 +433,7 @@ class LevenbergMarquardtIK(IKSolver):
         if table_first:  # popped from the end
             table = _seed_nearest_first(nearest(), seed)
             starts = [(lim.lower + lim.upper) / 2, seed, *reversed(table)]
-        start = time.perf_counter()  # after the table's one-time build (~10-20 ms)
+        start = time.perf_counter()  # after a far seed's lookup (the table's build: ~10-20 ms)
         best_q, best_err = seed, math.inf
         iterations = 0
         q0 = starts.pop() if starts else seed
