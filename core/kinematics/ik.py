@@ -380,12 +380,10 @@ class LevenbergMarquardtIK(IKSolver):
         )
 
     def _seed_error2(self, root_target: pin.SE3, seed: FloatArray) -> float:
-        """The squared log error of the seed's tool pose against the target (root frame)."""
-        m, data = self.model, self._data
-        pin.forwardKinematics(m.pin_model, data, seed)
-        current = pin.updateFramePlacement(m.pin_model, data, m.tool_frame_id)
-        e = pin.log6(current.actInv(root_target)).vector
-        return float(e.dot(e))
+        """The squared log error of the seed's tool pose against the target (root frame):
+        what an attempt from the seed measures first."""
+        m = self.model
+        return _pose_residual(m.pin_model, self._data, m.tool_frame_id, root_target, 0.0)(seed)[2]
 
     def _solve_position(
         self, position: FloatArray, seed: FloatArray, posture: FloatArray | None
@@ -428,11 +426,10 @@ class LevenbergMarquardtIK(IKSolver):
         # import (0.2-0.5 s) is not time spent on restarts, and counted it ended the first
         # solve after its first attempt, a reachable target reported unreachable.
         lapack()
-        lim = self.model.limits
         starts: list[FloatArray] = []
         if table_first:  # popped from the end
             table = _seed_nearest_first(nearest(), seed)
-            starts = [(lim.lower + lim.upper) / 2, seed, *reversed(table)]
+            starts = [self._mid_range, seed, *reversed(table)]
         start = time.perf_counter()  # after a far seed's lookup (the table's build: ~10-20 ms)
         best_q, best_err = seed, math.inf
         iterations = 0
@@ -451,7 +448,7 @@ class LevenbergMarquardtIK(IKSolver):
                 # (measured on baxter: 0.75 restarts per solve instead of 1.27, p95 -40 %);
                 # next to the target, more often still (core/kinematics/seed_table.py).
                 asked = time.perf_counter()
-                starts = [*nearest(), (lim.lower + lim.upper) / 2][::-1]
+                starts = [*nearest(), self._mid_range][::-1]
                 # the table's one-time build (~10-20 ms) is not time spent on restarts
                 start += time.perf_counter() - asked
             if starts:
